@@ -1,0 +1,46 @@
+// egompc: nonlinear MPC solved by EGO (Kriging + expected improvement), and views of how it
+// works. This file only dispatches commands and turns errors into one line and an exit code:
+// 2 for bad input (a bad flag, scene or folder), 1 for an internal failure.
+#include <cstdio>
+#include <exception>
+#include <string>
+
+#include "app/cli.hpp"
+#include "app/commands.hpp"
+#include "engine/error.hpp"
+
+namespace {
+
+const char* kHelp =
+    "usage: egompc COMMAND [ARGS] [flags]\n\n"
+    "Nonlinear model predictive control solved, at every step, by Kriging-based global\n"
+    "optimization (EGO): a Latin-hypercube design, a Gaussian-process model of the cost, then\n"
+    "points chosen by maximizing expected improvement, on a fixed budget.\n\n"
+    "commands:\n"
+    "  bench     benchmarks: 'egompc bench ego'\n\n"
+    "Run 'egompc COMMAND --help' for a command's flags.\n";
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  using namespace egompc;
+  try {
+    if (argc < 2) {
+      std::fputs(kHelp, stderr);
+      return 2;
+    }
+    const std::string cmd = argv[1];
+    if (cmd == "--help" || cmd == "-h" || cmd == "help") {
+      std::fputs(kHelp, stdout);
+      return 0;
+    }
+    if (cmd == "bench") return app::bench_command(argc, argv, 2);
+    throw app::UsageError("", "unknown command '" + cmd + "'; see 'egompc --help'");
+  } catch (const engine::InputError& e) {
+    std::fprintf(stderr, "egompc: error: %s\n", e.what());
+    return 2;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "egompc: internal error: %s\n", e.what());
+    return 1;
+  }
+}

@@ -1,0 +1,38 @@
+// The search domain of every optimizer here: an axis-aligned box [lo, hi] in R^d. The Kriging
+// model works in the box scaled to [-1, 1]^d, so the scaling lives with the box.
+#pragma once
+
+#include <Eigen/Dense>
+#include <string>
+
+namespace egompc::engine {
+
+struct Box {
+  Eigen::VectorXd lo;
+  Eigen::VectorXd hi;
+
+  Box() = default;
+  Box(Eigen::VectorXd lower, Eigen::VectorXd upper) : lo(std::move(lower)), hi(std::move(upper)) {}
+  // The cube [lo, hi]^d.
+  static Box cube(int d, double lower, double upper) {
+    return Box(Eigen::VectorXd::Constant(d, lower), Eigen::VectorXd::Constant(d, upper));
+  }
+
+  int dim() const { return static_cast<int>(lo.size()); }
+  Eigen::VectorXd width() const { return hi - lo; }
+  Eigen::VectorXd center() const { return 0.5 * (lo + hi); }
+
+  // Throws InputError (path `name`) unless d >= 1, lo and hi have the same size, every bound is
+  // finite and lo < hi in every coordinate.
+  void validate(const std::string& name = "bounds") const;
+
+  bool contains(const Eigen::VectorXd& x) const {
+    return (x.array() >= lo.array()).all() && (x.array() <= hi.array()).all();
+  }
+  // Points are the rows of X (n x d). Scaled coordinates: s = 2 (x - lo) / (hi - lo) - 1.
+  Eigen::MatrixXd to_scaled(const Eigen::MatrixXd& X) const;
+  Eigen::MatrixXd from_scaled(const Eigen::MatrixXd& S) const;
+  Eigen::VectorXd clamp(const Eigen::VectorXd& x) const { return x.cwiseMax(lo).cwiseMin(hi); }
+};
+
+}  // namespace egompc::engine

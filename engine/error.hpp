@@ -1,0 +1,23 @@
+// One exception type for bad input, carrying where the problem is (a JSON path, a flag, an
+// argument name) and what was wrong. The library throws it and never prints or exits;
+// app/ catches it once and turns it into one line and exit code 2.
+#pragma once
+
+#include <stdexcept>
+#include <string>
+
+namespace egompc::engine {
+
+class InputError : public std::runtime_error {
+public:
+  // path: where, e.g. "horizon.delta" or "ego.initial_points"; message: what was expected
+  // and what was found, e.g. "must be > 0, got -0.5".
+  InputError(std::string path, const std::string& message)
+      : std::runtime_error(path.empty() ? message : path + ": " + message), path_(std::move(path)) {}
+  const std::string& path() const { return path_; }
+
+private:
+  std::string path_;
+};
+
+}  // namespace egompc::engine

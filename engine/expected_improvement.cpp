@@ -1,0 +1,66 @@
+#include "engine/expected_improvement.hpp"
+
+#include <cmath>
+#include <limits>
+#include <numbers>
+
+namespace egompc::engine {
+
+namespace {
+constexpr double kInvSqrt2Pi = 0.3989422804014327;  // 1 / sqrt(2 pi)
+constexpr double kLogSqrt2Pi = 0.9189385332046728;  // log sqrt(2 pi)
+
+double normal_pdf(double w) { return kInvSqrt2Pi * std::exp(-0.5 * w * w); }
+double normal_cdf(double w) { return 0.5 * std::erfc(-w / std::numbers::sqrt2); }
+}  // namespace
+
+double ei_h(double w) { return w * normal_cdf(w) + normal_pdf(w); }
+
+double log_ei_h(double w) {
+  if (w > -5.0) return std::log(ei_h(w));  // no cancellation worth the name here
+  // For w = -x, x >= 5: h = phi(x) (1 - x M(x)), M(x) = Phi(-x)/phi(x) the Mills ratio.
+  // With M(x) = 1/(x + c), c = 1/(x + 2/(x + 3/(x + ...))), 1 - x M = c / (x + c): no cancellation.
+  const double x = -w;
+  double c = 0.0;  // backward evaluation of the continued fraction, deep enough for x >= 5
+  for (int k = 40; k >= 2; --k) c = k / (x + c);
+  c = 1.0 / (x + c);
+  return -0.5 * x * x - kLogSqrt2Pi + std::log(c) - std::log(x + c);
+}
+
+Eigen::ArrayXd expected_improvement(const Eigen::ArrayXd& mean, const Eigen::ArrayXd& sd, double y_min) {
+  Eigen::ArrayXd ei(mean.size());
+  for (Eigen::Index i = 0; i < mean.size(); ++i) {
+    const double imp = y_min - mean[i];
+    if (!(sd[i] > 0.0)) {
+      ei[i] = std::max(imp, 0.0);  // zero-variance limit
+    } else {
+      ei[i] = sd[i] * ei_h(imp / sd[i]);  // eq. 13-14
+    }
+  }
+  return ei;
+}
+
+Eigen::ArrayXd log_expected_improvement(const Eigen::ArrayXd& mean, const Eigen::ArrayXd& sd, double y_min) {
+  Eigen::ArrayXd out(mean.size());
+  for (Eigen::Index i = 0; i < mean.size(); ++i) {
+    const double imp = y_min - mean[i];
+    if (!(sd[i] > 0.0)) {
+      out[i] = imp > 0.0 ? std::log(imp) : -std::numeric_limits<double>::infinity();
+    } else {
+      out[i] = std::log(sd[i]) + log_ei_h(imp / sd[i]);
+    }
+  }
+  return out;
+}
+
+Eigen::ArrayXd ExpectedImprovement::operator()(const Eigen::MatrixXd& Xq) {
+  predict(model_, Xq, mean_, var_, ws_);
+  return expected_improvement(mean_.array(), var_.array().sqrt(), y_min_);
+}
+
+Eigen::ArrayXd ExpectedImprovement::log_ei(const Eigen::MatrixXd& Xq) {
+  predict(model_, Xq, mean_, var_, ws_);
+  return log_expected_improvement(mean_.array(), var_.array().sqrt(), y_min_);
+}
+
+}  // namespace egompc::engine

@@ -1,0 +1,44 @@
+#!/usr/bin/env bash
+# Set up a fresh Debian 12 machine (as root), build egompc in Release, then run either the
+# main job on the default scene (`run`) or every test through CTest (`test`).
+#   bash scripts/setup.sh run     # install what is missing, build, run the main job
+#   bash scripts/setup.sh test    # install what is missing, build, run every test
+# Idempotent: packages already installed are skipped, and the build is incremental.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+
+mode=${1:-}
+case "$mode" in
+  run | test) ;;
+  *) echo "usage: bash scripts/setup.sh run|test" >&2; exit 2 ;;
+esac
+
+# Everything the build, the tests and the main job need, all from Debian 12.
+packages=(g++ cmake ninja-build pkg-config
+          libeigen3-dev nlohmann-json3-dev libgtest-dev libgmock-dev libbenchmark-dev)
+
+missing=()
+for p in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if ((${#missing[@]})); then
+  echo "setup: installing ${missing[*]}"
+  if [ "$(id -u)" -ne 0 ]; then
+    echo "setup: these packages are missing and installing them needs root: ${missing[*]}" >&2
+    exit 1
+  fi
+  apt-get update -qq
+  DEBIAN_FRONTEND=noninteractive apt-get install -y -qq --no-install-recommends "${missing[@]}"
+else
+  echo "setup: all ${#packages[@]} packages already installed"
+fi
+
+jobs=$(nproc)
+cmake --preset release
+cmake --build --preset release -j "$jobs"
+
+if [ "$mode" = run ]; then
+  ./build/release/app/egompc bench ego
+else
+  ctest --preset release -j "$jobs"
+fi
