@@ -18,6 +18,7 @@ endif()
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(nlohmann_json 3.10 REQUIRED)
 find_package(Threads REQUIRED)
+find_package(NLopt 2.7 REQUIRED)   # Debian's libnlopt-dev: the reference solvers' local search
 
 # Flags shared by every target of ours (not by the third-party code we compile).
 add_library(egompc_flags INTERFACE)

@@ -17,7 +17,8 @@ const char* kHelp =
     "optimization (EGO): a Latin-hypercube design, a Gaussian-process model of the cost, then\n"
     "points chosen by maximizing expected improvement, on a fixed budget.\n\n"
     "commands:\n"
-    "  bench     benchmarks: 'egompc bench ego'\n\n"
+    "  run       simulate a scene's closed loop: 'egompc run scenes/fig8.json'\n"
+    "  bench     benchmarks: 'egompc bench ego', 'egompc bench table1'\n\n"
     "Run 'egompc COMMAND --help' for a command's flags.\n";
 
 }  // namespace
@@ -34,6 +35,7 @@ int main(int argc, char** argv) {
       std::fputs(kHelp, stdout);
       return 0;
     }
+    if (cmd == "run") return app::run_command(argc, argv, 2);
     if (cmd == "bench") return app::bench_command(argc, argv, 2);
     throw app::UsageError("", "unknown command '" + cmd + "'; see 'egompc --help'");
   } catch (const engine::InputError& e) {

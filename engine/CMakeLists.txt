@@ -12,7 +12,11 @@ add_library(egompc_engine STATIC
   json_io.cpp
   kriging.cpp
   latin_hypercube.cpp
+  reference_solvers.cpp
+  scene.cpp
+  simulate.cpp
+  trace.cpp
 )
 target_include_directories(egompc_engine PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(egompc_engine PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json PRIVATE egompc_flags)
+target_link_libraries(egompc_engine PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json PRIVATE egompc_flags NLopt::nlopt)
 target_compile_options(egompc_engine PUBLIC $<$<CONFIG:Release>:-DNDEBUG>)

@@ -26,8 +26,8 @@ Json to_json(const ArsOptions& o) {
               {"restart_draws", o.restart_draws},     {"batch", o.batch}};
 }
 
-ArsOptions ars_options_from_json(const Json& j, const std::string& path) {
-  ArsOptions o;
+ArsOptions ars_options_from_json(const Json& j, const std::string& path, const ArsOptions& base) {
+  ArsOptions o = base;
   ObjectReader r(j, path);
   r.read("evaluations", o.evaluations);
   r.read("radii", o.radii);

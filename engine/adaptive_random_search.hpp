@@ -31,7 +31,7 @@ struct ArsOptions {
   void validate(const std::string& path = "ars") const;
 };
 Json to_json(const ArsOptions&);
-ArsOptions ars_options_from_json(const Json&, const std::string& path = "ars");
+ArsOptions ars_options_from_json(const Json&, const std::string& path = "ars", const ArsOptions& base = {});
 
 struct ArsResult {
   Eigen::VectorXd x;     // best point found

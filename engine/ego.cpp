@@ -43,8 +43,8 @@ Json to_json(const EgoOptions& o) {
               {"ars", to_json(o.ars)}};
 }
 
-EgoOptions ego_options_from_json(const Json& j, const std::string& path) {
-  EgoOptions o;
+EgoOptions ego_options_from_json(const Json& j, const std::string& path, const EgoOptions& base) {
+  EgoOptions o = base;
   ObjectReader r(j, path);
   r.read("initial_points", o.initial_points);
   r.read("iterations", o.iterations);
@@ -55,8 +55,8 @@ EgoOptions ego_options_from_json(const Json& j, const std::string& path) {
   r.read("duplicate_tolerance", o.duplicate_tolerance);
   r.read("incremental_update", o.incremental_update);
   r.read("time_budget_ms", o.time_budget_ms);
-  if (const Json* k = r.child("kriging")) o.kriging = kriging_options_from_json(*k, r.path_of("kriging"));
-  if (const Json* a = r.child("ars")) o.ars = ars_options_from_json(*a, r.path_of("ars"));
+  if (const Json* k = r.child("kriging")) o.kriging = kriging_options_from_json(*k, r.path_of("kriging"), base.kriging);
+  if (const Json* a = r.child("ars")) o.ars = ars_options_from_json(*a, r.path_of("ars"), base.ars);
   r.finish();
   o.validate(path);
   return o;
@@ -88,10 +88,10 @@ std::string SolveResult::brief_report() const {
   return m.str();
 }
 
-Json to_json(const SolveResult& r) {
+Json to_json(const SolveResult& r, bool with_timing) {
   Json its = Json::array();
   for (const auto& it : r.iterations) {
-    its.push_back(Json{{"iteration", it.iteration},
+    Json ij{{"iteration", it.iteration},
                        {"design_size", it.design_size},
                        {"refit", it.refit},
                        {"length_scales", vector_to_json(it.length_scales)},
@@ -109,12 +109,15 @@ Json to_json(const SolveResult& r) {
                        {"x_next", vector_to_json(it.x_next)},
                        {"skipped", it.skipped},
                        {"ars_evaluations", it.ars_evaluations},
-                       {"likelihood_evaluations", it.likelihood_evaluations},
-                       {"fit_ms", it.fit_ms},
-                       {"search_ms", it.search_ms},
-                       {"objective_ms", it.objective_ms}});
+                       {"likelihood_evaluations", it.likelihood_evaluations}};
+    if (with_timing) {
+      ij["fit_ms"] = it.fit_ms;
+      ij["search_ms"] = it.search_ms;
+      ij["objective_ms"] = it.objective_ms;
+    }
+    its.push_back(std::move(ij));
   }
-  return Json{{"solver", r.solver},
+  Json j{{"solver", r.solver},
               {"x_best", vector_to_json(r.x_best)},
               {"y_best", r.y_best},
               {"X", matrix_to_json(r.X)},
@@ -123,11 +126,14 @@ Json to_json(const SolveResult& r) {
               {"iterations", its},
               {"evaluations", r.evaluations},
               {"status", to_string(r.status)},
-              {"hit_time_budget", r.hit_time_budget},
-              {"elapsed_ms", r.elapsed_ms},
-              {"fit_ms", r.fit_ms},
-              {"search_ms", r.search_ms},
-              {"objective_ms", r.objective_ms}};
+              {"hit_time_budget", r.hit_time_budget}};
+  if (with_timing) {
+    j["elapsed_ms"] = r.elapsed_ms;
+    j["fit_ms"] = r.fit_ms;
+    j["search_ms"] = r.search_ms;
+    j["objective_ms"] = r.objective_ms;
+  }
+  return j;
 }
 
 SolveResult solve_result_from_json(const Json& j, const std::string& path) {

@@ -40,7 +40,8 @@ struct EgoOptions {
   void validate(const std::string& path = "ego") const;
 };
 Json to_json(const EgoOptions&);
-EgoOptions ego_options_from_json(const Json&, const std::string& path = "ego");
+// Keys present in the JSON override `base` (the defaults unless given), nested objects too.
+EgoOptions ego_options_from_json(const Json&, const std::string& path = "ego", const EgoOptions& base = {});
 
 // The paper's method as printed: SE correlation with unit length-scale, simple Kriging.
 EgoOptions paper_ego_options();
@@ -86,7 +87,9 @@ struct SolveResult {
 
   std::string brief_report() const;  // one line
 };
-Json to_json(const SolveResult&);
+// with_timing = false leaves out every wall-clock field, so that the same run serializes to
+// the same bytes (traces); solve_result_from_json reads either form.
+Json to_json(const SolveResult&, bool with_timing = true);
 SolveResult solve_result_from_json(const Json&, const std::string& path = "result");
 
 // Beyond the paper: what the previous NMPC step knew.

@@ -32,8 +32,9 @@ HorizonCost::Terms HorizonCost::terms(const Eigen::VectorXd& u_h) const {
     t.distance += weights_.distance * dist2;
     t.control += (weights_.control.array() * u.array().square()).sum();
     if (!zones_.empty()) {
-      bool hit = inside_any(zones_, p);
-      for (std::size_t s = 0; sub && !hit && s < path.size(); ++s) hit = inside_any(zones_, {path[s][0], path[s][1]});
+      const double margin = weights_.zone_margin;
+      bool hit = clearance(zones_, p) <= margin;
+      for (std::size_t s = 0; sub && !hit && s < path.size(); ++s) hit = clearance(zones_, {path[s][0], path[s][1]}) <= margin;
       if (hit) {
         ++t.zone_steps;
         t.zone += weights_.zone;  // eq. 17: o(k) = 1 inside S

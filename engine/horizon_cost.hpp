@@ -20,6 +20,7 @@ struct CostWeights {
   Eigen::VectorXd control;        // w_u, one per control input (eq. 16: 1); empty means all 1
   double terminal = 0.0;          // w_T, extra weight on the last step (ours; V of eq. 3), >= 0
   double zone = 1.0;              // w_o (eq. 17: 1; see PAPER-NOTES for why scenes raise it)
+  double zone_margin = 0.0;       // m, >= 0: a position closer than this to a zone counts as inside (ours)
 };
 
 struct HorizonSpec {

@@ -57,8 +57,8 @@ Json to_json(const KrigingOptions& o) {
               {"max_jitter", o.max_jitter}};
 }
 
-KrigingOptions kriging_options_from_json(const Json& j, const std::string& path) {
-  KrigingOptions o;
+KrigingOptions kriging_options_from_json(const Json& j, const std::string& path, const KrigingOptions& base) {
+  KrigingOptions o = base;
   ObjectReader r(j, path);
   std::string s = to_string(o.correlation);
   r.read_choice("correlation", s, {"squared_exponential", "matern52"});

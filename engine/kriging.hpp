@@ -38,7 +38,8 @@ struct KrigingOptions {
   void validate(const std::string& path = "kriging") const;
 };
 Json to_json(const KrigingOptions&);
-KrigingOptions kriging_options_from_json(const Json&, const std::string& path = "kriging");
+// Keys present in the JSON override `base` (the defaults unless given).
+KrigingOptions kriging_options_from_json(const Json&, const std::string& path = "kriging", const KrigingOptions& base = {});
 std::string to_string(Correlation);
 std::string to_string(Trend);
 std::string to_string(LengthScaleMode);

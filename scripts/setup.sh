@@ -15,7 +15,7 @@ esac
 
 # Everything the build, the tests and the main job need, all from Debian 12.
 packages=(g++ cmake ninja-build pkg-config
-          libeigen3-dev nlohmann-json3-dev libgtest-dev libgmock-dev libbenchmark-dev)
+          libeigen3-dev nlohmann-json3-dev libnlopt-dev libgtest-dev libgmock-dev libbenchmark-dev)
 
 missing=()
 for p in "${packages[@]}"; do
@@ -38,7 +38,8 @@ cmake --preset release
 cmake --build --preset release -j "$jobs"
 
 if [ "$mode" = run ]; then
-  ./build/release/app/egompc bench ego
+  # The default scene: guidance to the goal around a forbidden zone (paper Fig. 8).
+  ./build/release/app/egompc run scenes/fig8.json --out out/fig8
 else
   ctest --preset release -j "$jobs"
 fi

@@ -4,11 +4,25 @@ include(GoogleTest)
 # One test file beside each unit of engine/ (tests/engine/X_test.cpp for engine/X.hpp).
 add_executable(egompc_engine_tests
   engine/adaptive_random_search_test.cpp
+  engine/dynamics_test.cpp
   engine/ego_test.cpp
   engine/expected_improvement_test.cpp
+  engine/horizon_cost_test.cpp
   engine/json_io_test.cpp
   engine/kriging_test.cpp
   engine/latin_hypercube_test.cpp
+  engine/scene_test.cpp
+  engine/simulate_test.cpp
+  engine/zones_test.cpp
 )
 target_link_libraries(egompc_engine_tests PRIVATE egompc_engine egompc_flags GTest::gtest_main)
+target_compile_definitions(egompc_engine_tests PRIVATE EGOMPC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(egompc_engine_tests DISCOVERY_TIMEOUT 60)
+
+# The egompc command, run as a user runs it.
+add_executable(egompc_cli_tests app/cli_test.cpp)
+target_link_libraries(egompc_cli_tests PRIVATE egompc_flags nlohmann_json::nlohmann_json GTest::gtest_main)
+target_compile_definitions(egompc_cli_tests PRIVATE EGOMPC_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                                                    EGOMPC_BINARY="$<TARGET_FILE:egompc>")
+add_dependencies(egompc_cli_tests egompc)
+gtest_discover_tests(egompc_cli_tests DISCOVERY_TIMEOUT 60)

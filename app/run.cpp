@@ -1,0 +1,163 @@
+// `egompc run SCENE.json`: simulate the closed loop, write DIR/trace.json and DIR/steps.csv,
+// print a summary.
+#include <unistd.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <sstream>
+
+#include "app/cli.hpp"
+#include "app/commands.hpp"
+#include "app/run_support.hpp"
+#include "engine/simulate.hpp"
+
+namespace egompc::app {
+
+using namespace egompc::engine;
+
+namespace {
+
+
+std::string steps_csv(const Trace& t) {
+  std::ostringstream c;
+  const auto model = t.scene.make_model();
+  c << "step,t";
+  for (const auto& n : model->state_names()) c << "," << n;
+  for (const auto& n : model->control_names()) c << "," << n;
+  c << ",cost,step_ms,jitter,evaluations,solver_status\n";
+  for (const auto& s : t.steps) {
+    c << s.index << "," << format_number(s.time);
+    for (Eigen::Index i = 0; i < s.state.size(); ++i) c << "," << format_number(s.state[i]);
+    for (Eigen::Index i = 0; i < s.control.size(); ++i) c << "," << format_number(s.control[i]);
+    c << "," << format_number(s.cost) << "," << format_number(s.step_ms) << ",";
+    if (!s.solve.iterations.empty()) c << format_number(s.solve.iterations.back().jitter);
+    c << "," << s.solve.evaluations << "," << to_string(s.solve.status) << "\n";
+  }
+  return c.str();
+}
+
+}  // namespace
+
+Json summary_json(const Trace& t) {
+  const RunSummary& s = t.summary;
+  return Json{{"scene", t.scene.name},
+              {"seed", t.scene.seed},
+              {"solver", t.scene.solver.type == "ego" ? "ego-" + t.scene.solver.mode : t.scene.solver.type},
+              {"status", to_string(s.status)},
+              {"steps", s.steps},
+              {"time_to_goal", s.time_to_goal >= 0 ? Json(s.time_to_goal) : Json(nullptr)},
+              {"closed_loop_cost", s.closed_loop_cost},
+              {"control_energy", s.control_energy},
+              {"min_clearance", std::isfinite(s.min_clearance) ? Json(s.min_clearance) : Json(nullptr)},
+              {"final_distance", s.final_distance},
+              {"evaluations", s.evaluations},
+              {"step_ms_mean", s.step_ms_mean},
+              {"step_ms_std", s.step_ms_std},
+              {"step_ms_median", s.step_ms_median},
+              {"step_ms_max", s.step_ms_max}};
+}
+
+void print_summary(const Trace& t, std::FILE* out) {
+  const RunSummary& s = t.summary;
+  std::fprintf(out, "scene           %s (seed %llu, solver %s)\n", t.scene.name.c_str(),
+               static_cast<unsigned long long>(t.scene.seed),
+               (t.scene.solver.type == "ego" ? "ego-" + t.scene.solver.mode : t.scene.solver.type).c_str());
+  std::fprintf(out, "status          %s after %d steps\n", to_string(s.status).c_str(), s.steps);
+  if (s.time_to_goal >= 0) std::fprintf(out, "time to goal    %.3f s\n", s.time_to_goal);
+  else std::fprintf(out, "time to goal    not reached (%.3f m from the goal)\n", s.final_distance);
+  std::fprintf(out, "closed-loop cost %.4f\n", s.closed_loop_cost);
+  std::fprintf(out, "control energy  %.6f (sum of ||u||^2 delta)\n", s.control_energy);
+  std::fprintf(out, "min clearance   %s\n", std::isfinite(s.min_clearance) ? (format_number(s.min_clearance) + " m").c_str() : "no zones");
+  std::fprintf(out, "step time       mean %.3f ms, std %.3f, median %.3f, max %.3f (%d evaluations in all)\n",
+               s.step_ms_mean, s.step_ms_std, s.step_ms_median, s.step_ms_max, s.evaluations);
+}
+
+void apply_solver_flag(Scene& scene, const std::string& name) {
+  if (name == "ego") {
+    scene.solver.type = "ego";
+  } else if (name == "ego-paper" || name == "ego-ml") {
+    scene.solver.type = "ego";
+    scene.solver.mode = name.substr(4);
+    scene.solver.ego = ego_preset(scene.solver.mode);
+  } else if (name == "random" || name == "grid" || name == "multistart" || name == "reference") {
+    scene.solver.type = name;
+  } else {
+    throw UsageError("--solver", "expected one of ego, ego-paper, ego-ml, random, grid, multistart, reference; got \"" +
+                                     name + "\"");
+  }
+}
+
+void prepare_output_folder(const std::string& dir, const std::string& flag) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  if (fs::exists(dir, ec) && !fs::is_directory(dir, ec)) throw InputError(flag, "\"" + dir + "\" exists and is not a folder");
+  fs::create_directories(dir, ec);
+  if (ec) throw InputError(flag, "cannot create folder \"" + dir + "\": " + ec.message());
+  if (::access(dir.c_str(), W_OK) != 0) throw InputError(flag, "folder \"" + dir + "\" is not writable");
+}
+
+ProgressLine::ProgressLine() : start_(std::chrono::steady_clock::now()), tty_(::isatty(2) != 0) {}
+
+void ProgressLine::update(const std::string& text) {
+  const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+  if (s < 1.0 || s - last_ < (tty_ ? 0.2 : 2.0)) return;
+  last_ = s;
+  shown_ = true;
+  std::fprintf(stderr, tty_ ? "\r%-78s" : "%s\n", text.c_str());
+  std::fflush(stderr);
+}
+
+void ProgressLine::done() {
+  if (shown_ && tty_) std::fputc('\n', stderr);
+}
+
+int run_command(int argc, char** argv, int first) {
+  Args args("egompc run SCENE.json [flags]",
+            "Simulates the closed loop of the scene: at each step the solver minimizes the cost\n"
+            "predicted over the horizon, the first control is applied for delta, and so on until\n"
+            "the goal is within reach, the step budget is spent or a zone is entered. Writes\n"
+            "DIR/trace.json (everything, to render later) and DIR/steps.csv (a row per step),\n"
+            "and prints a summary. Exit 0 when the run completed, 2 on bad input, 1 on failure.",
+            {{"--seed", "N", "override the scene's seed"},
+             {"--solver", "NAME", "ego, ego-paper, ego-ml, random, grid, multistart or reference"},
+             {"--out", "DIR", "output folder (default out/SCENE-NAME)"},
+             {"--json", "", "print the summary as one JSON object"}},
+            1, 1);
+  if (!args.parse(argc, argv, first)) return 0;
+  Scene scene = load_scene(args.positional()[0]);
+  if (args.has("--seed")) scene.seed = static_cast<std::uint64_t>(args.integer("--seed", 1, 0, (1LL << 62)));
+  if (args.has("--solver")) apply_solver_flag(scene, args.value("--solver"));
+  scene.validate();
+  const std::string out = args.value("--out", "out/" + (scene.name.empty() ? std::string("run") : scene.name));
+  prepare_output_folder(out, "--out");
+
+  Rng rng(scene.seed);
+  ProgressLine progress;
+  SimulateHooks hooks;
+  hooks.on_step = [&](const Trace& t) {
+    const auto& s = t.steps.back();
+    const double d = (Eigen::Vector2d(s.state[0], s.state[1]) - t.scene.goal).norm();
+    char buf[160];
+    std::snprintf(buf, sizeof buf, "egompc run: step %d/%d, %.1f m from the goal", static_cast<int>(t.steps.size()),
+                  t.scene.stop.max_steps, d);
+    progress.update(buf);
+  };
+  const Trace trace = simulate(scene, rng, hooks);
+  progress.done();
+  namespace fs = std::filesystem;
+  save_trace(trace, (fs::path(out) / "trace.json").string());
+  write_file_atomically((fs::path(out) / "steps.csv").string(), steps_csv(trace));
+  if (args.has("--json")) {
+    Json j = summary_json(trace);
+    j["out"] = out;
+    std::printf("%s\n", j.dump().c_str());
+  } else {
+    print_summary(trace, stdout);
+    std::printf("wrote           %s/trace.json, %s/steps.csv\n", out.c_str(), out.c_str());
+  }
+  return 0;
+}
+
+}  // namespace egompc::app

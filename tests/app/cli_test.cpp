@@ -1,0 +1,123 @@
+// The egompc command as a user meets it: exit codes, one-line errors, files written or not.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <string>
+
+namespace fs = std::filesystem;
+
+namespace {
+
+struct Result {
+  int code;
+  std::string out;  // stdout and stderr
+};
+
+Result egompc(const std::string& args) {
+  const std::string cmd = std::string(EGOMPC_BINARY) + " " + args + " 2>&1";
+  FILE* p = popen(cmd.c_str(), "r");
+  std::string out;
+  std::array<char, 4096> buf{};
+  while (std::size_t n = std::fread(buf.data(), 1, buf.size(), p)) out.append(buf.data(), n);
+  const int status = pclose(p);
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
+}
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+fs::path fresh_dir(const std::string& name) {
+  const fs::path d = fs::temp_directory_path() / ("egompc_cli_test_" + name);
+  fs::remove_all(d);
+  return d;
+}
+
+const std::string kScenes = std::string(EGOMPC_SOURCE_DIR) + "/scenes/";
+
+}  // namespace
+
+TEST(Cli, HelpListsTheCommandsAndUnknownInputExitsWith2) {
+  const Result help = egompc("--help");
+  EXPECT_EQ(help.code, 0);
+  EXPECT_NE(help.out.find("run"), std::string::npos);
+  EXPECT_NE(help.out.find("bench"), std::string::npos);
+  const Result run_help = egompc("run --help");
+  EXPECT_EQ(run_help.code, 0);
+  EXPECT_NE(run_help.out.find("--seed"), std::string::npos);
+  for (const char* bad : {"frobnicate", "run --sed 3 x.json", "bench nothing", "bench ego --seeds many", "run"}) {
+    const Result r = egompc(bad);
+    EXPECT_EQ(r.code, 2) << bad;
+    EXPECT_EQ(std::count(r.out.begin(), r.out.end(), '\n'), 1) << "one line for: " << bad << "\n" << r.out;
+  }
+  EXPECT_NE(egompc("run --sed 3 x.json").out.find("did you mean --seed?"), std::string::npos);
+}
+
+TEST(Cli, MalformedScenesExitWith2AndWriteNothing) {
+  const fs::path dir = fs::path(EGOMPC_SOURCE_DIR) / "tests" / "data" / "bad_scenes";
+  const fs::path out = fresh_dir("bad");
+  int n = 0;
+  for (const auto& e : fs::directory_iterator(dir)) {
+    if (e.path().filename() == "expected_messages.json") continue;
+    const Result r = egompc("run " + e.path().string() + " --out " + out.string());
+    EXPECT_EQ(r.code, 2) << e.path() << ": " << r.out;
+    EXPECT_NE(r.out.find("egompc: error: "), std::string::npos);
+    ++n;
+  }
+  EXPECT_GE(n, 15);
+  EXPECT_FALSE(fs::exists(out)) << "a bad scene must not create the output folder";
+}
+
+TEST(Cli, RunWritesTraceAndStepsAndIsByteIdenticalForTheSameSeed) {
+  const fs::path a = fresh_dir("a"), b = fresh_dir("b");
+  const Result ra = egompc("run " + kScenes + "fig8.json --seed 5 --json --out " + a.string());
+  const Result rb = egompc("run " + kScenes + "fig8.json --seed 5 --json --out " + b.string());
+  ASSERT_EQ(ra.code, 0) << ra.out;
+  ASSERT_EQ(rb.code, 0) << rb.out;
+  EXPECT_EQ(slurp(a / "trace.json"), slurp(b / "trace.json"));
+  const auto summary = nlohmann::json::parse(ra.out);
+  for (const char* key : {"status", "steps", "closed_loop_cost", "min_clearance", "step_ms_mean", "step_ms_median"})
+    EXPECT_TRUE(summary.contains(key)) << key;
+  EXPECT_EQ(summary["status"], "goal_reached");
+  // steps.csv: a header and one row per step
+  const std::string csv = slurp(a / "steps.csv");
+  EXPECT_EQ(csv.rfind("step,t,x,y,theta,omega,cost,step_ms,jitter,evaluations,solver_status\n", 0), 0u);
+  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), summary["steps"].get<int>() + 1);
+  // no temporary files left behind
+  int files = 0;
+  for ([[maybe_unused]] const auto& e : fs::directory_iterator(a)) ++files;
+  EXPECT_EQ(files, 2);
+}
+
+TEST(Cli, AnUnusableOutputFolderIsRefusedBeforeRunning) {
+  const fs::path f = fresh_dir("file");
+  fs::create_directories(f);
+  std::ofstream(f / "plain").put('x');
+  const Result r = egompc("run " + kScenes + "fig2_500ms.json --out " + (f / "plain" / "sub").string());
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.out.find("--out: cannot create folder"), std::string::npos) << r.out;
+  const Result s = egompc("run " + kScenes + "fig2_500ms.json --solver bfgs");
+  EXPECT_EQ(s.code, 2);
+  EXPECT_NE(s.out.find("--solver: expected one of"), std::string::npos) << s.out;
+}
+
+TEST(Cli, BenchEgoPrintsJsonRowsWithTheDocumentedKeys) {
+  const Result r = egompc("bench ego --seeds 2 --problems branin,uav2 --json");
+  ASSERT_EQ(r.code, 0) << r.out;
+  const auto rows = nlohmann::json::parse(r.out);
+  ASSERT_EQ(rows.size(), 4u);  // 2 problems x 2 modes
+  for (const auto& row : rows)
+    for (const char* key : {"problem", "d", "mode", "median_ms", "median_gap", "seeds"}) EXPECT_TRUE(row.contains(key)) << key;
+  EXPECT_EQ(rows[0]["problem"], "branin");
+  EXPECT_EQ(rows[0]["mode"], "paper");
+  EXPECT_EQ(rows[3]["mode"], "ml");
+}
