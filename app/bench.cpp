@@ -5,10 +5,14 @@
 #include <string>
 #include <vector>
 
+#include <filesystem>
+
 #include "app/cli.hpp"
 #include "app/commands.hpp"
+#include "app/run_support.hpp"
 #include "app/table.hpp"
 #include "engine/ego.hpp"
+#include "engine/simulate.hpp"
 #include "engine/statistics.hpp"
 #include "engine/test_problems.hpp"
 
@@ -105,22 +109,186 @@ int bench_ego(int argc, char** argv, int first) {
   return 0;
 }
 
+Scene scene_from_folder(const std::string& dir, const std::string& name) {
+  const std::filesystem::path p = std::filesystem::path(dir) / (name + ".json");
+  std::error_code ec;
+  if (!std::filesystem::exists(p, ec))
+    throw UsageError("--scenes", "no scene \"" + p.string() + "\" (run from the egompc checkout, or pass --scenes DIR)");
+  return load_scene(p.string());
+}
+
+Trace run_once(Scene s, std::uint64_t seed) {
+  s.seed = seed;
+  Rng rng(seed);
+  return simulate(s, rng);
+}
+
+// The reference-solver MPC of the same scene: the exact optimum of each step.
+Trace run_reference(Scene s) {
+  s.solver.type = "reference";
+  s.solver.warm_start = false;
+  return run_once(s, 1);
+}
+
+struct PaperRow {
+  int h, delta_ms;
+  double mean_ms, std_ms;
+};
+// Table 1 of the paper (C++, 2.2 GHz Intel CPU, 2012).
+const PaperRow kTable1[] = {{1, 500, 22, 16}, {2, 500, 49, 28},  {3, 335, 72, 34},  {3, 500, 97, 44},
+                            {4, 250, 166, 115}, {4, 500, 139, 53}, {5, 200, 92, 20}, {5, 500, 174, 39},
+                            {6, 500, 250, 56}, {7, 500, 393, 59}};
+
+int bench_table1(int argc, char** argv, int first) {
+  Args args("egompc bench table1 [flags]",
+            "The ten configurations of the paper's Table 1 (guidance to [15, 25], omega in [-1, 1], EGO\n"
+            "in paper mode): mean and standard deviation of the wall time per NMPC step over --steps\n"
+            "steps (runs with seeds 1, 2, ... until that many steps are collected), beside the\n"
+            "paper's figures and the speed-up; and the closed-loop cost of those runs (median) as a\n"
+            "ratio to the MPC that the reference solver's optimum of each step gives.",
+            {{"--steps", "N", "NMPC steps per configuration (default 200, as in the paper)"},
+             {"--scenes", "DIR", "folder of the table1_*.json scenes (default scenes)"},
+             {"--no-reference", "", "skip the reference-solver runs (no cost_ratio)"},
+             {"--json", "", "print the rows as a JSON array instead of a table"}},
+            0, 0);
+  if (!args.parse(argc, argv, first)) return 0;
+  const int want = static_cast<int>(args.integer("--steps", 200, 1, 1000000));
+  const std::string dir = args.value("--scenes", "scenes");
+  std::vector<Scene> scenes;
+  for (const auto& row : kTable1)
+    scenes.push_back(scene_from_folder(dir, "table1_" + std::to_string(row.h) + "x" + std::to_string(row.delta_ms)));
+  Json rows = Json::array();
+  Table table({"h x delta", "d", "steps", "runs", "mean_ms", "std_ms", "paper_mean", "paper_std", "speedup",
+               "cost_ratio", "time_to_goal_s"});
+  ProgressLine progress;
+  for (std::size_t i = 0; i < scenes.size(); ++i) {
+    const PaperRow& p = kTable1[i];
+    std::vector<double> ms, costs, ttg;
+    std::uint64_t seed = 0;
+    while (static_cast<int>(ms.size()) < want) {
+      const Trace t = run_once(scenes[i], ++seed);
+      for (const auto& st : t.steps)
+        if (static_cast<int>(ms.size()) < want) ms.push_back(st.step_ms);
+      costs.push_back(t.summary.closed_loop_cost);
+      if (t.summary.time_to_goal >= 0) ttg.push_back(t.summary.time_to_goal);
+      progress.update("egompc bench table1: " + std::to_string(p.h) + " x " + std::to_string(p.delta_ms) + " ms, " +
+                      std::to_string(ms.size()) + "/" + std::to_string(want) + " steps");
+    }
+    double ratio = std::nan("");
+    if (!args.has("--no-reference")) ratio = median(costs) / run_reference(scenes[i]).summary.closed_loop_cost;
+    const double m = mean(ms), sd = stddev(ms);
+    rows.push_back(Json{{"h", p.h},
+                        {"delta_ms", p.delta_ms},
+                        {"steps", static_cast<int>(ms.size())},
+                        {"runs", static_cast<int>(seed)},
+                        {"mean_ms", m},
+                        {"std_ms", sd},
+                        {"median_ms", median(ms)},
+                        {"paper_mean_ms", p.mean_ms},
+                        {"paper_std_ms", p.std_ms},
+                        {"speedup", p.mean_ms / m},
+                        {"cost_ratio", std::isfinite(ratio) ? Json(ratio) : Json(nullptr)},
+                        {"time_to_goal_median_s", ttg.empty() ? Json(nullptr) : Json(median(ttg))}});
+    table.add({std::to_string(p.h) + " x " + std::to_string(p.delta_ms), std::to_string(p.h), std::to_string(ms.size()),
+               std::to_string(seed), fixed(m, 3), fixed(sd, 3), fixed(p.mean_ms, 0), fixed(p.std_ms, 0),
+               fixed(p.mean_ms / m, 1), fixed(ratio, 5), ttg.empty() ? "-" : fixed(median(ttg), 2)});
+  }
+  progress.done();
+  if (args.has("--json")) {
+    std::printf("%s\n", rows.dump(2).c_str());
+  } else {
+    table.print(stdout);
+    std::printf("\nms per NMPC step (EGO, paper mode) on this machine; paper: C++ on a 2.2 GHz Intel CPU (2012).\n"
+                "cost_ratio: median closed-loop cost of these runs / that of the reference-solver MPC.\n");
+  }
+  return 0;
+}
+
+int bench_quality(int argc, char** argv, int first) {
+  Args args("egompc bench quality [flags]",
+            "Closed-loop quality on the Fig. 2 scenes: for EGO (paper and ml modes) and random search\n"
+            "with EGO's budget, each with and without warm start, over --seeds seeds: the median\n"
+            "closed-loop cost as a ratio to the reference-solver MPC, time to goal, and ms per step.",
+            {{"--seeds", "N", "seeds per solver (default 20)"},
+             {"--scenes", "DIR", "folder of the fig2_*.json scenes (default scenes)"},
+             {"--only", "LIST", "comma-separated scene names (default the four fig2_* scenes)"},
+             {"--json", "", "print the rows as a JSON array instead of a table"}},
+            0, 0);
+  if (!args.parse(argc, argv, first)) return 0;
+  const int seeds = static_cast<int>(args.integer("--seeds", 20, 1, 100000));
+  const std::string dir = args.value("--scenes", "scenes");
+  const std::vector<std::string> names =
+      args.has("--only") ? split_list(args.value("--only"))
+                         : std::vector<std::string>{"fig2_200ms", "fig2_250ms", "fig2_335ms", "fig2_500ms"};
+  std::vector<Scene> scenes;
+  for (const auto& n : names) scenes.push_back(scene_from_folder(dir, n));
+  Json rows = Json::array();
+  Table table({"scene", "d", "solver", "warm", "seeds", "cost_ratio_median", "cost_ratio_p90", "time_to_goal_s",
+               "step_ms_median"});
+  ProgressLine progress;
+  for (const Scene& base : scenes) {
+    const double ref = run_reference(base).summary.closed_loop_cost;
+    for (const std::string solver : {"ego-paper", "ego-ml", "random"}) {
+      for (const bool warm : {false, true}) {
+        Scene s = base;
+        apply_solver_flag(s, solver);
+        s.solver.warm_start = warm;
+        std::vector<double> ratio, ttg, ms;
+        for (int k = 1; k <= seeds; ++k) {
+          const Trace t = run_once(s, static_cast<std::uint64_t>(k));
+          ratio.push_back(t.summary.closed_loop_cost / ref);
+          if (t.summary.time_to_goal >= 0) ttg.push_back(t.summary.time_to_goal);
+          for (const auto& st : t.steps) ms.push_back(st.step_ms);
+          progress.update("egompc bench quality: " + base.name + ", " + solver + (warm ? " warm" : "") + ", seed " +
+                          std::to_string(k) + "/" + std::to_string(seeds));
+        }
+        rows.push_back(Json{{"scene", base.name},
+                            {"d", base.decision_dim()},
+                            {"solver", solver},
+                            {"warm_start", warm},
+                            {"seeds", seeds},
+                            {"cost_ratio_median", median(ratio)},
+                            {"cost_ratio_p90", quantile(ratio, 0.9)},
+                            {"reached", static_cast<int>(ttg.size())},
+                            {"time_to_goal_median_s", ttg.empty() ? Json(nullptr) : Json(median(ttg))},
+                            {"step_ms_median", median(ms)}});
+        table.add({base.name, std::to_string(base.decision_dim()), solver, warm ? "yes" : "no", std::to_string(seeds),
+                   fixed(median(ratio), 5), fixed(quantile(ratio, 0.9), 5), ttg.empty() ? "-" : fixed(median(ttg), 2),
+                   fixed(median(ms), 3)});
+      }
+    }
+  }
+  progress.done();
+  if (args.has("--json")) {
+    std::printf("%s\n", rows.dump(2).c_str());
+  } else {
+    table.print(stdout);
+    std::printf("\ncost_ratio: closed-loop cost / that of the reference-solver MPC (1 = as good as the exact optimum\n"
+                "of every step); warm: the previous u_h* shifted joins the design, previous hyper-parameters seed ML.\n");
+  }
+  return 0;
+}
+
 }  // namespace
 
 int bench_command(int argc, char** argv, int first) {
   const std::string help =
       "usage: egompc bench WHAT [flags]\n\n"
       "Benchmarks, printed as tables; each figure is a median over seeds or repetitions.\n\n"
-      "  ego       full EGO solves on test problems and the UAV cost: time and gap to the optimum\n\n"
+      "  ego       full EGO solves on test problems and the UAV cost: time and gap to the optimum\n"
+      "  table1    the paper's Table 1: ms per NMPC step for ten (h, delta), beside the paper's\n"
+      "  quality   closed-loop cost against the reference-solver MPC, EGO vs random search, warm start\n\n"
       "Run 'egompc bench WHAT --help' for the flags of each.\n";
-  if (first >= argc) throw UsageError("bench", "expects what to benchmark (ego); see 'egompc bench --help'");
+  if (first >= argc) throw UsageError("bench", "expects what to benchmark (ego, table1, quality); see 'egompc bench --help'");
   const std::string what = argv[first];
   if (what == "--help" || what == "-h") {
     std::fputs(help.c_str(), stdout);
     return 0;
   }
   if (what == "ego") return bench_ego(argc, argv, first + 1);
-  throw UsageError("bench", "unknown benchmark \"" + what + "\"; expected ego");
+  if (what == "table1") return bench_table1(argc, argv, first + 1);
+  if (what == "quality") return bench_quality(argc, argv, first + 1);
+  throw UsageError("bench", "unknown benchmark \"" + what + "\"; expected ego, table1 or quality");
 }
 
 }  // namespace egompc::app

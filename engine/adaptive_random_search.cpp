@@ -54,7 +54,8 @@ public:
   // Evaluate the first m rows of X_ (m <= remaining); updates the global best.
   void evaluate(int m) {
     if (m <= 0) return;
-    f_(X_.topRows(m), vals_);
+    if (X_.rows() != m) X_.conservativeResize(m, Eigen::NoChange);  // the objective sees exactly m rows, no copy
+    f_(X_, vals_);
     used_ += m;
     for (int k = 0; k < m; ++k) {
       const double v = std::isnan(vals_[k]) ? std::numeric_limits<double>::infinity() : vals_[k];
@@ -66,7 +67,7 @@ public:
     }
   }
   void reserve(int m) {
-    if (X_.rows() < m) X_.resize(m, d_);
+    if (X_.rows() < m) X_.conservativeResize(m, d_);
   }
   void set_uniform_row(int k) {
     for (int j = 0; j < d_; ++j) X_(k, j) = rng_.uniform(box_.lo[j], box_.hi[j]);

@@ -19,6 +19,7 @@ void EgoOptions::validate(const std::string& path) const {
   require_at_least(maximin_candidates, 1, path + ".maximin_candidates");
   require_at_least(ars_start_points, 1, path + ".ars_start_points");
   require_at_least(exploit_last, 0, path + ".exploit_last");
+  require_at_least(ei_evaluations_per_dimension, 0, path + ".ei_evaluations_per_dimension");
   if (exploit_last > iterations)
     throw InputError(path + ".exploit_last", "must be <= iterations (" + std::to_string(iterations) + "), got " +
                                                  std::to_string(exploit_last));
@@ -35,6 +36,7 @@ Json to_json(const EgoOptions& o) {
               {"maximin_candidates", o.maximin_candidates},
               {"log_ei", o.log_ei},
               {"ars_start_points", o.ars_start_points},
+              {"ei_evaluations_per_dimension", o.ei_evaluations_per_dimension},
               {"exploit_last", o.exploit_last},
               {"duplicate_tolerance", o.duplicate_tolerance},
               {"incremental_update", o.incremental_update},
@@ -51,6 +53,7 @@ EgoOptions ego_options_from_json(const Json& j, const std::string& path, const E
   r.read("maximin_candidates", o.maximin_candidates);
   r.read("log_ei", o.log_ei);
   r.read("ars_start_points", o.ars_start_points);
+  r.read("ei_evaluations_per_dimension", o.ei_evaluations_per_dimension);
   r.read("exploit_last", o.exploit_last);
   r.read("duplicate_tolerance", o.duplicate_tolerance);
   r.read("incremental_update", o.incremental_update);
@@ -302,6 +305,8 @@ SolveResult ego_minimize(const Objective& objective, const Box& box, const EgoOp
   // Steps 3-10: n_max EI iterations.
   KrigingModel model;
   const bool fixed = options.kriging.length_scale_mode == LengthScaleMode::Fixed;
+  ArsOptions ars_options = options.ars;
+  ars_options.evaluations = options.ei_evaluations_for(d);
   int points_in_model = 0;
   for (int i = 1; i <= options.iterations; ++i) {
     if (out_of_time()) {
@@ -346,7 +351,7 @@ SolveResult ego_minimize(const Objective& objective, const Box& box, const EgoOp
         })
         : options.log_ei ? BatchObjective([&](const Eigen::MatrixXd& Xq, Eigen::ArrayXd& f) { f = -ei.log_ei(Xq); })
                          : BatchObjective([&](const Eigen::MatrixXd& Xq, Eigen::ArrayXd& f) { f = -ei(Xq); });
-    const ArsResult ars = adaptive_random_search(criterion, box, starts, options.ars, rng);
+    const ArsResult ars = adaptive_random_search(criterion, box, starts, ars_options, rng);
     it.x_next = ars.x;
     it.ars_evaluations = ars.evaluations;
     const Eigen::MatrixXd xq = ars.x.transpose();

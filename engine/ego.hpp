@@ -6,6 +6,7 @@
 #pragma once
 
 #include <Eigen/Dense>
+#include <algorithm>
 #include <functional>
 #include <memory>
 #include <string>
@@ -28,6 +29,7 @@ struct EgoOptions {
   int maximin_candidates = 1;      // > 1: best of that many Latin hypercubes by maximin (ours)
   bool log_ei = true;              // ARS maximizes log EI: same argmax as EI, no flat zeros (ours)
   int ars_start_points = 1;        // ARS starts from this many best design points (and uniform draws)
+  int ei_evaluations_per_dimension = 200;  // ARS budget per iteration: min(ars.evaluations, this * d); 0: ars.evaluations (ours)
   int exploit_last = 0;            // the last this many iterations minimize the Kriging mean instead of
                                    // maximizing EI: with a fixed budget, nothing is left to explore for (ours)
   double duplicate_tolerance = 1e-8;  // an EI point this close (scaled units) to a design point is skipped
@@ -37,6 +39,9 @@ struct EgoOptions {
   ArsOptions ars;                  // paper: fixed budget of EI evaluations (we use 1000)
 
   int initial_points_for(int d) const { return initial_points > 0 ? initial_points : 10 * d; }
+  int ei_evaluations_for(int d) const {
+    return ei_evaluations_per_dimension > 0 ? std::min(ars.evaluations, ei_evaluations_per_dimension * d) : ars.evaluations;
+  }
   void validate(const std::string& path = "ego") const;
 };
 Json to_json(const EgoOptions&);

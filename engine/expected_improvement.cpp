@@ -16,15 +16,20 @@ double normal_cdf(double w) { return 0.5 * std::erfc(-w / std::numbers::sqrt2); 
 
 double ei_h(double w) { return w * normal_cdf(w) + normal_pdf(w); }
 
-double log_ei_h(double w) {
-  if (w > -5.0) return std::log(ei_h(w));  // no cancellation worth the name here
+double log_ei_h(double w) { return log_ei_h(w, 1.0); }
+
+double log_ei_h(double w, double scale) {
+  if (w > -5.0) return std::log(scale * ei_h(w));  // no cancellation worth the name here
   // For w = -x, x >= 5: h = phi(x) (1 - x M(x)), M(x) = Phi(-x)/phi(x) the Mills ratio.
   // With M(x) = 1/(x + c), c = 1/(x + 2/(x + 3/(x + ...))), 1 - x M = c / (x + c): no cancellation.
   const double x = -w;
-  double c = 0.0;  // backward evaluation of the continued fraction, deep enough for x >= 5
-  for (int k = 40; k >= 2; --k) c = k / (x + c);
+  // Backward evaluation of the continued fraction. Depth for 1e-14 relative accuracy in log h,
+  // measured against depth 400: 20 terms at x = 5, 10 at x = 10, 6 at x = 20; 8 + 400/x^2 covers it.
+  const int depth = 8 + static_cast<int>(400.0 / (x * x));
+  double c = 0.0;
+  for (int k = depth; k >= 2; --k) c = k / (x + c);
   c = 1.0 / (x + c);
-  return -0.5 * x * x - kLogSqrt2Pi + std::log(c) - std::log(x + c);
+  return -0.5 * x * x - kLogSqrt2Pi + std::log(scale * c / (x + c));
 }
 
 Eigen::ArrayXd expected_improvement(const Eigen::ArrayXd& mean, const Eigen::ArrayXd& sd, double y_min) {
@@ -47,7 +52,8 @@ Eigen::ArrayXd log_expected_improvement(const Eigen::ArrayXd& mean, const Eigen:
     if (!(sd[i] > 0.0)) {
       out[i] = imp > 0.0 ? std::log(imp) : -std::numeric_limits<double>::infinity();
     } else {
-      out[i] = std::log(sd[i]) + log_ei_h(imp / sd[i]);
+      const double w = imp / sd[i];
+      out[i] = w > -5.0 ? std::log(sd[i] * ei_h(w)) : log_ei_h(w, sd[i]);  // one log either way
     }
   }
   return out;

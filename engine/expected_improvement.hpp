@@ -22,6 +22,7 @@ Eigen::ArrayXd log_expected_improvement(const Eigen::ArrayXd& mean, const Eigen:
 // Scalar pieces, exposed for tests: h(w) = w Phi(w) + phi(w) and log h(w).
 double ei_h(double w);
 double log_ei_h(double w);
+double log_ei_h(double w, double scale);  // log(scale * h(w)), scale > 0, with a single log
 
 // Batched EI (or log EI) of a Kriging model at the rows of Xq, with y_min = min of model.y.
 class ExpectedImprovement {

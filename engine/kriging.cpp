@@ -180,6 +180,19 @@ double factor_with_jitter(const Eigen::MatrixXd& R, const KrigingOptions& o, dou
                                   " (duplicated points with different values, or length-scales far too long?)");
 }
 
+// z = (2 (x - lo) / (hi - lo) - 1) / l  as  x .* scale + offset.
+void set_input_map(KrigingModel& m) {
+  const Eigen::ArrayXd w = (m.domain.hi - m.domain.lo).array();
+  const Eigen::ArrayXd l = m.length_scales.array();
+  m.scale = (2.0 / (w * l)).matrix().transpose();
+  m.offset = ((-2.0 * m.domain.lo.array() / w - 1.0) / l).matrix().transpose();
+}
+
+void invert_factor(KrigingModel& m) {
+  m.L_inv.setIdentity(m.n(), m.n());
+  m.L.triangularView<Eigen::Lower>().solveInPlace(m.L_inv);
+}
+
 // Fill beta, alpha, u_one, sigma2 and the log-likelihood from L and the standardized data.
 void solve_for_weights(KrigingModel& m) {
   const int n = m.n();
@@ -308,6 +321,8 @@ KrigingModel assemble_kriging(const Eigen::MatrixXd& X, const Eigen::VectorXd& y
   Eigen::MatrixXd R = pairwise_sqdist(m.Z, m.z_sqnorm);
   apply_correlation(options.correlation, R);
   m.jitter = factor_with_jitter(R, options, m.nugget, hyper.jitter, m.L);
+  invert_factor(m);
+  set_input_map(m);
   solve_for_weights(m);
   return m;
 }
@@ -407,11 +422,18 @@ void add_point(KrigingModel& m, const Eigen::VectorXd& x, double y) {
     m.likelihood_evaluations = evals;
     return;
   }
+  const double dnn = std::sqrt(d2);
   Eigen::MatrixXd L = Eigen::MatrixXd::Zero(n + 1, n + 1);
   L.topLeftCorner(n, n) = m.L;
   L.row(n).head(n) = l.transpose();
-  L(n, n) = std::sqrt(d2);
+  L(n, n) = dnn;
   m.L = std::move(L);
+  // [L 0; l' d]^-1 = [L^-1 0; -l' L^-1 / d, 1/d]
+  Eigen::MatrixXd Li = Eigen::MatrixXd::Zero(n + 1, n + 1);
+  Li.topLeftCorner(n, n) = m.L_inv;
+  Li.row(n).head(n) = -(l.transpose() * m.L_inv.triangularView<Eigen::Lower>()) / dnn;
+  Li(n, n) = 1.0 / dnn;
+  m.L_inv = std::move(Li);
   m.X = std::move(X);
   m.y = std::move(Y);
   m.Z.conservativeResize(n + 1, Eigen::NoChange);
@@ -431,7 +453,9 @@ void predict(const KrigingModel& m, const Eigen::MatrixXd& Xq, Eigen::VectorXd& 
 
 void predict(const KrigingModel& m, const Eigen::MatrixXd& Xq, Eigen::VectorXd& mean, Eigen::VectorXd& variance,
              PredictWorkspace& ws) {
-  ws.zq = scaled_over_length(m.domain, Xq, m.length_scales);
+  ws.zq.resize(Xq.rows(), Xq.cols());
+  ws.zq.noalias() = Xq * m.scale.asDiagonal();
+  ws.zq.rowwise() += m.offset;
   ws.zq_sqnorm = ws.zq.rowwise().squaredNorm();
   // r for the whole batch, one column a query point (n x q): squared distances, then k(.)
   ws.cross.noalias() = -2.0 * (m.Z * ws.zq.transpose());
@@ -442,8 +466,9 @@ void predict(const KrigingModel& m, const Eigen::MatrixXd& Xq, Eigen::VectorXd& 
   mean.noalias() = ws.cross.transpose() * m.alpha;
   mean.array() += m.beta;
   // eq. 12: s^2 = sigma^2 (1 - r'R^-1 r) with r'R^-1 r = ||L^-1 r||^2
-  ws.v = ws.cross;
-  m.L.triangularView<Eigen::Lower>().solveInPlace(ws.v);
+  // L^-1 r for the batch as a dense GEMM: at these sizes (n <= ~100) Eigen's GEMM kernel beats
+  // both its triangular solve and its triangular product, zeros above the diagonal included.
+  ws.v.noalias() = m.L_inv * ws.cross;
   variance = (1.0 - ws.v.colwise().squaredNorm().array()).max(0.0).matrix().transpose();
   if (m.options.trend == Trend::Constant) {
     // ordinary Kriging adds (1 - 1'R^-1 r)^2 / 1'R^-1 1

@@ -65,6 +65,8 @@ struct KrigingModel {
   Eigen::MatrixXd Z;               // n x d, scaled inputs divided by the length-scales
   Eigen::VectorXd z_sqnorm;        // n, squared norms of the rows of Z
   Eigen::MatrixXd L;               // n x n, lower Cholesky factor of R + (nugget + jitter) I
+  Eigen::MatrixXd L_inv;           // n x n, L^-1 (lower): a batch's L^-1 r is then one matrix product
+  Eigen::RowVectorXd scale, offset;  // z = x .* scale + offset maps inputs to scaled / length-scale units
   Eigen::VectorXd alpha;           // R^-1 (ys - beta)
   Eigen::VectorXd u_one;           // L^-1 1 (ordinary Kriging)
   double one_rinv_one = 0.0;       // 1' R^-1 1
@@ -99,6 +101,7 @@ void add_point(KrigingModel& model, const Eigen::VectorXd& x, double y);
 struct PredictWorkspace {
   Eigen::MatrixXd zq, cross, v;
   Eigen::VectorXd zq_sqnorm;
+  Eigen::VectorXd mean, variance;  // for callers that want them kept here
 };
 
 // Mean and variance (caller's units) at the rows of Xq (m x d), as matrix products and one

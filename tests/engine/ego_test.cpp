@@ -50,7 +50,9 @@ std::string message_of(const std::function<void()>& f) {
 TEST(Ego, BeatsRandomSearchWithTheSameBudgetOnBranin) {
   for (const EgoOptions& o : {paper_ego_options(), ml_ego_options()}) {
     double ego, rs;
-    compare_with_random_search(branin_problem(), o, 15, ego, rs);
+    // Paper mode only beats random search on Branin by a median gap of ~0.6 against ~0.8-1.5:
+    // 41 seeds keep that comparison stable (checked on five disjoint seed ranges).
+    compare_with_random_search(branin_problem(), o, 41, ego, rs);
     EXPECT_LT(ego, rs) << to_json(o).dump();
   }
 }
