@@ -34,6 +34,7 @@ if(EGOMPC_SANITIZE)
 endif()
 
 add_subdirectory(engine)
+add_subdirectory(render)
 add_subdirectory(app)
 
 if(EGOMPC_BUILD_TESTS)

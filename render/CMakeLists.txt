@@ -1,0 +1,27 @@
+# egompc_render: offscreen GL contexts, the GL loader, plot primitives, views, frame and video writers.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(IMGUI REQUIRED IMPORTED_TARGET imgui)   # Debian's libimgui-dev (-limgui -lstb)
+pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
+pkg_check_modules(EGL REQUIRED IMPORTED_TARGET egl)
+
+# Dear ImGui's OpenGL3 backend, compiled from the source Debian ships, with our loader: the copy
+# inside libimgui.a uses ImGui's own loader, which binds to libGL and fails under OSMesa.
+set(IMGUI_OPENGL3_SOURCE /usr/share/doc/libimgui-dev/examples/backends/imgui_impl_opengl3.cpp)
+if(NOT EXISTS ${IMGUI_OPENGL3_SOURCE})
+  message(FATAL_ERROR "${IMGUI_OPENGL3_SOURCE} not found: install libimgui-dev (Debian 12)")
+endif()
+add_library(egompc_imgui_opengl3 STATIC ${IMGUI_OPENGL3_SOURCE})
+target_compile_definitions(egompc_imgui_opengl3 PRIVATE IMGUI_IMPL_OPENGL_LOADER_CUSTOM)
+target_compile_options(egompc_imgui_opengl3 PRIVATE -include ${CMAKE_CURRENT_SOURCE_DIR}/gl_api.hpp -w)
+target_include_directories(egompc_imgui_opengl3 PRIVATE ${PROJECT_SOURCE_DIR} /usr/include/imgui/backends)
+target_link_libraries(egompc_imgui_opengl3 PUBLIC PkgConfig::IMGUI)
+
+add_library(egompc_render STATIC
+  gl_api.cpp
+  gl_context.cpp
+  image.cpp
+  renderer.cpp
+)
+target_include_directories(egompc_render PUBLIC ${PROJECT_SOURCE_DIR} /usr/include/imgui)
+target_link_libraries(egompc_render PUBLIC egompc_engine egompc_imgui_opengl3 PkgConfig::IMGUI
+                      PRIVATE egompc_flags PkgConfig::OSMESA PkgConfig::EGL)
