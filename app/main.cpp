@@ -18,6 +18,7 @@ const char* kHelp =
     "points chosen by maximizing expected improvement, on a fixed budget.\n\n"
     "commands:\n"
     "  run       simulate a scene's closed loop: 'egompc run scenes/fig8.json'\n"
+    "  render    draw a saved trace: 'egompc render out/fig8/trace.json --all --video fig8.mp4'\n"
     "  bench     benchmarks: 'egompc bench ego', 'egompc bench table1'\n\n"
     "Run 'egompc COMMAND --help' for a command's flags.\n";
 
@@ -36,6 +37,7 @@ int main(int argc, char** argv) {
       return 0;
     }
     if (cmd == "run") return app::run_command(argc, argv, 2);
+    if (cmd == "render") return app::render_command(argc, argv, 2);
     if (cmd == "bench") return app::bench_command(argc, argv, 2);
     throw app::UsageError("", "unknown command '" + cmd + "'; see 'egompc --help'");
   } catch (const engine::InputError& e) {

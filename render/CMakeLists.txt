@@ -20,7 +20,11 @@ add_library(egompc_render STATIC
   gl_api.cpp
   gl_context.cpp
   image.cpp
+  plot.cpp
   renderer.cpp
+  slices.cpp
+  video.cpp
+  views.cpp
 )
 target_include_directories(egompc_render PUBLIC ${PROJECT_SOURCE_DIR} /usr/include/imgui)
 target_link_libraries(egompc_render PUBLIC egompc_engine egompc_imgui_opengl3 PkgConfig::IMGUI

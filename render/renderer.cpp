@@ -25,7 +25,10 @@ Renderer::Renderer(GlContext& context, float font_scale) : context_(context) {
       ImFontConfig cfg;
       cfg.OversampleH = 2;
       cfg.OversampleV = 2;
-      fonts_[i] = io.Fonts->AddFontFromFileTTF(default_font_path(), sizes[i], &cfg);
+      // Latin-1, Greek (omega, sigma, theta), sub/superscripts, minus, <=, >=, arrows.
+      static const ImWchar ranges[] = {0x0020, 0x00FF, 0x0370, 0x03FF, 0x2070, 0x209F, 0x2190, 0x21FF,
+                                       0x2212, 0x2212, 0x2264, 0x2265, 0};
+      fonts_[i] = io.Fonts->AddFontFromFileTTF(default_font_path(), sizes[i], &cfg, ranges);
     } else {
       ImFontConfig cfg;
       cfg.SizePixels = sizes[i];

@@ -19,6 +19,11 @@ target_link_libraries(egompc_engine_tests PRIVATE egompc_engine egompc_flags GTe
 target_compile_definitions(egompc_engine_tests PRIVATE EGOMPC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(egompc_engine_tests DISCOVERY_TIMEOUT 60)
 
+add_executable(egompc_render_tests render/render_test.cpp)
+target_link_libraries(egompc_render_tests PRIVATE egompc_render egompc_flags GTest::gtest_main)
+target_compile_definitions(egompc_render_tests PRIVATE EGOMPC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+gtest_discover_tests(egompc_render_tests DISCOVERY_TIMEOUT 60)
+
 # The egompc command, run as a user runs it.
 add_executable(egompc_cli_tests app/cli_test.cpp)
 target_link_libraries(egompc_cli_tests PRIVATE egompc_flags nlohmann_json::nlohmann_json GTest::gtest_main)

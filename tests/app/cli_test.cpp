@@ -121,3 +121,87 @@ TEST(Cli, BenchEgoPrintsJsonRowsWithTheDocumentedKeys) {
   EXPECT_EQ(rows[0]["mode"], "paper");
   EXPECT_EQ(rows[3]["mode"], "ml");
 }
+
+namespace {
+// A small trace to render, made once.
+const fs::path& small_trace() {
+  static const fs::path dir = [] {
+    const fs::path d = fresh_dir("trace");
+    const Result r = egompc("run " + kScenes + "fig2_500ms.json --out " + d.string());
+    EXPECT_EQ(r.code, 0) << r.out;
+    return d;
+  }();
+  static const fs::path file = dir / "trace.json";
+  return file;
+}
+bool have(const char* tool) { return std::system((std::string("command -v ") + tool + " > /dev/null 2>&1").c_str()) == 0; }
+}  // namespace
+
+TEST(Cli, RenderWritesAnMp4WithOneFramePerStep) {
+  if (!have("ffmpeg") || !have("ffprobe")) GTEST_SKIP() << "ffmpeg/ffprobe not installed";
+  const fs::path out = fresh_dir("video");
+  fs::create_directories(out);
+  const Result r = egompc("render " + small_trace().string() + " --all --size 640x360 --video " + (out / "run.mp4").string());
+  ASSERT_EQ(r.code, 0) << r.out;
+  const auto trace = nlohmann::json::parse(slurp(small_trace()));
+  const Result probe{0, [&] {
+                       const std::string cmd = "ffprobe -v error -count_frames -select_streams v:0 -show_entries "
+                                               "stream=nb_read_frames,codec_name,pix_fmt -of csv=p=0 " +
+                                               (out / "run.mp4").string();
+                       FILE* p = popen(cmd.c_str(), "r");
+                       std::string s(256, '\0');
+                       s.resize(std::fread(s.data(), 1, s.size(), p));
+                       pclose(p);
+                       return s;
+                     }()};
+  EXPECT_EQ(probe.out, "h264,yuv420p," + std::to_string(trace["steps"].size()) + "\n");
+  int files = 0;
+  for ([[maybe_unused]] const auto& e : fs::directory_iterator(out)) ++files;
+  EXPECT_EQ(files, 1) << "no temporary file left behind";
+  const Result gif = egompc("render " + small_trace().string() + " --step 1 --iterations --size 400x300 --video " + (out / "it.gif").string());
+  EXPECT_EQ(gif.code, 0) << gif.out;
+  EXPECT_GT(fs::file_size(out / "it.gif"), 1000u);
+}
+
+TEST(Cli, RenderWithoutFfmpegSaysSoAndExitsWith2) {
+  const fs::path out = fresh_dir("noffmpeg");
+  fs::create_directories(out);
+  const std::string cmd = "env PATH=/nonexistent " + std::string(EGOMPC_BINARY) + " render " + small_trace().string() +
+                          " --video " + (out / "x.mp4").string() + " 2>&1";
+  FILE* p = popen(cmd.c_str(), "r");
+  std::string msg(512, '\0');
+  msg.resize(std::fread(msg.data(), 1, msg.size(), p));
+  const int status = pclose(p);
+  EXPECT_EQ(WEXITSTATUS(status), 2) << msg;
+  EXPECT_NE(msg.find("ffmpeg was not found on PATH"), std::string::npos) << msg;
+  EXPECT_TRUE(fs::is_empty(out));
+}
+
+TEST(Cli, RenderRefusesAnUnwritableFolderAndBadFlags) {
+  const fs::path f = fresh_dir("render_file");
+  fs::create_directories(f);
+  std::ofstream(f / "plain").put('x');
+  const Result r = egompc("render " + small_trace().string() + " --out " + (f / "plain" / "frames").string());
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.out.find("--out: cannot create folder"), std::string::npos) << r.out;
+  EXPECT_EQ(egompc("render " + small_trace().string() + " --size 12x7").code, 2);
+  EXPECT_EQ(egompc("render " + small_trace().string() + " --step 999").code, 2);
+  EXPECT_EQ(egompc("render " + small_trace().string() + " --dims 0,0").code, 2);
+  EXPECT_EQ(egompc("render " + small_trace().string() + " --gl vulkan").code, 2);
+  EXPECT_EQ(egompc("render " + kScenes + "fig8.json").code, 2) << "a scene is not a trace";
+}
+
+TEST(Cli, RenderWritesPngFramesAndGridCsvs) {
+  const fs::path out = fresh_dir("frames");
+  const Result r = egompc("render " + small_trace().string() + " --step 2 --iterations --export-grids --resolution 16 --out " + out.string());
+  ASSERT_EQ(r.code, 0) << r.out;
+  int pngs = 0, csvs = 0;
+  for (const auto& e : fs::directory_iterator(out)) {
+    pngs += e.path().extension() == ".png";
+    csvs += e.path().extension() == ".csv";
+  }
+  EXPECT_EQ(pngs, 11) << "10 EGO iterations of step 2, then step 3";
+  EXPECT_EQ(csvs, 11);
+  const std::string png = slurp(out / "frame_00000.png");
+  EXPECT_EQ(png.substr(1, 3), "PNG");
+}

@@ -1,0 +1,36 @@
+// What `egompc render`, `egompc run --render` and `egompc figures` share.
+#pragma once
+
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "app/cli.hpp"
+#include "engine/trace.hpp"
+#include "render/views.hpp"
+
+namespace egompc::app {
+
+struct RenderOptions {
+  std::string layout = "dashboard";
+  bool all = false;
+  int step = 0;
+  bool iterations = false;
+  int width = 1280, height = 720;
+  int dim_x = 0, dim_y = 1;
+  int resolution = 128;
+  std::string out = "out/render";
+  std::string video;
+  int fps = 4;
+  bool export_grids = false;
+  std::string gl = "auto";
+  bool quiet = false;
+};
+
+std::vector<FlagSpec> render_flags();
+RenderOptions render_options_from(const Args&);
+std::pair<int, int> parse_size(const std::string& s, const std::string& flag);
+std::vector<render::FrameSpec> plan_frames(const engine::Trace&, const RenderOptions&);
+int render_trace(const engine::Trace&, const RenderOptions&);
+
+}  // namespace egompc::app

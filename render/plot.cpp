@@ -1,0 +1,383 @@
+#include "render/plot.hpp"
+
+#include <algorithm>
+#include <cfloat>
+#include <cmath>
+#include <cstdio>
+
+namespace egompc::render {
+
+namespace {
+Colormap make(const char* name, std::initializer_list<unsigned> hex) {
+  Colormap c;
+  c.name = name;
+  for (unsigned h : hex) c.stops.push_back({float((h >> 16) & 255), float((h >> 8) & 255), float(h & 255)});
+  return c;
+}
+}  // namespace
+
+// viridis and magma: matplotlib's (van der Walt & Smith), 9 evenly spaced stops.
+const Colormap& viridis() {
+  static const Colormap c = make("viridis", {0x440154, 0x472D7B, 0x3B528B, 0x2C728E, 0x21908C, 0x27AD81, 0x5DC863,
+                                             0xAADC32, 0xFDE725});
+  return c;
+}
+const Colormap& magma() {
+  static const Colormap c = make("magma", {0x000004, 0x1D1147, 0x51127C, 0x822681, 0xB63679, 0xE65164, 0xFB8861,
+                                           0xFEC287, 0xFCFDBF});
+  return c;
+}
+// ColorBrewer RdBu, reversed: blue for low, red for high.
+const Colormap& diverging() {
+  static const Colormap c = make("diverging", {0x2166AC, 0x4393C3, 0x92C5DE, 0xD1E5F0, 0xF7F7F7, 0xFDDBC7, 0xF4A582,
+                                               0xD6604D, 0xB2182B});
+  return c;
+}
+const Colormap& colormap_by_name(const std::string& name) {
+  if (name == "magma") return magma();
+  if (name == "diverging") return diverging();
+  return viridis();
+}
+
+ImU32 Colormap::at(double t) const {
+  if (!std::isfinite(t)) return rgba(200, 200, 200);
+  t = std::clamp(t, 0.0, 1.0) * static_cast<double>(stops.size() - 1);
+  const auto i = std::min(static_cast<std::size_t>(t), stops.size() - 2);
+  const float f = static_cast<float>(t - static_cast<double>(i));
+  const auto& a = stops[i];
+  const auto& b = stops[i + 1];
+  auto mix = [&](int k) { return static_cast<int>(std::lround(a[k] + f * (b[k] - a[k]))); };
+  return rgba(mix(0), mix(1), mix(2));
+}
+
+std::vector<double> nice_ticks(double lo, double hi, int target, double* step_out) {
+  std::vector<double> ticks;
+  if (!(hi > lo) || !std::isfinite(lo) || !std::isfinite(hi)) return ticks;
+  const double raw = (hi - lo) / std::max(1, target);
+  const double mag = std::pow(10.0, std::floor(std::log10(raw)));
+  const double norm = raw / mag;
+  const double step = (norm < 1.5 ? 1.0 : norm < 3.0 ? 2.0 : norm < 7.0 ? 5.0 : 10.0) * mag;
+  for (double v = std::ceil(lo / step - 1e-9) * step; v <= hi + 1e-9 * step; v += step)
+    ticks.push_back(std::abs(v) < 1e-12 * step ? 0.0 : v);
+  if (step_out) *step_out = step;
+  return ticks;
+}
+
+std::string tick_label(double v, double step) {
+  char buf[48];
+  const double a = std::max(std::abs(v), step);
+  if (a >= 1e5 || a < 1e-3) {
+    std::snprintf(buf, sizeof buf, "%.3g", v);
+  } else {
+    const int decimals = std::max(0, -static_cast<int>(std::floor(std::log10(step) + 1e-9)));
+    std::snprintf(buf, sizeof buf, "%.*f", decimals, v);
+  }
+  std::string s = buf;
+  if (s[0] == '-') s = "\u2212" + s.substr(1);  // a real minus sign
+  return s;
+}
+
+Plot::Plot(Renderer& renderer, ImDrawList& dl, Rect panel) : r_(renderer), dl_(dl), panel_(panel) { layout(); }
+
+void Plot::layout() {
+  const float top = 48.0f, left = 62.0f, bottom = 46.0f, right = colorbar_ ? 92.0f : 14.0f;
+  area_ = {panel_.x + left, panel_.y + top, std::max(10.0f, panel_.w - left - right), std::max(10.0f, panel_.h - top - bottom)};
+}
+
+void Plot::set_range(double x0, double x1, double y0, double y1, bool equal_aspect) {
+  if (!(x1 > x0)) x1 = x0 + 1.0;
+  if (!(y1 > y0)) y1 = y0 + 1.0;
+  if (equal_aspect) {
+    const double sx = area_.w / (x1 - x0), sy = area_.h / (y1 - y0);
+    if (sx > sy) {
+      const double c = 0.5 * (x0 + x1), half = 0.5 * area_.w / sy;
+      x0 = c - half;
+      x1 = c + half;
+    } else {
+      const double c = 0.5 * (y0 + y1), half = 0.5 * area_.h / sx;
+      y0 = c - half;
+      y1 = c + half;
+    }
+  }
+  x0_ = x0;
+  x1_ = x1;
+  y0_ = y0;
+  y1_ = y1;
+}
+
+ImVec2 Plot::px(double x, double y) const {
+  return {static_cast<float>(area_.x + (x - x0_) / (x1_ - x0_) * area_.w),
+          static_cast<float>(area_.y + (y1_ - y) / (y1_ - y0_) * area_.h)};
+}
+
+void Plot::axes(const std::string& xlabel, const std::string& ylabel, bool grid) {
+  ImFont* small = r_.font(FontRole::Small);
+  ImFont* normal = r_.font(FontRole::Normal);
+  ImFont* title = r_.font(FontRole::Title);
+  const ImU32 ink = rgba(40, 40, 40), grey = rgba(225, 225, 225);
+  double sx = 1, sy = 1;
+  const auto xt = nice_ticks(x0_, x1_, std::max(2, static_cast<int>(area_.w / 90)), &sx);
+  const auto yt = nice_ticks(y0_, y1_, std::max(2, static_cast<int>(area_.h / 55)), &sy);
+  for (double v : xt) {
+    const ImVec2 p = px(v, y0_);
+    if (grid) dl_.AddLine({p.x, area_.y}, {p.x, area_.bottom()}, grey);
+    dl_.AddLine({p.x, area_.bottom()}, {p.x, area_.bottom() + 5}, ink, 1.2f);
+    const std::string s = tick_label(v, sx);
+    const ImVec2 ts = small->CalcTextSizeA(small->FontSize, FLT_MAX, 0, s.c_str());
+    dl_.AddText(small, small->FontSize, {p.x - ts.x / 2, area_.bottom() + 7}, ink, s.c_str());
+  }
+  for (double v : yt) {
+    const ImVec2 p = px(x0_, v);
+    if (grid) dl_.AddLine({area_.x, p.y}, {area_.right(), p.y}, grey);
+    dl_.AddLine({area_.x - 5, p.y}, {area_.x, p.y}, ink, 1.2f);
+    const std::string s = tick_label(v, sy);
+    const ImVec2 ts = small->CalcTextSizeA(small->FontSize, FLT_MAX, 0, s.c_str());
+    dl_.AddText(small, small->FontSize, {area_.x - 8 - ts.x, p.y - ts.y / 2}, ink, s.c_str());
+  }
+  dl_.AddRect({area_.x, area_.y}, {area_.right(), area_.bottom()}, ink, 0.0f, 0, 1.2f);
+  if (!xlabel.empty()) {
+    const ImVec2 ts = normal->CalcTextSizeA(normal->FontSize, FLT_MAX, 0, xlabel.c_str());
+    dl_.AddText(normal, normal->FontSize, {area_.x + area_.w / 2 - ts.x / 2, area_.bottom() + 24}, ink, xlabel.c_str());
+  }
+  if (!ylabel.empty())  // above the axis, left-aligned: readable without rotated text
+    dl_.AddText(normal, normal->FontSize, {panel_.x + 8, area_.y - normal->FontSize - 4}, ink, ylabel.c_str());
+  if (!title_.empty()) {
+    const ImVec2 ts = title->CalcTextSizeA(title->FontSize, FLT_MAX, 0, title_.c_str());
+    dl_.AddText(title, title->FontSize, {panel_.x + panel_.w / 2 - ts.x / 2, panel_.y + 4}, rgba(10, 10, 10), title_.c_str());
+  }
+}
+
+void Plot::line(const std::vector<Eigen::Vector2d>& pts, ImU32 color, float width, bool dashed) {
+  if (pts.size() < 2) return;
+  dl_.PushClipRect({area_.x, area_.y}, {area_.right(), area_.bottom()}, true);
+  if (!dashed) {
+    std::vector<ImVec2> p;
+    p.reserve(pts.size());
+    for (const auto& q : pts) p.push_back(px(q.x(), q.y()));
+    dl_.AddPolyline(p.data(), static_cast<int>(p.size()), color, 0, width);
+  } else {
+    // Dashes of 8 px every 13 px, by arc length, so the pattern runs on across segments.
+    float arc = 0.0f;
+    for (std::size_t i = 1; i < pts.size(); ++i) {
+      const ImVec2 a = px(pts[i - 1].x(), pts[i - 1].y()), b = px(pts[i].x(), pts[i].y());
+      const float len = std::hypot(b.x - a.x, b.y - a.y);
+      for (float t = 0.0f; t < len;) {
+        const float phase = std::fmod(arc + t, 13.0f);
+        if (phase < 8.0f) {
+          const float e = std::min(len, t + 8.0f - phase);
+          dl_.AddLine({a.x + (b.x - a.x) * t / len, a.y + (b.y - a.y) * t / len},
+                      {a.x + (b.x - a.x) * e / len, a.y + (b.y - a.y) * e / len}, color, width);
+          t = e;
+        } else {
+          t += 13.0f - phase;
+        }
+      }
+      arc += len;
+    }
+  }
+  dl_.PopClipRect();
+}
+
+void Plot::marker(double x, double y, Marker m, ImU32 color, float s) {
+  const ImVec2 c = px(x, y);
+  if (c.x < area_.x - 1 || c.x > area_.right() + 1 || c.y < area_.y - 1 || c.y > area_.bottom() + 1) return;
+  const ImU32 edge = rgba(20, 20, 20);
+  switch (m) {
+    case Marker::Circle: dl_.AddCircle(c, s, color, 16, 1.8f); break;
+    case Marker::FilledCircle:
+      dl_.AddCircleFilled(c, s, color, 16);
+      dl_.AddCircle(c, s, edge, 16, 1.0f);
+      break;
+    case Marker::Square:
+      dl_.AddRectFilled({c.x - s, c.y - s}, {c.x + s, c.y + s}, color);
+      dl_.AddRect({c.x - s, c.y - s}, {c.x + s, c.y + s}, edge);
+      break;
+    case Marker::Diamond:
+      dl_.AddQuadFilled({c.x, c.y - s * 1.3f}, {c.x + s * 1.3f, c.y}, {c.x, c.y + s * 1.3f}, {c.x - s * 1.3f, c.y}, color);
+      dl_.AddQuad({c.x, c.y - s * 1.3f}, {c.x + s * 1.3f, c.y}, {c.x, c.y + s * 1.3f}, {c.x - s * 1.3f, c.y}, edge);
+      break;
+    case Marker::Cross:
+      dl_.AddLine({c.x - s, c.y - s}, {c.x + s, c.y + s}, color, 2.5f);
+      dl_.AddLine({c.x - s, c.y + s}, {c.x + s, c.y - s}, color, 2.5f);
+      break;
+    case Marker::Plus:
+      dl_.AddLine({c.x - s, c.y}, {c.x + s, c.y}, color, 2.5f);
+      dl_.AddLine({c.x, c.y - s}, {c.x, c.y + s}, color, 2.5f);
+      break;
+    case Marker::Triangle:
+      dl_.AddTriangleFilled({c.x, c.y - s * 1.2f}, {c.x + s, c.y + s * 0.8f}, {c.x - s, c.y + s * 0.8f}, color);
+      dl_.AddTriangle({c.x, c.y - s * 1.2f}, {c.x + s, c.y + s * 0.8f}, {c.x - s, c.y + s * 0.8f}, edge);
+      break;
+    case Marker::Star: {
+      ImVec2 p[10];
+      for (int k = 0; k < 10; ++k) {
+        const float rad = (k % 2 ? 0.45f : 1.0f) * s * 1.5f;
+        const float a = static_cast<float>(-M_PI / 2 + k * M_PI / 5);
+        p[k] = {c.x + rad * std::cos(a), c.y + rad * std::sin(a)};
+      }
+      for (int k = 0; k < 10; k += 2) dl_.AddTriangleFilled(c, p[k], p[(k + 1) % 10], color), dl_.AddTriangleFilled(c, p[(k + 9) % 10], p[k], color);
+      dl_.AddPolyline(p, 10, edge, ImDrawFlags_Closed, 1.0f);
+      break;
+    }
+  }
+}
+
+void Plot::arrow(double x, double y, double angle, float len, ImU32 color, float width) {
+  const ImVec2 a = px(x, y);
+  const ImVec2 d{static_cast<float>(std::cos(angle)), static_cast<float>(-std::sin(angle))};  // y up in data
+  const ImVec2 b{a.x + d.x * len, a.y + d.y * len};
+  dl_.AddLine(a, b, color, width);
+  const ImVec2 n{-d.y, d.x};
+  const float h = 4.0f + 2.5f * width;
+  dl_.AddTriangleFilled(b, {b.x - d.x * h + n.x * h * 0.6f, b.y - d.y * h + n.y * h * 0.6f},
+                        {b.x - d.x * h - n.x * h * 0.6f, b.y - d.y * h - n.y * h * 0.6f}, color);
+}
+
+void Plot::polygon(const std::vector<Eigen::Vector2d>& pts, ImU32 fill, ImU32 outline, float width) {
+  if (pts.size() < 3) return;
+  std::vector<ImVec2> p;
+  for (const auto& q : pts) p.push_back(px(q.x(), q.y()));
+  dl_.PushClipRect({area_.x, area_.y}, {area_.right(), area_.bottom()}, true);
+  // One convex fill (no seams); a concave polygon is filled approximately, its outline exact.
+  dl_.AddConvexPolyFilled(p.data(), static_cast<int>(p.size()), fill);
+  dl_.AddPolyline(p.data(), static_cast<int>(p.size()), outline, ImDrawFlags_Closed, width);
+  dl_.PopClipRect();
+}
+
+void Plot::circle(double cx, double cy, double r, ImU32 fill, ImU32 outline, float width) {
+  const ImVec2 c = px(cx, cy);
+  const float rp = static_cast<float>(r * px_per_unit_x());
+  dl_.PushClipRect({area_.x, area_.y}, {area_.right(), area_.bottom()}, true);
+  dl_.AddCircleFilled(c, rp, fill, 64);
+  dl_.AddCircle(c, rp, outline, 64, width);
+  dl_.PopClipRect();
+}
+
+void Plot::band(const std::vector<double>& xs, const std::vector<double>& lo, const std::vector<double>& hi, ImU32 fill) {
+  dl_.PushClipRect({area_.x, area_.y}, {area_.right(), area_.bottom()}, true);
+  for (std::size_t i = 1; i < xs.size(); ++i)
+    dl_.AddQuadFilled(px(xs[i - 1], lo[i - 1]), px(xs[i], lo[i]), px(xs[i], hi[i]), px(xs[i - 1], hi[i - 1]), fill);
+  dl_.PopClipRect();
+}
+
+void Plot::heatmap(const Eigen::VectorXd& xs, const Eigen::VectorXd& ys, const Eigen::MatrixXd& v, double vmin,
+                   double vmax, const Colormap& cmap) {
+  const int nx = static_cast<int>(xs.size()), ny = static_cast<int>(ys.size());
+  Image img(nx, ny);
+  const double span = vmax > vmin ? vmax - vmin : 1.0;
+  for (int r = 0; r < ny; ++r) {
+    for (int c = 0; c < nx; ++c) {
+      const ImU32 col = cmap.at((v(r, c) - vmin) / span);
+      std::uint8_t* p = img.pixel(c, ny - 1 - r);  // image row 0 is the top: the largest y
+      p[0] = col & 255;
+      p[1] = (col >> 8) & 255;
+      p[2] = (col >> 16) & 255;
+      p[3] = 255;
+    }
+  }
+  // Cells are centred on the grid points, so the image extends half a cell beyond them.
+  const double hx = nx > 1 ? 0.5 * (xs[nx - 1] - xs[0]) / (nx - 1) : 0.5;
+  const double hy = ny > 1 ? 0.5 * (ys[ny - 1] - ys[0]) / (ny - 1) : 0.5;
+  dl_.PushClipRect({area_.x, area_.y}, {area_.right(), area_.bottom()}, true);
+  dl_.AddImage(r_.texture(img, true), px(xs[0] - hx, ys[ny - 1] + hy), px(xs[nx - 1] + hx, ys[0] - hy));
+  dl_.PopClipRect();
+}
+
+void Plot::contours(const Eigen::VectorXd& xs, const Eigen::VectorXd& ys, const Eigen::MatrixXd& v,
+                    const std::vector<double>& levels, ImU32 color, float width) {
+  dl_.PushClipRect({area_.x, area_.y}, {area_.right(), area_.bottom()}, true);
+  // Marching squares; a saddle is resolved by the cell's mean.
+  for (double L : levels) {
+    for (Eigen::Index r = 0; r + 1 < ys.size(); ++r) {
+      for (Eigen::Index c = 0; c + 1 < xs.size(); ++c) {
+        const double a = v(r, c), b = v(r, c + 1), d = v(r + 1, c), e = v(r + 1, c + 1);  // a b / d e (row r at bottom)
+        const int idx = (a > L) | ((b > L) << 1) | ((e > L) << 2) | ((d > L) << 3);
+        if (idx == 0 || idx == 15) continue;
+        auto lerp = [&](double p, double q, double x0, double y0, double x1, double y1) {
+          const double t = (L - p) / (q - p);
+          return px(x0 + t * (x1 - x0), y0 + t * (y1 - y0));
+        };
+        const double X0 = xs[c], X1 = xs[c + 1], Y0 = ys[r], Y1 = ys[r + 1];
+        const ImVec2 bottom = lerp(a, b, X0, Y0, X1, Y0), right = lerp(b, e, X1, Y0, X1, Y1);
+        const ImVec2 top = lerp(d, e, X0, Y1, X1, Y1), left = lerp(a, d, X0, Y0, X0, Y1);
+        auto seg = [&](ImVec2 p, ImVec2 q) { dl_.AddLine(p, q, color, width); };
+        const bool centre_high = 0.25 * (a + b + d + e) > L;
+        switch (idx) {
+          case 1: case 14: seg(left, bottom); break;
+          case 2: case 13: seg(bottom, right); break;
+          case 3: case 12: seg(left, right); break;
+          case 4: case 11: seg(right, top); break;
+          case 6: case 9: seg(bottom, top); break;
+          case 7: case 8: seg(left, top); break;
+          case 5:
+            if (centre_high) { seg(left, top); seg(bottom, right); } else { seg(left, bottom); seg(right, top); }
+            break;
+          case 10:
+            if (centre_high) { seg(left, bottom); seg(right, top); } else { seg(left, top); seg(bottom, right); }
+            break;
+          default: break;
+        }
+      }
+    }
+  }
+  dl_.PopClipRect();
+}
+
+void Plot::colorbar(const Colormap& cmap, double vmin, double vmax, const std::string& label) {
+  ImFont* small = r_.font(FontRole::Small);
+  const float x = area_.right() + 14, w = 14, y0 = area_.y, y1 = area_.bottom();
+  const int n = 64;
+  for (int i = 0; i < n; ++i) {
+    const float a = y1 - (y1 - y0) * i / n, b = y1 - (y1 - y0) * (i + 1) / n;
+    dl_.AddRectFilled({x, b}, {x + w, a + 0.5f}, cmap.at((i + 0.5) / n));
+  }
+  dl_.AddRect({x, y0}, {x + w, y1}, rgba(40, 40, 40));
+  double step = 1;
+  const double span = vmax > vmin ? vmax - vmin : 1.0;
+  for (double v : nice_ticks(vmin, vmin + span, std::max(2, static_cast<int>((y1 - y0) / 45)), &step)) {
+    const float y = static_cast<float>(y1 - (v - vmin) / span * (y1 - y0));
+    dl_.AddLine({x + w, y}, {x + w + 4, y}, rgba(40, 40, 40));
+    const std::string s = tick_label(v, step);
+    dl_.AddText(small, small->FontSize, {x + w + 6, y - small->FontSize / 2}, rgba(40, 40, 40), s.c_str());
+  }
+  if (!label.empty()) {
+    const ImVec2 ts = small->CalcTextSizeA(small->FontSize, FLT_MAX, 0, label.c_str());
+    dl_.AddText(small, small->FontSize, {x + w / 2 - ts.x / 2, y0 - small->FontSize - 4}, rgba(40, 40, 40), label.c_str());
+  }
+}
+
+void Plot::legend(const std::vector<LegendEntry>& entries, bool top_right) {
+  if (entries.empty()) return;
+  ImFont* small = r_.font(FontRole::Small);
+  float w = 0;
+  for (const auto& e : entries) w = std::max(w, small->CalcTextSizeA(small->FontSize, FLT_MAX, 0, e.label.c_str()).x);
+  const float row = small->FontSize + 5, bw = w + 40, bh = row * entries.size() + 8;
+  const float x = top_right ? area_.right() - bw - 6 : area_.x + 6, y = area_.y + 6;
+  dl_.AddRectFilled({x, y}, {x + bw, y + bh}, rgba(255, 255, 255, 225), 3.0f);
+  dl_.AddRect({x, y}, {x + bw, y + bh}, rgba(150, 150, 150), 3.0f);
+  for (std::size_t i = 0; i < entries.size(); ++i) {
+    const auto& e = entries[i];
+    const float cy = y + 4 + row * i + row / 2;
+    if (e.is_line) {
+      dl_.AddLine({x + 6, cy}, {x + 26, cy}, e.color, 2.5f);
+    } else {
+      const ImVec2 c{x + 16, cy};
+      dl_.AddCircleFilled(c, 4.5f, e.color);
+      dl_.AddCircle(c, 4.5f, rgba(20, 20, 20));
+    }
+    dl_.AddText(small, small->FontSize, {x + 32, cy - small->FontSize / 2}, rgba(30, 30, 30), e.label.c_str());
+  }
+}
+
+void Plot::note(const std::string& text, ImU32 color) {
+  ImFont* f = r_.font(FontRole::Normal);
+  const ImVec2 ts = f->CalcTextSizeA(f->FontSize, FLT_MAX, 0, text.c_str());
+  dl_.AddText(f, f->FontSize, {area_.x + area_.w / 2 - ts.x / 2, area_.y + area_.h / 2 - ts.y / 2}, color, text.c_str());
+}
+
+void Plot::text(double x, double y, const std::string& s, ImU32 color, FontRole role) {
+  ImFont* f = r_.font(role);
+  dl_.AddText(f, f->FontSize, px(x, y), color, s.c_str());
+}
+
+}  // namespace egompc::render

@@ -1,0 +1,90 @@
+// 2-D plotting on ImGui draw lists: one Plot is one panel with axes, ticks chosen by the 1-2-5
+// rule, labels, a title, an optional colorbar and legend, and data drawn in its coordinates
+// (polylines, markers, arrows, shapes, heatmaps as textures, contour lines). Views build on it.
+#pragma once
+
+#include <imgui.h>
+
+#include <Eigen/Dense>
+#include <array>
+#include <string>
+#include <vector>
+
+#include "render/renderer.hpp"
+
+namespace egompc::render {
+
+struct Rect {
+  float x = 0, y = 0, w = 0, h = 0;  // pixels, y down
+  float right() const { return x + w; }
+  float bottom() const { return y + h; }
+};
+
+constexpr ImU32 rgba(int r, int g, int b, int a = 255) {
+  return IM_COL32(r, g, b, a);
+}
+
+// A colormap: stops evenly spaced on [0, 1], interpolated linearly in sRGB.
+struct Colormap {
+  std::string name;
+  std::vector<std::array<float, 3>> stops;  // 0..255
+  ImU32 at(double t) const;
+};
+const Colormap& viridis();    // perceptually uniform, for mean, std, true cost
+const Colormap& magma();      // for EI
+const Colormap& diverging();  // blue - white - red
+const Colormap& colormap_by_name(const std::string& name);  // "viridis", "magma", "diverging"
+
+// Tick positions covering [lo, hi] with about `target` steps of 1, 2 or 5 times a power of 10.
+std::vector<double> nice_ticks(double lo, double hi, int target, double* step = nullptr);
+std::string tick_label(double value, double step);
+
+enum class Marker { Circle, FilledCircle, Square, Diamond, Cross, Plus, Star, Triangle };
+
+class Plot {
+public:
+  Plot(Renderer& renderer, ImDrawList& dl, Rect panel);
+
+  // Call before set_range: room for a colorbar at the right.
+  void reserve_colorbar() { colorbar_ = true; layout(); }
+  void set_title(const std::string& t) { title_ = t; }
+  // equal_aspect: widen one range so that one unit has the same length on both axes.
+  void set_range(double x0, double x1, double y0, double y1, bool equal_aspect = false);
+  ImVec2 px(double x, double y) const;
+  double px_per_unit_x() const { return area_.w / (x1_ - x0_); }
+  const Rect& area() const { return area_; }
+
+  void axes(const std::string& xlabel, const std::string& ylabel, bool grid = true);
+  void line(const std::vector<Eigen::Vector2d>& pts, ImU32 color, float width = 2.0f, bool dashed = false);
+  void marker(double x, double y, Marker m, ImU32 color, float size = 5.0f);
+  void arrow(double x, double y, double angle, float length_px, ImU32 color, float width = 2.0f);
+  void polygon(const std::vector<Eigen::Vector2d>& pts, ImU32 fill, ImU32 outline, float width = 1.5f);
+  void circle(double cx, double cy, double r, ImU32 fill, ImU32 outline, float width = 1.5f);
+  void band(const std::vector<double>& xs, const std::vector<double>& lo, const std::vector<double>& hi, ImU32 fill);
+  // values(r, c) at (xs[c], ys[r]); cell-centred texture stretched over the data extent.
+  void heatmap(const Eigen::VectorXd& xs, const Eigen::VectorXd& ys, const Eigen::MatrixXd& values, double vmin,
+               double vmax, const Colormap& cmap);
+  void contours(const Eigen::VectorXd& xs, const Eigen::VectorXd& ys, const Eigen::MatrixXd& values,
+                const std::vector<double>& levels, ImU32 color, float width = 1.0f);
+  void colorbar(const Colormap& cmap, double vmin, double vmax, const std::string& label);
+  struct LegendEntry {
+    std::string label;
+    ImU32 color;
+    Marker marker = Marker::FilledCircle;
+    bool is_line = false;
+  };
+  void legend(const std::vector<LegendEntry>& entries, bool top_right = true);
+  void note(const std::string& text, ImU32 color = rgba(90, 90, 90));  // centred in the area
+  void text(double x, double y, const std::string& s, ImU32 color, FontRole role = FontRole::Small);
+
+private:
+  void layout();
+  Renderer& r_;
+  ImDrawList& dl_;
+  Rect panel_, area_;
+  std::string title_;
+  bool colorbar_ = false;
+  double x0_ = 0, x1_ = 1, y0_ = 0, y1_ = 1;
+};
+
+}  // namespace egompc::render

@@ -1,0 +1,113 @@
+#include "render/slices.hpp"
+
+#include <sstream>
+
+#include "engine/error.hpp"
+#include "engine/expected_improvement.hpp"
+#include "engine/horizon_cost.hpp"
+#include "engine/json_io.hpp"
+
+namespace egompc::render {
+
+using namespace egompc::engine;
+
+SliceGrids compute_slice(const Trace& trace, const SliceSpec& spec) {
+  const int nsteps = static_cast<int>(trace.steps.size());
+  if (spec.step < 0 || spec.step >= nsteps)
+    throw InputError("--step", "must be in [0, " + std::to_string(nsteps - 1) + "], got " + std::to_string(spec.step));
+  if (spec.resolution < 2) throw InputError("resolution", "must be >= 2, got " + std::to_string(spec.resolution));
+  const Scene& scene = trace.scene;
+  const TraceStep& st = trace.steps[static_cast<std::size_t>(spec.step)];
+  const Box box = scene.decision_box();
+  const int d = box.dim();
+  SliceGrids g;
+  g.step = spec.step;
+  g.solver = st.solve.solver;
+  g.u_best = st.u_h;
+  g.dim_x = spec.dim_x;
+  g.dim_y = d == 1 ? -1 : spec.dim_y;
+  if (g.dim_x < 0 || g.dim_x >= d) throw InputError("dim_x", "must be in [0, " + std::to_string(d - 1) + "], got " + std::to_string(g.dim_x));
+  if (d > 1 && (g.dim_y < 0 || g.dim_y >= d || g.dim_y == g.dim_x))
+    throw InputError("dim_y", "must be in [0, " + std::to_string(d - 1) + "] and differ from dim_x, got " + std::to_string(g.dim_y));
+
+  const int n = spec.resolution;
+  g.xs = Eigen::VectorXd::LinSpaced(n, box.lo[g.dim_x], box.hi[g.dim_x]);
+  if (d == 1) g.ys = Eigen::VectorXd::Zero(1);
+  else g.ys = Eigen::VectorXd::LinSpaced(n, box.lo[g.dim_y], box.hi[g.dim_y]);
+  const int ny = static_cast<int>(g.ys.size());
+  // The query points, row-major over (y, x), other coordinates at u_h*.
+  Eigen::MatrixXd Q(static_cast<Eigen::Index>(n) * ny, d);
+  for (int r = 0; r < ny; ++r)
+    for (int c = 0; c < n; ++c) {
+      Q.row(r * n + c) = st.u_h.transpose();
+      Q(r * n + c, g.dim_x) = g.xs[c];
+      if (d > 1) Q(r * n + c, g.dim_y) = g.ys[r];
+    }
+  auto to_grid = [&](const Eigen::VectorXd& v) {
+    Eigen::MatrixXd m(ny, n);
+    for (int r = 0; r < ny; ++r) m.row(r) = v.segment(r * n, n).transpose();
+    return m;
+  };
+
+  const auto& its = st.solve.iterations;
+  g.iterations = static_cast<int>(its.size());
+  if (!its.empty()) {
+    const int k = spec.iteration < 0 ? g.iterations - 1 : spec.iteration;
+    if (k >= g.iterations)
+      throw InputError("--iteration", "step " + std::to_string(spec.step) + " has EGO iterations 0.." +
+                                          std::to_string(g.iterations - 1) + ", got " + std::to_string(k));
+    g.iteration = k;
+    const EgoIteration& it = its[static_cast<std::size_t>(k)];
+    const KrigingModel model = ego_model_at(st.solve, k, box, scene.solver.ego.kriging);
+    Eigen::VectorXd mean, var;
+    predict(model, Q, mean, var);
+    g.mean = to_grid(mean);
+    g.sd = to_grid(var.array().sqrt().matrix());
+    g.ei = to_grid(expected_improvement(mean.array(), var.array().sqrt(), model.y.minCoeff()).matrix());
+    g.has_model = true;
+    g.points = st.solve.X.topRows(it.design_size);
+    g.point_values = st.solve.y.head(it.design_size);
+    g.origin.assign(st.solve.origin.begin(), st.solve.origin.begin() + it.design_size);
+    g.x_next = it.skipped ? Eigen::VectorXd() : it.x_next;
+    g.next_is_exploit = it.exploit;
+    g.y_min = model.y.minCoeff();
+    g.jitter = model.jitter;
+    g.nugget = model.nugget;
+    g.length_scales = model.length_scales;
+  } else {
+    g.points = st.solve.X;
+    g.point_values = st.solve.y;
+    g.origin = st.solve.origin;
+    g.y_min = st.solve.y_best;
+  }
+  if (spec.with_truth) {
+    const auto model = scene.make_model();
+    StateVector x0 = st.state;
+    const HorizonCost cost(*model, x0, scene.goal, scene.horizon, scene.cost, scene.zones);
+    Eigen::VectorXd truth(Q.rows());
+    for (Eigen::Index i = 0; i < Q.rows(); ++i) truth[i] = cost(Q.row(i).transpose());
+    g.truth = to_grid(truth);
+  }
+  return g;
+}
+
+std::string slice_csv(const SliceGrids& g) {
+  std::ostringstream c;
+  const bool two = g.dim_y >= 0;
+  c << "u" << g.dim_x;
+  if (two) c << ",u" << g.dim_y;
+  c << ",mean,sd,truth,ei\n";
+  auto cell = [](const Eigen::MatrixXd& m, Eigen::Index r, Eigen::Index k) {
+    return m.size() ? format_number(m(r, k)) : std::string();
+  };
+  for (Eigen::Index r = 0; r < g.ys.size(); ++r)
+    for (Eigen::Index k = 0; k < g.xs.size(); ++k) {
+      c << format_number(g.xs[k]);
+      if (two) c << "," << format_number(g.ys[r]);
+      c << "," << cell(g.mean, r, k) << "," << cell(g.sd, r, k) << "," << cell(g.truth, r, k) << "," << cell(g.ei, r, k)
+        << "\n";
+    }
+  return c.str();
+}
+
+}  // namespace egompc::render

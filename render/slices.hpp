@@ -1,0 +1,47 @@
+// The data behind the cost-surface views: at step k and EGO iteration i, the Kriging mean, its
+// standard deviation, the true cost and EI on a grid over two coordinates of u_h (the others
+// held at the step's u_h*), or over u itself when m*h = 1. Computed with the engine's batched
+// prediction from the model rebuilt out of the trace; no GL here, so tests and CSV export use
+// it directly.
+#pragma once
+
+#include <Eigen/Dense>
+#include <string>
+#include <vector>
+
+#include "engine/trace.hpp"
+
+namespace egompc::render {
+
+struct SliceSpec {
+  int step = 0;
+  int iteration = -1;    // index into the step's EGO iterations; -1: the last one
+  int dim_x = 0, dim_y = 1;
+  int resolution = 128;  // cells per axis, >= 2
+  bool with_truth = true;
+};
+
+struct SliceGrids {
+  int step = 0, iteration = -1, iterations = 0;  // iteration used, and how many the step had
+  int dim_x = 0, dim_y = -1;      // dim_y < 0: a 1-D slice (m*h = 1)
+  bool has_model = false;         // false: the step's solver built no Kriging model
+  std::string solver;
+  Eigen::VectorXd xs, ys;         // grid coordinates (ys has one entry, 0, for 1-D)
+  Eigen::MatrixXd mean, sd, truth, ei;  // rows: ys, columns: xs; empty when unavailable
+  Eigen::MatrixXd points;         // the design points the model knew (rows, all d coordinates)
+  std::vector<int> origin;        // their origins (0 initial, k EI iteration k, -1 warm start)
+  Eigen::VectorXd point_values;
+  Eigen::VectorXd u_best;         // the step's u_h*
+  Eigen::VectorXd x_next;         // the point this iteration's criterion picked (empty if none)
+  bool next_is_exploit = false;
+  double y_min = 0.0;             // best value known to the model
+  double jitter = 0.0, nugget = 0.0;
+  Eigen::VectorXd length_scales;
+};
+
+// Throws engine::InputError for a step, iteration or dimension out of range.
+SliceGrids compute_slice(const engine::Trace& trace, const SliceSpec& spec);
+// CSV: x, y (absent in 1-D), mean, sd, truth, ei, one row per cell.
+std::string slice_csv(const SliceGrids& g);
+
+}  // namespace egompc::render

@@ -1,0 +1,430 @@
+#include "render/views.hpp"
+
+#include <algorithm>
+#include <cfloat>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+
+#include "engine/error.hpp"
+
+namespace egompc::render {
+
+using namespace egompc::engine;
+
+namespace {
+
+const ImU32 kFlown = rgba(31, 94, 191), kFuture = rgba(150, 170, 200), kPredicted = rgba(230, 120, 20);
+const ImU32 kGoal = rgba(250, 190, 20), kZoneFill = rgba(60, 170, 80, 80), kZoneEdge = rgba(30, 120, 50);
+const ImU32 kBound = rgba(200, 40, 40), kInitial = rgba(255, 255, 255), kEiPoint = rgba(255, 120, 30);
+const ImU32 kNext = rgba(230, 20, 60), kWarm = rgba(160, 160, 160);
+
+std::string fmt(const char* f, double v) {
+  char b[64];
+  std::snprintf(b, sizeof b, f, v);
+  return b;
+}
+
+std::string subscript(int k) {
+  static const char* digits[] = {"\u2080", "\u2081", "\u2082", "\u2083", "\u2084",
+                                 "\u2085", "\u2086", "\u2087", "\u2088", "\u2089"};
+  std::string s;
+  const std::string t = std::to_string(k);
+  for (char c : t) s += digits[c - '0'];
+  return s;
+}
+
+std::string control_symbol(const std::string& name) {
+  if (name == "omega") return "\u03C9";
+  return name;
+}
+
+std::string control_unit(const std::string& name) { return name == "omega" ? "rad/s" : name == "v" ? "m/s" : ""; }
+
+}  // namespace
+
+std::string to_string(SliceLayer l) {
+  switch (l) {
+    case SliceLayer::Mean: return "mean";
+    case SliceLayer::Sd: return "std";
+    case SliceLayer::Truth: return "truth";
+    case SliceLayer::Ei: return "ei";
+  }
+  return "mean";
+}
+
+std::string decision_label(const Scene& scene, int j) {
+  const auto model = scene.make_model();
+  const auto names = model->control_names();
+  const int m = static_cast<int>(names.size());
+  return control_symbol(names[static_cast<std::size_t>(j % m)]) + subscript(j / m);
+}
+
+void map_range(const Trace& t, double& rx0, double& rx1, double& ry0, double& ry1) {
+  const Scene& s = t.scene;
+  double x0 = std::min(s.start[0], s.goal.x()), x1 = std::max(s.start[0], s.goal.x());
+  double y0 = std::min(s.start[1], s.goal.y()), y1 = std::max(s.start[1], s.goal.y());
+  auto grow = [&](double x, double y) {
+    x0 = std::min(x0, x);
+    x1 = std::max(x1, x);
+    y0 = std::min(y0, y);
+    y1 = std::max(y1, y);
+  };
+  for (const auto& q : t.path) grow(q[0], q[1]);
+  for (const auto& z : s.zones) {
+    if (z.shape == Zone::Shape::Box) grow(z.lo.x(), z.lo.y()), grow(z.hi.x(), z.hi.y());
+    if (z.shape == Zone::Shape::Disk) grow(z.center.x() - z.radius, z.center.y() - z.radius), grow(z.center.x() + z.radius, z.center.y() + z.radius);
+    for (const auto& v : z.vertices) grow(v.x(), v.y());
+  }
+  const double pad = 0.08 * std::max(x1 - x0, y1 - y0) + 1.0;
+  rx0 = x0 - pad;
+  rx1 = x1 + pad;
+  ry0 = y0 - pad;
+  ry1 = y1 + pad;
+}
+
+Rect panel_rect(const Panel& p, int width, int height) {
+  return {p.x * width, kHeaderHeight + p.y * (height - kHeaderHeight), p.w * width, p.h * (height - kHeaderHeight)};
+}
+
+void draw_map(Renderer& r, ImDrawList& dl, Rect rect, const Trace& t, int step) {
+  Plot p(r, dl, rect);
+  p.set_title("Trajectory and zones");
+  const Scene& s = t.scene;
+  double x0, x1, y0, y1;
+  map_range(t, x0, x1, y0, y1);
+  p.set_range(x0, x1, y0, y1, true);
+  p.axes("x (m)", "y (m)");
+  for (const auto& z : s.zones) {
+    switch (z.shape) {
+      case Zone::Shape::Box:
+        p.polygon({{z.lo.x(), z.lo.y()}, {z.hi.x(), z.lo.y()}, {z.hi.x(), z.hi.y()}, {z.lo.x(), z.hi.y()}}, kZoneFill, kZoneEdge, 2.0f);
+        break;
+      case Zone::Shape::Disk: p.circle(z.center.x(), z.center.y(), z.radius, kZoneFill, kZoneEdge, 2.0f); break;
+      case Zone::Shape::Polygon: {
+        std::vector<Eigen::Vector2d> v(z.vertices.begin(), z.vertices.end());
+        p.polygon(v, kZoneFill, kZoneEdge, 2.0f);
+        break;
+      }
+    }
+  }
+  // The goal and the radius within which the run stops.
+  std::vector<Eigen::Vector2d> ring;
+  for (int k = 0; k <= 64; ++k)
+    ring.emplace_back(s.goal.x() + s.goal_tolerance() * std::cos(k * M_PI / 32), s.goal.y() + s.goal_tolerance() * std::sin(k * M_PI / 32));
+  p.line(ring, rgba(180, 140, 0), 1.2f, true);
+  // Flown so far, and the rest of the run faintly.
+  const int sub = s.horizon.substeps;
+  const int nsteps = static_cast<int>(t.steps.size());
+  const int k = std::clamp(step, 0, std::max(0, nsteps));
+  const std::size_t upto = std::min(t.path.size(), static_cast<std::size_t>(k) * sub + 1);
+  std::vector<Eigen::Vector2d> flown, future;
+  for (std::size_t i = 0; i < t.path.size(); ++i) (i < upto ? flown : future).emplace_back(t.path[i][0], t.path[i][1]);
+  if (!flown.empty() && !future.empty()) future.insert(future.begin(), flown.back());
+  p.line(future, kFuture, 1.5f, true);
+  p.line(flown, kFlown, 2.5f);
+  p.marker(s.start[0], s.start[1], Marker::Square, rgba(120, 120, 120), 5.0f);
+  p.marker(s.goal.x(), s.goal.y(), Marker::Star, kGoal, 8.0f);
+  if (k < nsteps) {
+    const TraceStep& st = t.steps[static_cast<std::size_t>(k)];
+    std::vector<Eigen::Vector2d> pred;
+    for (const auto& q : st.predicted) pred.emplace_back(q[0], q[1]);
+    p.line(pred, kPredicted, 2.5f);
+    for (std::size_t i = 1; i < pred.size(); ++i) p.marker(pred[i].x(), pred[i].y(), Marker::FilledCircle, kPredicted, 3.5f);
+    p.arrow(st.state[0], st.state[1], st.state[2], 26.0f, rgba(20, 20, 20), 2.5f);
+  } else if (t.final_state.size() >= 3) {
+    p.arrow(t.final_state[0], t.final_state[1], t.final_state[2], 26.0f, rgba(20, 20, 20), 2.5f);
+  }
+  std::vector<Plot::LegendEntry> legend{{"flown", kFlown, Marker::FilledCircle, true},
+                                        {"predicted (h = " + std::to_string(s.horizon.h) + ")", kPredicted, Marker::FilledCircle, true},
+                                        {"goal", kGoal}};
+  if (!s.zones.empty()) legend.push_back({"forbidden zone", rgba(60, 170, 80)});
+  p.legend(legend, false);
+}
+
+void draw_controls(Renderer& r, ImDrawList& dl, Rect rect, const Trace& t, int step) {
+  Plot p(r, dl, rect);
+  p.set_title("Applied controls");
+  const Scene& s = t.scene;
+  const auto model = s.make_model();
+  const auto names = model->control_names();
+  const int m = static_cast<int>(names.size());
+  const double T = std::max(1, static_cast<int>(t.steps.size())) * s.horizon.delta;
+  double lo = s.controls.lo.minCoeff(), hi = s.controls.hi.maxCoeff();
+  const double pad = 0.08 * (hi - lo);
+  p.set_range(0.0, T, lo - pad, hi + pad);
+  std::string unit = control_unit(names[0]);
+  for (int j = 1; j < m; ++j) unit += ", " + control_unit(names[static_cast<std::size_t>(j)]);
+  p.axes("t (s)", "u (" + unit + ")");
+  const ImU32 colors[] = {rgba(31, 94, 191), rgba(150, 60, 170), rgba(40, 150, 90)};
+  std::vector<Plot::LegendEntry> legend;
+  for (int j = 0; j < m; ++j) {
+    p.line({{0, s.controls.lo[j]}, {T, s.controls.lo[j]}}, kBound, 1.2f, true);
+    p.line({{0, s.controls.hi[j]}, {T, s.controls.hi[j]}}, kBound, 1.2f, true);
+    std::vector<Eigen::Vector2d> stairs;
+    for (const auto& st : t.steps) {
+      stairs.emplace_back(st.time, st.control[j]);
+      stairs.emplace_back(st.time + s.horizon.delta, st.control[j]);
+    }
+    p.line(stairs, colors[j % 3], 2.0f);
+    legend.push_back({control_symbol(names[static_cast<std::size_t>(j)]) + " (" + control_unit(names[static_cast<std::size_t>(j)]) + ")", colors[j % 3], Marker::FilledCircle, true});
+  }
+  legend.push_back({"bounds", kBound, Marker::FilledCircle, true});
+  if (step >= 0 && step < static_cast<int>(t.steps.size())) {
+    const double tk = t.steps[static_cast<std::size_t>(step)].time;
+    p.line({{tk, lo - pad}, {tk, hi + pad}}, rgba(90, 90, 90), 1.0f);
+  }
+  p.legend(legend);
+}
+
+void draw_slice(Renderer& r, ImDrawList& dl, Rect rect, const Trace& t, const SliceGrids& g, SliceLayer layer) {
+  const char* titles[] = {"Kriging mean", "Kriging std. deviation", "True cost y(u\u2095)", "Expected improvement"};
+  const std::string title = titles[static_cast<int>(layer)];
+  const Eigen::MatrixXd& v = layer == SliceLayer::Mean ? g.mean : layer == SliceLayer::Sd ? g.sd : layer == SliceLayer::Truth ? g.truth : g.ei;
+  const Colormap& cmap = layer == SliceLayer::Ei ? magma() : viridis();
+  const std::string xl = decision_label(t.scene, g.dim_x);
+
+  if (g.dim_y < 0) {  // m*h = 1: each layer as a curve over u
+    Plot p(r, dl, rect);
+    p.set_title(title);
+    const std::string unit = control_unit(t.scene.make_model()->control_names()[0]);
+    if (v.size() == 0) {
+      p.set_range(g.xs[0], g.xs[g.xs.size() - 1], 0, 1);
+      p.axes(xl + " (" + unit + ")", "");
+      p.note(g.has_model ? "true cost not computed" : "no Kriging model (solver: " + g.solver + ")");
+      return;
+    }
+    std::vector<double> xs(g.xs.data(), g.xs.data() + g.xs.size()), lo, hi;
+    double y0 = v.minCoeff(), y1 = v.maxCoeff();
+    const bool with_samples = layer == SliceLayer::Mean || layer == SliceLayer::Truth;
+    if (layer == SliceLayer::Mean) {
+      for (Eigen::Index i = 0; i < g.xs.size(); ++i) {
+        lo.push_back(g.mean(0, i) - 2 * g.sd(0, i));
+        hi.push_back(g.mean(0, i) + 2 * g.sd(0, i));
+        y0 = std::min(y0, lo.back());
+        y1 = std::max(y1, hi.back());
+      }
+    }
+    if (with_samples)
+      for (Eigen::Index i = 0; i < g.point_values.size(); ++i) y0 = std::min(y0, g.point_values[i]), y1 = std::max(y1, g.point_values[i]);
+    if (layer == SliceLayer::Ei || layer == SliceLayer::Sd) y0 = 0.0;
+    const double pad = 0.06 * (y1 - y0) + 1e-300;
+    p.set_range(g.xs[0], g.xs[g.xs.size() - 1], y0 - (y0 == 0.0 ? 0.0 : pad), y1 + pad);
+    p.axes(xl + " (" + unit + ")", layer == SliceLayer::Sd ? "\u03C3 (cost)" : layer == SliceLayer::Ei ? "EI (cost)" : "cost");
+    std::vector<Plot::LegendEntry> legend;
+    if (layer == SliceLayer::Mean) {
+      p.band(xs, lo, hi, rgba(31, 94, 191, 60));
+      legend.push_back({"mean \u00B1 2\u03C3", kFlown, Marker::FilledCircle, true});
+      if (g.truth.size()) {
+        std::vector<Eigen::Vector2d> tl;
+        for (Eigen::Index i = 0; i < g.xs.size(); ++i) tl.emplace_back(g.xs[i], g.truth(0, i));
+        p.line(tl, rgba(30, 30, 30), 1.5f, true);
+        legend.push_back({"true cost", rgba(30, 30, 30), Marker::FilledCircle, true});
+      }
+    }
+    std::vector<Eigen::Vector2d> curve;
+    for (Eigen::Index i = 0; i < g.xs.size(); ++i) curve.emplace_back(g.xs[i], v(0, i));
+    const ImU32 color = layer == SliceLayer::Ei ? rgba(180, 50, 120) : layer == SliceLayer::Truth ? rgba(30, 30, 30) : kFlown;
+    p.line(curve, color, 2.0f);
+    if (with_samples) {
+      for (Eigen::Index i = 0; i < g.points.rows(); ++i)
+        p.marker(g.points(i, 0), g.point_values[i], g.origin[static_cast<std::size_t>(i)] > 0 ? Marker::FilledCircle : Marker::Circle,
+                 g.origin[static_cast<std::size_t>(i)] > 0 ? kEiPoint : rgba(20, 20, 20), 4.0f);
+      legend.push_back({"samples (initial, EI)", kEiPoint});
+    }
+    if (g.x_next.size()) p.marker(g.x_next[0], layer == SliceLayer::Ei || layer == SliceLayer::Sd ? 0.0 : y0, Marker::Triangle, kNext, 6.0f);
+    p.legend(legend);
+    return;
+  }
+
+  Plot p(r, dl, rect);
+  p.set_title(title);
+  p.reserve_colorbar();
+  p.set_range(g.xs[0], g.xs[g.xs.size() - 1], g.ys[0], g.ys[g.ys.size() - 1]);
+  const std::string unit = control_unit(t.scene.make_model()->control_names()[static_cast<std::size_t>(g.dim_x % t.scene.controls.dim())]);
+  if (v.size() == 0) {
+    p.axes(xl, decision_label(t.scene, g.dim_y));
+    p.note(g.has_model ? "true cost not computed" : "no Kriging model (solver: " + g.solver + ")");
+    return;
+  }
+  const double vmin = v.minCoeff(), vmax = v.maxCoeff();
+  p.heatmap(g.xs, g.ys, v, vmin, vmax, cmap);
+  if (layer == SliceLayer::Mean || layer == SliceLayer::Truth) {
+    double step = 1;
+    std::vector<double> levels = nice_ticks(vmin, vmax, 8, &step);
+    p.contours(g.xs, g.ys, v, levels, rgba(255, 255, 255, 110), 1.0f);
+  }
+  p.axes(xl + " (" + unit + ")", decision_label(t.scene, g.dim_y) + " (" + control_unit(t.scene.make_model()->control_names()[static_cast<std::size_t>(g.dim_y % t.scene.controls.dim())]) + ")", false);
+  for (Eigen::Index i = 0; i < g.points.rows(); ++i) {
+    const int o = g.origin[static_cast<std::size_t>(i)];
+    const double px = g.points(i, g.dim_x), py = g.points(i, g.dim_y);
+    if (o == 0) p.marker(px, py, Marker::Circle, kInitial, 3.5f);
+    else if (o < 0) p.marker(px, py, Marker::Diamond, kWarm, 4.0f);
+    else p.marker(px, py, Marker::FilledCircle, kEiPoint, 4.5f);
+  }
+  if (g.x_next.size()) p.marker(g.x_next[g.dim_x], g.x_next[g.dim_y], Marker::Cross, kNext, 6.0f);
+  p.marker(g.u_best[g.dim_x], g.u_best[g.dim_y], Marker::Star, kGoal, 7.0f);
+  const std::string cb = layer == SliceLayer::Sd ? "\u03C3 (cost)" : layer == SliceLayer::Ei ? "EI (cost)" : "cost";
+  p.colorbar(cmap, vmin, vmax, cb);
+}
+
+void draw_convergence(Renderer& r, ImDrawList& dl, Rect rect, const Trace& t, int step, int iteration) {
+  Plot p(r, dl, rect);
+  p.set_title("EGO convergence, step " + std::to_string(step));
+  if (step < 0 || step >= static_cast<int>(t.steps.size())) {
+    p.set_range(0, 1, 0, 1);
+    p.axes("evaluations", "best cost");
+    return;
+  }
+  const SolveResult& s = t.steps[static_cast<std::size_t>(step)].solve;
+  const Eigen::Index n = s.y.size();
+  std::vector<Eigen::Vector2d> best;
+  double b = std::numeric_limits<double>::infinity();
+  for (Eigen::Index i = 0; i < n; ++i) {
+    b = std::min(b, s.y[i]);
+    best.emplace_back(static_cast<double>(i + 1), b);
+  }
+  // Show the part of the curve that moves: from the best of the first fifth of the initial
+  // design down to the final best. When that range is tiny next to the values, the axis shows
+  // the difference to a round offset instead of unreadable digits.
+  int n0 = 0;
+  for (int o : s.origin) n0 += o <= 0;
+  const Eigen::Index from = std::clamp<Eigen::Index>(std::max(1, n0 / 5), 1, n) - 1;
+  const double top = best[static_cast<std::size_t>(from)].y(), low = best.back().y();
+  const double range = std::max(top - low, 1e-12 * (1.0 + std::abs(low)));
+  double offset = 0.0;
+  std::string ylabel = "best cost";
+  if (range < 1e-3 * std::abs(low)) {
+    const double unit = std::pow(10.0, std::floor(std::log10(range)) + 1);
+    offset = std::floor(low / unit) * unit;
+    ylabel = "best cost \u2212 " + tick_label(offset, unit);
+  }
+  for (auto& q : best) q.y() -= offset;
+  const double pad = 0.08 * range;
+  p.set_range(0.5, n + 0.5, low - offset - pad, top - offset + pad);
+  p.axes("evaluations", ylabel);
+  if (n0 > 0) p.line({{n0 + 0.5, low - offset - pad}, {n0 + 0.5, top - offset + pad}}, rgba(120, 120, 120), 1.0f, true);
+  p.line(best, kFlown, 2.0f);
+  for (Eigen::Index i = 0; i < n; ++i) {
+    const int o = s.origin[static_cast<std::size_t>(i)];
+    if (o > 0) p.marker(static_cast<double>(i + 1), s.y[i] - offset, Marker::FilledCircle, o - 1 == iteration || iteration < 0 ? kNext : kEiPoint, 4.0f);
+  }
+  p.legend({{"best so far", kFlown, Marker::FilledCircle, true}, {"EI points", kEiPoint}}, true);
+}
+
+// ---------------------------------------------------------------- layouts
+
+bool Layout::needs_slices() const {
+  return std::any_of(panels.begin(), panels.end(), [](const Panel& p) { return p.view == "slice"; });
+}
+bool Layout::needs_truth() const {
+  return std::any_of(panels.begin(), panels.end(), [](const Panel& p) { return p.view == "slice" && p.layer == SliceLayer::Truth; });
+}
+
+std::vector<std::string> layout_names() { return {"dashboard", "surrogate", "map"}; }
+
+namespace {
+Panel panel(const char* view, float x, float y, float w, float h, SliceLayer l = SliceLayer::Mean) {
+  Panel p;
+  p.view = view;
+  p.layer = l;
+  p.x = x;
+  p.y = y;
+  p.w = w;
+  p.h = h;
+  return p;
+}
+}  // namespace
+
+Layout layout_from_json(const Json& j, const std::string& path) {
+  Layout L;
+  ObjectReader r(j, path);
+  r.read("name", L.name);
+  const Json* ps = r.child("panels");
+  if (!ps || !ps->is_array() || ps->empty()) throw InputError(r.path_of("panels"), "expected a non-empty array of panels");
+  for (std::size_t i = 0; i < ps->size(); ++i) {
+    const std::string pp = r.path_of("panels") + "[" + std::to_string(i) + "]";
+    ObjectReader pr((*ps)[i], pp);
+    Panel p;
+    pr.read_choice("view", p.view, {"map", "controls", "slice", "convergence"});
+    if (p.view.empty()) throw InputError(pp + ".view", "is required");
+    std::string layer = "mean";
+    pr.read_choice("layer", layer, {"mean", "std", "truth", "ei"});
+    p.layer = layer == "std" ? SliceLayer::Sd : layer == "truth" ? SliceLayer::Truth : layer == "ei" ? SliceLayer::Ei : SliceLayer::Mean;
+    Eigen::VectorXd rect;
+    pr.required("rect", rect);
+    if (rect.size() != 4 || (rect.array() < 0).any() || rect[0] + rect[2] > 1.0001 || rect[1] + rect[3] > 1.0001 ||
+        rect[2] <= 0 || rect[3] <= 0)
+      throw InputError(pp + ".rect", "expected [x, y, w, h] as fractions of the frame, inside [0, 1]");
+    p.x = static_cast<float>(rect[0]);
+    p.y = static_cast<float>(rect[1]);
+    p.w = static_cast<float>(rect[2]);
+    p.h = static_cast<float>(rect[3]);
+    pr.finish();
+    L.panels.push_back(p);
+  }
+  r.finish();
+  return L;
+}
+
+Layout layout_by_name_or_file(const std::string& name) {
+  Layout L;
+  L.name = name;
+  if (name == "dashboard") {
+    L.panels = {panel("map", 0.0f, 0.0f, 0.36f, 0.6f), panel("controls", 0.0f, 0.6f, 0.36f, 0.4f),
+                panel("slice", 0.36f, 0.0f, 0.32f, 0.5f, SliceLayer::Mean), panel("slice", 0.68f, 0.0f, 0.32f, 0.5f, SliceLayer::Sd),
+                panel("slice", 0.36f, 0.5f, 0.32f, 0.5f, SliceLayer::Ei), panel("convergence", 0.68f, 0.5f, 0.32f, 0.5f)};
+  } else if (name == "surrogate") {
+    L.panels = {panel("slice", 0.0f, 0.0f, 0.5f, 0.5f, SliceLayer::Mean), panel("slice", 0.5f, 0.0f, 0.5f, 0.5f, SliceLayer::Truth),
+                panel("slice", 0.0f, 0.5f, 0.5f, 0.5f, SliceLayer::Sd), panel("slice", 0.5f, 0.5f, 0.5f, 0.5f, SliceLayer::Ei)};
+  } else if (name == "map") {
+    L.panels = {panel("map", 0.0f, 0.0f, 1.0f, 1.0f)};
+  } else {
+    if (name.size() < 5 || name.substr(name.size() - 5) != ".json")
+      throw InputError("--layout", "expected dashboard, surrogate, map or a .json file, got \"" + name + "\"");
+    L = layout_from_json(read_json_file(name), name);
+  }
+  return L;
+}
+
+Image render_frame(Renderer& r, const Layout& L, const Trace& t, const FrameSpec& f, int width, int height,
+                   std::vector<SliceGrids>* grids_out) {
+  const int nsteps = static_cast<int>(t.steps.size());
+  const int step = std::clamp(f.step, 0, std::max(0, nsteps - 1));
+  // One set of grids per frame, shared by every slice panel.
+  SliceGrids grids;
+  const bool slices = L.needs_slices() && nsteps > 0;
+  if (slices) {
+    SliceSpec spec;
+    spec.step = step;
+    spec.iteration = f.iteration;
+    spec.dim_x = f.dim_x;
+    spec.dim_y = f.dim_y;
+    spec.resolution = f.resolution;
+    spec.with_truth = L.needs_truth() || t.scene.decision_dim() == 1;  // 1-D: the truth is the point of the plot
+    grids = compute_slice(t, spec);
+    if (grids_out) grids_out->push_back(grids);
+  }
+  const float header = kHeaderHeight;
+  return r.render(width, height, [&](ImDrawList& dl) {
+    ImFont* title = r.font(FontRole::Title);
+    std::string h = (t.scene.name.empty() ? std::string("run") : t.scene.name) + "   step " + std::to_string(step) + " of " +
+                    std::to_string(nsteps) + ",  t = " + fmt("%.2f s", nsteps ? t.steps[static_cast<std::size_t>(step)].time : 0.0);
+    if (slices && grids.has_model)
+      h += "   EGO iteration " + std::to_string(grids.iteration + 1) + " of " + std::to_string(grids.iterations) +
+           "  (n = " + std::to_string(grids.points.rows()) + ")";
+    h += "   solver " + (t.scene.solver.type == "ego" ? "EGO, " + t.scene.solver.mode + " mode" : t.scene.solver.type);
+    dl.AddRectFilled({0, 0}, {static_cast<float>(width), header}, rgba(242, 244, 248));
+    dl.AddLine({0, header}, {static_cast<float>(width), header}, rgba(200, 200, 210));
+    dl.AddText(title, title->FontSize, {12, 7}, rgba(20, 20, 30), h.c_str());
+    for (const Panel& p : L.panels) {
+      const Rect rect = panel_rect(p, width, height);
+      if (p.view == "map") draw_map(r, dl, rect, t, step);
+      else if (p.view == "controls") draw_controls(r, dl, rect, t, step);
+      else if (p.view == "convergence") draw_convergence(r, dl, rect, t, step, grids.iteration);
+      else if (p.view == "slice" && slices) draw_slice(r, dl, rect, t, grids, p.layer);
+    }
+  });
+}
+
+}  // namespace egompc::render

@@ -1,0 +1,60 @@
+// The views: each a pure function of a trace (or one step and EGO iteration of it) and its
+// options, drawn into a rectangle of a draw list. A layout places views on a frame; the same
+// code draws `egompc render` frames and the interactive window.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "engine/trace.hpp"
+#include "render/plot.hpp"
+#include "render/slices.hpp"
+
+namespace egompc::render {
+
+enum class SliceLayer { Mean, Sd, Truth, Ei };
+std::string to_string(SliceLayer);
+
+struct FrameSpec {
+  int step = 0;
+  int iteration = -1;   // EGO iteration within the step (-1: the last)
+  int dim_x = 0, dim_y = 1;
+  int resolution = 128;
+};
+
+void draw_map(Renderer&, ImDrawList&, Rect, const engine::Trace&, int step);
+void draw_controls(Renderer&, ImDrawList&, Rect, const engine::Trace&, int step);
+void draw_slice(Renderer&, ImDrawList&, Rect, const engine::Trace&, const SliceGrids&, SliceLayer);
+void draw_convergence(Renderer&, ImDrawList&, Rect, const engine::Trace&, int step, int iteration);
+
+struct Panel {
+  std::string view;                 // "map", "controls", "slice", "convergence"
+  SliceLayer layer = SliceLayer::Mean;
+  float x = 0, y = 0, w = 1, h = 1;  // fractions of the frame below its header
+};
+struct Layout {
+  std::string name;
+  std::vector<Panel> panels;
+  bool needs_slices() const;
+  bool needs_truth() const;
+};
+// "dashboard" (map, controls, mean, std, EI, convergence), "surrogate" (mean, std, truth, EI),
+// "map"; or a JSON file {"name": ..., "panels": [{"view": "slice", "layer": "ei", "rect": [x, y, w, h]}]}.
+Layout layout_by_name_or_file(const std::string& name_or_file);
+Layout layout_from_json(const engine::Json&, const std::string& path = "layout");
+std::vector<std::string> layout_names();
+
+constexpr float kHeaderHeight = 34.0f;  // the frame's title line, pixels
+// Where a panel lands in a frame of width x height.
+Rect panel_rect(const Panel&, int width, int height);
+// The data range the map view shows for a trace (equal aspect is applied by Plot::set_range).
+void map_range(const engine::Trace&, double& x0, double& x1, double& y0, double& y1);
+
+// One frame: a header line, then the layout's panels. Slices are computed here (once per frame).
+Image render_frame(Renderer&, const Layout&, const engine::Trace&, const FrameSpec&, int width, int height,
+                   std::vector<SliceGrids>* grids_out = nullptr);
+
+// Coordinate j of u_h as a label: "ω₀" is omega(t), "v₁" is v(t + delta), ...
+std::string decision_label(const engine::Scene&, int j);
+
+}  // namespace egompc::render

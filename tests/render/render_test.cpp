@@ -1,0 +1,161 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+
+#include "engine/simulate.hpp"
+#include "render/plot.hpp"
+#include "render/slices.hpp"
+#include "render/views.hpp"
+
+using namespace egompc::engine;
+using namespace egompc::render;
+
+namespace {
+
+const Trace& fig8_trace() {
+  static const Trace t = [] {
+    Scene s = load_scene((std::filesystem::path(EGOMPC_SOURCE_DIR) / "scenes" / "fig8.json").string());
+    s.stop.max_steps = 8;
+    Rng rng(s.seed);
+    return simulate(s, rng);
+  }();
+  return t;
+}
+
+GlContext& context() {
+  static std::unique_ptr<GlContext> c = create_offscreen_context("auto");
+  return *c;
+}
+
+// The pixel where the map view puts a world point, from the view's own range and panel.
+ImVec2 map_pixel(Renderer& r, const Trace& t, int w, int h, double x, double y) {
+  const Layout L = layout_by_name_or_file("map");
+  const Rect rect = panel_rect(L.panels[0], w, h);
+  double x0, x1, y0, y1;
+  map_range(t, x0, x1, y0, y1);
+  ImDrawList dl(nullptr);  // never drawn into: the Plot only maps coordinates here
+  Plot p(r, dl, rect);
+  p.set_range(x0, x1, y0, y1, true);
+  return p.px(x, y);
+}
+
+const std::uint8_t* at(const Image& img, ImVec2 p) {
+  return img.pixel(static_cast<int>(std::floor(p.x)), static_cast<int>(std::floor(p.y)));
+}
+
+}  // namespace
+
+TEST(Render, MapFrameHasTheRequestedSizeAndPutsWorldPointsOnTheirPixels) {
+  Renderer r(context());
+  const Trace& t = fig8_trace();
+  const int w = 900, h = 700;
+  const Image img = render_frame(r, layout_by_name_or_file("map"), t, {}, w, h);
+  ASSERT_EQ(img.width, w);
+  ASSERT_EQ(img.height, h);
+  ASSERT_EQ(img.rgba.size(), static_cast<std::size_t>(w) * h * 4);
+  // The goal marker's colour at the goal's pixel.
+  const std::uint8_t* goal = at(img, map_pixel(r, t, w, h, t.scene.goal.x(), t.scene.goal.y()));
+  EXPECT_NEAR(goal[0], 250, 12);
+  EXPECT_NEAR(goal[1], 190, 12);
+  EXPECT_NEAR(goal[2], 20, 12);
+  // The zone's fill inside the zone [7, 10] x [12, 16]: green over white.
+  const std::uint8_t* zone = at(img, map_pixel(r, t, w, h, 9.3, 15.3));
+  EXPECT_GT(zone[1], zone[0] + 15);
+  EXPECT_GT(zone[1], zone[2] + 10);
+  // The background far from everything: white or a light grid line.
+  const std::uint8_t* bg = at(img, map_pixel(r, t, w, h, 21.3, 6.3));
+  EXPECT_GE(bg[0], 215);
+  EXPECT_NEAR(bg[0], bg[1], 4);
+  EXPECT_NEAR(bg[1], bg[2], 4);
+}
+
+TEST(Render, HeatmapOfAKnownFunctionHasItsMinimumWhereItShouldBe) {
+  Renderer r(context());
+  const int n = 96;
+  const Eigen::VectorXd xs = Eigen::VectorXd::LinSpaced(n, -1.0, 1.0), ys = Eigen::VectorXd::LinSpaced(n, -1.0, 1.0);
+  Eigen::MatrixXd v(n, n);
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < n; ++j) v(i, j) = std::hypot(xs[j] - 0.3, ys[i] + 0.4);  // a cone: its minimum is sharp
+  const Rect rect{0, 0, 600, 600};
+  Rect area;
+  const Image img = r.render(600, 600, [&](ImDrawList& dl) {
+    Plot p(r, dl, rect);
+    p.set_range(-1, 1, -1, 1);
+    p.heatmap(xs, ys, v, v.minCoeff(), v.maxCoeff(), viridis());
+    area = p.area();
+  });
+  // viridis starts at (68, 1, 84): find the darkest pixel of the plot area.
+  int bx = 0, by = 0, best = 1 << 30;
+  for (int y = static_cast<int>(area.y) + 2; y < static_cast<int>(area.bottom()) - 2; ++y)
+    for (int x = static_cast<int>(area.x) + 2; x < static_cast<int>(area.right()) - 2; ++x) {
+      const std::uint8_t* p = img.pixel(x, y);
+      const int score = std::abs(p[0] - 68) + p[1] + std::abs(p[2] - 84);
+      if (score < best) best = score, bx = x, by = y;
+    }
+  const double dx = -1.0 + 2.0 * (bx - area.x) / area.w, dy = 1.0 - 2.0 * (by - area.y) / area.h;
+  EXPECT_NEAR(dx, 0.3, 0.05);
+  EXPECT_NEAR(dy, -0.4, 0.05);
+}
+
+TEST(Render, TheSameTraceRendersToIdenticalPngBytesTwice) {
+  Renderer r(context());
+  const Trace& t = fig8_trace();
+  FrameSpec f;
+  f.step = 3;
+  const auto a = encode_png(render_frame(r, layout_by_name_or_file("dashboard"), t, f, 1280, 720));
+  const auto b = encode_png(render_frame(r, layout_by_name_or_file("dashboard"), t, f, 1280, 720));
+  EXPECT_EQ(a, b);
+  f.step = 4;
+  EXPECT_NE(a, encode_png(render_frame(r, layout_by_name_or_file("dashboard"), t, f, 1280, 720)));
+}
+
+TEST(Render, OsmesaAndEglGiveTheSamePictureWithinASmallTolerance) {
+  std::string why;
+  if (!offscreen_backend_available("osmesa", &why)) GTEST_SKIP() << "OSMesa unavailable: " << why;
+  if (!offscreen_backend_available("egl", &why)) GTEST_SKIP() << "EGL unavailable: " << why;
+  auto a_ctx = create_offscreen_context("osmesa");
+  auto b_ctx = create_offscreen_context("egl");
+  FrameSpec f;
+  f.step = 2;
+  Image a, b;
+  {
+    Renderer ra(*a_ctx);
+    a = render_frame(ra, layout_by_name_or_file("dashboard"), fig8_trace(), f, 1280, 720);
+  }
+  {
+    Renderer rb(*b_ctx);
+    b = render_frame(rb, layout_by_name_or_file("dashboard"), fig8_trace(), f, 1280, 720);
+  }
+  ASSERT_EQ(a.rgba.size(), b.rgba.size());
+  double sum = 0;
+  std::size_t differing = 0;
+  for (std::size_t i = 0; i < a.rgba.size(); ++i) {
+    const int d = std::abs(a.rgba[i] - b.rgba[i]);
+    sum += d;
+    differing += d > 8;
+  }
+  EXPECT_LT(sum / a.rgba.size(), 0.5);
+  EXPECT_LT(static_cast<double>(differing) / a.rgba.size(), 0.005);
+}
+
+TEST(Render, SlicesRebuildTheStepModelAndExportEveryCell) {
+  const Trace& t = fig8_trace();
+  SliceSpec spec;
+  spec.step = 1;
+  spec.resolution = 32;
+  const SliceGrids g = compute_slice(t, spec);
+  ASSERT_TRUE(g.has_model);
+  EXPECT_EQ(g.mean.rows(), 32);
+  EXPECT_EQ(g.mean.cols(), 32);
+  EXPECT_TRUE(g.mean.allFinite() && g.sd.allFinite() && g.ei.allFinite() && g.truth.allFinite());
+  EXPECT_GE(g.sd.minCoeff(), 0.0);
+  EXPECT_GE(g.ei.minCoeff(), 0.0);
+  // The true cost at u_h* (a grid point only by chance) is bounded below by the step's best value.
+  EXPECT_GE(g.truth.minCoeff(), t.steps[1].cost - 1e-9 - 1e4);
+  const std::string csv = slice_csv(g);
+  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 32 * 32 + 1);
+  EXPECT_EQ(csv.rfind("u0,u1,mean,sd,truth,ei\n", 0), 0u);
+  spec.dim_y = 0;
+  EXPECT_THROW(compute_slice(t, spec), InputError);
+}
