@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include <chrono>
 #include <filesystem>
 
 #include "app/cli.hpp"
@@ -15,10 +16,26 @@
 #include "engine/simulate.hpp"
 #include "engine/statistics.hpp"
 #include "engine/test_problems.hpp"
+#include "render/video.hpp"
+#include "render/views.hpp"
 
 namespace egompc::app {
 
 using namespace egompc::engine;
+
+Scene scene_from_folder(const std::string& dir, const std::string& name) {
+  const std::filesystem::path p = std::filesystem::path(dir) / (name + ".json");
+  std::error_code ec;
+  if (!std::filesystem::exists(p, ec))
+    throw UsageError("--scenes", "no scene \"" + p.string() + "\" (run from the egompc checkout, or pass --scenes DIR)");
+  return load_scene(p.string());
+}
+
+Trace run_once(Scene s, std::uint64_t seed) {
+  s.seed = seed;
+  Rng rng(seed);
+  return simulate(s, rng);
+}
 
 namespace {
 
@@ -109,20 +126,6 @@ int bench_ego(int argc, char** argv, int first) {
   return 0;
 }
 
-Scene scene_from_folder(const std::string& dir, const std::string& name) {
-  const std::filesystem::path p = std::filesystem::path(dir) / (name + ".json");
-  std::error_code ec;
-  if (!std::filesystem::exists(p, ec))
-    throw UsageError("--scenes", "no scene \"" + p.string() + "\" (run from the egompc checkout, or pass --scenes DIR)");
-  return load_scene(p.string());
-}
-
-Trace run_once(Scene s, std::uint64_t seed) {
-  s.seed = seed;
-  Rng rng(seed);
-  return simulate(s, rng);
-}
-
 // The reference-solver MPC of the same scene: the exact optimum of each step.
 Trace run_reference(Scene s) {
   s.solver.type = "reference";
@@ -139,6 +142,59 @@ const PaperRow kTable1[] = {{1, 500, 22, 16}, {2, 500, 49, 28},  {3, 335, 72, 34
                             {4, 250, 166, 115}, {4, 500, 139, 53}, {5, 200, 92, 20}, {5, 500, 174, 39},
                             {6, 500, 250, 56}, {7, 500, 393, 59}};
 
+}  // namespace
+
+std::vector<Table1Row> compute_table1(const std::string& dir, int want, bool with_reference) {
+  std::vector<Table1Row> rows;
+  ProgressLine progress;
+  for (const auto& p : kTable1) {
+    const Scene scene = scene_from_folder(dir, "table1_" + std::to_string(p.h) + "x" + std::to_string(p.delta_ms));
+    Table1Row row;
+    row.h = p.h;
+    row.delta_ms = p.delta_ms;
+    row.paper_mean_ms = p.mean_ms;
+    row.paper_std_ms = p.std_ms;
+    std::vector<double> costs, ttg;
+    std::uint64_t seed = 0;
+    while (static_cast<int>(row.step_ms.size()) < want) {
+      const Trace t = run_once(scene, ++seed);
+      for (const auto& st : t.steps)
+        if (static_cast<int>(row.step_ms.size()) < want) row.step_ms.push_back(st.step_ms);
+      costs.push_back(t.summary.closed_loop_cost);
+      if (t.summary.time_to_goal >= 0) ttg.push_back(t.summary.time_to_goal);
+      progress.update("table 1: " + std::to_string(p.h) + " x " + std::to_string(p.delta_ms) + " ms, " +
+                      std::to_string(row.step_ms.size()) + "/" + std::to_string(want) + " steps");
+    }
+    row.runs = static_cast<int>(seed);
+    row.mean_ms = mean(row.step_ms);
+    row.std_ms = stddev(row.step_ms);
+    row.median_ms = median(row.step_ms);
+    row.speedup = p.mean_ms / row.mean_ms;
+    row.cost_ratio = with_reference ? median(costs) / run_reference(scene).summary.closed_loop_cost : std::nan("");
+    row.time_to_goal_median_s = ttg.empty() ? std::nan("") : median(ttg);
+    rows.push_back(std::move(row));
+  }
+  progress.done();
+  return rows;
+}
+
+Json to_json(const Table1Row& r) {
+  return Json{{"h", r.h},
+              {"delta_ms", r.delta_ms},
+              {"steps", static_cast<int>(r.step_ms.size())},
+              {"runs", r.runs},
+              {"mean_ms", r.mean_ms},
+              {"std_ms", r.std_ms},
+              {"median_ms", r.median_ms},
+              {"paper_mean_ms", r.paper_mean_ms},
+              {"paper_std_ms", r.paper_std_ms},
+              {"speedup", r.speedup},
+              {"cost_ratio", std::isfinite(r.cost_ratio) ? Json(r.cost_ratio) : Json(nullptr)},
+              {"time_to_goal_median_s", std::isfinite(r.time_to_goal_median_s) ? Json(r.time_to_goal_median_s) : Json(nullptr)}};
+}
+
+namespace {
+
 int bench_table1(int argc, char** argv, int first) {
   Args args("egompc bench table1 [flags]",
             "The ten configurations of the paper's Table 1 (guidance to [15, 25], omega in [-1, 1], EGO\n"
@@ -153,54 +209,23 @@ int bench_table1(int argc, char** argv, int first) {
             0, 0);
   if (!args.parse(argc, argv, first)) return 0;
   const int want = static_cast<int>(args.integer("--steps", 200, 1, 1000000));
-  const std::string dir = args.value("--scenes", "scenes");
-  std::vector<Scene> scenes;
-  for (const auto& row : kTable1)
-    scenes.push_back(scene_from_folder(dir, "table1_" + std::to_string(row.h) + "x" + std::to_string(row.delta_ms)));
-  Json rows = Json::array();
+  const std::vector<Table1Row> rows = compute_table1(args.value("--scenes", "scenes"), want, !args.has("--no-reference"));
+  if (args.has("--json")) {
+    Json j = Json::array();
+    for (const auto& r : rows) j.push_back(to_json(r));
+    std::printf("%s\n", j.dump(2).c_str());
+    return 0;
+  }
   Table table({"h x delta", "d", "steps", "runs", "mean_ms", "std_ms", "paper_mean", "paper_std", "speedup",
                "cost_ratio", "time_to_goal_s"});
-  ProgressLine progress;
-  for (std::size_t i = 0; i < scenes.size(); ++i) {
-    const PaperRow& p = kTable1[i];
-    std::vector<double> ms, costs, ttg;
-    std::uint64_t seed = 0;
-    while (static_cast<int>(ms.size()) < want) {
-      const Trace t = run_once(scenes[i], ++seed);
-      for (const auto& st : t.steps)
-        if (static_cast<int>(ms.size()) < want) ms.push_back(st.step_ms);
-      costs.push_back(t.summary.closed_loop_cost);
-      if (t.summary.time_to_goal >= 0) ttg.push_back(t.summary.time_to_goal);
-      progress.update("egompc bench table1: " + std::to_string(p.h) + " x " + std::to_string(p.delta_ms) + " ms, " +
-                      std::to_string(ms.size()) + "/" + std::to_string(want) + " steps");
-    }
-    double ratio = std::nan("");
-    if (!args.has("--no-reference")) ratio = median(costs) / run_reference(scenes[i]).summary.closed_loop_cost;
-    const double m = mean(ms), sd = stddev(ms);
-    rows.push_back(Json{{"h", p.h},
-                        {"delta_ms", p.delta_ms},
-                        {"steps", static_cast<int>(ms.size())},
-                        {"runs", static_cast<int>(seed)},
-                        {"mean_ms", m},
-                        {"std_ms", sd},
-                        {"median_ms", median(ms)},
-                        {"paper_mean_ms", p.mean_ms},
-                        {"paper_std_ms", p.std_ms},
-                        {"speedup", p.mean_ms / m},
-                        {"cost_ratio", std::isfinite(ratio) ? Json(ratio) : Json(nullptr)},
-                        {"time_to_goal_median_s", ttg.empty() ? Json(nullptr) : Json(median(ttg))}});
-    table.add({std::to_string(p.h) + " x " + std::to_string(p.delta_ms), std::to_string(p.h), std::to_string(ms.size()),
-               std::to_string(seed), fixed(m, 3), fixed(sd, 3), fixed(p.mean_ms, 0), fixed(p.std_ms, 0),
-               fixed(p.mean_ms / m, 1), fixed(ratio, 5), ttg.empty() ? "-" : fixed(median(ttg), 2)});
-  }
-  progress.done();
-  if (args.has("--json")) {
-    std::printf("%s\n", rows.dump(2).c_str());
-  } else {
-    table.print(stdout);
-    std::printf("\nms per NMPC step (EGO, paper mode) on this machine; paper: C++ on a 2.2 GHz Intel CPU (2012).\n"
-                "cost_ratio: median closed-loop cost of these runs / that of the reference-solver MPC.\n");
-  }
+  for (const auto& r : rows)
+    table.add({std::to_string(r.h) + " x " + std::to_string(r.delta_ms), std::to_string(r.h), std::to_string(r.step_ms.size()),
+               std::to_string(r.runs), fixed(r.mean_ms, 3), fixed(r.std_ms, 3), fixed(r.paper_mean_ms, 0),
+               fixed(r.paper_std_ms, 0), fixed(r.speedup, 1), fixed(r.cost_ratio, 5),
+               std::isfinite(r.time_to_goal_median_s) ? fixed(r.time_to_goal_median_s, 2) : "-"});
+  table.print(stdout);
+  std::printf("\nms per NMPC step (EGO, paper mode) on this machine; paper: C++ on a 2.2 GHz Intel CPU (2012).\n"
+              "cost_ratio: median closed-loop cost of these runs / that of the reference-solver MPC.\n");
   return 0;
 }
 
@@ -269,6 +294,89 @@ int bench_quality(int argc, char** argv, int first) {
   return 0;
 }
 
+int bench_render(int argc, char** argv, int first) {
+  Args args("egompc bench render [flags]",
+            "Frame rate of the default dashboard (1280 x 720, three 128 x 128 slices of a 3-D problem:\n"
+            "Kriging mean, std and EI, plus map, controls and convergence), each frame rebuilt from the\n"
+            "trace (slices, drawing, GL, read-back; PNG encoding timed apart); and the wall time of a\n"
+            "whole Fig. 8 run rendered to MP4.",
+            {{"--frames", "N", "frames per measurement (default 60)"},
+             {"--repeats", "N", "measurements, the median reported (default 5)"},
+             {"--scenes", "DIR", "folder of fig8.json (default scenes)"},
+             {"--gl", "osmesa|egl|auto", "offscreen OpenGL backend (default auto)"},
+             {"--json", "", "print the results as one JSON object"}},
+            0, 0);
+  if (!args.parse(argc, argv, first)) return 0;
+  using namespace egompc::render;
+  namespace fs = std::filesystem;
+  using Clock = std::chrono::steady_clock;
+  const int frames = static_cast<int>(args.integer("--frames", 60, 1, 100000));
+  const int repeats = static_cast<int>(args.integer("--repeats", 5, 1, 1000));
+  const Scene scene = scene_from_folder(args.value("--scenes", "scenes"), "fig8");
+  const Trace trace = run_once(scene, scene.seed);
+  std::unique_ptr<GlContext> ctx;
+  try {
+    ctx = create_offscreen_context(args.value("--gl", "auto"));
+  } catch (const RenderError& e) {
+    throw InputError("--gl", e.what());
+  }
+  Renderer r(*ctx);
+  const Layout dashboard = layout_by_name_or_file("dashboard");
+  const int nsteps = static_cast<int>(trace.steps.size());
+  std::vector<double> fps, png_ms, video_s;
+  for (int rep = 0; rep < repeats; ++rep) {
+    const auto t0 = Clock::now();
+    Image last;
+    for (int f = 0; f < frames; ++f) {
+      FrameSpec spec;
+      spec.step = f % nsteps;
+      last = render_frame(r, dashboard, trace, spec, 1280, 720);
+    }
+    fps.push_back(frames / std::chrono::duration<double>(Clock::now() - t0).count());
+    const auto t1 = Clock::now();
+    const auto png = encode_png(last);
+    png_ms.push_back(std::chrono::duration<double, std::milli>(Clock::now() - t1).count());
+  }
+  const bool have_ffmpeg = !find_ffmpeg().empty();
+  if (have_ffmpeg) {
+    const fs::path tmp = fs::temp_directory_path() / "egompc_bench_render";
+    fs::create_directories(tmp);
+    for (int rep = 0; rep < std::min(repeats, 3); ++rep) {
+      const auto t0 = Clock::now();
+      const Trace t = run_once(scene, scene.seed);  // the whole run ...
+      VideoWriter video((tmp / "fig8.mp4").string(), 1280, 720, 8);
+      for (int k = 0; k < static_cast<int>(t.steps.size()); ++k) {  // ... and every step's dashboard
+        FrameSpec spec;
+        spec.step = k;
+        video.add(render_frame(r, dashboard, t, spec, 1280, 720));
+      }
+      video.finish();
+      video_s.push_back(std::chrono::duration<double>(Clock::now() - t0).count());
+    }
+    fs::remove_all(tmp);
+  }
+  Json j{{"gl", ctx->name()},
+         {"renderer", ctx->renderer()},
+         {"frames", frames},
+         {"repeats", repeats},
+         {"dashboard_fps_median", median(fps)},
+         {"dashboard_fps_min", *std::min_element(fps.begin(), fps.end())},
+         {"png_encode_ms_median", median(png_ms)},
+         {"fig8_steps", nsteps},
+         {"fig8_mp4_seconds_median", video_s.empty() ? Json(nullptr) : Json(median(video_s))}};
+  if (args.has("--json")) {
+    std::printf("%s\n", j.dump(2).c_str());
+  } else {
+    std::printf("GL: %s (%s)\n", ctx->name().c_str(), ctx->renderer().c_str());
+    std::printf("dashboard 1280x720, 3 slices of 128x128: %.1f frames/s (median of %d x %d frames; min %.1f)\n",
+                median(fps), repeats, frames, *std::min_element(fps.begin(), fps.end()));
+    std::printf("PNG encoding of one frame: %.1f ms (median)\n", median(png_ms));
+    if (video_s.empty()) std::printf("fig8 to MP4: skipped (no ffmpeg)\n");
+    else std::printf("fig8 run (%d steps) simulated and rendered to MP4: %.2f s (median of %zu)\n", nsteps, median(video_s), video_s.size());
+  }
+  return 0;
+}
+
 }  // namespace
 
 int bench_command(int argc, char** argv, int first) {
@@ -277,7 +385,8 @@ int bench_command(int argc, char** argv, int first) {
       "Benchmarks, printed as tables; each figure is a median over seeds or repetitions.\n\n"
       "  ego       full EGO solves on test problems and the UAV cost: time and gap to the optimum\n"
       "  table1    the paper's Table 1: ms per NMPC step for ten (h, delta), beside the paper's\n"
-      "  quality   closed-loop cost against the reference-solver MPC, EGO vs random search, warm start\n\n"
+      "  quality   closed-loop cost against the reference-solver MPC, EGO vs random search, warm start\n"
+      "  render    dashboard frames per second, and a whole Fig. 8 run to MP4\n\n"
       "Run 'egompc bench WHAT --help' for the flags of each.\n";
   if (first >= argc) throw UsageError("bench", "expects what to benchmark (ego, table1, quality); see 'egompc bench --help'");
   const std::string what = argv[first];
@@ -288,7 +397,8 @@ int bench_command(int argc, char** argv, int first) {
   if (what == "ego") return bench_ego(argc, argv, first + 1);
   if (what == "table1") return bench_table1(argc, argv, first + 1);
   if (what == "quality") return bench_quality(argc, argv, first + 1);
-  throw UsageError("bench", "unknown benchmark \"" + what + "\"; expected ego, table1 or quality");
+  if (what == "render") return bench_render(argc, argv, first + 1);
+  throw UsageError("bench", "unknown benchmark \"" + what + "\"; expected ego, table1, quality or render");
 }
 
 }  // namespace egompc::app

@@ -10,6 +10,7 @@
 
 #include "app/cli.hpp"
 #include "app/commands.hpp"
+#include "app/render_support.hpp"
 #include "app/run_support.hpp"
 #include "engine/simulate.hpp"
 
@@ -123,7 +124,8 @@ int run_command(int argc, char** argv, int first) {
             {{"--seed", "N", "override the scene's seed"},
              {"--solver", "NAME", "ego, ego-paper, ego-ml, random, grid, multistart or reference"},
              {"--out", "DIR", "output folder (default out/SCENE-NAME)"},
-             {"--json", "", "print the summary as one JSON object"}},
+             {"--json", "", "print the summary as one JSON object"},
+             {"--render", "", "also draw the dashboard of every step to DIR/frames/ (see egompc render)"}},
             1, 1);
   if (!args.parse(argc, argv, first)) return 0;
   Scene scene = load_scene(args.positional()[0]);
@@ -149,6 +151,13 @@ int run_command(int argc, char** argv, int first) {
   namespace fs = std::filesystem;
   save_trace(trace, (fs::path(out) / "trace.json").string());
   write_file_atomically((fs::path(out) / "steps.csv").string(), steps_csv(trace));
+  if (args.has("--render")) {
+    RenderOptions ro;
+    ro.all = true;
+    ro.out = (fs::path(out) / "frames").string();
+    ro.quiet = args.has("--json");
+    render_trace(trace, ro);
+  }
   if (args.has("--json")) {
     Json j = summary_json(trace);
     j["out"] = out;

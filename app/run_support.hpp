@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cstdio>
 #include <string>
+#include <vector>
 
 #include "engine/json_io.hpp"
 #include "engine/scene.hpp"
@@ -17,6 +18,19 @@ void print_summary(const engine::Trace&, std::FILE* out);
 void apply_solver_flag(engine::Scene&, const std::string& name);
 // Creates the folder if needed; InputError naming `flag` if it cannot be created or written.
 void prepare_output_folder(const std::string& dir, const std::string& flag);
+
+// One row of the paper's Table 1, measured here (egompc bench table1, egompc figures).
+struct Table1Row {
+  int h = 0, delta_ms = 0, runs = 0;
+  std::vector<double> step_ms;
+  double mean_ms = 0, std_ms = 0, median_ms = 0, paper_mean_ms = 0, paper_std_ms = 0, speedup = 0;
+  double cost_ratio = 0, time_to_goal_median_s = 0;
+};
+// Runs the ten table1_* scenes of `dir` until `steps` steps each; with_reference adds cost_ratio.
+std::vector<Table1Row> compute_table1(const std::string& dir, int steps, bool with_reference);
+engine::Json to_json(const Table1Row&);
+engine::Scene scene_from_folder(const std::string& dir, const std::string& name);
+engine::Trace run_once(engine::Scene s, std::uint64_t seed);
 
 // A progress line on stderr, shown only once a command has run for more than a second.
 class ProgressLine {

@@ -59,8 +59,15 @@ SliceGrids compute_slice(const Trace& trace, const SliceSpec& spec) {
     g.iteration = k;
     const EgoIteration& it = its[static_cast<std::size_t>(k)];
     const KrigingModel model = ego_model_at(st.solve, k, box, scene.solver.ego.kriging);
-    Eigen::VectorXd mean, var;
-    predict(model, Q, mean, var);
+    // In batches of 1024 points, so that the n x batch intermediates stay in cache.
+    Eigen::VectorXd mean(Q.rows()), var(Q.rows()), bm, bv;
+    PredictWorkspace ws;
+    for (Eigen::Index i0 = 0; i0 < Q.rows(); i0 += 1024) {
+      const Eigen::Index m = std::min<Eigen::Index>(1024, Q.rows() - i0);
+      predict(model, Q.middleRows(i0, m), bm, bv, ws);
+      mean.segment(i0, m) = bm;
+      var.segment(i0, m) = bv;
+    }
     g.mean = to_grid(mean);
     g.sd = to_grid(var.array().sqrt().matrix());
     g.ei = to_grid(expected_improvement(mean.array(), var.array().sqrt(), model.y.minCoeff()).matrix());

@@ -142,9 +142,9 @@ void draw_map(Renderer& r, ImDrawList& dl, Rect rect, const Trace& t, int step) 
   p.legend(legend, false);
 }
 
-void draw_controls(Renderer& r, ImDrawList& dl, Rect rect, const Trace& t, int step) {
+void draw_controls(Renderer& r, ImDrawList& dl, Rect rect, const Trace& t, int step, const std::string& title) {
   Plot p(r, dl, rect);
-  p.set_title("Applied controls");
+  p.set_title(title);
   const Scene& s = t.scene;
   const auto model = s.make_model();
   const auto names = model->control_names();
@@ -310,6 +310,81 @@ void draw_convergence(Renderer& r, ImDrawList& dl, Rect rect, const Trace& t, in
     if (o > 0) p.marker(static_cast<double>(i + 1), s.y[i] - offset, Marker::FilledCircle, o - 1 == iteration || iteration < 0 ? kNext : kEiPoint, 4.0f);
   }
   p.legend({{"best so far", kFlown, Marker::FilledCircle, true}, {"EI points", kEiPoint}}, true);
+}
+
+void draw_trajectories(Renderer& r, ImDrawList& dl, Rect rect, const std::vector<const Trace*>& traces,
+                       const std::vector<std::string>& labels, const std::string& title) {
+  Plot p(r, dl, rect);
+  p.set_title(title);
+  if (traces.empty()) return;
+  double x0 = 1e300, x1 = -1e300, y0 = 1e300, y1 = -1e300;
+  for (const Trace* t : traces) {
+    double a, b, c, d;
+    map_range(*t, a, b, c, d);
+    x0 = std::min(x0, a), x1 = std::max(x1, b), y0 = std::min(y0, c), y1 = std::max(y1, d);
+  }
+  p.set_range(x0, x1, y0, y1, true);
+  p.axes("x (m)", "y (m)");
+  const Scene& s0 = traces.front()->scene;
+  for (const auto& z : s0.zones) {
+    if (z.shape == Zone::Shape::Box)
+      p.polygon({{z.lo.x(), z.lo.y()}, {z.hi.x(), z.lo.y()}, {z.hi.x(), z.hi.y()}, {z.lo.x(), z.hi.y()}}, kZoneFill, kZoneEdge, 2.0f);
+    else if (z.shape == Zone::Shape::Disk) p.circle(z.center.x(), z.center.y(), z.radius, kZoneFill, kZoneEdge, 2.0f);
+    else p.polygon(std::vector<Eigen::Vector2d>(z.vertices.begin(), z.vertices.end()), kZoneFill, kZoneEdge, 2.0f);
+  }
+  static const ImU32 palette[] = {rgba(31, 94, 191), rgba(220, 90, 20), rgba(40, 150, 60), rgba(180, 40, 140),
+                                  rgba(120, 90, 40), rgba(20, 150, 170), rgba(200, 30, 50), rgba(90, 90, 90)};
+  const bool many = traces.size() > 8;
+  std::vector<Plot::LegendEntry> legend;
+  for (std::size_t i = 0; i < traces.size(); ++i) {
+    std::vector<Eigen::Vector2d> path;
+    for (const auto& q : traces[i]->path) path.emplace_back(q[0], q[1]);
+    const ImU32 c = many ? rgba(31, 94, 191, 110) : palette[i % 8];
+    p.line(path, c, many ? 1.5f : 2.2f);
+    if (!many && i < labels.size()) legend.push_back({labels[i], c, Marker::FilledCircle, true});
+  }
+  if (many && !labels.empty()) legend.push_back({labels.front(), rgba(31, 94, 191), Marker::FilledCircle, true});
+  std::vector<Eigen::Vector2d> goals;
+  for (const Trace* t : traces) {
+    const auto g = t->scene.goal;
+    if (std::none_of(goals.begin(), goals.end(), [&](const Eigen::Vector2d& q) { return (q - g).norm() < 1e-9; })) goals.push_back(g);
+  }
+  for (const auto& g : goals) p.marker(g.x(), g.y(), Marker::Star, kGoal, 8.0f);
+  p.marker(s0.start[0], s0.start[1], Marker::Square, rgba(120, 120, 120), 5.0f);
+  p.arrow(s0.start[0], s0.start[1], s0.start[2], 24.0f, rgba(20, 20, 20), 2.0f);
+  legend.push_back({goals.size() > 1 ? "goals" : "goal", kGoal});
+  if (!s0.zones.empty()) legend.push_back({"forbidden zone", rgba(60, 170, 80)});
+  p.legend(legend, false);
+}
+
+void draw_error_bars(Renderer& r, ImDrawList& dl, Rect rect, const std::vector<ErrorBarSeries>& series,
+                     const std::string& title, const std::string& xlabel, const std::string& ylabel) {
+  Plot p(r, dl, rect);
+  p.set_title(title);
+  double x0 = 1e300, x1 = -1e300, y1 = 0;
+  for (const auto& s : series)
+    for (std::size_t i = 0; i < s.x.size(); ++i) {
+      x0 = std::min(x0, s.x[i]);
+      x1 = std::max(x1, s.x[i]);
+      y1 = std::max(y1, s.mean[i] + s.std[i]);
+    }
+  p.set_range(x0 - 0.5, x1 + 0.5, 0.0, 1.1 * y1);
+  p.axes(xlabel, ylabel);
+  std::vector<Plot::LegendEntry> legend;
+  for (const auto& s : series) {
+    std::vector<Eigen::Vector2d> line;
+    for (std::size_t i = 0; i < s.x.size(); ++i) {
+      line.emplace_back(s.x[i], s.mean[i]);
+      p.line({{s.x[i], std::max(0.0, s.mean[i] - s.std[i])}, {s.x[i], s.mean[i] + s.std[i]}}, s.color, 1.8f);
+      const double w = 0.12;
+      p.line({{s.x[i] - w, s.mean[i] + s.std[i]}, {s.x[i] + w, s.mean[i] + s.std[i]}}, s.color, 1.8f);
+      p.line({{s.x[i] - w, std::max(0.0, s.mean[i] - s.std[i])}, {s.x[i] + w, std::max(0.0, s.mean[i] - s.std[i])}}, s.color, 1.8f);
+    }
+    p.line(line, s.color, 1.5f, true);
+    for (const auto& q : line) p.marker(q.x(), q.y(), Marker::FilledCircle, s.color, 4.5f);
+    legend.push_back({s.label, s.color});
+  }
+  p.legend(legend, false);
 }
 
 // ---------------------------------------------------------------- layouts

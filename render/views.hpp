@@ -23,9 +23,23 @@ struct FrameSpec {
 };
 
 void draw_map(Renderer&, ImDrawList&, Rect, const engine::Trace&, int step);
-void draw_controls(Renderer&, ImDrawList&, Rect, const engine::Trace&, int step);
+void draw_controls(Renderer&, ImDrawList&, Rect, const engine::Trace&, int step,
+                   const std::string& title = "Applied controls");
 void draw_slice(Renderer&, ImDrawList&, Rect, const engine::Trace&, const SliceGrids&, SliceLayer);
 void draw_convergence(Renderer&, ImDrawList&, Rect, const engine::Trace&, int step, int iteration);
+
+// Several runs on one map (Fig. 2, 4, 6, 7): each trace's flown path with its label, every
+// distinct goal, the shared start and the zones of the first trace.
+void draw_trajectories(Renderer&, ImDrawList&, Rect, const std::vector<const engine::Trace*>&,
+                       const std::vector<std::string>& labels, const std::string& title);
+// Mean +- std against x for one or more series (Fig. 5).
+struct ErrorBarSeries {
+  std::string label;
+  std::vector<double> x, mean, std;
+  ImU32 color;
+};
+void draw_error_bars(Renderer&, ImDrawList&, Rect, const std::vector<ErrorBarSeries>&, const std::string& title,
+                     const std::string& xlabel, const std::string& ylabel);
 
 struct Panel {
   std::string view;                 // "map", "controls", "slice", "convergence"
