@@ -1,3 +1,6 @@
-add_executable(egompc main.cpp bench.cpp cli.cpp figures.cpp render_cmd.cpp run.cpp table.cpp)
+add_executable(egompc main.cpp bench.cpp cli.cpp figures.cpp gui.cpp gui_context.cpp render_cmd.cpp run.cpp table.cpp)
 target_include_directories(egompc PRIVATE ${PROJECT_SOURCE_DIR})
-target_link_libraries(egompc PRIVATE egompc_engine egompc_render egompc_flags Threads::Threads)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(GLFW REQUIRED IMPORTED_TARGET glfw3)   # Debian's libglfw3-dev (3.3, X11)
+target_include_directories(egompc PRIVATE /usr/include/imgui)
+target_link_libraries(egompc PRIVATE egompc_engine egompc_render egompc_flags PkgConfig::GLFW Threads::Threads)

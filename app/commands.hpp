@@ -8,5 +8,6 @@ int bench_command(int argc, char** argv, int first);
 int run_command(int argc, char** argv, int first);
 int render_command(int argc, char** argv, int first);
 int figures_command(int argc, char** argv, int first);
+int gui_command(int argc, char** argv, int first);
 
 }  // namespace egompc::app

@@ -20,6 +20,7 @@ const char* kHelp =
     "  run       simulate a scene's closed loop: 'egompc run scenes/fig8.json'\n"
     "  render    draw a saved trace: 'egompc render out/fig8/trace.json --all --video fig8.mp4'\n"
     "  figures   the paper's Figures 2 to 8 and Table 1: 'egompc figures --out out/figures'\n"
+    "  gui       the interactive window: 'egompc gui scenes/fig8.json'\n"
     "  bench     benchmarks: 'egompc bench ego', 'egompc bench table1'\n\n"
     "Run 'egompc COMMAND --help' for a command's flags.\n";
 
@@ -40,6 +41,7 @@ int main(int argc, char** argv) {
     if (cmd == "run") return app::run_command(argc, argv, 2);
     if (cmd == "render") return app::render_command(argc, argv, 2);
     if (cmd == "figures") return app::figures_command(argc, argv, 2);
+    if (cmd == "gui") return app::gui_command(argc, argv, 2);
     if (cmd == "bench") return app::bench_command(argc, argv, 2);
     throw app::UsageError("", "unknown command '" + cmd + "'; see 'egompc --help'");
   } catch (const engine::InputError& e) {

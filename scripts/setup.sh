@@ -16,7 +16,10 @@ esac
 # Everything the build, the tests and the main job need, all from Debian 12.
 packages=(g++ cmake ninja-build pkg-config
           libeigen3-dev nlohmann-json3-dev libnlopt-dev libgtest-dev libgmock-dev libbenchmark-dev
-          libimgui-dev libstb-dev libgl-dev libosmesa6-dev libegl-dev libgl1-mesa-dri fonts-dejavu-core ffmpeg)
+          libimgui-dev libstb-dev libgl-dev libosmesa6-dev libegl-dev libgl1-mesa-dri libglfw3-dev fonts-dejavu-core ffmpeg)
+
+# The tests also open the interactive window under a virtual X server.
+[ "$mode" = test ] && packages+=(xvfb xauth)
 
 missing=()
 for p in "${packages[@]}"; do

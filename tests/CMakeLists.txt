@@ -31,3 +31,13 @@ target_compile_definitions(egompc_cli_tests PRIVATE EGOMPC_SOURCE_DIR="${PROJECT
                                                     EGOMPC_BINARY="$<TARGET_FILE:egompc>")
 add_dependencies(egompc_cli_tests egompc)
 gtest_discover_tests(egompc_cli_tests DISCOVERY_TIMEOUT 60)
+
+# The interactive window under Xvfb.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(STB REQUIRED IMPORTED_TARGET stb)
+add_executable(egompc_gui_tests app/gui_test.cpp)
+target_link_libraries(egompc_gui_tests PRIVATE egompc_flags nlohmann_json::nlohmann_json PkgConfig::STB GTest::gtest_main)
+target_compile_definitions(egompc_gui_tests PRIVATE EGOMPC_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                                                    EGOMPC_BINARY="$<TARGET_FILE:egompc>")
+add_dependencies(egompc_gui_tests egompc)
+gtest_discover_tests(egompc_gui_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 400)

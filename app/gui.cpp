@@ -1,0 +1,705 @@
+// `egompc gui`: the views of `egompc render` in a window, with a scene editor, runs in a
+// background thread, a timeline, and export. The panels are the very pixels render_frame
+// draws offscreen (on this window's GL context), so what you see is what you export.
+#include "render/gl_api.hpp"
+#define GLFW_INCLUDE_NONE  // our GL declarations come from render/gl_api.hpp
+#include <GLFW/glfw3.h>
+#include <backends/imgui_impl_glfw.h>
+#include <backends/imgui_impl_opengl3.h>
+#include <imgui.h>
+
+#include <atomic>
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <mutex>
+#include <optional>
+#include <thread>
+
+#include "app/cli.hpp"
+#include "app/commands.hpp"
+#include "app/gui_context.hpp"
+#include "app/render_support.hpp"
+#include "app/run_support.hpp"
+#include "engine/simulate.hpp"
+#include "render/gl_api.hpp"
+#include "render/video.hpp"
+#include "render/views.hpp"
+
+namespace egompc::app {
+
+using namespace egompc::engine;
+using namespace egompc::render;
+namespace fs = std::filesystem;
+
+namespace {
+
+Trace preview_of(const Scene& s) {
+  Trace t;
+  t.scene = s;
+  t.path.push_back(s.start);
+  t.final_state = s.start;
+  return t;
+}
+
+class GuiApp {
+public:
+  GuiApp(GlfwContext& ctx, Scene scene, std::optional<Trace> trace, std::string out, int view_w, int view_h)
+      : ctx_(ctx), edit_(std::move(scene)), out_(std::move(out)), view_w_(view_w), view_h_(view_h) {
+    if (trace) {
+      trace_ = std::make_shared<Trace>(std::move(*trace));
+      edit_ = trace_->scene;
+    }
+    imgui_ = ImGui::CreateContext();
+    ImGui::SetCurrentContext(imgui_);
+    ImGui::GetIO().IniFilename = nullptr;
+    ImGui::StyleColorsLight();
+    if (fs::exists(default_font_path())) ImGui::GetIO().Fonts->AddFontFromFileTTF(default_font_path(), 16.0f);
+    ImGui_ImplGlfw_InitForOpenGL(ctx_.window(), true);
+    ImGui_ImplOpenGL3_Init("#version 330 core");
+    renderer_ = std::make_unique<Renderer>(ctx_);  // its own ImGui context, on the same GL context
+    ImGui::SetCurrentContext(imgui_);
+    glGenTextures(1, &view_tex_);
+  }
+
+  ~GuiApp() {
+    cancel_ = true;
+    if (worker_.joinable()) worker_.join();
+    ctx_.make_current();
+    glDeleteTextures(1, &view_tex_);
+    renderer_.reset();
+    ImGui::SetCurrentContext(imgui_);
+    ImGui_ImplOpenGL3_Shutdown();
+    ImGui_ImplGlfw_Shutdown();
+    ImGui::DestroyContext(imgui_);
+  }
+
+  // ------------------------------------------------------------ actions (UI and script alike)
+  void start_run() {
+    if (running_) {
+      message_ = "a run is already going; Cancel it first";
+      return;
+    }
+    try {
+      edit_.validate();
+    } catch (const InputError& e) {
+      message_ = std::string("cannot run: ") + e.what();
+      return;
+    }
+    if (worker_.joinable()) worker_.join();
+    running_ = true;
+    cancel_ = false;
+    progress_ = 0;
+    message_ = "running " + edit_.name + " ...";
+    const Scene scene = edit_;
+    worker_ = std::thread([this, scene] {
+      try {
+        Rng rng(scene.seed);
+        SimulateHooks hooks;
+        hooks.cancel = &cancel_;
+        hooks.on_step = [this](const Trace& t) { progress_ = static_cast<int>(t.steps.size()); };
+        Trace t = simulate(scene, rng, hooks);
+        std::lock_guard<std::mutex> lock(mutex_);
+        finished_ = std::move(t);
+      } catch (const std::exception& e) {
+        std::lock_guard<std::mutex> lock(mutex_);
+        run_error_ = e.what();
+      }
+      running_ = false;
+    });
+  }
+  void cancel_run() { cancel_ = true; }
+
+  void poll_worker() {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (finished_) {
+      const bool cancelled = finished_->summary.status == RunStatus::Cancelled;
+      trace_ = std::make_shared<Trace>(std::move(*finished_));
+      finished_.reset();
+      edited_ = false;
+      step_ = 0;
+      iteration_ = -1;
+      const auto& s = trace_->summary;
+      message_ = (cancelled ? "cancelled after " : to_string(s.status) + " after ") + std::to_string(s.steps) +
+                 " steps, closed-loop cost " + format_number(std::round(s.closed_loop_cost * 100) / 100);
+      dirty_ = true;
+    }
+    if (!run_error_.empty()) {
+      message_ = "run failed: " + run_error_ + " (the last good run is kept)";
+      run_error_.clear();
+    }
+  }
+
+  int steps() const { return trace_ && !edited_ ? static_cast<int>(trace_->steps.size()) : 0; }
+  int iterations() const {
+    if (steps() == 0) return 0;
+    return static_cast<int>(trace_->steps[static_cast<std::size_t>(step_)].solve.iterations.size());
+  }
+  void set_step(int k) {
+    step_ = std::clamp(k, 0, std::max(0, steps() - 1));
+    iteration_ = -1;
+    dirty_ = true;
+  }
+  void set_iteration(int i) {
+    iteration_ = std::clamp(i, -1, iterations() - 1);
+    dirty_ = true;
+  }
+  void scene_changed() {
+    edited_ = true;
+    dirty_ = true;
+  }
+
+  void press(const std::string& key) {
+    if (key == "space") playing_ = !playing_;
+    else if (key == "right") set_step(step_ + 1);
+    else if (key == "left") set_step(step_ - 1);
+    else if (key == "home") set_step(0);
+    else if (key == "end") set_step(steps() - 1);
+    else if (key == "ctrl+s") save_scene((fs::path(out_) / "scene.json").string());
+    else if (key == "ctrl+e") export_frame((fs::path(out_) / "frame.png").string());
+    else message_ = "unknown key \"" + key + "\"";
+  }
+
+  // A click on the map at world coordinates moves the goal there.
+  void click_map(double x, double y) {
+    const Eigen::Vector2d old = edit_.goal;
+    edit_.goal = {x, y};
+    try {
+      edit_.validate();
+      message_ = "goal moved to [" + format_number(std::round(x * 100) / 100) + ", " + format_number(std::round(y * 100) / 100) + "]; press Run";
+      scene_changed();
+    } catch (const InputError& e) {
+      edit_.goal = old;
+      message_ = std::string("goal not moved: ") + e.what();
+    }
+  }
+
+  bool ensure_out() {
+    try {
+      prepare_output_folder(out_, "--out");
+      return true;
+    } catch (const InputError& e) {
+      message_ = e.what();
+      return false;
+    }
+  }
+  void export_frame(const std::string& file) {
+    if (!ensure_out()) return;
+    refresh_view();
+    try {
+      write_png(view_, file);
+      message_ = "wrote " + file;
+    } catch (const InputError& e) {
+      message_ = e.what();
+    }
+  }
+  void save_scene(const std::string& file) {
+    if (!ensure_out()) return;
+    try {
+      write_file_atomically(file, to_json(edit_).dump(2) + "\n");
+      message_ = "wrote " + file;
+    } catch (const InputError& e) {
+      message_ = e.what();
+    }
+  }
+  void save_trace_to(const std::string& file) {
+    if (!trace_) return void(message_ = "nothing to save: no run yet");
+    if (!ensure_out()) return;
+    try {
+      save_trace(*trace_, file);
+      message_ = "wrote " + file;
+    } catch (const InputError& e) {
+      message_ = e.what();
+    }
+  }
+  void export_video(const std::string& file) {
+    if (steps() == 0) return void(message_ = "nothing to export: run the scene first");
+    if (!ensure_out()) return;
+    try {
+      VideoWriter video(file, view_w_, view_h_, 6);
+      const Layout L = layout_by_name_or_file(layout_);
+      for (int k = 0; k < steps(); ++k) video.add(render_frame(*renderer_, L, *trace_, frame_spec(k, -1), view_w_, view_h_));
+      video.finish();
+      message_ = "wrote " + file + " (" + std::to_string(video.frames()) + " frames)";
+    } catch (const InputError& e) {
+      message_ = e.what();
+    }
+  }
+
+  // "set FIELD VALUE" of a script, the same fields the editor changes.
+  void set_field(const std::string& field, const Json& v) {
+    try {
+      Scene s = edit_;
+      if (field == "goal") s.goal = {json_vector(v, "goal")[0], json_vector(v, "goal")[1]};
+      else if (field == "start") s.start = json_vector(v, "start");
+      else if (field == "h") s.horizon.h = v.get<int>();
+      else if (field == "delta") s.horizon.delta = json_number(v, "delta");
+      else if (field == "seed") s.seed = v.get<std::uint64_t>();
+      else if (field == "solver") s.solver.type = v.get<std::string>();
+      else if (field == "mode") s.solver.mode = v.get<std::string>(), s.solver.ego = ego_preset(s.solver.mode);
+      else if (field == "lower") s.controls.lo = json_vector(v, "lower");
+      else if (field == "upper") s.controls.hi = json_vector(v, "upper");
+      else if (field == "dims") {
+        dim_x_ = v[0].get<int>();
+        dim_y_ = v[1].get<int>();
+        dirty_ = true;
+        return;
+      } else if (field == "layout") {
+        layout_ = v.get<std::string>();
+        dirty_ = true;
+        return;
+      } else {
+        message_ = "unknown field \"" + field + "\"";
+        return;
+      }
+      s.validate();
+      edit_ = s;
+      scene_changed();
+    } catch (const std::exception& e) {
+      message_ = "not applied: " + std::string(e.what());  // an invalid edit never replaces the last good scene
+    }
+  }
+
+  // ------------------------------------------------------------ drawing
+  FrameSpec frame_spec(int step, int iteration) const {
+    FrameSpec f;
+    f.step = step;
+    f.iteration = iteration;
+    f.dim_x = dim_x_;
+    f.dim_y = dim_y_;
+    return f;
+  }
+
+  void refresh_view() {
+    const Trace shown = trace_ && !edited_ ? *trace_ : preview_of(edit_);
+    try {
+      const int d = shown.scene.decision_dim();
+      if (d > 1 && (dim_x_ >= d || dim_y_ >= d || dim_x_ == dim_y_)) dim_x_ = 0, dim_y_ = 1;
+      view_ = render_frame(*renderer_, layout_by_name_or_file(layout_), shown, frame_spec(step_, iteration_), view_w_, view_h_);
+    } catch (const std::exception& e) {
+      message_ = std::string("cannot draw: ") + e.what();
+    }
+    ImGui::SetCurrentContext(imgui_);
+    glBindFramebuffer(GL_FRAMEBUFFER, 0);
+    glBindTexture(GL_TEXTURE_2D, view_tex_);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+    glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
+    glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA8, view_.width, view_.height, 0, GL_RGBA, GL_UNSIGNED_BYTE, view_.rgba.data());
+    dirty_ = false;
+  }
+
+  void draw_ui() {
+    const ImGuiViewport* vp = ImGui::GetMainViewport();
+    const float side = 330.0f, bottom = 92.0f;
+    ImGui::SetNextWindowPos(vp->Pos);
+    ImGui::SetNextWindowSize({side, vp->Size.y});
+    ImGui::Begin("egompc", nullptr, ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoResize | ImGuiWindowFlags_NoCollapse);
+    scene_editor();
+    ImGui::End();
+
+    ImGui::SetNextWindowPos({vp->Pos.x + side, vp->Pos.y});
+    ImGui::SetNextWindowSize({vp->Size.x - side, vp->Size.y - bottom});
+    ImGui::Begin("view", nullptr, ImGuiWindowFlags_NoDecoration | ImGuiWindowFlags_NoMove);
+    const ImVec2 avail = ImGui::GetContentRegionAvail();
+    const float scale = std::min(avail.x / view_w_, avail.y / view_h_);
+    const ImVec2 size{view_w_ * scale, view_h_ * scale};
+    const ImVec2 origin = ImGui::GetCursorScreenPos();
+    ImGui::Image(reinterpret_cast<ImTextureID>(static_cast<std::intptr_t>(view_tex_)), size);
+    if (ImGui::IsItemClicked(ImGuiMouseButton_Left)) {
+      const ImVec2 m = ImGui::GetMousePos();
+      map_click_at_frame_pixel((m.x - origin.x) / scale, (m.y - origin.y) / scale);
+    }
+    ImGui::End();
+
+    ImGui::SetNextWindowPos({vp->Pos.x + side, vp->Pos.y + vp->Size.y - bottom});
+    ImGui::SetNextWindowSize({vp->Size.x - side, bottom});
+    ImGui::Begin("timeline", nullptr, ImGuiWindowFlags_NoDecoration | ImGuiWindowFlags_NoMove);
+    timeline();
+    ImGui::End();
+  }
+
+  void map_click_at_frame_pixel(float fx, float fy) {
+    const Layout L = layout_by_name_or_file(layout_);
+    const Trace shown = trace_ && !edited_ ? *trace_ : preview_of(edit_);
+    for (const Panel& p : L.panels) {
+      if (p.view != "map") continue;
+      double x0, x1, y0, y1;
+      map_range(shown, x0, x1, y0, y1);
+      ImDrawList dl(nullptr);
+      Plot plot(*renderer_, dl, panel_rect(p, view_w_, view_h_));
+      plot.set_range(x0, x1, y0, y1, true);
+      const Rect& a = plot.area();
+      if (fx < a.x || fx > a.right() || fy < a.y || fy > a.bottom()) continue;
+      // Invert Plot::px through two reference points.
+      const ImVec2 o = plot.px(0, 0), u = plot.px(1, 1);
+      click_map((fx - o.x) / (u.x - o.x), (fy - o.y) / (u.y - o.y));
+      return;
+    }
+  }
+
+  void scene_editor() {
+    ImGui::PushItemWidth(-118.0f);  // room for the labels
+    ImGui::TextWrapped("%s", edit_.name.empty() ? "(unnamed scene)" : edit_.name.c_str());
+    if (ImGui::CollapsingHeader("Vehicle and goal", ImGuiTreeNodeFlags_DefaultOpen)) {
+      double st[3] = {edit_.start[0], edit_.start[1], edit_.start[2]};
+      if (ImGui::InputScalarN("start x,y,\u03B8", ImGuiDataType_Double, st, 3, nullptr, nullptr, "%.3f"))
+        set_field("start", Json{st[0], st[1], st[2]});
+      double g[2] = {edit_.goal.x(), edit_.goal.y()};
+      if (ImGui::InputScalarN("goal (or click)", ImGuiDataType_Double, g, 2, nullptr, nullptr, "%.2f"))
+        set_field("goal", Json{g[0], g[1]});
+      Json lo = vector_to_json(edit_.controls.lo), hi = vector_to_json(edit_.controls.hi);
+      double l0 = edit_.controls.lo[0], h0 = edit_.controls.hi[0];
+      if (ImGui::InputDouble("\u03C9 lower", &l0, 0.1, 0.5, "%.3f")) lo[0] = l0, set_field("lower", lo);
+      if (ImGui::InputDouble("\u03C9 upper", &h0, 0.1, 0.5, "%.3f")) hi[0] = h0, set_field("upper", hi);
+    }
+    if (ImGui::CollapsingHeader("Horizon and solver", ImGuiTreeNodeFlags_DefaultOpen)) {
+      int h = edit_.horizon.h;
+      if (ImGui::InputInt("h (steps)", &h)) set_field("h", h);
+      double delta = edit_.horizon.delta;
+      if (ImGui::InputDouble("delta (s)", &delta, 0.05, 0.25, "%.3f")) set_field("delta", delta);
+      const char* types[] = {"ego", "random", "grid", "multistart", "reference"};
+      int ti = static_cast<int>(std::find(std::begin(types), std::end(types), edit_.solver.type) - std::begin(types));
+      if (ImGui::Combo("solver", &ti, types, 5)) set_field("solver", types[ti]);
+      int mode = edit_.solver.mode == "ml" ? 1 : 0;
+      if (ImGui::Combo("EGO mode", &mode, "paper\0ml\0")) set_field("mode", mode ? "ml" : "paper");
+      int iters = edit_.solver.ego.iterations;
+      if (ImGui::InputInt("EI iterations", &iters)) {
+        Scene s = edit_;
+        s.solver.ego.iterations = iters;
+        try {
+          s.validate();
+          edit_ = s;
+          scene_changed();
+        } catch (const InputError& e) {
+          message_ = std::string("not applied: ") + e.what();
+        }
+      }
+      int seed = static_cast<int>(edit_.seed);
+      if (ImGui::InputInt("seed", &seed) && seed >= 0) set_field("seed", seed);
+    }
+    if (ImGui::CollapsingHeader("Zones", ImGuiTreeNodeFlags_DefaultOpen)) {
+      for (std::size_t i = 0; i < edit_.zones.size(); ++i) {
+        Zone& z = edit_.zones[i];
+        ImGui::PushID(static_cast<int>(i));
+        bool changed = false;
+        if (z.shape == Zone::Shape::Box) {
+          double b[4] = {z.lo.x(), z.lo.y(), z.hi.x(), z.hi.y()};
+          if (ImGui::InputScalarN("box min,max", ImGuiDataType_Double, b, 4, nullptr, nullptr, "%.2f")) {
+            Zone nz = z;
+            nz.lo = {b[0], b[1]};
+            nz.hi = {b[2], b[3]};
+            changed = try_zone(i, nz);
+          }
+        } else if (z.shape == Zone::Shape::Disk) {
+          double c[3] = {z.center.x(), z.center.y(), z.radius};
+          if (ImGui::InputScalarN("disk x,y,r", ImGuiDataType_Double, c, 3, nullptr, nullptr, "%.2f")) {
+            Zone nz = z;
+            nz.center = {c[0], c[1]};
+            nz.radius = c[2];
+            changed = try_zone(i, nz);
+          }
+        } else {
+          ImGui::Text("polygon, %zu vertices", z.vertices.size());
+        }
+        ImGui::SameLine();
+        if (ImGui::SmallButton("delete")) {
+          edit_.zones.erase(edit_.zones.begin() + static_cast<std::ptrdiff_t>(i));
+          scene_changed();
+          ImGui::PopID();
+          break;
+        }
+        (void)changed;
+        ImGui::PopID();
+      }
+      if (ImGui::Button("add a box zone")) {
+        Zone z;
+        z.lo = {edit_.goal.x() - 6, edit_.goal.y() - 8};
+        z.hi = {edit_.goal.x() - 3, edit_.goal.y() - 5};
+        add_zone(z);
+      }
+      ImGui::SameLine();
+      if (ImGui::Button("add a disk")) {
+        Zone z;
+        z.shape = Zone::Shape::Disk;
+        z.center = 0.5 * (edit_.goal + Eigen::Vector2d(edit_.start[0], edit_.start[1]));
+        z.radius = 2.0;
+        add_zone(z);
+      }
+    }
+    ImGui::Separator();
+    if (!running_) {
+      if (ImGui::Button(trace_ ? "Re-run" : "Run", {140, 0})) start_run();
+    } else {
+      const float frac = static_cast<float>(progress_) / std::max(1, edit_.stop.max_steps);
+      ImGui::ProgressBar(frac, {140, 0}, (std::to_string(progress_.load()) + " steps").c_str());
+      ImGui::SameLine();
+      if (ImGui::Button("Cancel")) cancel_run();
+    }
+    if (ImGui::CollapsingHeader("View", ImGuiTreeNodeFlags_DefaultOpen)) {
+      const int d = edit_.decision_dim();
+      int dx = dim_x_, dy = dim_y_;
+      if (ImGui::SliderInt("slice x (u_h)", &dx, 0, std::max(0, d - 1)) && dx != dy) dim_x_ = dx, dirty_ = true;
+      if (d > 1 && ImGui::SliderInt("slice y (u_h)", &dy, 0, d - 1) && dx != dy) dim_y_ = dy, dirty_ = true;
+      const char* layouts[] = {"dashboard", "surrogate", "map"};
+      int li = static_cast<int>(std::find(std::begin(layouts), std::end(layouts), layout_) - std::begin(layouts));
+      if (ImGui::Combo("layout", &li, layouts, 3)) layout_ = layouts[li], dirty_ = true;
+    }
+    if (ImGui::CollapsingHeader("Export", ImGuiTreeNodeFlags_DefaultOpen)) {
+      ImGui::TextDisabled("into %s/", out_.c_str());
+      if (ImGui::Button("frame PNG (Ctrl+E)")) export_frame((fs::path(out_) / "frame.png").string());
+      ImGui::SameLine();
+      if (ImGui::Button("run MP4")) export_video((fs::path(out_) / "run.mp4").string());
+      if (ImGui::Button("scene JSON (Ctrl+S)")) save_scene((fs::path(out_) / "scene.json").string());
+      ImGui::SameLine();
+      if (ImGui::Button("trace JSON")) save_trace_to((fs::path(out_) / "trace.json").string());
+    }
+    ImGui::Separator();
+    ImGui::TextWrapped("%s", message_.c_str());
+    ImGui::PopItemWidth();
+  }
+
+  bool try_zone(std::size_t i, const Zone& z) {
+    Scene s = edit_;
+    s.zones[i] = z;
+    try {
+      s.validate();
+      edit_ = s;
+      scene_changed();
+      return true;
+    } catch (const InputError& e) {
+      message_ = std::string("not applied: ") + e.what();
+      return false;
+    }
+  }
+  void add_zone(const Zone& z) {
+    Scene s = edit_;
+    s.zones.push_back(z);
+    try {
+      s.validate();
+      edit_ = s;
+      if (edit_.cost.zone < 100) edit_.cost.zone = 1e4;  // eq. 17's weight of 1 changes nothing
+      scene_changed();
+    } catch (const InputError& e) {
+      message_ = std::string("zone not added: ") + e.what();
+    }
+  }
+
+  void timeline() {
+    if (ImGui::Button(playing_ ? "Pause" : "Play")) playing_ = !playing_;
+    ImGui::SameLine();
+    ImGui::SetNextItemWidth(140);
+    ImGui::SliderFloat("steps/s", &speed_, 0.5f, 20.0f, "%.1f");
+    ImGui::SameLine();
+    ImGui::TextDisabled("space: play   left/right: step   Home/End   Ctrl+S   Ctrl+E");
+    int k = step_;
+    ImGui::SetNextItemWidth(-1);
+    if (ImGui::SliderInt("##step", &k, 0, std::max(0, steps() - 1), steps() ? "step %d" : "no run yet")) set_step(k);
+    // Counted from 1, as in the frame's header.
+    int it = (iteration_ < 0 ? iterations() - 1 : iteration_) + 1;
+    ImGui::SetNextItemWidth(-1);
+    const std::string fmt = iterations() ? "EGO iteration %d of " + std::to_string(iterations()) : std::string("no EGO iterations");
+    if (ImGui::SliderInt("##iteration", &it, 1, std::max(1, iterations()), fmt.c_str())) set_iteration(it - 1);
+  }
+
+  void handle_keys() {
+    const ImGuiIO& io = ImGui::GetIO();
+    if (io.WantTextInput) return;
+    if (ImGui::IsKeyPressed(GLFW_KEY_SPACE)) press("space");
+    if (ImGui::IsKeyPressed(GLFW_KEY_RIGHT)) press("right");
+    if (ImGui::IsKeyPressed(GLFW_KEY_LEFT)) press("left");
+    if (ImGui::IsKeyPressed(GLFW_KEY_HOME)) press("home");
+    if (ImGui::IsKeyPressed(GLFW_KEY_END)) press("end");
+    if (io.KeyCtrl && ImGui::IsKeyPressed(GLFW_KEY_S)) press("ctrl+s");
+    if (io.KeyCtrl && ImGui::IsKeyPressed(GLFW_KEY_E)) press("ctrl+e");
+  }
+
+  // ------------------------------------------------------------ script and main loop
+  // One action per frame; "wait" holds until the run in progress ends.
+  bool script_step() {
+    if (script_pos_ >= script_.size()) return true;
+    const Json& a = script_[script_pos_];
+    const std::string what = a.value("action", "");
+    if (what == "wait") {
+      if (running_ || finished_pending()) return false;
+      ++script_pos_;
+      return false;
+    }
+    ++script_pos_;
+    if (what == "set") set_field(a.at("field").get<std::string>(), a.at("value"));
+    else if (what == "run") start_run();
+    else if (what == "cancel") cancel_run();
+    else if (what == "key") press(a.at("key").get<std::string>());
+    else if (what == "step") set_step(a.at("value").get<int>());
+    else if (what == "iteration") set_iteration(a.at("value").get<int>());
+    else if (what == "click_map") click_map(a.at("x").get<double>(), a.at("y").get<double>());
+    else if (what == "export_png") export_frame(a.at("file").get<std::string>());
+    else if (what == "export_video") export_video(a.at("file").get<std::string>());
+    else if (what == "save_scene") save_scene(a.at("file").get<std::string>());
+    else if (what == "save_trace") save_trace_to(a.at("file").get<std::string>());
+    else if (what == "screenshot") screenshot_file_ = a.at("file").get<std::string>();
+    else if (what == "quit") quit_ = true;
+    else if (what == "measure_fps") measure_frames_ = a.value("frames", 60), measure_start_ = std::chrono::steady_clock::now(), measured_ = 0;
+    else message_ = "script: unknown action \"" + what + "\"";
+    return false;
+  }
+  bool finished_pending() {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return finished_.has_value();
+  }
+
+  void write_screenshot(const std::string& file) {
+    int w = 0, h = 0;
+    glfwGetFramebufferSize(ctx_.window(), &w, &h);
+    Image img(w, h);
+    std::vector<std::uint8_t> buf(img.rgba.size());
+    glReadBuffer(GL_BACK);
+    glPixelStorei(GL_PACK_ALIGNMENT, 1);
+    glReadPixels(0, 0, w, h, GL_RGBA, GL_UNSIGNED_BYTE, buf.data());
+    const std::size_t row = static_cast<std::size_t>(w) * 4;
+    for (int y = 0; y < h; ++y) std::copy_n(&buf[static_cast<std::size_t>(h - 1 - y) * row], row, &img.rgba[static_cast<std::size_t>(y) * row]);
+    for (std::size_t i = 3; i < img.rgba.size(); i += 4) img.rgba[i] = 255;
+    try {
+      write_png(img, file);
+    } catch (const InputError& e) {
+      message_ = e.what();
+    }
+  }
+
+  int run(const Json& script, const std::string& screenshot_at_end) {
+    script_ = script.is_array() ? script : Json::array();
+    dirty_ = true;
+    auto last = std::chrono::steady_clock::now();
+    double play_acc = 0.0;
+    int frames_after_script = 0;
+    while (!glfwWindowShouldClose(ctx_.window()) && !quit_) {
+      glfwPollEvents();
+      poll_worker();
+      const auto now = std::chrono::steady_clock::now();
+      const double dt = std::chrono::duration<double>(now - last).count();
+      last = now;
+      if (playing_ && steps() > 0) {
+        play_acc += dt * speed_;
+        while (play_acc >= 1.0) {
+          play_acc -= 1.0;
+          set_step(step_ + 1 >= steps() ? 0 : step_ + 1);
+        }
+      }
+      const bool script_done = measure_frames_ > 0 ? false : script_step();
+      if (measure_frames_ > 0) {  // the worst case: the dashboard redrawn every frame, at the next step
+        set_step(steps() ? (step_ + 1) % steps() : 0);
+        if (++measured_ == measure_frames_) {
+          const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - measure_start_).count();
+          std::printf("gui: %d frames, dashboard %dx%d redrawn every frame, window %s: %.1f frames/s\n", measured_, view_w_,
+                      view_h_, ctx_.renderer().c_str(), measured_ / s);
+          std::fflush(stdout);
+          measure_frames_ = 0;
+        }
+      }
+      if (dirty_) refresh_view();
+      ImGui::SetCurrentContext(imgui_);
+      ImGui_ImplOpenGL3_NewFrame();
+      ImGui_ImplGlfw_NewFrame();
+      ImGui::NewFrame();
+      draw_ui();
+      handle_keys();
+      ImGui::Render();
+      int w = 0, h = 0;
+      glfwGetFramebufferSize(ctx_.window(), &w, &h);
+      glBindFramebuffer(GL_FRAMEBUFFER, 0);
+      glViewport(0, 0, w, h);
+      glClearColor(0.93f, 0.94f, 0.96f, 1.0f);
+      glClear(GL_COLOR_BUFFER_BIT);
+      ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
+      if (!screenshot_file_.empty()) {
+        write_screenshot(screenshot_file_);
+        screenshot_file_.clear();
+      }
+      if (script_done && !script_.empty() && ++frames_after_script > 2) {
+        if (!screenshot_at_end.empty()) write_screenshot(screenshot_at_end);
+        break;  // a scripted session ends when its script does
+      }
+      glfwSwapBuffers(ctx_.window());
+      if (script_.empty() && !running_ && !playing_) glfwWaitEventsTimeout(0.05);  // idle: do not spin
+    }
+    if (script_.empty() && !screenshot_at_end.empty()) write_screenshot(screenshot_at_end);
+    return 0;
+  }
+
+private:
+  GlfwContext& ctx_;
+  Scene edit_;
+  std::shared_ptr<Trace> trace_;
+  bool edited_ = false;
+  std::string out_;
+  int view_w_, view_h_;
+  ImGuiContext* imgui_ = nullptr;
+  std::unique_ptr<Renderer> renderer_;
+  unsigned view_tex_ = 0;
+  Image view_;
+  bool dirty_ = true;
+  int step_ = 0, iteration_ = -1, dim_x_ = 0, dim_y_ = 1;
+  std::string layout_ = "dashboard";
+  bool playing_ = false;
+  float speed_ = 4.0f;
+  std::string message_ = "edit the scene, then Run";
+  std::thread worker_;
+  std::atomic<bool> running_{false}, cancel_{false};
+  std::atomic<int> progress_{0};
+  std::mutex mutex_;
+  std::optional<Trace> finished_;
+  std::string run_error_;
+  Json script_ = Json::array();
+  std::size_t script_pos_ = 0;
+  std::string screenshot_file_;
+  bool quit_ = false;
+  int measure_frames_ = 0, measured_ = 0;
+  std::chrono::steady_clock::time_point measure_start_;
+};
+
+}  // namespace
+
+int gui_command(int argc, char** argv, int first) {
+  Args args("egompc gui [SCENE.json | TRACE.json] [flags]",
+            "The views of egompc render in a window, with a scene editor (start, goal - also by a\n"
+            "click on the map -, control bounds, h, delta, solver, zones, seed), runs in the\n"
+            "background with progress and Cancel, a timeline with step and EGO-iteration\n"
+            "scrubbers, and export of the frame, the run, the scene and the trace.\n"
+            "Keys: space play/pause, left/right one step, Home/End, Ctrl+S save the scene,\n"
+            "Ctrl+E export the frame.",
+            {{"--out", "DIR", "folder for exports (default out/gui)"},
+             {"--size", "WxH", "window size (default 1600x900)"},
+             {"--script", "FILE", "play a JSON list of UI actions, then exit (for tests and demos)"},
+             {"--screenshot", "FILE", "write the window's pixels to FILE.png when the session ends"}},
+            0, 1);
+  if (!args.parse(argc, argv, first)) return 0;
+  int w = 1600, h = 900;
+  if (args.has("--size")) std::tie(w, h) = parse_size(args.value("--size"), "--size");
+  Json script = Json::array();
+  if (args.has("--script")) {
+    script = read_json_file(args.value("--script"));
+    if (!script.is_array()) throw InputError(args.value("--script"), "expected a JSON array of actions");
+  }
+  Scene scene = default_scene();
+  std::optional<Trace> trace;
+  if (!args.positional().empty()) {
+    const std::string file = args.positional()[0];
+    const Json j = read_json_file(file);
+    if (j.is_object() && j.contains("format")) trace = load_trace(file);
+    else scene = load_scene(file);
+  }
+  if (const std::string why = display_problem(); !why.empty())
+    throw InputError("gui", why + "; use 'egompc render' to draw frames without a window");
+  std::unique_ptr<GlfwContext> ctx;
+  try {
+    ctx = std::make_unique<GlfwContext>(w, h, "egompc");
+  } catch (const RenderError& e) {
+    throw InputError("gui", std::string(e.what()) + "; use 'egompc render' to draw frames without a window");
+  }
+  // The views are drawn at the window's size less the side panel and the timeline.
+  const int vw = std::max(640, (w - 340) / 2 * 2), vh = std::max(360, (h - 100) / 2 * 2);
+  GuiApp app(*ctx, scene, std::move(trace), args.value("--out", "out/gui"), vw, vh);
+  return app.run(script, args.value("--screenshot", ""));
+}
+
+}  // namespace egompc::app

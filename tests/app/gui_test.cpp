@@ -1,0 +1,92 @@
+// The interactive window for real: under Xvfb, a script of UI actions (load, run, scrub,
+// change the slice dimensions, move the goal by a click on the map, re-run, export), then the
+// exported files and the window's screenshot are checked.
+#include <gtest/gtest.h>
+#include <stb_image.h>
+#include <sys/wait.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <string>
+
+namespace fs = std::filesystem;
+
+namespace {
+int run_shell(const std::string& cmd, std::string* out = nullptr) {
+  FILE* p = popen((cmd + " 2>&1").c_str(), "r");
+  std::string s;
+  char buf[4096];
+  while (std::size_t n = std::fread(buf, 1, sizeof buf, p)) s.append(buf, n);
+  const int status = pclose(p);
+  if (out) *out = s;
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+}  // namespace
+
+TEST(Gui, WithoutADisplayItSaysSoInOneLineAndPointsToRender) {
+  std::string out;
+  const int code = run_shell("env -u DISPLAY -u WAYLAND_DISPLAY " + std::string(EGOMPC_BINARY) + " gui " +
+                             EGOMPC_SOURCE_DIR + "/scenes/fig8.json", &out);
+  EXPECT_EQ(code, 2);
+  EXPECT_NE(out.find("no display"), std::string::npos) << out;
+  EXPECT_NE(out.find("egompc render"), std::string::npos) << out;
+  EXPECT_EQ(std::count(out.begin(), out.end(), '\n'), 1) << out;
+}
+
+TEST(Gui, AScriptedSessionUnderXvfbRunsScrubsMovesTheGoalAndExports) {
+  if (run_shell("command -v xvfb-run") != 0) GTEST_SKIP() << "xvfb-run is not installed (Debian's xvfb)";
+  const fs::path dir = fs::temp_directory_path() / "egompc_gui_test";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const std::string d = dir.string();
+  std::ofstream(dir / "script.json") << R"([
+    {"action": "run"}, {"action": "wait"},
+    {"action": "step", "value": 5}, {"action": "iteration", "value": 2},
+    {"action": "set", "field": "dims", "value": [1, 2]},
+    {"action": "key", "key": "right"},
+    {"action": "click_map", "x": 20, "y": 21},
+    {"action": "set", "field": "delta", "value": -1},
+    {"action": "run"}, {"action": "wait"},
+    {"action": "export_png", "file": ")" + d + R"(/frame.png"},
+    {"action": "save_scene", "file": ")" + d + R"(/scene.json"},
+    {"action": "save_trace", "file": ")" + d + R"(/trace.json"},
+    {"action": "key", "key": "ctrl+e"}
+  ])";
+  std::string out;
+  const int code = run_shell("timeout 300 xvfb-run -a -s '-screen 0 1600x900x24' " + std::string(EGOMPC_BINARY) + " gui " +
+                             EGOMPC_SOURCE_DIR + "/scenes/fig8.json --size 1600x900 --out " + d + "/out --script " + d +
+                             "/script.json --screenshot " + d + "/window.png", &out);
+  ASSERT_EQ(code, 0) << out;
+  // The scene as edited: goal moved by the click, the invalid delta refused (the last good value kept).
+  const auto scene = nlohmann::json::parse(std::ifstream(dir / "scene.json"));
+  EXPECT_EQ(scene["goal"], nlohmann::json({20.0, 21.0}));
+  EXPECT_EQ(scene["horizon"]["delta"], 0.5);
+  // The trace of the re-run, toward the new goal.
+  const auto trace = nlohmann::json::parse(std::ifstream(dir / "trace.json"));
+  EXPECT_EQ(trace["scene"]["goal"], nlohmann::json({20.0, 21.0}));
+  EXPECT_EQ(trace["summary"]["status"], "goal_reached");
+  EXPECT_TRUE(fs::exists(dir / "out" / "frame.png")) << "Ctrl+E exports into --out";
+  // The exported frame is the view; the screenshot is the whole window, showing the panels.
+  int w = 0, h = 0, n = 0;
+  unsigned char* frame = stbi_load((dir / "frame.png").c_str(), &w, &h, &n, 4);
+  ASSERT_NE(frame, nullptr);
+  EXPECT_GE(w, 640);
+  stbi_image_free(frame);
+  unsigned char* shot = stbi_load((dir / "window.png").c_str(), &w, &h, &n, 4);
+  ASSERT_NE(shot, nullptr);
+  EXPECT_EQ(w, 1600);
+  EXPECT_EQ(h, 900);
+  auto px = [&](int x, int y) { return shot + (static_cast<std::size_t>(y) * w + x) * 4; };
+  // The view's header bar (242, 244, 248) right of the side panel, near the top.
+  const unsigned char* header = px(900, 18);
+  EXPECT_NEAR(header[0], 242, 4);
+  EXPECT_NEAR(header[2], 248, 4);
+  // The heatmaps: many distinct colours in the view's upper right quadrant.
+  std::set<unsigned> colours;
+  for (int y = 100; y < 400; y += 3)
+    for (int x = 1000; x < 1550; x += 3) colours.insert(px(x, y)[0] << 16 | px(x, y)[1] << 8 | px(x, y)[2]);
+  EXPECT_GT(colours.size(), 200u);
+  stbi_image_free(shot);
+}
