@@ -54,7 +54,8 @@ public:
     ImGui::SetCurrentContext(imgui_);
     ImGui::GetIO().IniFilename = nullptr;
     ImGui::StyleColorsLight();
-    if (fs::exists(default_font_path())) ImGui::GetIO().Fonts->AddFontFromFileTTF(default_font_path(), 16.0f);
+    if (fs::exists(default_font_path()))
+      ImGui::GetIO().Fonts->AddFontFromFileTTF(default_font_path(), 16.0f, nullptr, glyph_ranges());
     ImGui_ImplGlfw_InitForOpenGL(ctx_.window(), true);
     ImGui_ImplOpenGL3_Init("#version 330 core");
     renderer_ = std::make_unique<Renderer>(ctx_);  // its own ImGui context, on the same GL context
@@ -382,18 +383,29 @@ public:
       for (std::size_t i = 0; i < edit_.zones.size(); ++i) {
         Zone& z = edit_.zones[i];
         ImGui::PushID(static_cast<int>(i));
+        if (ImGui::SmallButton("delete")) {
+          edit_.zones.erase(edit_.zones.begin() + static_cast<std::ptrdiff_t>(i));
+          scene_changed();
+          ImGui::PopID();
+          break;
+        }
+        ImGui::SameLine();
         bool changed = false;
         if (z.shape == Zone::Shape::Box) {
-          double b[4] = {z.lo.x(), z.lo.y(), z.hi.x(), z.hi.y()};
-          if (ImGui::InputScalarN("box min,max", ImGuiDataType_Double, b, 4, nullptr, nullptr, "%.2f")) {
+          double lo[2] = {z.lo.x(), z.lo.y()}, hi[2] = {z.hi.x(), z.hi.y()};
+          ImGui::TextUnformatted("box");
+          const bool a = ImGui::InputScalarN("min x,y", ImGuiDataType_Double, lo, 2, nullptr, nullptr, "%.2f");
+          const bool b = ImGui::InputScalarN("max x,y", ImGuiDataType_Double, hi, 2, nullptr, nullptr, "%.2f");
+          if (a || b) {
             Zone nz = z;
-            nz.lo = {b[0], b[1]};
-            nz.hi = {b[2], b[3]};
+            nz.lo = {lo[0], lo[1]};
+            nz.hi = {hi[0], hi[1]};
             changed = try_zone(i, nz);
           }
         } else if (z.shape == Zone::Shape::Disk) {
           double c[3] = {z.center.x(), z.center.y(), z.radius};
-          if (ImGui::InputScalarN("disk x,y,r", ImGuiDataType_Double, c, 3, nullptr, nullptr, "%.2f")) {
+          ImGui::TextUnformatted("disk");
+          if (ImGui::InputScalarN("x, y, r", ImGuiDataType_Double, c, 3, nullptr, nullptr, "%.2f")) {
             Zone nz = z;
             nz.center = {c[0], c[1]};
             nz.radius = c[2];
@@ -401,13 +413,6 @@ public:
           }
         } else {
           ImGui::Text("polygon, %zu vertices", z.vertices.size());
-        }
-        ImGui::SameLine();
-        if (ImGui::SmallButton("delete")) {
-          edit_.zones.erase(edit_.zones.begin() + static_cast<std::ptrdiff_t>(i));
-          scene_changed();
-          ImGui::PopID();
-          break;
         }
         (void)changed;
         ImGui::PopID();

@@ -9,6 +9,12 @@ namespace egompc::render {
 
 const char* default_font_path() { return "/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf"; }
 
+const ImWchar* glyph_ranges() {
+  static const ImWchar ranges[] = {0x0020, 0x00FF, 0x0370, 0x03FF, 0x2070, 0x209F, 0x2190, 0x21FF,
+                                   0x2212, 0x2212, 0x2264, 0x2265, 0};
+  return ranges;
+}
+
 Renderer::Renderer(GlContext& context, float font_scale) : context_(context) {
   context_.make_current();
   ImGuiContext* previous = ImGui::GetCurrentContext();
@@ -25,10 +31,7 @@ Renderer::Renderer(GlContext& context, float font_scale) : context_(context) {
       ImFontConfig cfg;
       cfg.OversampleH = 2;
       cfg.OversampleV = 2;
-      // Latin-1, Greek (omega, sigma, theta), sub/superscripts, minus, <=, >=, arrows.
-      static const ImWchar ranges[] = {0x0020, 0x00FF, 0x0370, 0x03FF, 0x2070, 0x209F, 0x2190, 0x21FF,
-                                       0x2212, 0x2212, 0x2264, 0x2265, 0};
-      fonts_[i] = io.Fonts->AddFontFromFileTTF(default_font_path(), sizes[i], &cfg, ranges);
+      fonts_[i] = io.Fonts->AddFontFromFileTTF(default_font_path(), sizes[i], &cfg, glyph_ranges());
     } else {
       ImFontConfig cfg;
       cfg.SizePixels = sizes[i];

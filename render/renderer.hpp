@@ -46,5 +46,7 @@ private:
 
 // The font we ship with (Debian's fonts-dejavu-core); ImGui's built-in font if it is missing.
 const char* default_font_path();
+// The glyphs our labels use: Latin-1, Greek (omega, sigma, theta), sub/superscripts, arrows, minus.
+const ImWchar* glyph_ranges();
 
 }  // namespace egompc::render
