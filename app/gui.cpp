@@ -249,6 +249,10 @@ public:
         layout_ = v.get<std::string>();
         dirty_ = true;
         return;
+      } else if (field == "colormap") {
+        colormap_ = v.get<std::string>();
+        dirty_ = true;
+        return;
       } else {
         message_ = "unknown field \"" + field + "\"";
         return;
@@ -268,6 +272,7 @@ public:
     f.iteration = iteration;
     f.dim_x = dim_x_;
     f.dim_y = dim_y_;
+    f.colormap = colormap_;
     return f;
   }
 
@@ -306,11 +311,14 @@ public:
     const float scale = std::min(avail.x / view_w_, avail.y / view_h_);
     const ImVec2 size{view_w_ * scale, view_h_ * scale};
     const ImVec2 origin = ImGui::GetCursorScreenPos();
+    view_origin_ = origin;
+    view_scale_ = scale;
     ImGui::Image(reinterpret_cast<ImTextureID>(static_cast<std::intptr_t>(view_tex_)), size);
-    if (ImGui::IsItemClicked(ImGuiMouseButton_Left)) {
-      const ImVec2 m = ImGui::GetMousePos();
-      map_click_at_frame_pixel((m.x - origin.x) / scale, (m.y - origin.y) / scale);
-    }
+    const ImVec2 m = ImGui::GetMousePos();
+    const float fx = (m.x - origin.x) / scale, fy = (m.y - origin.y) / scale;
+    if (ImGui::IsItemClicked(ImGuiMouseButton_Left)) press_map(fx, fy);
+    if (drag_.kind != Drag::None && ImGui::IsMouseDown(ImGuiMouseButton_Left)) drag_map(fx, fy);
+    if (drag_.kind != Drag::None && ImGui::IsMouseReleased(ImGuiMouseButton_Left)) release_map(fx, fy);
     ImGui::End();
 
     ImGui::SetNextWindowPos({vp->Pos.x + side, vp->Pos.y + vp->Size.y - bottom});
@@ -320,7 +328,8 @@ public:
     ImGui::End();
   }
 
-  void map_click_at_frame_pixel(float fx, float fy) {
+  // Frame pixel -> world point on the map panel (none outside it); px_per_m: its scale.
+  std::optional<Eigen::Vector2d> frame_to_world(float fx, float fy, double* px_per_m = nullptr) {
     const Layout L = layout_by_name_or_file(layout_);
     const Trace shown = trace_ && !edited_ ? *trace_ : preview_of(edit_);
     for (const Panel& p : L.panels) {
@@ -332,11 +341,87 @@ public:
       plot.set_range(x0, x1, y0, y1, true);
       const Rect& a = plot.area();
       if (fx < a.x || fx > a.right() || fy < a.y || fy > a.bottom()) continue;
-      // Invert Plot::px through two reference points.
-      const ImVec2 o = plot.px(0, 0), u = plot.px(1, 1);
-      click_map((fx - o.x) / (u.x - o.x), (fy - o.y) / (u.y - o.y));
+      const ImVec2 o = plot.px(0, 0), u = plot.px(1, 1);  // invert Plot::px through two points
+      if (px_per_m) *px_per_m = u.x - o.x;
+      return Eigen::Vector2d((fx - o.x) / (u.x - o.x), (fy - o.y) / (u.y - o.y));
+    }
+    return std::nullopt;
+  }
+
+  // Press on the map: on a box corner or a disk's rim, resize; inside a zone, move it; elsewhere,
+  // the release moves the goal.
+  void press_map(float fx, float fy) {
+    double scale = 1.0;
+    const auto w = frame_to_world(fx, fy, &scale);
+    if (!w) return;
+    const double grab = 8.0 / scale;  // 8 pixels, in metres
+    drag_ = Drag{};
+    drag_.from = *w;
+    for (int i = static_cast<int>(edit_.zones.size()) - 1; i >= 0 && drag_.kind == Drag::None; --i) {
+      const Zone& z = edit_.zones[static_cast<std::size_t>(i)];
+      if (z.shape == Zone::Shape::Box) {
+        const Eigen::Vector2d c[4] = {z.lo, {z.hi.x(), z.lo.y()}, z.hi, {z.lo.x(), z.hi.y()}};
+        for (int k = 0; k < 4; ++k)
+          if ((c[k] - *w).norm() < grab) drag_.kind = Drag::Corner, drag_.corner = k;
+      } else if (z.shape == Zone::Shape::Disk && std::abs((z.center - *w).norm() - z.radius) < grab) {
+        drag_.kind = Drag::Radius;
+      }
+      if (drag_.kind == Drag::None && z.contains(*w)) drag_.kind = Drag::Move;
+      if (drag_.kind != Drag::None) drag_.zone = i, drag_.original = z;
+    }
+    if (drag_.kind == Drag::None) drag_.kind = Drag::Goal;
+  }
+  void drag_map(float fx, float fy) {
+    const auto w = frame_to_world(fx, fy);
+    if (!w || drag_.kind == Drag::Goal) return;
+    Zone z = drag_.original;
+    const Eigen::Vector2d d = *w - drag_.from;
+    if (drag_.kind == Drag::Move) {
+      z.lo += d, z.hi += d, z.center += d;
+      for (auto& v : z.vertices) v += d;
+    } else if (drag_.kind == Drag::Radius) {
+      z.radius = std::max(0.1, (*w - z.center).norm());
+    } else {  // the dragged corner follows the mouse, the opposite one stays
+      const Eigen::Vector2d opposite = drag_.corner == 0 ? z.hi : drag_.corner == 1 ? Eigen::Vector2d(z.lo.x(), z.hi.y())
+                                       : drag_.corner == 2 ? z.lo : Eigen::Vector2d(z.hi.x(), z.lo.y());
+      z.lo = opposite.cwiseMin(*w);
+      z.hi = opposite.cwiseMax(*w);
+    }
+    try_zone(static_cast<std::size_t>(drag_.zone), z);  // an invalid shape (over the start, say) is refused
+  }
+  void release_map(float fx, float fy) {
+    const auto w = frame_to_world(fx, fy);
+    if (drag_.kind == Drag::Goal && w) click_map(w->x(), w->y());
+    drag_ = Drag{};
+  }
+  // Script: the window pixel where the map shows world point (x, y), printed for external drivers.
+  void locate(double x, double y) {
+    const Layout L = layout_by_name_or_file(layout_);
+    const Trace shown = trace_ && !edited_ ? *trace_ : preview_of(edit_);
+    for (const Panel& p : L.panels) {
+      if (p.view != "map") continue;
+      double x0, x1, y0, y1;
+      map_range(shown, x0, x1, y0, y1);
+      ImDrawList dl(nullptr);
+      Plot plot(*renderer_, dl, panel_rect(p, view_w_, view_h_));
+      plot.set_range(x0, x1, y0, y1, true);
+      const ImVec2 q = plot.px(x, y);
+      std::printf("locate %g %g: window pixel %d %d\n", x, y, static_cast<int>(std::lround(view_origin_.x + q.x * view_scale_)),
+                  static_cast<int>(std::lround(view_origin_.y + q.y * view_scale_)));
+      std::fflush(stdout);
       return;
     }
+  }
+
+  // Script: move zone i so that its centre is at `to` (the same path as a mouse drag).
+  void drag_zone(int i, const Eigen::Vector2d& to) {
+    if (i < 0 || i >= static_cast<int>(edit_.zones.size())) return void(message_ = "no zone " + std::to_string(i));
+    Zone z = edit_.zones[static_cast<std::size_t>(i)];
+    const Eigen::Vector2d c = z.shape == Zone::Shape::Box ? Eigen::Vector2d(0.5 * (z.lo + z.hi)) : z.center;
+    const Eigen::Vector2d d = to - c;
+    z.lo += d, z.hi += d, z.center += d;
+    for (auto& v : z.vertices) v += d;
+    try_zone(static_cast<std::size_t>(i), z);
   }
 
   void scene_editor() {
@@ -449,6 +534,9 @@ public:
       const char* layouts[] = {"dashboard", "surrogate", "map"};
       int li = static_cast<int>(std::find(std::begin(layouts), std::end(layouts), layout_) - std::begin(layouts));
       if (ImGui::Combo("layout", &li, layouts, 3)) layout_ = layouts[li], dirty_ = true;
+      const char* cmaps[] = {"default", "viridis", "magma", "diverging"};
+      int ci = colormap_.empty() ? 0 : static_cast<int>(std::find(std::begin(cmaps), std::end(cmaps), colormap_) - std::begin(cmaps));
+      if (ImGui::Combo("colormap", &ci, cmaps, 4)) colormap_ = ci == 0 ? "" : cmaps[ci], dirty_ = true;
     }
     if (ImGui::CollapsingHeader("Export", ImGuiTreeNodeFlags_DefaultOpen)) {
       ImGui::TextDisabled("into %s/", out_.c_str());
@@ -525,6 +613,14 @@ public:
     if (script_pos_ >= script_.size()) return true;
     const Json& a = script_[script_pos_];
     const std::string what = a.value("action", "");
+    if (what == "sleep") {  // keep the window live (for an external driver such as xdotool)
+      if (sleep_until_ == std::chrono::steady_clock::time_point{})
+        sleep_until_ = std::chrono::steady_clock::now() + std::chrono::milliseconds(static_cast<int>(1000 * a.value("seconds", 1.0)));
+      if (std::chrono::steady_clock::now() < sleep_until_) return false;
+      sleep_until_ = {};
+      ++script_pos_;
+      return false;
+    }
     if (what == "wait") {
       if (running_ || finished_pending()) return false;
       ++script_pos_;
@@ -538,6 +634,8 @@ public:
     else if (what == "step") set_step(a.at("value").get<int>());
     else if (what == "iteration") set_iteration(a.at("value").get<int>());
     else if (what == "click_map") click_map(a.at("x").get<double>(), a.at("y").get<double>());
+    else if (what == "locate") locate(a.at("x").get<double>(), a.at("y").get<double>());
+    else if (what == "drag_zone") drag_zone(a.at("zone").get<int>(), {a.at("to")[0].get<double>(), a.at("to")[1].get<double>()});
     else if (what == "export_png") export_frame(a.at("file").get<std::string>());
     else if (what == "export_video") export_video(a.at("file").get<std::string>());
     else if (what == "save_scene") save_scene(a.at("file").get<std::string>());
@@ -645,6 +743,13 @@ private:
   bool dirty_ = true;
   int step_ = 0, iteration_ = -1, dim_x_ = 0, dim_y_ = 1;
   std::string layout_ = "dashboard";
+  std::string colormap_;
+  struct Drag {
+    enum Kind { None, Goal, Move, Corner, Radius } kind = None;
+    int zone = -1, corner = 0;
+    Eigen::Vector2d from{0, 0};
+    Zone original;
+  } drag_;
   bool playing_ = false;
   float speed_ = 4.0f;
   std::string message_ = "edit the scene, then Run";
@@ -659,6 +764,9 @@ private:
   std::string screenshot_file_;
   bool quit_ = false;
   int measure_frames_ = 0, measured_ = 0;
+  ImVec2 view_origin_{0, 0};
+  float view_scale_ = 1.0f;
+  std::chrono::steady_clock::time_point sleep_until_{};
   std::chrono::steady_clock::time_point measure_start_;
 };
 

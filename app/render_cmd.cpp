@@ -41,6 +41,7 @@ std::vector<FrameSpec> plan_frames(const Trace& t, const RenderOptions& o) {
     f.dim_x = o.dim_x;
     f.dim_y = o.dim_y;
     f.resolution = o.resolution;
+    f.colormap = o.colormap;
     frames.push_back(f);
   };
   if (o.step >= n) throw UsageError("--step", "must be in [0, " + std::to_string(n - 1) + "], got " + std::to_string(o.step));
@@ -113,6 +114,7 @@ std::vector<FlagSpec> render_flags() {
           {"--size", "WxH", "frame size in pixels (default 1280x720)"},
           {"--dims", "I,J", "the two coordinates of u_h of the slices (default 0,1)"},
           {"--resolution", "N", "slice grid cells per axis (default 128)"},
+          {"--colormap", "NAME", "viridis, magma or diverging for every slice (default: viridis, magma for EI)"},
           {"--out", "DIR", "folder for PNG frames and grids (default out/render)"},
           {"--video", "FILE", "write FILE.mp4 (H.264) or FILE.gif through ffmpeg instead of PNG frames"},
           {"--fps", "N", "video frame rate (default 4)"},
@@ -140,6 +142,9 @@ RenderOptions render_options_from(const Args& a) {
     }
   }
   o.resolution = static_cast<int>(a.integer("--resolution", 128, 2, 2048));
+  o.colormap = a.value("--colormap", "");
+  if (!o.colormap.empty() && o.colormap != "viridis" && o.colormap != "magma" && o.colormap != "diverging")
+    throw UsageError("--colormap", "expected viridis, magma or diverging, got \"" + o.colormap + "\"");
   o.out = a.value("--out", "out/render");
   o.video = a.value("--video", "");
   o.fps = static_cast<int>(a.integer("--fps", 4, 1, 240));

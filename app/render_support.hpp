@@ -19,6 +19,7 @@ struct RenderOptions {
   int width = 1280, height = 720;
   int dim_x = 0, dim_y = 1;
   int resolution = 128;
+  std::string colormap;
   std::string out = "out/render";
   std::string video;
   int fps = 4;

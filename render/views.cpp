@@ -177,11 +177,12 @@ void draw_controls(Renderer& r, ImDrawList& dl, Rect rect, const Trace& t, int s
   p.legend(legend);
 }
 
-void draw_slice(Renderer& r, ImDrawList& dl, Rect rect, const Trace& t, const SliceGrids& g, SliceLayer layer) {
+void draw_slice(Renderer& r, ImDrawList& dl, Rect rect, const Trace& t, const SliceGrids& g, SliceLayer layer,
+                const std::string& colormap) {
   const char* titles[] = {"Kriging mean", "Kriging std. deviation", "True cost y(u\u2095)", "Expected improvement"};
   const std::string title = titles[static_cast<int>(layer)];
   const Eigen::MatrixXd& v = layer == SliceLayer::Mean ? g.mean : layer == SliceLayer::Sd ? g.sd : layer == SliceLayer::Truth ? g.truth : g.ei;
-  const Colormap& cmap = layer == SliceLayer::Ei ? magma() : viridis();
+  const Colormap& cmap = !colormap.empty() ? colormap_by_name(colormap) : layer == SliceLayer::Ei ? magma() : viridis();
   const std::string xl = decision_label(t.scene, g.dim_x);
 
   if (g.dim_y < 0) {  // m*h = 1: each layer as a curve over u
@@ -497,7 +498,7 @@ Image render_frame(Renderer& r, const Layout& L, const Trace& t, const FrameSpec
       if (p.view == "map") draw_map(r, dl, rect, t, step);
       else if (p.view == "controls") draw_controls(r, dl, rect, t, step);
       else if (p.view == "convergence") draw_convergence(r, dl, rect, t, step, grids.iteration);
-      else if (p.view == "slice" && slices) draw_slice(r, dl, rect, t, grids, p.layer);
+      else if (p.view == "slice" && slices) draw_slice(r, dl, rect, t, grids, p.layer, f.colormap);
     }
   });
 }

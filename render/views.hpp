@@ -20,12 +20,14 @@ struct FrameSpec {
   int iteration = -1;   // EGO iteration within the step (-1: the last)
   int dim_x = 0, dim_y = 1;
   int resolution = 128;
+  std::string colormap;  // "" = viridis for mean, std and truth, magma for EI; or "viridis", "magma", "diverging"
 };
 
 void draw_map(Renderer&, ImDrawList&, Rect, const engine::Trace&, int step);
 void draw_controls(Renderer&, ImDrawList&, Rect, const engine::Trace&, int step,
                    const std::string& title = "Applied controls");
-void draw_slice(Renderer&, ImDrawList&, Rect, const engine::Trace&, const SliceGrids&, SliceLayer);
+void draw_slice(Renderer&, ImDrawList&, Rect, const engine::Trace&, const SliceGrids&, SliceLayer,
+                const std::string& colormap = "");
 void draw_convergence(Renderer&, ImDrawList&, Rect, const engine::Trace&, int step, int iteration);
 
 // Several runs on one map (Fig. 2, 4, 6, 7): each trace's flown path with its label, every

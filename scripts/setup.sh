@@ -19,7 +19,7 @@ packages=(g++ cmake ninja-build pkg-config
           libimgui-dev libstb-dev libgl-dev libosmesa6-dev libegl-dev libgl1-mesa-dri libglfw3-dev fonts-dejavu-core ffmpeg)
 
 # The tests also open the interactive window under a virtual X server.
-[ "$mode" = test ] && packages+=(xvfb xauth)
+[ "$mode" = test ] && packages+=(xvfb xauth xdotool)
 
 missing=()
 for p in "${packages[@]}"; do

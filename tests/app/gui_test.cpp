@@ -90,3 +90,36 @@ TEST(Gui, AScriptedSessionUnderXvfbRunsScrubsMovesTheGoalAndExports) {
   EXPECT_GT(colours.size(), 200u);
   stbi_image_free(shot);
 }
+
+TEST(Gui, TheRealMouseResizesAZoneByItsCornerAndMovesTheGoalByAClick) {
+  if (run_shell("command -v xvfb-run") != 0 || run_shell("command -v xdotool") != 0)
+    GTEST_SKIP() << "xvfb-run or xdotool is not installed (Debian's xvfb, xdotool)";
+  const fs::path dir = fs::temp_directory_path() / "egompc_gui_mouse_test";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const std::string d = dir.string();
+  std::ofstream(dir / "script.json") << R"([{"action": "sleep", "seconds": 0.5},
+    {"action": "locate", "x": 10, "y": 16}, {"action": "locate", "x": 18, "y": 8},
+    {"action": "sleep", "seconds": 8}, {"action": "save_scene", "file": ")" + d + R"(/scene.json"}])";
+  // Inside the virtual display: the window in the background, xdotool driving it from the
+  // pixels it prints for the box corner (10, 16) and an empty spot (18, 8).
+  std::ofstream(dir / "drive.sh") << "#!/bin/bash\n"
+      << EGOMPC_BINARY << " gui " << EGOMPC_SOURCE_DIR << "/scenes/fig8.json --script " << d << "/script.json --out " << d
+      << "/out > " << d << "/stdout.txt &\npid=$!\n"
+      << "for i in $(seq 100); do [ $(grep -c locate " << d << "/stdout.txt 2>/dev/null) -ge 2 ] && break; sleep 0.1; done\n"
+      << "read cx cy < <(grep 'locate 10 16' " << d << "/stdout.txt | awk '{print $6, $7}')\n"
+      << "read mx my < <(grep 'locate 18 8' " << d << "/stdout.txt | awk '{print $6, $7}')\n"
+      << "xdotool mousemove $cx $cy; sleep 0.3; xdotool mousedown 1; sleep 0.2\n"
+      << "for s in 1 2 3 4 5 6 7 8; do xdotool mousemove $((cx + 5*s)) $((cy - 4*s)); sleep 0.05; done\n"
+      << "sleep 0.2; xdotool mouseup 1; sleep 0.3; xdotool mousemove $mx $my; sleep 0.2; xdotool click 1\n"
+      << "wait $pid\n";
+  std::string out;
+  ASSERT_EQ(run_shell("timeout 120 xvfb-run -a -s '-screen 0 1600x900x24' bash " + d + "/drive.sh", &out), 0) << out;
+  const auto scene = nlohmann::json::parse(std::ifstream(dir / "scene.json"));
+  const auto& zone = scene["zones"][0];
+  EXPECT_EQ(zone["min"], nlohmann::json({7.0, 12.0})) << "the opposite corner stays";
+  EXPECT_GT(zone["max"][0].get<double>(), 11.5) << zone.dump();   // dragged 40 px right ...
+  EXPECT_GT(zone["max"][1].get<double>(), 17.0) << zone.dump();   // ... and 32 px up
+  EXPECT_NEAR(scene["goal"][0].get<double>(), 18.0, 0.3);
+  EXPECT_NEAR(scene["goal"][1].get<double>(), 8.0, 0.3);
+}
