@@ -277,7 +277,7 @@ public:
   }
 
   void refresh_view() {
-    const Trace shown = trace_ && !edited_ ? *trace_ : preview_of(edit_);
+    const Trace shown = shown_trace();
     try {
       const int d = shown.scene.decision_dim();
       if (d > 1 && (dim_x_ >= d || dim_y_ >= d || dim_x_ == dim_y_)) dim_x_ = 0, dim_y_ = 1;
@@ -330,23 +330,12 @@ public:
 
   // Frame pixel -> world point on the map panel (none outside it); px_per_m: its scale.
   std::optional<Eigen::Vector2d> frame_to_world(float fx, float fy, double* px_per_m = nullptr) {
-    const Layout L = layout_by_name_or_file(layout_);
-    const Trace shown = trace_ && !edited_ ? *trace_ : preview_of(edit_);
-    for (const Panel& p : L.panels) {
-      if (p.view != "map") continue;
-      double x0, x1, y0, y1;
-      map_range(shown, x0, x1, y0, y1);
-      ImDrawList dl(nullptr);
-      Plot plot(*renderer_, dl, panel_rect(p, view_w_, view_h_));
-      plot.set_range(x0, x1, y0, y1, true);
-      const Rect& a = plot.area();
-      if (fx < a.x || fx > a.right() || fy < a.y || fy > a.bottom()) continue;
-      const ImVec2 o = plot.px(0, 0), u = plot.px(1, 1);  // invert Plot::px through two points
-      if (px_per_m) *px_per_m = u.x - o.x;
-      return Eigen::Vector2d((fx - o.x) / (u.x - o.x), (fy - o.y) / (u.y - o.y));
-    }
-    return std::nullopt;
+    const auto m = map_transform(*renderer_, layout_by_name_or_file(layout_), shown_trace(), view_w_, view_h_);
+    if (!m || !m->contains(fx, fy)) return std::nullopt;
+    if (px_per_m) *px_per_m = m->pixels_per_metre;
+    return m->to_world(fx, fy);
   }
+  Trace shown_trace() const { return trace_ && !edited_ ? *trace_ : preview_of(edit_); }
 
   // Press on the map: on a box corner or a disk's rim, resize; inside a zone, move it; elsewhere,
   // the release moves the goal.
@@ -396,21 +385,12 @@ public:
   }
   // Script: the window pixel where the map shows world point (x, y), printed for external drivers.
   void locate(double x, double y) {
-    const Layout L = layout_by_name_or_file(layout_);
-    const Trace shown = trace_ && !edited_ ? *trace_ : preview_of(edit_);
-    for (const Panel& p : L.panels) {
-      if (p.view != "map") continue;
-      double x0, x1, y0, y1;
-      map_range(shown, x0, x1, y0, y1);
-      ImDrawList dl(nullptr);
-      Plot plot(*renderer_, dl, panel_rect(p, view_w_, view_h_));
-      plot.set_range(x0, x1, y0, y1, true);
-      const ImVec2 q = plot.px(x, y);
-      std::printf("locate %g %g: window pixel %d %d\n", x, y, static_cast<int>(std::lround(view_origin_.x + q.x * view_scale_)),
-                  static_cast<int>(std::lround(view_origin_.y + q.y * view_scale_)));
-      std::fflush(stdout);
-      return;
-    }
+    const auto m = map_transform(*renderer_, layout_by_name_or_file(layout_), shown_trace(), view_w_, view_h_);
+    if (!m) return void(message_ = "the layout has no map");
+    const ImVec2 q = m->to_pixel(x, y);
+    std::printf("locate %g %g: window pixel %d %d\n", x, y, static_cast<int>(std::lround(view_origin_.x + q.x * view_scale_)),
+                static_cast<int>(std::lround(view_origin_.y + q.y * view_scale_)));
+    std::fflush(stdout);
   }
 
   // Script: move zone i so that its centre is at `to` (the same path as a mouse drag).

@@ -52,6 +52,10 @@ public:
   void set_range(double x0, double x1, double y0, double y1, bool equal_aspect = false);
   ImVec2 px(double x, double y) const;
   double px_per_unit_x() const { return area_.w / (x1_ - x0_); }
+  // Inverse of px.
+  Eigen::Vector2d data(float px_x, float px_y) const {
+    return {x0_ + (px_x - area_.x) / area_.w * (x1_ - x0_), y1_ - (px_y - area_.y) / area_.h * (y1_ - y0_)};
+  }
   const Rect& area() const { return area_; }
 
   void axes(const std::string& xlabel, const std::string& ylabel, bool grid = true);

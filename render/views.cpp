@@ -87,6 +87,24 @@ Rect panel_rect(const Panel& p, int width, int height) {
   return {p.x * width, kHeaderHeight + p.y * (height - kHeaderHeight), p.w * width, p.h * (height - kHeaderHeight)};
 }
 
+std::optional<MapTransform> map_transform(Renderer& r, const Layout& L, const Trace& t, int width, int height) {
+  for (const Panel& p : L.panels) {
+    if (p.view != "map") continue;
+    double x0, x1, y0, y1;
+    map_range(t, x0, x1, y0, y1);
+    static ImDrawList unused(nullptr);  // never drawn into: the Plot only maps coordinates here
+    auto plot = std::make_shared<Plot>(r, unused, panel_rect(p, width, height));
+    plot->set_range(x0, x1, y0, y1, true);  // as draw_map does
+    MapTransform m;
+    m.area = plot->area();
+    m.pixels_per_metre = plot->px_per_unit_x();
+    m.to_pixel = [plot](double x, double y) { return plot->px(x, y); };
+    m.to_world = [plot](float x, float y) { return plot->data(x, y); };
+    return m;
+  }
+  return std::nullopt;
+}
+
 void draw_map(Renderer& r, ImDrawList& dl, Rect rect, const Trace& t, int step) {
   Plot p(r, dl, rect);
   p.set_title("Trajectory and zones");

@@ -3,6 +3,8 @@
 // code draws `egompc render` frames and the interactive window.
 #pragma once
 
+#include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -65,6 +67,18 @@ constexpr float kHeaderHeight = 34.0f;  // the frame's title line, pixels
 Rect panel_rect(const Panel&, int width, int height);
 // The data range the map view shows for a trace (equal aspect is applied by Plot::set_range).
 void map_range(const engine::Trace&, double& x0, double& x1, double& y0, double& y1);
+
+// How the map panel of a layout shows world points in a frame, and back: what a click on the
+// map means (the window) and where a world point lands (tests).
+struct MapTransform {
+  Rect area;                   // the plot area, frame pixels
+  double pixels_per_metre = 1.0;
+  std::function<ImVec2(double, double)> to_pixel;
+  std::function<Eigen::Vector2d(float, float)> to_world;
+  bool contains(float x, float y) const { return x >= area.x && x <= area.right() && y >= area.y && y <= area.bottom(); }
+};
+// Empty when the layout has no map panel.
+std::optional<MapTransform> map_transform(Renderer&, const Layout&, const engine::Trace&, int width, int height);
 
 // One frame: a header line, then the layout's panels. Slices are computed here (once per frame).
 Image render_frame(Renderer&, const Layout&, const engine::Trace&, const FrameSpec&, int width, int height,

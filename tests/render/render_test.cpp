@@ -28,16 +28,9 @@ GlContext& context() {
   return *c;
 }
 
-// The pixel where the map view puts a world point, from the view's own range and panel.
+// The pixel where the map view puts a world point, from the view's own transform.
 ImVec2 map_pixel(Renderer& r, const Trace& t, int w, int h, double x, double y) {
-  const Layout L = layout_by_name_or_file("map");
-  const Rect rect = panel_rect(L.panels[0], w, h);
-  double x0, x1, y0, y1;
-  map_range(t, x0, x1, y0, y1);
-  ImDrawList dl(nullptr);  // never drawn into: the Plot only maps coordinates here
-  Plot p(r, dl, rect);
-  p.set_range(x0, x1, y0, y1, true);
-  return p.px(x, y);
+  return map_transform(r, layout_by_name_or_file("map"), t, w, h)->to_pixel(x, y);
 }
 
 const std::uint8_t* at(const Image& img, ImVec2 p) {
@@ -54,6 +47,13 @@ TEST(Render, MapFrameHasTheRequestedSizeAndPutsWorldPointsOnTheirPixels) {
   ASSERT_EQ(img.width, w);
   ASSERT_EQ(img.height, h);
   ASSERT_EQ(img.rgba.size(), static_cast<std::size_t>(w) * h * 4);
+  // The transform a click on the map uses is the inverse of the one that drew it.
+  const auto m = map_transform(r, layout_by_name_or_file("map"), t, w, h);
+  ASSERT_TRUE(m.has_value());
+  const ImVec2 q = m->to_pixel(12.5, 7.25);
+  EXPECT_NEAR(m->to_world(q.x, q.y).x(), 12.5, 1e-4);
+  EXPECT_NEAR(m->to_world(q.x, q.y).y(), 7.25, 1e-4);
+  EXPECT_FALSE(m->contains(2.0f, 2.0f)) << "the frame's corner is outside the plot area";
   // The goal marker's colour at the goal's pixel.
   const std::uint8_t* goal = at(img, map_pixel(r, t, w, h, t.scene.goal.x(), t.scene.goal.y()));
   EXPECT_NEAR(goal[0], 250, 12);
