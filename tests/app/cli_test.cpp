@@ -1,6 +1,7 @@
 // The egompc command as a user meets it: exit codes, one-line errors, files written or not.
 #include <gtest/gtest.h>
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <array>
 #include <cstdio>
@@ -36,8 +37,9 @@ std::string slurp(const fs::path& p) {
   return s.str();
 }
 
+// Per process: CTest runs each test in its own process, several at once.
 fs::path fresh_dir(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() / ("egompc_cli_test_" + name);
+  const fs::path d = fs::temp_directory_path() / ("egompc_cli_test_" + name + "_" + std::to_string(::getpid()));
   fs::remove_all(d);
   return d;
 }

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 #include <stb_image.h>
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <cstdlib>
 #include <filesystem>
@@ -37,7 +38,7 @@ TEST(Gui, WithoutADisplayItSaysSoInOneLineAndPointsToRender) {
 
 TEST(Gui, AScriptedSessionUnderXvfbRunsScrubsMovesTheGoalAndExports) {
   if (run_shell("command -v xvfb-run") != 0) GTEST_SKIP() << "xvfb-run is not installed (Debian's xvfb)";
-  const fs::path dir = fs::temp_directory_path() / "egompc_gui_test";
+  const fs::path dir = fs::temp_directory_path() / ("egompc_gui_test_" + std::to_string(::getpid()));
   fs::remove_all(dir);
   fs::create_directories(dir);
   const std::string d = dir.string();
@@ -94,7 +95,7 @@ TEST(Gui, AScriptedSessionUnderXvfbRunsScrubsMovesTheGoalAndExports) {
 TEST(Gui, TheRealMouseResizesAZoneByItsCornerAndMovesTheGoalByAClick) {
   if (run_shell("command -v xvfb-run") != 0 || run_shell("command -v xdotool") != 0)
     GTEST_SKIP() << "xvfb-run or xdotool is not installed (Debian's xvfb, xdotool)";
-  const fs::path dir = fs::temp_directory_path() / "egompc_gui_mouse_test";
+  const fs::path dir = fs::temp_directory_path() / ("egompc_gui_mouse_test_" + std::to_string(::getpid()));
   fs::remove_all(dir);
   fs::create_directories(dir);
   const std::string d = dir.string();

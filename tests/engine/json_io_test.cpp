@@ -4,6 +4,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <unistd.h>
 
 using namespace egompc::engine;
 
@@ -40,7 +41,7 @@ TEST(JsonIo, ReaderChecksTypesAndNamesPaths) {
 
 TEST(JsonIo, AtomicWriteLeavesNoTemporaryAndFailsCleanly) {
   namespace fs = std::filesystem;
-  const fs::path dir = fs::temp_directory_path() / "egompc_json_io_test";
+  const fs::path dir = fs::temp_directory_path() / ("egompc_json_io_test_" + std::to_string(::getpid()));
   fs::remove_all(dir);
   fs::create_directories(dir);
   write_file_atomically((dir / "a.json").string(), "{\"x\": 1}");
