@@ -474,8 +474,11 @@ Layout layout_by_name_or_file(const std::string& name) {
   } else if (name == "map") {
     L.panels = {panel("map", 0.0f, 0.0f, 1.0f, 1.0f)};
   } else {
-    if (name.size() < 5 || name.substr(name.size() - 5) != ".json")
-      throw InputError("--layout", "expected dashboard, surrogate, map or a .json file, got \"" + name + "\"");
+    if (name.size() < 5 || name.substr(name.size() - 5) != ".json") {
+      std::string names;
+      for (const auto& n : layout_names()) names += n + ", ";
+      throw InputError("--layout", "expected " + names + "or a .json file, got \"" + name + "\"");
+    }
     L = layout_from_json(read_json_file(name), name);
   }
   return L;
