@@ -62,16 +62,18 @@ Json summary_json(const Trace& t) {
 
 void print_summary(const Trace& t, std::FILE* out) {
   const RunSummary& s = t.summary;
-  std::fprintf(out, "scene           %s (seed %llu, solver %s)\n", t.scene.name.c_str(),
+  std::fprintf(out, "scene            %s (seed %llu, solver %s)\n", t.scene.name.c_str(),
                static_cast<unsigned long long>(t.scene.seed),
                (t.scene.solver.type == "ego" ? "ego-" + t.scene.solver.mode : t.scene.solver.type).c_str());
-  std::fprintf(out, "status          %s after %d steps\n", to_string(s.status).c_str(), s.steps);
-  if (s.time_to_goal >= 0) std::fprintf(out, "time to goal    %.3f s\n", s.time_to_goal);
-  else std::fprintf(out, "time to goal    not reached (%.3f m from the goal)\n", s.final_distance);
-  std::fprintf(out, "closed-loop cost %.4f\n", s.closed_loop_cost);
-  std::fprintf(out, "control energy  %.6f (sum of ||u||^2 delta)\n", s.control_energy);
-  std::fprintf(out, "min clearance   %s\n", std::isfinite(s.min_clearance) ? (format_number(s.min_clearance) + " m").c_str() : "no zones");
-  std::fprintf(out, "step time       mean %.3f ms, std %.3f, median %.3f, max %.3f (%d evaluations in all)\n",
+  std::fprintf(out, "status           %s after %d steps\n", to_string(s.status).c_str(), s.steps);
+  if (s.time_to_goal >= 0) std::fprintf(out, "time to goal     %.3f s\n", s.time_to_goal);
+  else std::fprintf(out, "time to goal     not reached (%.3f m from the goal)\n", s.final_distance);
+  std::fprintf(out, "closed-loop cost  %.4f\n", s.closed_loop_cost);
+  std::fprintf(out, "control energy   %.6f (sum of ||u||^2 delta)\n", s.control_energy);
+  char clearance[48];
+  std::snprintf(clearance, sizeof clearance, "%.3f m", s.min_clearance);
+  std::fprintf(out, "min clearance    %s\n", std::isfinite(s.min_clearance) ? clearance : "no zones");
+  std::fprintf(out, "step time        mean %.3f ms, std %.3f, median %.3f, max %.3f (%d evaluations in all)\n",
                s.step_ms_mean, s.step_ms_std, s.step_ms_median, s.step_ms_max, s.evaluations);
 }
 
@@ -164,7 +166,7 @@ int run_command(int argc, char** argv, int first) {
     std::printf("%s\n", j.dump().c_str());
   } else {
     print_summary(trace, stdout);
-    std::printf("wrote           %s/trace.json, %s/steps.csv\n", out.c_str(), out.c_str());
+    std::printf("wrote            %s/trace.json, %s/steps.csv\n", out.c_str(), out.c_str());
   }
   return 0;
 }
