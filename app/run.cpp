@@ -68,7 +68,7 @@ void print_summary(const Trace& t, std::FILE* out) {
   std::fprintf(out, "status           %s after %d steps\n", to_string(s.status).c_str(), s.steps);
   if (s.time_to_goal >= 0) std::fprintf(out, "time to goal     %.3f s\n", s.time_to_goal);
   else std::fprintf(out, "time to goal     not reached (%.3f m from the goal)\n", s.final_distance);
-  std::fprintf(out, "closed-loop cost  %.4f\n", s.closed_loop_cost);
+  std::fprintf(out, "closed-loop cost %.4f\n", s.closed_loop_cost);
   std::fprintf(out, "control energy   %.6f (sum of ||u||^2 delta)\n", s.control_energy);
   char clearance[48];
   std::snprintf(clearance, sizeof clearance, "%.3f m", s.min_clearance);
