@@ -9,6 +9,7 @@
 #include <filesystem>
 
 #include "app/cli.hpp"
+#include "app/render_support.hpp"
 #include "app/commands.hpp"
 #include "app/run_support.hpp"
 #include "app/table.hpp"
@@ -314,12 +315,7 @@ int bench_render(int argc, char** argv, int first) {
   const int repeats = static_cast<int>(args.integer("--repeats", 5, 1, 1000));
   const Scene scene = scene_from_folder(args.value("--scenes", "scenes"), "fig8");
   const Trace trace = run_once(scene, scene.seed);
-  std::unique_ptr<GlContext> ctx;
-  try {
-    ctx = create_offscreen_context(args.value("--gl", "auto"));
-  } catch (const RenderError& e) {
-    throw InputError("--gl", e.what());
-  }
+  const std::unique_ptr<GlContext> ctx = offscreen_context_for_flag(args.value("--gl", "auto"));
   Renderer r(*ctx);
   const Layout dashboard = layout_by_name_or_file("dashboard");
   const int nsteps = static_cast<int>(trace.steps.size());

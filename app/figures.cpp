@@ -85,12 +85,7 @@ int figures_command(int argc, char** argv, int first) {
     if (scenes.count(n))
       for (const auto& s : scenes.at(n)) scene_from_folder(dir, s);
   prepare_output_folder(out, "--out");
-  std::unique_ptr<GlContext> ctx;
-  try {
-    ctx = create_offscreen_context(gl);
-  } catch (const RenderError& e) {
-    throw InputError("--gl", e.what());
-  }
+  const std::unique_ptr<GlContext> ctx = offscreen_context_for_flag(gl);
   Renderer r(*ctx);
   namespace fs = std::filesystem;
   auto save = [&](const std::string& name, const std::function<void(ImDrawList&)>& draw) {

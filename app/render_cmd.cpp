@@ -29,6 +29,14 @@ std::pair<int, int> parse_size(const std::string& s, const std::string& flag) {
   }
 }
 
+std::unique_ptr<GlContext> offscreen_context_for_flag(const std::string& gl) {
+  try {
+    return create_offscreen_context(gl);
+  } catch (const RenderError& e) {
+    throw InputError("--gl", e.what());
+  }
+}
+
 std::vector<FrameSpec> plan_frames(const Trace& t, const RenderOptions& o) {
   std::vector<FrameSpec> frames;
   const int n = static_cast<int>(t.steps.size());
@@ -69,12 +77,7 @@ int render_trace(const Trace& trace, const RenderOptions& o) {
   std::unique_ptr<VideoWriter> video;
   if (!o.video.empty()) video = std::make_unique<VideoWriter>(o.video, o.width, o.height, o.fps);  // checks ffmpeg first
   if (o.video.empty() || o.export_grids) prepare_output_folder(o.out, "--out");
-  std::unique_ptr<GlContext> ctx;
-  try {
-    ctx = create_offscreen_context(o.gl);
-  } catch (const RenderError& e) {
-    throw InputError("--gl", e.what());
-  }
+  const std::unique_ptr<GlContext> ctx = offscreen_context_for_flag(o.gl);
   Renderer renderer(*ctx);
   ProgressLine progress;
   int written = 0;

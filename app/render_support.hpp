@@ -1,6 +1,7 @@
 // What `egompc render`, `egompc run --render` and `egompc figures` share.
 #pragma once
 
+#include <memory>
 #include <string>
 #include <utility>
 #include <vector>
@@ -33,5 +34,7 @@ RenderOptions render_options_from(const Args&);
 std::pair<int, int> parse_size(const std::string& s, const std::string& flag);
 std::vector<render::FrameSpec> plan_frames(const engine::Trace&, const RenderOptions&);
 int render_trace(const engine::Trace&, const RenderOptions&);
+// The offscreen context named by --gl; a failure is bad input (exit 2) naming the flag.
+std::unique_ptr<render::GlContext> offscreen_context_for_flag(const std::string& gl);
 
 }  // namespace egompc::app

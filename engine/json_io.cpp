@@ -103,6 +103,12 @@ Json read_json_file(const std::string& filename) {
   return parse_json_text(ss.str(), filename);
 }
 
+InputError in_file(const std::string& filename, const InputError& e) {
+  const std::string what = e.what();
+  if (e.path().empty()) return InputError(filename, what);
+  return InputError(filename + ": " + e.path(), what.substr(e.path().size() + 2));
+}
+
 void write_file_atomically(const std::string& filename, const std::string& text) {
   namespace fs = std::filesystem;
   const fs::path target(filename);

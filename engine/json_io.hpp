@@ -27,6 +27,8 @@ std::string format_number(double x);
 Json parse_json_text(const std::string& text, const std::string& source);
 // Read a whole file and parse it (InputError if unreadable, empty or malformed).
 Json read_json_file(const std::string& filename);
+// The same error with the file name in front of its path: "scene.json: horizon.delta: ...".
+InputError in_file(const std::string& filename, const InputError& e);
 // Write text to `filename` through a temporary file in the same folder and a rename, so a
 // reader never sees a half-written file. Throws InputError naming the file on failure.
 void write_file_atomically(const std::string& filename, const std::string& text);

@@ -252,10 +252,7 @@ Scene load_scene(const std::string& filename) {
   try {
     return scene_from_json(j);
   } catch (const InputError& e) {
-    // Prefix the file so the one line says where: "scenes/x.json: horizon.delta: must be > 0, got -0.5"
-    const std::string what = e.what();
-    if (e.path().empty()) throw InputError(filename, what);
-    throw InputError(filename + ": " + e.path(), what.substr(e.path().size() + 2));
+    throw in_file(filename, e);  // the one line says where: "scenes/x.json: horizon.delta: must be > 0, got -0.5"
   }
 }
 

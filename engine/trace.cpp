@@ -164,9 +164,7 @@ Trace load_trace(const std::string& filename) {
   try {
     return trace_from_json(j);
   } catch (const InputError& e) {
-    const std::string what = e.what();
-    if (e.path().empty()) throw InputError(filename, what);
-    throw InputError(filename + ": " + e.path(), what.substr(e.path().size() + 2));
+    throw in_file(filename, e);
   }
 }
 

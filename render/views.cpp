@@ -41,6 +41,20 @@ std::string control_symbol(const std::string& name) {
 
 std::string control_unit(const std::string& name) { return name == "omega" ? "rad/s" : name == "v" ? "m/s" : ""; }
 
+void draw_zones(Plot& p, const std::vector<Zone>& zones) {
+  for (const auto& z : zones) {
+    switch (z.shape) {
+      case Zone::Shape::Box:
+        p.polygon({{z.lo.x(), z.lo.y()}, {z.hi.x(), z.lo.y()}, {z.hi.x(), z.hi.y()}, {z.lo.x(), z.hi.y()}}, kZoneFill, kZoneEdge, 2.0f);
+        break;
+      case Zone::Shape::Disk: p.circle(z.center.x(), z.center.y(), z.radius, kZoneFill, kZoneEdge, 2.0f); break;
+      case Zone::Shape::Polygon:
+        p.polygon(std::vector<Eigen::Vector2d>(z.vertices.begin(), z.vertices.end()), kZoneFill, kZoneEdge, 2.0f);
+        break;
+    }
+  }
+}
+
 }  // namespace
 
 std::string to_string(SliceLayer l) {
@@ -113,19 +127,7 @@ void draw_map(Renderer& r, ImDrawList& dl, Rect rect, const Trace& t, int step) 
   map_range(t, x0, x1, y0, y1);
   p.set_range(x0, x1, y0, y1, true);
   p.axes("x (m)", "y (m)");
-  for (const auto& z : s.zones) {
-    switch (z.shape) {
-      case Zone::Shape::Box:
-        p.polygon({{z.lo.x(), z.lo.y()}, {z.hi.x(), z.lo.y()}, {z.hi.x(), z.hi.y()}, {z.lo.x(), z.hi.y()}}, kZoneFill, kZoneEdge, 2.0f);
-        break;
-      case Zone::Shape::Disk: p.circle(z.center.x(), z.center.y(), z.radius, kZoneFill, kZoneEdge, 2.0f); break;
-      case Zone::Shape::Polygon: {
-        std::vector<Eigen::Vector2d> v(z.vertices.begin(), z.vertices.end());
-        p.polygon(v, kZoneFill, kZoneEdge, 2.0f);
-        break;
-      }
-    }
-  }
+  draw_zones(p, s.zones);
   // The goal and the radius within which the run stops.
   std::vector<Eigen::Vector2d> ring;
   for (int k = 0; k <= 64; ++k)
@@ -345,12 +347,7 @@ void draw_trajectories(Renderer& r, ImDrawList& dl, Rect rect, const std::vector
   p.set_range(x0, x1, y0, y1, true);
   p.axes("x (m)", "y (m)");
   const Scene& s0 = traces.front()->scene;
-  for (const auto& z : s0.zones) {
-    if (z.shape == Zone::Shape::Box)
-      p.polygon({{z.lo.x(), z.lo.y()}, {z.hi.x(), z.lo.y()}, {z.hi.x(), z.hi.y()}, {z.lo.x(), z.hi.y()}}, kZoneFill, kZoneEdge, 2.0f);
-    else if (z.shape == Zone::Shape::Disk) p.circle(z.center.x(), z.center.y(), z.radius, kZoneFill, kZoneEdge, 2.0f);
-    else p.polygon(std::vector<Eigen::Vector2d>(z.vertices.begin(), z.vertices.end()), kZoneFill, kZoneEdge, 2.0f);
-  }
+  draw_zones(p, s0.zones);
   static const ImU32 palette[] = {rgba(31, 94, 191), rgba(220, 90, 20), rgba(40, 150, 60), rgba(180, 40, 140),
                                   rgba(120, 90, 40), rgba(20, 150, 170), rgba(200, 30, 50), rgba(90, 90, 90)};
   const bool many = traces.size() > 8;
