@@ -218,7 +218,7 @@ public:
     if (!ensure_out()) return;
     try {
       VideoWriter video(file, view_w_, view_h_, 6);
-      const Layout L = layout_by_name_or_file(layout_);
+      const Layout L = current_layout();
       for (int k = 0; k < steps(); ++k) video.add(render_frame(*renderer_, L, *trace_, frame_spec(k, -1), view_w_, view_h_));
       video.finish();
       message_ = "wrote " + file + " (" + std::to_string(video.frames()) + " frames)";
@@ -249,6 +249,12 @@ public:
         layout_ = v.get<std::string>();
         dirty_ = true;
         return;
+      } else if (field == "layers") {  // e.g. ["mean", "truth"]
+        const char* names[4] = {"mean", "std", "truth", "ei"};
+        for (int k = 0; k < 4; ++k)
+          show_layer_[k] = std::any_of(v.begin(), v.end(), [&](const Json& x) { return x.get<std::string>() == names[k]; });
+        dirty_ = true;
+        return;
       } else if (field == "colormap") {
         colormap_ = v.get<std::string>();
         dirty_ = true;
@@ -266,6 +272,36 @@ public:
   }
 
   // ------------------------------------------------------------ drawing
+  // The named layout; the dashboard's right side shows the layers ticked in the View section
+  // (and the convergence plot), two columns.
+  Layout current_layout() const {
+    Layout L = layout_by_name_or_file(layout_);
+    if (layout_ != "dashboard") return L;
+    std::vector<Panel> right;
+    const SliceLayer layers[4] = {SliceLayer::Mean, SliceLayer::Sd, SliceLayer::Truth, SliceLayer::Ei};
+    for (int k = 0; k < 4; ++k)
+      if (show_layer_[k]) {
+        Panel p;
+        p.view = "slice";
+        p.layer = layers[k];
+        right.push_back(p);
+      }
+    Panel conv;
+    conv.view = "convergence";
+    right.push_back(conv);
+    L.panels.erase(std::remove_if(L.panels.begin(), L.panels.end(), [](const Panel& p) { return p.x > 0.3f; }), L.panels.end());
+    const int rows = (static_cast<int>(right.size()) + 1) / 2;
+    for (std::size_t i = 0; i < right.size(); ++i) {
+      Panel p = right[i];
+      p.x = 0.36f + 0.32f * static_cast<float>(i % 2);
+      p.w = 0.32f;
+      p.y = static_cast<float>(i / 2) / rows;
+      p.h = 1.0f / rows;
+      L.panels.push_back(p);
+    }
+    return L;
+  }
+
   FrameSpec frame_spec(int step, int iteration) const {
     FrameSpec f;
     f.step = step;
@@ -281,7 +317,7 @@ public:
     try {
       const int d = shown.scene.decision_dim();
       if (d > 1 && (dim_x_ >= d || dim_y_ >= d || dim_x_ == dim_y_)) dim_x_ = 0, dim_y_ = 1;
-      view_ = render_frame(*renderer_, layout_by_name_or_file(layout_), shown, frame_spec(step_, iteration_), view_w_, view_h_);
+      view_ = render_frame(*renderer_, current_layout(), shown, frame_spec(step_, iteration_), view_w_, view_h_);
     } catch (const std::exception& e) {
       message_ = std::string("cannot draw: ") + e.what();
     }
@@ -330,7 +366,7 @@ public:
 
   // Frame pixel -> world point on the map panel (none outside it); px_per_m: its scale.
   std::optional<Eigen::Vector2d> frame_to_world(float fx, float fy, double* px_per_m = nullptr) {
-    const auto m = map_transform(*renderer_, layout_by_name_or_file(layout_), shown_trace(), view_w_, view_h_);
+    const auto m = map_transform(*renderer_, current_layout(), shown_trace(), view_w_, view_h_);
     if (!m || !m->contains(fx, fy)) return std::nullopt;
     if (px_per_m) *px_per_m = m->pixels_per_metre;
     return m->to_world(fx, fy);
@@ -385,7 +421,7 @@ public:
   }
   // Script: the window pixel where the map shows world point (x, y), printed for external drivers.
   void locate(double x, double y) {
-    const auto m = map_transform(*renderer_, layout_by_name_or_file(layout_), shown_trace(), view_w_, view_h_);
+    const auto m = map_transform(*renderer_, current_layout(), shown_trace(), view_w_, view_h_);
     if (!m) return void(message_ = "the layout has no map");
     const ImVec2 q = m->to_pixel(x, y);
     std::printf("locate %g %g: window pixel %d %d\n", x, y, static_cast<int>(std::lround(view_origin_.x + q.x * view_scale_)),
@@ -514,6 +550,14 @@ public:
       const char* layouts[] = {"dashboard", "surrogate", "map"};
       int li = static_cast<int>(std::find(std::begin(layouts), std::end(layouts), layout_) - std::begin(layouts));
       if (ImGui::Combo("layout", &li, layouts, 3)) layout_ = layouts[li], dirty_ = true;
+      if (layout_ == "dashboard") {
+        ImGui::TextUnformatted("slices:");
+        const char* names[4] = {"mean", "std", "true cost", "EI"};
+        for (int k = 0; k < 4; ++k) {
+          ImGui::SameLine();
+          if (ImGui::Checkbox(names[k], &show_layer_[k])) dirty_ = true;
+        }
+      }
       const char* cmaps[] = {"default", "viridis", "magma", "diverging"};
       int ci = colormap_.empty() ? 0 : static_cast<int>(std::find(std::begin(cmaps), std::end(cmaps), colormap_) - std::begin(cmaps));
       if (ImGui::Combo("colormap", &ci, cmaps, 4)) colormap_ = ci == 0 ? "" : cmaps[ci], dirty_ = true;
@@ -724,6 +768,7 @@ private:
   int step_ = 0, iteration_ = -1, dim_x_ = 0, dim_y_ = 1;
   std::string layout_ = "dashboard";
   std::string colormap_;
+  bool show_layer_[4] = {true, true, false, true};  // mean, std, true cost, EI
   struct Drag {
     enum Kind { None, Goal, Move, Corner, Radius } kind = None;
     int zone = -1, corner = 0;

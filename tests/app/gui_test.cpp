@@ -46,6 +46,7 @@ TEST(Gui, AScriptedSessionUnderXvfbRunsScrubsMovesTheGoalAndExports) {
     {"action": "run"}, {"action": "wait"},
     {"action": "step", "value": 5}, {"action": "iteration", "value": 2},
     {"action": "set", "field": "dims", "value": [1, 2]},
+    {"action": "set", "field": "layers", "value": ["mean", "truth", "ei"]},
     {"action": "key", "key": "right"},
     {"action": "click_map", "x": 20, "y": 21},
     {"action": "set", "field": "delta", "value": -1},
