@@ -567,6 +567,8 @@ public:
       if (ImGui::Button("frame PNG (Ctrl+E)")) export_frame((fs::path(out_) / "frame.png").string());
       ImGui::SameLine();
       if (ImGui::Button("run MP4")) export_video((fs::path(out_) / "run.mp4").string());
+      ImGui::SameLine();
+      if (ImGui::Button("GIF")) export_video((fs::path(out_) / "run.gif").string());
       if (ImGui::Button("scene JSON (Ctrl+S)")) save_scene((fs::path(out_) / "scene.json").string());
       ImGui::SameLine();
       if (ImGui::Button("trace JSON")) save_trace_to((fs::path(out_) / "trace.json").string());
