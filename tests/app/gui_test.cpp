@@ -71,7 +71,9 @@ TEST(Gui, AScriptedSessionUnderXvfbRunsScrubsMovesTheGoalAndExports) {
   EXPECT_EQ(trace["scene"]["goal"], nlohmann::json({20.0, 21.0}));
   EXPECT_EQ(trace["summary"]["status"], "goal_reached");
   EXPECT_TRUE(fs::exists(dir / "out" / "frame.png")) << "Ctrl+E exports into --out";
-  if (run_shell("command -v ffmpeg") == 0) EXPECT_GT(fs::file_size(dir / "run.gif"), 10000u) << "the whole run as a GIF";
+  if (run_shell("command -v ffmpeg") == 0) {
+    EXPECT_GT(fs::file_size(dir / "run.gif"), 10000u) << "the whole run as a GIF";
+  }
   // The exported frame is the view; the screenshot is the whole window, showing the panels.
   int w = 0, h = 0, n = 0;
   unsigned char* frame = stbi_load((dir / "frame.png").c_str(), &w, &h, &n, 4);
