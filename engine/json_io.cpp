@@ -169,14 +169,8 @@ void ObjectReader::read(const std::string& key, int& out) {
 void ObjectReader::read(const std::string& key, std::uint64_t& out) {
   const Json* c = child(key);
   if (!c) return;
-  const std::string p = path_of(key);
-  if (c->is_number_unsigned()) {
-    out = c->get<std::uint64_t>();
-  } else if (c->is_number_integer()) {
-    throw InputError(p, "expected a non-negative integer, got " + describe_json(*c));
-  } else {
-    throw InputError(p, "expected a non-negative integer, got " + describe_json(*c));
-  }
+  if (!c->is_number_unsigned()) throw InputError(path_of(key), "expected a non-negative integer, got " + describe_json(*c));
+  out = c->get<std::uint64_t>();
 }
 
 void ObjectReader::read(const std::string& key, bool& out) {
