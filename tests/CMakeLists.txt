@@ -41,3 +41,8 @@ target_compile_definitions(egompc_gui_tests PRIVATE EGOMPC_SOURCE_DIR="${PROJECT
                                                     EGOMPC_BINARY="$<TARGET_FILE:egompc>")
 add_dependencies(egompc_gui_tests egompc)
 gtest_discover_tests(egompc_gui_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 400)
+
+# Google Benchmark timings of the hot kernels (not a test: run build/release/tests/egompc_kernels_bench).
+find_package(benchmark REQUIRED)
+add_executable(egompc_kernels_bench benchmarks/kernels_bench.cpp)
+target_link_libraries(egompc_kernels_bench PRIVATE egompc_engine egompc_flags benchmark::benchmark)
