@@ -380,7 +380,7 @@ int bench_command(int argc, char** argv, int first) {
       "usage: egompc bench WHAT [flags]\n\n"
       "Benchmarks, printed as tables; each figure is a median over seeds or repetitions.\n\n"
       "  ego       full EGO solves on test problems and the UAV cost: time and gap to the optimum\n"
-      "  table1    the paper's Table 1: ms per NMPC step for ten (h, delta), beside the paper's\n"
+      "  table1    the paper's Table 1: ms per NMPC step for ten (h, delta), beside the paper's figures\n"
       "  quality   closed-loop cost against the reference-solver MPC, EGO vs random search, warm start\n"
       "  render    dashboard frames per second, and a whole Fig. 8 run to MP4\n\n"
       "Run 'egompc bench WHAT --help' for the flags of each.\n";

@@ -21,7 +21,7 @@ const char* kHelp =
     "  render    draw a saved trace: 'egompc render out/fig8/trace.json --all --video fig8.mp4'\n"
     "  figures   the paper's Figures 2 to 8 and Table 1: 'egompc figures --out out/figures'\n"
     "  gui       the interactive window: 'egompc gui scenes/fig8.json'\n"
-    "  bench     benchmarks: 'egompc bench ego', 'egompc bench table1'\n\n"
+    "  bench     benchmarks: 'egompc bench ego' (also table1, quality, render)\n\n"
     "Run 'egompc COMMAND --help' for a command's flags.\n";
 
 }  // namespace
