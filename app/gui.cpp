@@ -289,7 +289,10 @@ public:
     Panel conv;
     conv.view = "convergence";
     right.push_back(conv);
-    L.panels.erase(std::remove_if(L.panels.begin(), L.panels.end(), [](const Panel& p) { return p.x > 0.3f; }), L.panels.end());
+    // Keep the map and the controls; the slices and the convergence plot are laid out anew.
+    L.panels.erase(std::remove_if(L.panels.begin(), L.panels.end(),
+                                  [](const Panel& p) { return p.view == "slice" || p.view == "convergence"; }),
+                   L.panels.end());
     const int rows = (static_cast<int>(right.size()) + 1) / 2;
     for (std::size_t i = 0; i < right.size(); ++i) {
       Panel p = right[i];
@@ -313,7 +316,7 @@ public:
   }
 
   void refresh_view() {
-    const Trace shown = shown_trace();
+    const Trace& shown = shown_trace();
     try {
       const int d = shown.scene.decision_dim();
       if (d > 1 && (dim_x_ >= d || dim_y_ >= d || dim_x_ == dim_y_)) dim_x_ = 0, dim_y_ = 1;
@@ -371,7 +374,13 @@ public:
     if (px_per_m) *px_per_m = m->pixels_per_metre;
     return m->to_world(fx, fy);
   }
-  Trace shown_trace() const { return trace_ && !edited_ ? *trace_ : preview_of(edit_); }
+  // The run on screen, or (before a run, or after an edit) a preview of the edited scene; by
+  // reference, since this is asked on every redraw and mouse move.
+  const Trace& shown_trace() {
+    if (trace_ && !edited_) return *trace_;
+    preview_ = preview_of(edit_);
+    return preview_;
+  }
 
   // Press on the map: on a box corner or a disk's rim, resize; inside a zone, move it; elsewhere,
   // the release moves the goal.
@@ -759,6 +768,7 @@ private:
   GlfwContext& ctx_;
   Scene edit_;
   std::shared_ptr<Trace> trace_;
+  Trace preview_;
   bool edited_ = false;
   std::string out_;
   int view_w_, view_h_;
