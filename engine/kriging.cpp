@@ -451,29 +451,93 @@ void predict(const KrigingModel& m, const Eigen::MatrixXd& Xq, Eigen::VectorXd& 
   predict(m, Xq, mean, variance, ws);
 }
 
+namespace {
+
+// A batch's prediction needs, for each query with cross-correlations c (a row of C), the
+// mean's w = alpha' c and the variance's s = ||L^-1 c||^2 and, for ordinary Kriging,
+// t = u' L^-1 c. Each query has its own lane, so its result does not depend on its batch. L^-1 is lower triangular, so
+// the sums over j stop at the diagonal: half the work of a dense product, and no packing.
+// Queries go in chunks of kChunk, Eigen fixed-size arrays (SIMD packets), and rows of L^-1 in
+// blocks of kRows, whose kRows partial sums stay in registers while each chunk of a column of
+// C is loaded once per block. Measured against Eigen's GEMM + norms (n = 20..80, batches of 20
+// and 100): 2.0 to 4.0x. Plain loops with unroll pragmas were as fast for some shapes, 8x slower
+// for others, and read past the end of L^-1 under GCC 12 -O3 -march=native: keep the packets.
+constexpr Eigen::Index kChunk = 8;
+constexpr Eigen::Index kRows = 4;
+using Chunk = Eigen::Array<double, kChunk, 1>;
+
+// C: q x n, column-major with leading dimension ldc (q a multiple of kChunk); Li: n x n.
+void batch_forms(const double* C, Eigen::Index ldc, Eigen::Index q, const double* alpha, const double* Li,
+                 Eigen::Index n, const double* u, double* w, double* s, double* t) {
+  for (Eigen::Index q0 = 0; q0 < q; q0 += kChunk) {
+    Chunk ww = Chunk::Zero(), ss = Chunk::Zero(), tt = Chunk::Zero();
+    for (Eigen::Index j = 0; j < n; ++j) ww += alpha[j] * Eigen::Map<const Chunk>(C + j * ldc + q0);
+    Eigen::Index i0 = 0;
+    for (; i0 + kRows <= n; i0 += kRows) {
+      Chunk a[kRows];
+      for (Chunk& x : a) x.setZero();
+      for (Eigen::Index j = 0; j < i0 + kRows; ++j) {  // Li(i0 + r, j) = 0 for j > i0 + r
+        const Eigen::Map<const Chunk> c(C + j * ldc + q0);
+        const double* l = Li + j * n + i0;
+        for (Eigen::Index r = 0; r < kRows; ++r) a[r] += l[r] * c;
+      }
+      for (Eigen::Index r = 0; r < kRows; ++r) {
+        ss += a[r].square();
+        tt += u[i0 + r] * a[r];
+      }
+    }
+    for (; i0 < n; ++i0) {  // the last n mod kRows rows
+      Chunk a = Chunk::Zero();
+      for (Eigen::Index j = 0; j <= i0; ++j) a += Li[j * n + i0] * Eigen::Map<const Chunk>(C + j * ldc + q0);
+      ss += a.square();
+      tt += u[i0] * a;
+    }
+    Eigen::Map<Chunk>(w + q0) = ww;
+    Eigen::Map<Chunk>(s + q0) = ss;
+    Eigen::Map<Chunk>(t + q0) = tt;
+  }
+}
+
+}  // namespace
+
 void predict(const KrigingModel& m, const Eigen::MatrixXd& Xq, Eigen::VectorXd& mean, Eigen::VectorXd& variance,
              PredictWorkspace& ws) {
-  ws.zq.resize(Xq.rows(), Xq.cols());
-  ws.zq.noalias() = Xq * m.scale.asDiagonal();
-  ws.zq.rowwise() += m.offset;
-  ws.zq_sqnorm = ws.zq.rowwise().squaredNorm();
-  // r for the whole batch, one column a query point (n x q): squared distances, then k(.)
-  ws.cross.noalias() = -2.0 * (m.Z * ws.zq.transpose());
-  ws.cross.colwise() += m.z_sqnorm;
-  ws.cross.rowwise() += ws.zq_sqnorm.transpose();
-  apply_correlation(m.options.correlation, ws.cross);
-  // eq. 10: mean = beta + r' R^-1 (y - beta)
-  mean.noalias() = ws.cross.transpose() * m.alpha;
-  mean.array() += m.beta;
-  // eq. 12: s^2 = sigma^2 (1 - r'R^-1 r) with r'R^-1 r = ||L^-1 r||^2
-  // L^-1 r for the batch as a dense GEMM: at these sizes (n <= ~100) Eigen's GEMM kernel beats
-  // both its triangular solve and its triangular product, zeros above the diagonal included.
-  ws.v.noalias() = m.L_inv * ws.cross;
-  variance = (1.0 - ws.v.colwise().squaredNorm().array()).max(0.0).matrix().transpose();
+  const Eigen::Index q = Xq.rows(), n = m.n(), d = m.dim();
+  const Eigen::Index qp = (q + kChunk - 1) / kChunk * kChunk;  // padded with zero queries
+  ws.zq.resize(qp, d);
+  ws.zq.topRows(q).noalias() = Xq * m.scale.asDiagonal();
+  ws.zq.topRows(q).rowwise() += m.offset;
+  ws.zq.bottomRows(qp - q).setZero();
+  // r for the whole batch, one row a query point (qp x n): a chunk of squared distances is
+  // summed over the dimensions and turned into correlations in registers, then stored once.
+  ws.cross.resize(qp, n);
+  const bool se = m.options.correlation == Correlation::SquaredExponential;
+  for (Eigen::Index j = 0; j < n; ++j) {
+    for (Eigen::Index q0 = 0; q0 < qp; q0 += kChunk) {
+      Chunk acc = (Eigen::Map<const Chunk>(ws.zq.col(0).data() + q0) - m.Z(j, 0)).square();
+      for (Eigen::Index k = 1; k < d; ++k) acc += (Eigen::Map<const Chunk>(ws.zq.col(k).data() + q0) - m.Z(j, k)).square();
+      Eigen::Map<Chunk> out(ws.cross.col(j).data() + q0);
+      if (se) {
+        out = (-0.5 * acc).exp();  // eq. 9
+      } else {
+        const Chunk r = (5.0 * acc).sqrt();  // Matern 5/2
+        out = (1.0 + r + r.square() / 3.0) * (-r).exp();
+      }
+    }
+  }
+  // eq. 10: mean = beta + r' R^-1 (y - beta); eq. 12: s^2 = sigma^2 (1 - r'R^-1 r) with
+  // r'R^-1 r = ||L^-1 r||^2
+  ws.w.resize(qp);
+  ws.s.resize(qp);
+  ws.t.resize(qp);
+  if (m.u_one.size() != n && ws.zero_u.size() != n) ws.zero_u.setZero(n);  // simple Kriging: t unused
+  const double* u = m.u_one.size() == n ? m.u_one.data() : ws.zero_u.data();
+  batch_forms(ws.cross.data(), qp, qp, m.alpha.data(), m.L_inv.data(), n, u, ws.w.data(), ws.s.data(), ws.t.data());
+  mean = (ws.w.head(q).array() + m.beta).matrix();
+  variance = (1.0 - ws.s.head(q).array()).max(0.0).matrix();
   if (m.options.trend == Trend::Constant) {
     // ordinary Kriging adds (1 - 1'R^-1 r)^2 / 1'R^-1 1
-    const Eigen::ArrayXd t = 1.0 - (m.u_one.transpose() * ws.v).array().transpose();
-    variance.array() += t.square() / m.one_rinv_one;
+    variance.array() += (1.0 - ws.t.head(q).array()).square() / m.one_rinv_one;
   }
   mean = (m.y_mean + m.y_std * mean.array()).matrix();
   variance *= m.sigma2 * m.y_std * m.y_std;

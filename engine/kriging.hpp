@@ -99,13 +99,14 @@ void add_point(KrigingModel& model, const Eigen::VectorXd& x, double y);
 
 // Reusable buffers for the batched prediction (avoids allocation in the EI search loop).
 struct PredictWorkspace {
-  Eigen::MatrixXd zq, cross, v;
-  Eigen::VectorXd zq_sqnorm;
+  Eigen::MatrixXd zq, cross;       // padded batch (rows a multiple of 8) x d, and x n
+  Eigen::VectorXd w, s, t, zero_u; // per query: r'R^-1 (ys - beta), ||L^-1 r||^2, 1'R^-1 r
   Eigen::VectorXd mean, variance;  // for callers that want them kept here
 };
 
-// Mean and variance (caller's units) at the rows of Xq (m x d), as matrix products and one
-// triangular solve for the whole batch. Variance is clamped at 0.
+// Mean and variance (caller's units) at the rows of Xq (m x d), the whole batch at once: the
+// cross-correlations as one matrix, the mean as one product, and ||L^-1 r||^2 by a kernel
+// that uses the triangle of L^-1. Variance is clamped at 0.
 void predict(const KrigingModel& model, const Eigen::MatrixXd& Xq, Eigen::VectorXd& mean, Eigen::VectorXd& variance);
 void predict(const KrigingModel& model, const Eigen::MatrixXd& Xq, Eigen::VectorXd& mean, Eigen::VectorXd& variance,
              PredictWorkspace& workspace);

@@ -11,6 +11,7 @@ add_executable(egompc_engine_tests
   engine/json_io_test.cpp
   engine/kriging_test.cpp
   engine/latin_hypercube_test.cpp
+  engine/rng_test.cpp
   engine/scene_test.cpp
   engine/simulate_test.cpp
   engine/zones_test.cpp

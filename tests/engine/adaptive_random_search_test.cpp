@@ -2,6 +2,9 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <vector>
+
 #include "engine/error.hpp"
 #include "engine/test_problems.hpp"
 
@@ -31,14 +34,24 @@ TEST(AdaptiveRandomSearch, FindsTheShiftedSphereMinimumInTwoToFiveDimensions) {
 TEST(AdaptiveRandomSearch, FindsTheRosenbrockMinimumInTwoToFiveDimensions) {
   for (int d = 2; d <= 5; ++d) {
     const TestProblem p = rosenbrock_problem(d);
-    // A curved narrow valley (and, from d = 4, a local minimum near x_1 = -1): isotropic random
-    // steps need a budget that grows with d.
+    // A curved narrow valley (and, from d = 4, a local minimum near x_1 = -1, where f is about
+    // 3.7): isotropic random steps need a budget that grows with d. Along the valley f is flat,
+    // so a single seed can stop 0.3 from the minimum with f < 0.1: the test takes medians over
+    // 9 seeds, and asks every seed to have left the local minimum.
     ArsOptions o;
     o.evaluations = 50000 * d;
-    Rng rng(100 + d);
-    const ArsResult r = adaptive_random_search(batched(p.f), p.box, Eigen::MatrixXd(0, d), o, rng);
-    EXPECT_LT(r.f, 0.1) << "d = " << d;
-    EXPECT_LT((r.x.array() - 1.0).abs().maxCoeff(), 0.25) << "d = " << d;
+    std::vector<double> f, err;
+    for (int s = 0; s < 9; ++s) {
+      Rng rng(100 + d + 1000 * s);
+      const ArsResult r = adaptive_random_search(batched(p.f), p.box, Eigen::MatrixXd(0, d), o, rng);
+      EXPECT_LT(r.f, 0.1) << "d = " << d << ", seed " << s;
+      f.push_back(r.f);
+      err.push_back((r.x.array() - 1.0).abs().maxCoeff());
+    }
+    std::nth_element(f.begin(), f.begin() + 4, f.end());
+    std::nth_element(err.begin(), err.begin() + 4, err.end());
+    EXPECT_LT(f[4], 0.02) << "median best value, d = " << d;
+    EXPECT_LT(err[4], 0.25) << "median distance to the minimum, d = " << d;
   }
 }
 

@@ -135,28 +135,55 @@ TEST(Kriging, OrdinaryKrigingMatchesHandComputedThreePointExample) {
 }
 
 TEST(Kriging, BatchedPredictionMatchesDenseInverseOnRandomData) {
+  // Design sizes around the prediction kernel's blocks of 4 rows, batches around its chunks of 8.
   Rng rng(11);
   Eigen::VectorXd lo(3), hi(3);
   lo << -1.0, 0.0, 10.0;
   hi << 2.0, 0.5, 30.0;
   const Box box(lo, hi);
-  const Eigen::MatrixXd X = latin_hypercube(15, box, rng);
-  Eigen::VectorXd y(15);
-  for (int i = 0; i < 15; ++i) y[i] = rng.normal() * 5.0 + 100.0;
-  const Eigen::MatrixXd Q = latin_hypercube(9, box, rng);
+  for (const int n : {2, 3, 4, 5, 15, 17}) {
+    const Eigen::MatrixXd X = latin_hypercube(n, box, rng);
+    Eigen::VectorXd y(n);
+    for (int i = 0; i < n; ++i) y[i] = rng.normal() * 5.0 + 100.0;
+    for (const int q : {1, 8, 9, 33}) {
+      const Eigen::MatrixXd Q = latin_hypercube(q, box, rng);
+      for (const auto& c : kCases) {
+        KrigingOptions o = options_for(c.c, c.t, 0.7);
+        o.nugget = 1e-6;
+        Eigen::VectorXd ls(3);
+        ls << 0.6, 1.3, 2.2;
+        const KrigingModel m = assemble_kriging(X, y, box, o, {ls, o.nugget});
+        Eigen::VectorXd mean, var;
+        predict(m, Q, mean, var);
+        ASSERT_EQ(mean.size(), q);
+        ASSERT_EQ(var.size(), q);
+        for (int k = 0; k < q; ++k) {
+          double rm, rv;
+          dense_reference(m, Q.row(k).transpose(), rm, rv);
+          EXPECT_NEAR(mean[k], rm, 1e-7 * std::abs(rm)) << "n " << n << ", batch " << q << ", point " << k;
+          EXPECT_NEAR(var[k], rv, 1e-7 * m.process_variance()) << "n " << n << ", batch " << q << ", point " << k;
+        }
+      }
+    }
+  }
+}
+
+TEST(Kriging, APredictionDoesNotDependOnTheRestOfItsBatch) {
+  // Each query is computed on its own lane: alone or among others, bit for bit the same
+  // (so a search's results do not depend on how it batches its candidates).
+  Rng rng(5);
+  const Box box(Eigen::VectorXd::Constant(4, -1.0), Eigen::VectorXd::Constant(4, 1.0));
+  const Eigen::MatrixXd X = latin_hypercube(23, box, rng);
+  const Eigen::VectorXd y = test_function(X);
+  const Eigen::MatrixXd Q = latin_hypercube(21, box, rng);
   for (const auto& c : kCases) {
-    KrigingOptions o = options_for(c.c, c.t, 0.7);
-    o.nugget = 1e-6;
-    Eigen::VectorXd ls(3);
-    ls << 0.6, 1.3, 2.2;
-    const KrigingModel m = assemble_kriging(X, y, box, o, {ls, o.nugget});
-    Eigen::VectorXd mean, var;
+    const KrigingModel m = assemble_kriging(X, y, box, options_for(c.c, c.t, 0.8), {Eigen::VectorXd::Constant(4, 0.8), 0.0});
+    Eigen::VectorXd mean, var, m1, v1;
     predict(m, Q, mean, var);
     for (int k = 0; k < Q.rows(); ++k) {
-      double rm, rv;
-      dense_reference(m, Q.row(k).transpose(), rm, rv);
-      EXPECT_NEAR(mean[k], rm, 1e-7 * std::abs(rm));
-      EXPECT_NEAR(var[k], rv, 1e-7 * m.process_variance());
+      predict(m, Q.row(k), m1, v1);
+      EXPECT_EQ(m1[0], mean[k]) << k;
+      EXPECT_EQ(v1[0], var[k]) << k;
     }
   }
 }
