@@ -7,6 +7,7 @@
 
 #include "engine/bounded_bfgs.hpp"
 #include "engine/error.hpp"
+#include "engine/vector_math.hpp"
 
 namespace egompc::engine {
 
@@ -457,13 +458,13 @@ namespace {
 // mean's w = alpha' c and the variance's s = ||L^-1 c||^2 and, for ordinary Kriging,
 // t = u' L^-1 c. Each query has its own lane, so its result does not depend on its batch. L^-1 is lower triangular, so
 // the sums over j stop at the diagonal: half the work of a dense product, and no packing.
-// Queries go in chunks of kChunk, Eigen fixed-size arrays (SIMD packets), and rows of L^-1 in
-// blocks of kRows, whose kRows partial sums stay in registers while each chunk of a column of
+// Queries go in chunks of kChunk = 8, Eigen fixed-size arrays (SIMD packets), and rows of L^-1
+// in blocks of kRows = 6, whose kRows partial sums stay in registers while each chunk of a column of
 // C is loaded once per block. Measured against Eigen's GEMM + norms (n = 20..80, batches of 20
-// and 100): 2.0 to 4.0x. Plain loops with unroll pragmas were as fast for some shapes, 8x slower
+// and 100): 2.0 to 4.0x; 6 rows beat 4 and 8 by 10-15% at n = 55, chunks of 4 lose 40%. Plain loops with unroll pragmas were as fast for some shapes, 8x slower
 // for others, and read past the end of L^-1 under GCC 12 -O3 -march=native: keep the packets.
 constexpr Eigen::Index kChunk = 8;
-constexpr Eigen::Index kRows = 4;
+constexpr Eigen::Index kRows = 6;
 using Chunk = Eigen::Array<double, kChunk, 1>;
 
 // C: q x n, column-major with leading dimension ldc (q a multiple of kChunk); Li: n x n.
@@ -516,12 +517,15 @@ void predict(const KrigingModel& m, const Eigen::MatrixXd& Xq, Eigen::VectorXd& 
     for (Eigen::Index q0 = 0; q0 < qp; q0 += kChunk) {
       Chunk acc = (Eigen::Map<const Chunk>(ws.zq.col(0).data() + q0) - m.Z(j, 0)).square();
       for (Eigen::Index k = 1; k < d; ++k) acc += (Eigen::Map<const Chunk>(ws.zq.col(k).data() + q0) - m.Z(j, k)).square();
-      Eigen::Map<Chunk> out(ws.cross.col(j).data() + q0);
+      double* out = ws.cross.col(j).data() + q0;
       if (se) {
-        out = (-0.5 * acc).exp();  // eq. 9
+        store8(out, exp_nonpositive(-0.5 * load8(acc.data())));  // eq. 9
       } else {
         const Chunk r = (5.0 * acc).sqrt();  // Matern 5/2
-        out = (1.0 + r + r.square() / 3.0) * (-r).exp();
+        Chunk e;
+        store8(e.data(), exp_nonpositive(-load8(r.data())));
+        Eigen::Map<Chunk> result(out);
+        result = (1.0 + r + r.square() / 3.0) * e;
       }
     }
   }

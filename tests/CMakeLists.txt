@@ -14,6 +14,7 @@ add_executable(egompc_engine_tests
   engine/rng_test.cpp
   engine/scene_test.cpp
   engine/simulate_test.cpp
+  engine/vector_math_test.cpp
   engine/zones_test.cpp
 )
 target_link_libraries(egompc_engine_tests PRIVATE egompc_engine egompc_flags GTest::gtest_main)
