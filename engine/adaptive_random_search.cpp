@@ -72,9 +72,15 @@ public:
   void set_uniform_row(int k) {
     for (int j = 0; j < d_; ++j) X_(k, j) = rng_.uniform(box_.lo[j], box_.hi[j]);
   }
-  // trial(x, s) = clip(x + s .* N(0, I), lo, hi)
+  // The normals of m trials, row by row (d per trial), drawn in one call.
+  void draw_noise(int m) {
+    noise_.resize(static_cast<Eigen::Index>(m) * d_);
+    rng_.fill_normal(noise_.data(), static_cast<std::size_t>(noise_.size()));
+  }
+  // trial(x, s) = clip(x + s .* N(0, I), lo, hi), with row k of the drawn noise
   void set_trial_row(int k, const Eigen::VectorXd& x, const Eigen::VectorXd& s) {
-    for (int j = 0; j < d_; ++j) X_(k, j) = std::clamp(x[j] + s[j] * rng_.normal(), box_.lo[j], box_.hi[j]);
+    const double* z = noise_.data() + static_cast<Eigen::Index>(k) * d_;
+    for (int j = 0; j < d_; ++j) X_(k, j) = std::clamp(x[j] + s[j] * z[j], box_.lo[j], box_.hi[j]);
   }
   // Best of `m` uniform draws (plus `extra` given rows first); returns its index in X_.
   int draw_uniform_best(const Eigen::MatrixXd& extra, int draws, Eigen::VectorXd& x, double& fx) {
@@ -116,6 +122,7 @@ public:
         const int per = std::min(per_radius, o_.selection_trials - done);
         const int m = std::min(per * o_.radii, remaining());
         reserve(m);
+        draw_noise(m);
         for (int k = 0; k < m; ++k) set_trial_row(k, walk_x[static_cast<std::size_t>(k / per)], sigma[static_cast<std::size_t>(k / per)]);
         evaluate(m);
         for (int k = 0; k < m; ++k) {
@@ -136,6 +143,7 @@ public:
       for (int done = 0; done < o_.exploitation_trials && remaining() > 0; done += o_.batch) {
         const int m = std::min({o_.batch, o_.exploitation_trials - done, remaining()});
         reserve(m);
+        draw_noise(m);
         for (int k = 0; k < m; ++k) set_trial_row(k, x_cur, sigma[i_star]);
         evaluate(m);
         Eigen::Index kb;
@@ -167,6 +175,7 @@ private:
   int d_;
   int used_ = 0;
   Eigen::MatrixXd X_;
+  Eigen::VectorXd noise_;
   Eigen::ArrayXd vals_;
   Eigen::VectorXd best_x_;
   double best_f_ = std::numeric_limits<double>::infinity();

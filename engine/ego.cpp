@@ -349,7 +349,10 @@ SolveResult ego_minimize(const Objective& objective, const Box& box, const EgoOp
           predict(model, Xq, mean, var, ws);
           f = mean.array();
         })
-        : options.log_ei ? BatchObjective([&](const Eigen::MatrixXd& Xq, Eigen::ArrayXd& f) { f = -ei.log_ei(Xq); })
+        : options.log_ei ? BatchObjective([&](const Eigen::MatrixXd& Xq, Eigen::ArrayXd& f) {
+            ei.log_ei(Xq, f);
+            f = -f;
+          })
                          : BatchObjective([&](const Eigen::MatrixXd& Xq, Eigen::ArrayXd& f) { f = -ei(Xq); });
     const ArsResult ars = adaptive_random_search(criterion, box, starts, ars_options, rng);
     it.x_next = ars.x;

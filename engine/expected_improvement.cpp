@@ -4,6 +4,8 @@
 #include <limits>
 #include <numbers>
 
+#include "engine/vector_math.hpp"
+
 namespace egompc::engine {
 
 namespace {
@@ -45,17 +47,33 @@ Eigen::ArrayXd expected_improvement(const Eigen::ArrayXd& mean, const Eigen::Arr
   return ei;
 }
 
-Eigen::ArrayXd log_expected_improvement(const Eigen::ArrayXd& mean, const Eigen::ArrayXd& sd, double y_min) {
-  Eigen::ArrayXd out(mean.size());
-  for (Eigen::Index i = 0; i < mean.size(); ++i) {
-    const double imp = y_min - mean[i];
-    if (!(sd[i] > 0.0)) {
-      out[i] = imp > 0.0 ? std::log(imp) : -std::numeric_limits<double>::infinity();
+void log_expected_improvement(const Eigen::ArrayXd& mean, const Eigen::ArrayXd& sd, double y_min, Eigen::ArrayXd& out) {
+  const Eigen::Index n = mean.size();
+  out.resize(n);
+  // The common case, sd > 0 and w > -5, as whole-array operations (Eigen's vectorized log and
+  // our exp); the rest, point by point. erfc has no vectorized form here and stays a loop.
+  const Eigen::ArrayXd w = (y_min - mean) / sd;
+  Eigen::ArrayXd cdf(n);
+  for (Eigen::Index i = 0; i < n; ++i) cdf[i] = w[i] > -5.0 ? 0.5 * std::erfc(-w[i] / std::numbers::sqrt2) : 0.0;
+  Eigen::ArrayXd pdf(n);
+  Eigen::Index i = 0;
+  for (; i + 8 <= n; i += 8) store8(pdf.data() + i, kInvSqrt2Pi * exp_nonpositive(-0.5 * load8(w.data() + i) * load8(w.data() + i)));
+  for (; i < n; ++i) pdf[i] = normal_pdf(w[i]);
+  out = (sd * (w * cdf + pdf)).log();
+  for (Eigen::Index k = 0; k < n; ++k) {
+    if (sd[k] > 0.0 && w[k] > -5.0) continue;  // NaN w (sd = 0) falls through too
+    const double imp = y_min - mean[k];
+    if (!(sd[k] > 0.0)) {
+      out[k] = imp > 0.0 ? std::log(imp) : -std::numeric_limits<double>::infinity();
     } else {
-      const double w = imp / sd[i];
-      out[i] = w > -5.0 ? std::log(sd[i] * ei_h(w)) : log_ei_h(w, sd[i]);  // one log either way
+      out[k] = log_ei_h(w[k], sd[k]);
     }
   }
+}
+
+Eigen::ArrayXd log_expected_improvement(const Eigen::ArrayXd& mean, const Eigen::ArrayXd& sd, double y_min) {
+  Eigen::ArrayXd out;
+  log_expected_improvement(mean, sd, y_min, out);
   return out;
 }
 
@@ -65,8 +83,15 @@ Eigen::ArrayXd ExpectedImprovement::operator()(const Eigen::MatrixXd& Xq) {
 }
 
 Eigen::ArrayXd ExpectedImprovement::log_ei(const Eigen::MatrixXd& Xq) {
+  Eigen::ArrayXd out;
+  log_ei(Xq, out);
+  return out;
+}
+
+void ExpectedImprovement::log_ei(const Eigen::MatrixXd& Xq, Eigen::ArrayXd& out) {
   predict(model_, Xq, mean_, var_, ws_);
-  return log_expected_improvement(mean_.array(), var_.array().sqrt(), y_min_);
+  sd_ = var_.array().sqrt();
+  log_expected_improvement(mean_.array(), sd_, y_min_, out);
 }
 
 }  // namespace egompc::engine

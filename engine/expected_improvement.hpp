@@ -18,6 +18,7 @@ namespace egompc::engine {
 Eigen::ArrayXd expected_improvement(const Eigen::ArrayXd& mean, const Eigen::ArrayXd& sd, double y_min);
 // log EI, finite wherever sd > 0 (down to w of about -1e150); -inf where EI is exactly 0.
 Eigen::ArrayXd log_expected_improvement(const Eigen::ArrayXd& mean, const Eigen::ArrayXd& sd, double y_min);
+void log_expected_improvement(const Eigen::ArrayXd& mean, const Eigen::ArrayXd& sd, double y_min, Eigen::ArrayXd& out);
 
 // Scalar pieces, exposed for tests: h(w) = w Phi(w) + phi(w) and log h(w).
 double ei_h(double w);
@@ -31,12 +32,14 @@ public:
   double y_min() const { return y_min_; }
   Eigen::ArrayXd operator()(const Eigen::MatrixXd& Xq);      // EI
   Eigen::ArrayXd log_ei(const Eigen::MatrixXd& Xq);          // log EI
+  void log_ei(const Eigen::MatrixXd& Xq, Eigen::ArrayXd& out);  // the same, into out (no allocation)
 
 private:
   const KrigingModel& model_;
   double y_min_;
   PredictWorkspace ws_;
   Eigen::VectorXd mean_, var_;
+  Eigen::ArrayXd sd_;
 };
 
 }  // namespace egompc::engine

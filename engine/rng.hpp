@@ -5,6 +5,7 @@
 #pragma once
 
 #include <cmath>
+#include <cstddef>
 #include <cstdint>
 
 namespace egompc::engine {
@@ -19,17 +20,7 @@ public:
   }
 
   // 64 uniformly distributed bits (xoshiro256**, Blackman & Vigna 2018).
-  std::uint64_t next_u64() {
-    const std::uint64_t result = rotl(state_[1] * 5, 7) * 9;
-    const std::uint64_t t = state_[1] << 17;
-    state_[2] ^= state_[0];
-    state_[3] ^= state_[1];
-    state_[1] ^= state_[2];
-    state_[0] ^= state_[3];
-    state_[2] ^= t;
-    state_[3] = rotl(state_[3], 45);
-    return result;
-  }
+  std::uint64_t next_u64() { return advance(state_[0], state_[1], state_[2], state_[3]); }
 
   // Uniform on [0, 1), 53 bits.
   double uniform() { return static_cast<double>(next_u64() >> 11) * 0x1.0p-53; }
@@ -42,21 +33,51 @@ public:
   }
   // Standard normal by the ziggurat method (Marsaglia & Tsang 2000, with Doornik's 2005
   // correction: the layer index and the uniform come from separate bits of one draw). In about
-  // 99% of draws it costs one 64-bit draw, a table lookup and a compare; ARS draws d normals per
+  // 97% of draws it costs one 64-bit draw, a table lookup and a compare; ARS draws d normals per
   // candidate, so this is on the EI search's hot path (the polar method cost a log per pair).
   double normal() {
+    double x;
+    fill_normal(&x, 1);
+    return x;
+  }
+  // `count` normals, the same values as `count` calls of normal(). The state is kept in locals
+  // for the loop: when it lived in state_, GCC merged its four stores into one vector store
+  // that the next draw's scalar loads could not forward from, and a draw cost 6.5 ns, not 3.
+  void fill_normal(double* out, std::size_t count) {
     const Ziggurat& z = ziggurat();
-    for (;;) {
-      const std::uint64_t b = next_u64();
-      const double u = 2.0 * (static_cast<double>(b >> 11) * 0x1.0p-53) - 1.0;  // (-1, 1), bits 11..63
-      const unsigned i = static_cast<unsigned>(b & (Ziggurat::kLayers - 1));     // bits 0..6
-      if (std::fabs(u) < z.ratio[i]) return u * z.x[i];                        // inside the layer's core
-      if (i == 0) return normal_tail(Ziggurat::kR, u < 0.0);                     // the base strip's tail
-      const double x = u * z.x[i];
-      const double f0 = std::exp(-0.5 * (z.x[i] * z.x[i] - x * x));
-      const double f1 = std::exp(-0.5 * (z.x[i + 1] * z.x[i + 1] - x * x));
-      if (f1 + uniform() * (f0 - f1) < 1.0) return x;                          // under the density
+    std::uint64_t s0 = state_[0], s1 = state_[1], s2 = state_[2], s3 = state_[3];
+    const auto uniform01 = [&] { return static_cast<double>(advance(s0, s1, s2, s3) >> 11) * 0x1.0p-53; };
+    for (std::size_t k = 0; k < count; ++k) {
+      for (;;) {
+        const std::uint64_t b = advance(s0, s1, s2, s3);
+        const double u = 2.0 * (static_cast<double>(b >> 11) * 0x1.0p-53) - 1.0;  // [-1, 1), bits 11..63
+        const unsigned i = static_cast<unsigned>(b & (Ziggurat::kLayers - 1));     // bits 0..6
+        if (std::fabs(u) < z.ratio[i]) {                                           // inside the layer's core
+          out[k] = u * z.x[i];
+          break;
+        }
+        if (i == 0) {  // the base strip's tail, beyond R (Marsaglia 1964)
+          double x, y;
+          do {
+            x = std::log(1.0 - uniform01()) / Ziggurat::kR;
+            y = std::log(1.0 - uniform01());
+          } while (-2.0 * y < x * x);
+          out[k] = u < 0.0 ? x - Ziggurat::kR : Ziggurat::kR - x;
+          break;
+        }
+        const double x = u * z.x[i];  // the wedge: accept under the density
+        const double f0 = std::exp(-0.5 * (z.x[i] * z.x[i] - x * x));
+        const double f1 = std::exp(-0.5 * (z.x[i + 1] * z.x[i + 1] - x * x));
+        if (f1 + uniform01() * (f0 - f1) < 1.0) {
+          out[k] = x;
+          break;
+        }
+      }
     }
+    state_[0] = s0;
+    state_[1] = s1;
+    state_[2] = s2;
+    state_[3] = s3;
   }
 
 private:
@@ -84,16 +105,17 @@ private:
     static const Ziggurat z;
     return z;
   }
-  // Beyond |x| = r (Marsaglia 1964).
-  double normal_tail(double r, bool negative) {
-    double x, y;
-    do {
-      x = std::log(1.0 - uniform()) / r;
-      y = std::log(1.0 - uniform());
-    } while (-2.0 * y < x * x);
-    return negative ? x - r : r - x;
+  static std::uint64_t advance(std::uint64_t& s0, std::uint64_t& s1, std::uint64_t& s2, std::uint64_t& s3) {
+    const std::uint64_t result = rotl(s1 * 5, 7) * 9;
+    const std::uint64_t t = s1 << 17;
+    s2 ^= s0;
+    s3 ^= s1;
+    s1 ^= s2;
+    s0 ^= s3;
+    s2 ^= t;
+    s3 = rotl(s3, 45);
+    return result;
   }
-
   static std::uint64_t rotl(std::uint64_t x, int k) { return (x << k) | (x >> (64 - k)); }
   static std::uint64_t splitmix64(std::uint64_t& x) {
     std::uint64_t z = (x += 0x9e3779b97f4a7c15ULL);
