@@ -467,36 +467,59 @@ constexpr Eigen::Index kChunk = 8;
 constexpr Eigen::Index kRows = 6;
 using Chunk = Eigen::Array<double, kChunk, 1>;
 
-// C: q x n, column-major with leading dimension ldc (q a multiple of kChunk); Li: n x n.
+// Chunks [q0, q0 + kGroup * kChunk) of C (q x n, column-major, leading dimension ldc);
+// Li: n x n. kGroup chunks share each load of a row block of Li.
+template <int kGroup>
+void batch_forms_group(const double* C, Eigen::Index ldc, Eigen::Index q0, const double* alpha, const double* Li,
+                       Eigen::Index n, const double* u, double* w, double* s, double* t) {
+  Chunk ww[kGroup], ss[kGroup], tt[kGroup];
+  for (int g = 0; g < kGroup; ++g) {
+    ww[g].setZero();
+    ss[g].setZero();
+    tt[g].setZero();
+  }
+  for (Eigen::Index j = 0; j < n; ++j)
+    for (int g = 0; g < kGroup; ++g) ww[g] += alpha[j] * Eigen::Map<const Chunk>(C + j * ldc + q0 + g * kChunk);
+  Eigen::Index i0 = 0;
+  for (; i0 + kRows <= n; i0 += kRows) {
+    Chunk a[kRows][kGroup];
+    for (auto& row : a)
+      for (Chunk& x : row) x.setZero();
+    for (Eigen::Index j = 0; j < i0 + kRows; ++j) {  // Li(i0 + r, j) = 0 for j > i0 + r
+      const double* l = Li + j * n + i0;
+      for (int g = 0; g < kGroup; ++g) {
+        const Eigen::Map<const Chunk> c(C + j * ldc + q0 + g * kChunk);
+        for (Eigen::Index r = 0; r < kRows; ++r) a[r][g] += l[r] * c;
+      }
+    }
+    for (Eigen::Index r = 0; r < kRows; ++r)
+      for (int g = 0; g < kGroup; ++g) {
+        ss[g] += a[r][g].square();
+        tt[g] += u[i0 + r] * a[r][g];
+      }
+  }
+  for (; i0 < n; ++i0) {  // the last n mod kRows rows
+    for (int g = 0; g < kGroup; ++g) {
+      Chunk a = Chunk::Zero();
+      for (Eigen::Index j = 0; j <= i0; ++j) a += Li[j * n + i0] * Eigen::Map<const Chunk>(C + j * ldc + q0 + g * kChunk);
+      ss[g] += a.square();
+      tt[g] += u[i0] * a;
+    }
+  }
+  for (int g = 0; g < kGroup; ++g) {
+    Eigen::Map<Chunk>(w + q0 + g * kChunk) = ww[g];
+    Eigen::Map<Chunk>(s + q0 + g * kChunk) = ss[g];
+    Eigen::Map<Chunk>(t + q0 + g * kChunk) = tt[g];
+  }
+}
+
+// q a multiple of kChunk: groups of 3 chunks (6 x 3 partial sums measured 10% faster than
+// 6 x 1 at n = 55 and 24 queries, an ARS batch of 20 padded), then single chunks.
 void batch_forms(const double* C, Eigen::Index ldc, Eigen::Index q, const double* alpha, const double* Li,
                  Eigen::Index n, const double* u, double* w, double* s, double* t) {
-  for (Eigen::Index q0 = 0; q0 < q; q0 += kChunk) {
-    Chunk ww = Chunk::Zero(), ss = Chunk::Zero(), tt = Chunk::Zero();
-    for (Eigen::Index j = 0; j < n; ++j) ww += alpha[j] * Eigen::Map<const Chunk>(C + j * ldc + q0);
-    Eigen::Index i0 = 0;
-    for (; i0 + kRows <= n; i0 += kRows) {
-      Chunk a[kRows];
-      for (Chunk& x : a) x.setZero();
-      for (Eigen::Index j = 0; j < i0 + kRows; ++j) {  // Li(i0 + r, j) = 0 for j > i0 + r
-        const Eigen::Map<const Chunk> c(C + j * ldc + q0);
-        const double* l = Li + j * n + i0;
-        for (Eigen::Index r = 0; r < kRows; ++r) a[r] += l[r] * c;
-      }
-      for (Eigen::Index r = 0; r < kRows; ++r) {
-        ss += a[r].square();
-        tt += u[i0 + r] * a[r];
-      }
-    }
-    for (; i0 < n; ++i0) {  // the last n mod kRows rows
-      Chunk a = Chunk::Zero();
-      for (Eigen::Index j = 0; j <= i0; ++j) a += Li[j * n + i0] * Eigen::Map<const Chunk>(C + j * ldc + q0);
-      ss += a.square();
-      tt += u[i0] * a;
-    }
-    Eigen::Map<Chunk>(w + q0) = ww;
-    Eigen::Map<Chunk>(s + q0) = ss;
-    Eigen::Map<Chunk>(t + q0) = tt;
-  }
+  Eigen::Index q0 = 0;
+  for (; q0 + 3 * kChunk <= q; q0 += 3 * kChunk) batch_forms_group<3>(C, ldc, q0, alpha, Li, n, u, w, s, t);
+  for (; q0 < q; q0 += kChunk) batch_forms_group<1>(C, ldc, q0, alpha, Li, n, u, w, s, t);
 }
 
 }  // namespace

@@ -5,11 +5,11 @@
 // to AVX-512, AVX2 or SSE2 as the target allows.
 //
 //   n = round(x / ln 2), g = x - n ln 2 (Cody-Waite, two parts), |g| <= ln(2) / 2
-//   exp(g) by its Taylor series to degree 12 (truncation < 2e-16), times 2^n
+//   exp(g) by a polynomial of degree 11 (approximation error 3e-18), times 2^n
 //
 // Arguments below -708 give exp(-708) ~ 3.3e-308 rather than a denormal or 0; at these
-// magnitudes a correlation is 0 for every purpose. Accuracy: within 2 ulp of std::exp on
-// [-708, 0] (tests/engine/vector_math_test.cpp).
+// magnitudes a correlation is 0 for every purpose. Accuracy: within 1 ulp of std::exp on
+// [-708, 0], measured; the test asks for 2 (tests/engine/vector_math_test.cpp).
 #pragma once
 
 #include <cstdint>
@@ -36,11 +36,14 @@ inline Vec8d exp_nonpositive(Vec8d x) {
   const Vec8d t = x * kLog2e + kRound;
   const Vec8d n = t - kRound;
   const Vec8d g = (x - n * kLn2Hi) - n * kLn2Lo;
-  constexpr double kTaylor[] = {1.0 / 39916800.0, 1.0 / 3628800.0, 1.0 / 362880.0, 1.0 / 40320.0,
-                                1.0 / 5040.0,     1.0 / 720.0,     1.0 / 120.0,    1.0 / 24.0,
-                                1.0 / 6.0,        0.5,             1.0,            1.0};
-  Vec8d p = Vec8d{} + 1.0 / 479001600.0;
-  for (const double c : kTaylor) p = p * g + c;
+  // Chebyshev fit of degree 11 (mpmath.chebyfit, error 3e-18): 1.0 ulp where Taylor to
+  // degree 12 gave 1.4, one multiply-add less.
+  constexpr double kPoly[] = {2.5110037605963777e-08, 2.763263963904103e-07, 2.755724091857897e-06,
+                              2.4801485482328494e-05, 0.00019841269890047113, 0.0013888888952314775,
+                              0.008333333333319601,   0.0416666666664881,     0.1666666666666668,
+                              0.5000000000000019,     1.0,                    1.0};
+  Vec8d p = Vec8d{} + kPoly[0];
+  for (int k = 1; k < 12; ++k) p = p * g + kPoly[k];
   // 2^n: n sits in the low bits of t; move it, biased, into the exponent field.
   Vec8l bits;
   std::memcpy(&bits, &t, sizeof t);
