@@ -23,6 +23,8 @@ void EgoOptions::validate(const std::string& path) const {
   if (exploit_last > iterations)
     throw InputError(path + ".exploit_last", "must be <= iterations (" + std::to_string(iterations) + "), got " +
                                                  std::to_string(exploit_last));
+  require_finite(trust_region, path + ".trust_region");
+  require_nonnegative(trust_region, path + ".trust_region");
   require_nonnegative(duplicate_tolerance, path + ".duplicate_tolerance");
   require_finite(time_budget_ms, path + ".time_budget_ms");
   require_nonnegative(time_budget_ms, path + ".time_budget_ms");
@@ -38,6 +40,7 @@ Json to_json(const EgoOptions& o) {
               {"ars_start_points", o.ars_start_points},
               {"ei_evaluations_per_dimension", o.ei_evaluations_per_dimension},
               {"exploit_last", o.exploit_last},
+              {"trust_region", o.trust_region},
               {"duplicate_tolerance", o.duplicate_tolerance},
               {"incremental_update", o.incremental_update},
               {"time_budget_ms", o.time_budget_ms},
@@ -55,6 +58,7 @@ EgoOptions ego_options_from_json(const Json& j, const std::string& path, const E
   r.read("ars_start_points", o.ars_start_points);
   r.read("ei_evaluations_per_dimension", o.ei_evaluations_per_dimension);
   r.read("exploit_last", o.exploit_last);
+  r.read("trust_region", o.trust_region);
   r.read("duplicate_tolerance", o.duplicate_tolerance);
   r.read("incremental_update", o.incremental_update);
   r.read("time_budget_ms", o.time_budget_ms);
@@ -74,6 +78,7 @@ EgoOptions ml_ego_options() {
   o.kriging.length_scale_mode = LengthScaleMode::MaximumLikelihood;
   o.kriging.nugget = 1e-6;
   o.exploit_last = 2;
+  o.trust_region = 0.25;
   return o;
 }
 
@@ -279,6 +284,14 @@ void record_model(EgoIteration& it, const KrigingModel& m) {
   it.log_likelihood = m.log_likelihood;
 }
 
+// Where an iteration's ARS searches: the whole box, or (trust_region > 0) the part of it within
+// trust_region half-ranges of the best design point.
+Box search_box(const Box& box, const Eigen::VectorXd& best, double trust_region) {
+  if (!(trust_region > 0.0)) return box;
+  const Eigen::VectorXd half = trust_region * 0.5 * (box.hi - box.lo);
+  return Box((best - half).cwiseMax(box.lo), (best + half).cwiseMin(box.hi));
+}
+
 }  // namespace
 
 SolveResult ego_minimize(const Objective& objective, const Box& box, const EgoOptions& options, Rng& rng,
@@ -354,7 +367,8 @@ SolveResult ego_minimize(const Objective& objective, const Box& box, const EgoOp
             f = -f;
           })
                          : BatchObjective([&](const Eigen::MatrixXd& Xq, Eigen::ArrayXd& f) { f = -ei(Xq); });
-    const ArsResult ars = adaptive_random_search(criterion, box, starts, ars_options, rng);
+    const ArsResult ars = adaptive_random_search(criterion, search_box(box, starts.row(0).transpose(), options.trust_region),
+                                                 starts, ars_options, rng);
     it.x_next = ars.x;
     it.ars_evaluations = ars.evaluations;
     const Eigen::MatrixXd xq = ars.x.transpose();

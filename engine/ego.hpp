@@ -32,6 +32,8 @@ struct EgoOptions {
   int ei_evaluations_per_dimension = 200;  // ARS budget per iteration: min(ars.evaluations, this * d); 0: ars.evaluations (ours)
   int exploit_last = 0;            // the last this many iterations minimize the Kriging mean instead of
                                    // maximizing EI: with a fixed budget, nothing is left to explore for (ours)
+  double trust_region = 0.0;       // > 0: each iteration searches only within this many half-ranges of the
+                                   // best design point, per coordinate (0: the whole box, as the paper) (ours)
   double duplicate_tolerance = 1e-8;  // an EI point this close (scaled units) to a design point is skipped
   bool incremental_update = true;  // fixed length-scales: grow the Cholesky factor in O(n^2) per point
   double time_budget_ms = 0.0;     // > 0: anytime stop after this wall time, returning the best so far
@@ -51,7 +53,8 @@ EgoOptions ego_options_from_json(const Json&, const std::string& path = "ego", c
 // The paper's method as printed: SE correlation with unit length-scale, simple Kriging.
 EgoOptions paper_ego_options();
 // Ours: Matern 5/2, ordinary Kriging, anisotropic length-scales by maximum likelihood, a
-// nugget of 1e-6, and the last two iterations spent on the Kriging mean's minimizer.
+// nugget of 1e-6, the EI search kept within a quarter of each half-range of the best point
+// (trust_region = 0.25), and the last two iterations spent on the Kriging mean's minimizer.
 EgoOptions ml_ego_options();
 
 // What one EI iteration did, with enough to rebuild its Kriging model exactly.

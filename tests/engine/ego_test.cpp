@@ -177,6 +177,10 @@ TEST(Ego, BadInputGetsAMessageNamingTheProblem) {
   o.ars.evaluations = -10;
   EXPECT_NE(message_of([&] { ego_minimize(p.f, p.box, o, rng); }).find("ego.ars.evaluations"), std::string::npos);
   o = ok;
+  o.trust_region = -0.1;
+  EXPECT_NE(message_of([&] { ego_minimize(p.f, p.box, o, rng); }).find("ego.trust_region: must be >= 0, got -0.1"),
+            std::string::npos);
+  o = ok;
   o.time_budget_ms = -1.0;
   EXPECT_NE(message_of([&] { ego_minimize(p.f, p.box, o, rng); }).find("ego.time_budget_ms: must be >= 0"),
             std::string::npos);
@@ -193,6 +197,7 @@ TEST(Ego, BadInputGetsAMessageNamingTheProblem) {
 TEST(Ego, OptionsRoundTripThroughJson) {
   EgoOptions o = ml_ego_options();
   o.time_budget_ms = 40.0;
+  o.trust_region = 0.3;
   o.ars.evaluations = 500;
   const Json j = to_json(o);
   EXPECT_EQ(to_json(ego_options_from_json(j)), j);
@@ -204,4 +209,51 @@ TEST(Ego, OptionsRoundTripThroughJson) {
   bad["iterations"] = "ten";
   EXPECT_NE(message_of([&] { ego_options_from_json(bad); }).find("ego.iterations: expected an integer, got a string \"ten\""),
             std::string::npos);
+}
+
+TEST(Ego, ATrustRegionKeepsEachSearchNearTheBestPointSoFar) {
+  // Each iteration's new point lies within trust_region half-ranges of the best point of the
+  // design its model was fit on, coordinate by coordinate; with 0, points go beyond that.
+  const TestProblem p = hartmann6_problem();
+  const Eigen::VectorXd half = 0.5 * (p.box.hi - p.box.lo);
+  for (const double tr : {0.2, 0.0}) {
+    EgoOptions o = paper_ego_options();
+    o.trust_region = tr;
+    double farthest = 0.0;  // in half-ranges
+    for (int s = 1; s <= 3; ++s) {
+      Rng rng(s);
+      const SolveResult r = ego_minimize(p.f, p.box, o, rng);
+      ASSERT_EQ(r.iterations.size(), 10u);
+      for (const EgoIteration& it : r.iterations) {
+        Eigen::Index best;
+        r.y.head(it.design_size).minCoeff(&best);
+        const Eigen::ArrayXd off = (it.x_next - r.X.row(best).transpose()).array().abs() / half.array();
+        farthest = std::max(farthest, off.maxCoeff());
+        ASSERT_TRUE(p.box.contains(it.x_next));
+      }
+    }
+    if (tr > 0.0) {
+      EXPECT_LE(farthest, tr * (1.0 + 1e-12));
+    } else {
+      EXPECT_GT(farthest, 0.2);
+    }
+  }
+}
+
+TEST(Ego, TheTrustRegionHalvesTheMlGapOnTheSevenStepUavProblem) {
+  // The case it was added for (bench ego, uav7, ml): the whole-box EI search spends most
+  // iterations 10 to 70 above the optimum, in corners of the 7-cube; within a quarter
+  // half-range of the best point it refines the minimizer instead. Measured over 40 seeds:
+  // median gap 0.29 with, 0.57 without. 12 seeds here.
+  const TestProblem p = uav_problem(7);
+  std::vector<double> with, without;
+  for (int s = 1; s <= 12; ++s) {
+    EgoOptions o = ml_ego_options();
+    Rng r1(s), r2(s);
+    with.push_back(ego_minimize(p.f, p.box, o, r1).y_best - p.minimum);
+    o.trust_region = 0.0;
+    without.push_back(ego_minimize(p.f, p.box, o, r2).y_best - p.minimum);
+  }
+  EXPECT_LT(median(with), 0.4);
+  EXPECT_LT(median(with), 0.8 * median(without));
 }
