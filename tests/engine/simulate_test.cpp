@@ -59,6 +59,21 @@ TEST(Simulate, Fig8NeverEntersTheZoneOver20SeedsAndEntersItWithThePapersWeight) 
   EXPECT_LT(t.summary.min_clearance, 0.0);
 }
 
+TEST(Simulate, TheTwoInputTeachingSceneGoesAroundItsDiskAndSoDoesTheExactMpc) {
+  // With a 1 s horizon even the exact per-step optimum flew into the disk; at 1.5 s (the scene)
+  // EGO in ml mode and the reference MPC both go around it.
+  for (std::uint64_t seed = 1; seed <= 4; ++seed) {
+    const Trace t = run(scene_named("teach_variable_speed"), seed);
+    EXPECT_EQ(t.summary.status, RunStatus::GoalReached) << "seed " << seed;
+    EXPECT_GT(t.summary.min_clearance, 0.0) << "seed " << seed;
+  }
+  Scene reference = scene_named("teach_variable_speed");
+  reference.solver.type = "reference";
+  EXPECT_EQ(run(reference, 1).summary.status, RunStatus::GoalReached);
+  reference.horizon.h = 2;
+  EXPECT_EQ(run(reference, 1).summary.status, RunStatus::ZoneEntered);
+}
+
 TEST(Simulate, SameSceneAndSeedGiveByteIdenticalTraces) {
   for (const char* name : {"fig8", "teach_variable_speed"}) {
     const std::string a = to_json(run(scene_named(name), 7)).dump();
