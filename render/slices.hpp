@@ -34,6 +34,8 @@ struct SliceGrids {
   Eigen::VectorXd u_best;         // the step's u_h*
   Eigen::VectorXd x_next;         // the point this iteration's criterion picked (empty if none)
   bool next_is_exploit = false;
+  Eigen::VectorXd search_lo, search_hi;  // where this iteration's criterion was searched, if not
+                                         // the whole box (EgoOptions::trust_region > 0); else empty
   double y_min = 0.0;             // best value known to the model
   double jitter = 0.0, nugget = 0.0;
   Eigen::VectorXd length_scales;

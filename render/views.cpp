@@ -254,6 +254,11 @@ void draw_slice(Renderer& r, ImDrawList& dl, Rect rect, const Trace& t, const Sl
       legend.push_back({"samples (initial, EI)", kEiPoint});
     }
     if (g.x_next.size()) p.marker(g.x_next[0], layer == SliceLayer::Ei || layer == SliceLayer::Sd ? 0.0 : y0, Marker::Triangle, kNext, 6.0f);
+    if (g.search_lo.size()) {  // the trust region the criterion was searched in
+      for (const double x : {g.search_lo[0], g.search_hi[0]})
+        p.line({{x, y0 - pad}, {x, y1 + pad}}, rgba(90, 90, 90, 200), 1.2f, true);
+      legend.push_back({"search region", rgba(90, 90, 90), Marker::FilledCircle, true});
+    }
     p.legend(legend);
     return;
   }
@@ -282,6 +287,10 @@ void draw_slice(Renderer& r, ImDrawList& dl, Rect rect, const Trace& t, const Sl
     if (o == 0) p.marker(px, py, Marker::Circle, kInitial, 3.5f);
     else if (o < 0) p.marker(px, py, Marker::Diamond, kWarm, 4.0f);
     else p.marker(px, py, Marker::FilledCircle, kEiPoint, 4.5f);
+  }
+  if (g.search_lo.size()) {  // the trust region the criterion was searched in, projected on the slice
+    const double x0 = g.search_lo[g.dim_x], x1 = g.search_hi[g.dim_x], y0 = g.search_lo[g.dim_y], y1 = g.search_hi[g.dim_y];
+    p.line({{x0, y0}, {x1, y0}, {x1, y1}, {x0, y1}, {x0, y0}}, rgba(255, 255, 255, 220), 1.5f, true);
   }
   if (g.x_next.size()) p.marker(g.x_next[g.dim_x], g.x_next[g.dim_y], Marker::Cross, kNext, 6.0f);
   p.marker(g.u_best[g.dim_x], g.u_best[g.dim_y], Marker::Star, kGoal, 7.0f);

@@ -139,6 +139,33 @@ TEST(Render, OsmesaAndEglGiveTheSamePictureWithinASmallTolerance) {
   EXPECT_LT(static_cast<double>(differing) / a.rgba.size(), 0.005);
 }
 
+TEST(Render, SlicesCarryTheTrustRegionEachIterationSearchedIn) {
+  // ml mode searches within a trust region: the slice reports it (the views draw it dashed)
+  // and it holds the point the criterion picked; paper mode searches the whole box.
+  Scene s = load_scene((std::filesystem::path(EGOMPC_SOURCE_DIR) / "scenes" / "fig8.json").string());
+  s.stop.max_steps = 2;
+  s.solver.mode = "ml";
+  s.solver.ego = ego_preset("ml");
+  Rng rng(3);
+  const Trace ml = simulate(s, rng);
+  const Box box = s.decision_box();
+  for (int k = 0; k < 10; k += 3) {
+    SliceSpec spec;
+    spec.iteration = k;
+    spec.resolution = 8;
+    spec.with_truth = false;
+    const SliceGrids g = compute_slice(ml, spec);
+    ASSERT_EQ(g.search_lo.size(), box.dim()) << k;
+    const Eigen::ArrayXd width = (g.search_hi - g.search_lo).array();
+    EXPECT_TRUE((width > 0.0).all() && (width <= 0.25 * (box.hi - box.lo).array() + 1e-12).all()) << k;
+    ASSERT_GT(g.x_next.size(), 0) << k;
+    EXPECT_TRUE(((g.x_next - g.search_lo).array() >= 0.0).all() && ((g.search_hi - g.x_next).array() >= 0.0).all()) << k;
+  }
+  SliceSpec spec;
+  spec.resolution = 8;
+  EXPECT_EQ(compute_slice(fig8_trace(), spec).search_lo.size(), 0);
+}
+
 TEST(Render, SlicesRebuildTheStepModelAndExportEveryCell) {
   const Trace& t = fig8_trace();
   SliceSpec spec;
