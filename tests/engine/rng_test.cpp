@@ -74,3 +74,15 @@ TEST(Rng, NormalSamplesFollowTheStandardNormalLaw) {
   }
   EXPECT_LT(ks, 1.63 / std::sqrt(n));  // the 1% critical value
 }
+
+TEST(Rng, FillingABufferDrawsTheSameNormalsAsOneAtATime) {
+  // ARS draws a batch's noise with fill_normal; it must be the stream normal() gives, and
+  // leave the generator where the same number of normal() calls would.
+  Rng a(9), b(9);
+  std::vector<double> buf(1000);
+  a.fill_normal(buf.data(), buf.size());
+  for (const double x : buf) ASSERT_EQ(x, b.normal());
+  EXPECT_EQ(a.next_u64(), b.next_u64());
+  a.fill_normal(buf.data(), 0);  // nothing drawn
+  EXPECT_EQ(a.next_u64(), b.next_u64());
+}
