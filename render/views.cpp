@@ -321,7 +321,10 @@ void draw_convergence(Renderer& r, ImDrawList& dl, Rect rect, const Trace& t, in
   for (int o : s.origin) n0 += o <= 0;
   const Eigen::Index from = std::clamp<Eigen::Index>(std::max(1, n0 / 5), 1, n) - 1;
   const double top = best[static_cast<std::size_t>(from)].y(), low = best.back().y();
-  const double range = std::max(top - low, 1e-12 * (1.0 + std::abs(low)));
+  // A flat curve (no improvement after the first points) gets a window of 1% of its value, in
+  // plain numbers, rather than an offset with ten digits.
+  const bool flat = top - low <= 1e-9 * (1.0 + std::abs(low));
+  const double range = flat ? 0.01 * (1.0 + std::abs(low)) : top - low;
   double offset = 0.0;
   std::string ylabel = "best cost";
   if (range < 1e-3 * std::abs(low)) {
@@ -330,7 +333,7 @@ void draw_convergence(Renderer& r, ImDrawList& dl, Rect rect, const Trace& t, in
     ylabel = "best cost \u2212 " + tick_label(offset, unit);
   }
   for (auto& q : best) q.y() -= offset;
-  const double pad = 0.08 * range;
+  const double pad = flat ? 0.5 * range : 0.08 * range;
   p.set_range(0.5, n + 0.5, low - offset - pad, top - offset + pad);
   p.axes("evaluations", ylabel);
   if (n0 > 0) p.line({{n0 + 0.5, low - offset - pad}, {n0 + 0.5, top - offset + pad}}, rgba(120, 120, 120), 1.0f, true);
