@@ -284,15 +284,13 @@ void record_model(EgoIteration& it, const KrigingModel& m) {
   it.log_likelihood = m.log_likelihood;
 }
 
-// Where an iteration's ARS searches: the whole box, or (trust_region > 0) the part of it within
-// trust_region half-ranges of the best design point.
-Box search_box(const Box& box, const Eigen::VectorXd& best, double trust_region) {
+}  // namespace
+
+Box ego_search_box(const Box& box, const Eigen::VectorXd& best, double trust_region) {
   if (!(trust_region > 0.0)) return box;
   const Eigen::VectorXd half = trust_region * 0.5 * (box.hi - box.lo);
   return Box((best - half).cwiseMax(box.lo), (best + half).cwiseMin(box.hi));
 }
-
-}  // namespace
 
 SolveResult ego_minimize(const Objective& objective, const Box& box, const EgoOptions& options, Rng& rng,
                          const WarmStart& warm) {
@@ -367,7 +365,7 @@ SolveResult ego_minimize(const Objective& objective, const Box& box, const EgoOp
             f = -f;
           })
                          : BatchObjective([&](const Eigen::MatrixXd& Xq, Eigen::ArrayXd& f) { f = -ei(Xq); });
-    const ArsResult ars = adaptive_random_search(criterion, search_box(box, starts.row(0).transpose(), options.trust_region),
+    const ArsResult ars = adaptive_random_search(criterion, ego_search_box(box, starts.row(0).transpose(), options.trust_region),
                                                  starts, ars_options, rng);
     it.x_next = ars.x;
     it.ars_evaluations = ars.evaluations;

@@ -109,6 +109,10 @@ struct WarmStart {
 SolveResult ego_minimize(const Objective& objective, const Box& box, const EgoOptions& options, Rng& rng,
                          const WarmStart& warm = {});
 
+// Where an EGO iteration searches its criterion: the whole box, or (trust_region > 0) the part
+// of it within trust_region half-ranges of `best`, the best design point so far.
+Box ego_search_box(const Box& box, const Eigen::VectorXd& best, double trust_region);
+
 // Uniform random sampling of `evaluations` points (plus the warm-start points), best kept.
 SolveResult random_search_minimize(const Objective& objective, const Box& box, int evaluations, Rng& rng,
                                    const WarmStart& warm = {});

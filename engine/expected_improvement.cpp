@@ -57,7 +57,10 @@ void log_expected_improvement(const Eigen::ArrayXd& mean, const Eigen::ArrayXd& 
   for (Eigen::Index i = 0; i < n; ++i) cdf[i] = w[i] > -5.0 ? 0.5 * std::erfc(-w[i] / std::numbers::sqrt2) : 0.0;
   Eigen::ArrayXd pdf(n);
   Eigen::Index i = 0;
-  for (; i + 8 <= n; i += 8) store8(pdf.data() + i, kInvSqrt2Pi * exp_nonpositive(-0.5 * load8(w.data() + i) * load8(w.data() + i)));
+  for (; i + 8 <= n; i += 8) {
+    const Vec8d wi = load8(w.data() + i);
+    store8(pdf.data() + i, kInvSqrt2Pi * exp_nonpositive(-0.5 * wi * wi));
+  }
   for (; i < n; ++i) pdf[i] = normal_pdf(w[i]);
   out = (sd * (w * cdf + pdf)).log();
   for (Eigen::Index k = 0; k < n; ++k) {

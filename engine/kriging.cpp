@@ -456,13 +456,15 @@ namespace {
 
 // A batch's prediction needs, for each query with cross-correlations c (a row of C), the
 // mean's w = alpha' c and the variance's s = ||L^-1 c||^2 and, for ordinary Kriging,
-// t = u' L^-1 c. Each query has its own lane, so its result does not depend on its batch. L^-1 is lower triangular, so
-// the sums over j stop at the diagonal: half the work of a dense product, and no packing.
-// Queries go in chunks of kChunk = 8, Eigen fixed-size arrays (SIMD packets), and rows of L^-1
-// in blocks of kRows = 6, whose kRows partial sums stay in registers while each chunk of a column of
-// C is loaded once per block. Measured against Eigen's GEMM + norms (n = 20..80, batches of 20
-// and 100): 2.0 to 4.0x; 6 rows beat 4 and 8 by 10-15% at n = 55, chunks of 4 lose 40%. Plain loops with unroll pragmas were as fast for some shapes, 8x slower
-// for others, and read past the end of L^-1 under GCC 12 -O3 -march=native: keep the packets.
+// t = u' L^-1 c. Each query has its own lane, so its result does not depend on its batch.
+// L^-1 is lower triangular, so the sums over j stop at the diagonal: half the work of a dense
+// product, and no packing. Queries go in chunks of kChunk = 8 (Eigen fixed-size arrays, SIMD
+// packets) and rows of L^-1 in blocks of kRows = 6, whose partial sums stay in registers while
+// each chunk of a column of C is loaded once per block. Measured against Eigen's GEMM + norms
+// (n = 20..80, batches of 20 and 100): 2.0 to 4.0x; 6 rows beat 4 and 8 by 10-15% at n = 55,
+// chunks of 4 lose 40%. Plain loops with unroll pragmas were as fast for some shapes, 8x
+// slower for others, and read past the end of L^-1 under GCC 12 -O3 -march=native: keep the
+// packets.
 constexpr Eigen::Index kChunk = 8;
 constexpr Eigen::Index kRows = 6;
 using Chunk = Eigen::Array<double, kChunk, 1>;

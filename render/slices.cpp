@@ -2,6 +2,7 @@
 
 #include <sstream>
 
+#include "engine/ego.hpp"
 #include "engine/error.hpp"
 #include "engine/expected_improvement.hpp"
 #include "engine/horizon_cost.hpp"
@@ -77,14 +78,12 @@ SliceGrids compute_slice(const Trace& trace, const SliceSpec& spec) {
     g.origin.assign(st.solve.origin.begin(), st.solve.origin.begin() + it.design_size);
     g.x_next = it.skipped ? Eigen::VectorXd() : it.x_next;
     g.next_is_exploit = it.exploit;
-    const double tr = scene.solver.ego.trust_region;
-    if (tr > 0.0 && it.design_size > 0) {  // as ego_minimize: around the best design point so far
+    if (scene.solver.ego.trust_region > 0.0 && it.design_size > 0) {  // around the best design point so far
       Eigen::Index best;
       st.solve.y.head(it.design_size).minCoeff(&best);
-      const Eigen::VectorXd half = tr * 0.5 * (box.hi - box.lo);
-      const Eigen::VectorXd c = st.solve.X.row(best).transpose();
-      g.search_lo = (c - half).cwiseMax(box.lo);
-      g.search_hi = (c + half).cwiseMin(box.hi);
+      const Box region = ego_search_box(box, st.solve.X.row(best).transpose(), scene.solver.ego.trust_region);
+      g.search_lo = region.lo;
+      g.search_hi = region.hi;
     }
     g.y_min = model.y.minCoeff();
     g.jitter = model.jitter;
