@@ -135,17 +135,18 @@ TEST(Kriging, OrdinaryKrigingMatchesHandComputedThreePointExample) {
 }
 
 TEST(Kriging, BatchedPredictionMatchesDenseInverseOnRandomData) {
-  // Design sizes around the prediction kernel's blocks of 4 rows, batches around its chunks of 8.
+  // Design sizes around the prediction kernel's blocks of 6 rows; batches around its chunks of
+  // 8 and its groups of 3 chunks.
   Rng rng(11);
   Eigen::VectorXd lo(3), hi(3);
   lo << -1.0, 0.0, 10.0;
   hi << 2.0, 0.5, 30.0;
   const Box box(lo, hi);
-  for (const int n : {2, 3, 4, 5, 15, 17}) {
+  for (const int n : {2, 3, 5, 6, 7, 13, 17}) {
     const Eigen::MatrixXd X = latin_hypercube(n, box, rng);
     Eigen::VectorXd y(n);
     for (int i = 0; i < n; ++i) y[i] = rng.normal() * 5.0 + 100.0;
-    for (const int q : {1, 8, 9, 33}) {
+    for (const int q : {1, 8, 9, 24, 33, 49}) {
       const Eigen::MatrixXd Q = latin_hypercube(q, box, rng);
       for (const auto& c : kCases) {
         KrigingOptions o = options_for(c.c, c.t, 0.7);
