@@ -59,8 +59,10 @@ int bench_ego(int argc, char** argv, int first) {
             "several seeds, the median and spread of the wall time per solve and of the gap between\n"
             "the best value found and the known minimum. Problems: Branin, Hartmann-6, and the\n"
             "first NMPC step of the paper's UAV problem (eq. 16) for d = 1..7.\n"
-            "Modes: paper (SE, unit length-scale, simple Kriging) and ml (ours: Matern 5/2,\n"
-            "ordinary Kriging, ML length-scales); random is random search with EGO's budget.",
+            "Modes: paper (SE, unit length-scale, simple Kriging, EI over the whole box) and ml\n"
+            "(ours: Matern 5/2, ordinary Kriging, ML length-scales, EI within a trust region of\n"
+            "the best point, the last two iterations on the mean); random is random search with\n"
+            "EGO's budget.",
             {{"--seeds", "N", "seeds per problem and mode (default 20)"},
              {"--problems", "LIST", "comma-separated, default all: branin,hartmann6,uav1,...,uav7"},
              {"--modes", "LIST", "comma-separated among paper,ml,random (default paper,ml)"},
