@@ -13,6 +13,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <mutex>
+#include <memory>
 #include <optional>
 #include <thread>
 
@@ -213,18 +214,41 @@ public:
       message_ = e.what();
     }
   }
+  // A video is rendered one frame per window frame (advance_export), so the window stays live
+  // while it is written; the trace is held, so a re-run meanwhile does not change it. The video
+  // appears under its name only when complete (VideoWriter); cancelling removes the partial file.
   void export_video(const std::string& file) {
     if (steps() == 0) return void(message_ = "nothing to export: run the scene first");
+    if (export_) return void(message_ = "an export is in progress: " + export_->file);
     if (!ensure_out()) return;
     try {
-      VideoWriter video(file, view_w_, view_h_, 6);
-      const Layout L = current_layout();
-      for (int k = 0; k < steps(); ++k) video.add(render_frame(*renderer_, L, *trace_, frame_spec(k, -1), view_w_, view_h_));
-      video.finish();
-      message_ = "wrote " + file + " (" + std::to_string(video.frames()) + " frames)";
+      export_.emplace(Export{std::make_unique<VideoWriter>(file, view_w_, view_h_, 6), current_layout(), trace_, 0,
+                             steps(), file});
+      message_ = "exporting " + file + ": 0 of " + std::to_string(export_->total) + " frames";
     } catch (const InputError& e) {
       message_ = e.what();
     }
+  }
+  void advance_export() {
+    if (!export_) return;
+    try {
+      Export& x = *export_;
+      x.video->add(render_frame(*renderer_, x.layout, *x.trace, frame_spec(x.next, -1), view_w_, view_h_));
+      if (++x.next < x.total) {
+        message_ = "exporting " + x.file + ": " + std::to_string(x.next) + " of " + std::to_string(x.total) + " frames";
+        return;
+      }
+      x.video->finish();
+      message_ = "wrote " + x.file + " (" + std::to_string(x.video->frames()) + " frames)";
+    } catch (const InputError& e) {
+      message_ = e.what();
+    }
+    export_.reset();
+  }
+  void cancel_export() {
+    if (!export_) return;
+    message_ = "export cancelled: " + export_->file + " not written";
+    export_.reset();  // ~VideoWriter removes the partial video
   }
 
   // "set FIELD VALUE" of a script, the same fields the editor changes.
@@ -574,10 +598,16 @@ public:
     if (ImGui::CollapsingHeader("Export", ImGuiTreeNodeFlags_DefaultOpen)) {
       ImGui::TextDisabled("into %s/", out_.c_str());
       if (ImGui::Button("frame PNG (Ctrl+E)")) export_frame((fs::path(out_) / "frame.png").string());
-      ImGui::SameLine();
-      if (ImGui::Button("run MP4")) export_video((fs::path(out_) / "run.mp4").string());
-      ImGui::SameLine();
-      if (ImGui::Button("GIF")) export_video((fs::path(out_) / "run.gif").string());
+      if (export_) {  // on a line of its own: the bar and its button
+        ImGui::ProgressBar(static_cast<float>(export_->next) / static_cast<float>(std::max(1, export_->total)), {120, 0});
+        ImGui::SameLine();
+        if (ImGui::Button("cancel export")) cancel_export();
+      } else {
+        ImGui::SameLine();
+        if (ImGui::Button("run MP4")) export_video((fs::path(out_) / "run.mp4").string());
+        ImGui::SameLine();
+        if (ImGui::Button("GIF")) export_video((fs::path(out_) / "run.gif").string());
+      }
       if (ImGui::Button("scene JSON (Ctrl+S)")) save_scene((fs::path(out_) / "scene.json").string());
       ImGui::SameLine();
       if (ImGui::Button("trace JSON")) save_trace_to((fs::path(out_) / "trace.json").string());
@@ -645,9 +675,12 @@ public:
   // ------------------------------------------------------------ script and main loop
   // One action per frame; "wait" holds until the run in progress ends.
   bool script_step() {
-    if (script_pos_ >= script_.size()) return true;
+    if (script_pos_ >= script_.size()) return !export_;
     const Json& a = script_[script_pos_];
     const std::string what = a.value("action", "");
+    // An export_video holds the script until the video is written, but for the actions that
+    // watch the window live meanwhile (sleep, screenshot) and cancel_export.
+    if (export_ && what != "sleep" && what != "screenshot" && what != "cancel_export") return false;
     if (what == "sleep") {  // keep the window live (for an external driver such as xdotool)
       if (sleep_until_ == std::chrono::steady_clock::time_point{})
         sleep_until_ = std::chrono::steady_clock::now() + std::chrono::milliseconds(static_cast<int>(1000 * a.value("seconds", 1.0)));
@@ -673,6 +706,7 @@ public:
     else if (what == "drag_zone") drag_zone(a.at("zone").get<int>(), {a.at("to")[0].get<double>(), a.at("to")[1].get<double>()});
     else if (what == "export_png") export_frame(a.at("file").get<std::string>());
     else if (what == "export_video") export_video(a.at("file").get<std::string>());
+    else if (what == "cancel_export") cancel_export();
     else if (what == "save_scene") save_scene(a.at("file").get<std::string>());
     else if (what == "save_trace") save_trace_to(a.at("file").get<std::string>());
     else if (what == "screenshot") screenshot_file_ = a.at("file").get<std::string>();
@@ -734,6 +768,7 @@ public:
           measure_frames_ = 0;
         }
       }
+      advance_export();
       if (dirty_) refresh_view();
       ImGui::SetCurrentContext(imgui_);
       ImGui_ImplOpenGL3_NewFrame();
@@ -758,7 +793,7 @@ public:
         break;  // a scripted session ends when its script does
       }
       glfwSwapBuffers(ctx_.window());
-      if (script_.empty() && !running_ && !playing_) glfwWaitEventsTimeout(0.05);  // idle: do not spin
+      if (script_.empty() && !running_ && !playing_ && !export_) glfwWaitEventsTimeout(0.05);  // idle: do not spin
     }
     if (script_.empty() && !screenshot_at_end.empty()) write_screenshot(screenshot_at_end);
     return 0;
@@ -768,6 +803,14 @@ private:
   GlfwContext& ctx_;
   Scene edit_;
   std::shared_ptr<Trace> trace_;
+  struct Export {
+    std::unique_ptr<VideoWriter> video;
+    Layout layout;
+    std::shared_ptr<const Trace> trace;
+    int next = 0, total = 0;
+    std::string file;
+  };
+  std::optional<Export> export_;
   Trace preview_;
   bool edited_ = false;
   std::string out_;

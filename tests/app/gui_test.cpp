@@ -55,6 +55,8 @@ TEST(Gui, AScriptedSessionUnderXvfbRunsScrubsMovesTheGoalAndExports) {
     {"action": "save_scene", "file": ")" + d + R"(/scene.json"},
     {"action": "save_trace", "file": ")" + d + R"(/trace.json"},
     {"action": "export_video", "file": ")" + d + R"(/run.gif"},
+    {"action": "screenshot", "file": ")" + d + R"(/during_export.png"},
+    {"action": "export_video", "file": ")" + d + R"(/cancelled.mp4"}, {"action": "cancel_export"},
     {"action": "key", "key": "ctrl+e"}
   ])";
   std::string out;
@@ -73,6 +75,11 @@ TEST(Gui, AScriptedSessionUnderXvfbRunsScrubsMovesTheGoalAndExports) {
   EXPECT_TRUE(fs::exists(dir / "out" / "frame.png")) << "Ctrl+E exports into --out";
   if (run_shell("command -v ffmpeg") == 0) {
     EXPECT_GT(fs::file_size(dir / "run.gif"), 10000u) << "the whole run as a GIF";
+    // A video is written a frame per window frame: the window was live meanwhile (a
+    // screenshot taken during the export), and a cancelled export leaves no file behind.
+    EXPECT_TRUE(fs::exists(dir / "during_export.png"));
+    for (const auto& e : fs::directory_iterator(dir))
+      EXPECT_EQ(e.path().filename().string().find("cancelled"), std::string::npos) << e.path();
   }
   // The exported frame is the view; the screenshot is the whole window, showing the panels.
   int w = 0, h = 0, n = 0;
