@@ -406,8 +406,8 @@ public:
     return preview_;
   }
 
-  // Press on the map: on a box corner or a disk's rim, resize; inside a zone, move it; elsewhere,
-  // the release moves the goal.
+  // Press on the map: on a box corner, a disk's rim or a polygon's vertex, reshape; inside a
+  // zone, move it; elsewhere, the release moves the goal.
   void press_map(float fx, float fy) {
     double scale = 1.0;
     const auto w = frame_to_world(fx, fy, &scale);
@@ -423,6 +423,9 @@ public:
           if ((c[k] - *w).norm() < grab) drag_.kind = Drag::Corner, drag_.corner = k;
       } else if (z.shape == Zone::Shape::Disk && std::abs((z.center - *w).norm() - z.radius) < grab) {
         drag_.kind = Drag::Radius;
+      } else if (z.shape == Zone::Shape::Polygon) {
+        for (std::size_t k = 0; k < z.vertices.size(); ++k)
+          if ((z.vertices[k] - *w).norm() < grab) drag_.kind = Drag::Vertex, drag_.corner = static_cast<int>(k);
       }
       if (drag_.kind == Drag::None && z.contains(*w)) drag_.kind = Drag::Move;
       if (drag_.kind != Drag::None) drag_.zone = i, drag_.original = z;
@@ -439,6 +442,8 @@ public:
       for (auto& v : z.vertices) v += d;
     } else if (drag_.kind == Drag::Radius) {
       z.radius = std::max(0.1, (*w - z.center).norm());
+    } else if (drag_.kind == Drag::Vertex) {  // the dragged vertex follows the mouse
+      z.vertices[static_cast<std::size_t>(drag_.corner)] = *w;
     } else {  // the dragged corner follows the mouse, the opposite one stays
       const Eigen::Vector2d opposite = drag_.corner == 0 ? z.hi : drag_.corner == 1 ? Eigen::Vector2d(z.lo.x(), z.hi.y())
                                        : drag_.corner == 2 ? z.lo : Eigen::Vector2d(z.hi.x(), z.lo.y());
@@ -470,6 +475,16 @@ public:
     const Eigen::Vector2d d = to - c;
     z.lo += d, z.hi += d, z.center += d;
     for (auto& v : z.vertices) v += d;
+    try_zone(static_cast<std::size_t>(i), z);
+  }
+
+  // Script: move vertex k of polygon zone i to `to` (what dragging the vertex does).
+  void drag_vertex(int i, int k, const Eigen::Vector2d& to) {
+    if (i < 0 || i >= static_cast<int>(edit_.zones.size())) return void(message_ = "no zone " + std::to_string(i));
+    Zone z = edit_.zones[static_cast<std::size_t>(i)];
+    if (z.shape != Zone::Shape::Polygon || k < 0 || k >= static_cast<int>(z.vertices.size()))
+      return void(message_ = "zone " + std::to_string(i) + " has no vertex " + std::to_string(k));
+    z.vertices[static_cast<std::size_t>(k)] = to;
     try_zone(static_cast<std::size_t>(i), z);
   }
 
@@ -704,6 +719,8 @@ public:
     else if (what == "click_map") click_map(a.at("x").get<double>(), a.at("y").get<double>());
     else if (what == "locate") locate(a.at("x").get<double>(), a.at("y").get<double>());
     else if (what == "drag_zone") drag_zone(a.at("zone").get<int>(), {a.at("to")[0].get<double>(), a.at("to")[1].get<double>()});
+    else if (what == "drag_vertex")
+      drag_vertex(a.at("zone").get<int>(), a.at("vertex").get<int>(), {a.at("to")[0].get<double>(), a.at("to")[1].get<double>()});
     else if (what == "export_png") export_frame(a.at("file").get<std::string>());
     else if (what == "export_video") export_video(a.at("file").get<std::string>());
     else if (what == "cancel_export") cancel_export();
@@ -825,7 +842,7 @@ private:
   std::string colormap_;
   bool show_layer_[4] = {true, true, false, true};  // mean, std, true cost, EI
   struct Drag {
-    enum Kind { None, Goal, Move, Corner, Radius } kind = None;
+    enum Kind { None, Goal, Move, Corner, Radius, Vertex } kind = None;
     int zone = -1, corner = 0;
     Eigen::Vector2d from{0, 0};
     Zone original;

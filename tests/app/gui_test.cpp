@@ -104,6 +104,50 @@ TEST(Gui, AScriptedSessionUnderXvfbRunsScrubsMovesTheGoalAndExports) {
   stbi_image_free(shot);
 }
 
+TEST(Gui, APolygonsVertexMovesByScriptAndByTheRealMouseAndAZeroAreaMoveIsRefused) {
+  if (run_shell("command -v xvfb-run") != 0) GTEST_SKIP() << "xvfb-run is not installed (Debian's xvfb)";
+  const fs::path dir = fs::temp_directory_path() / ("egompc_gui_polygon_test_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const std::string d = dir.string();
+  auto scene = nlohmann::json::parse(std::ifstream(std::string(EGOMPC_SOURCE_DIR) + "/scenes/fig8.json"));
+  scene["zones"] = nlohmann::json::parse(R"([{"shape": "polygon", "vertices": [[7, 12], [10, 12], [8.5, 16]]}])");
+  std::ofstream(dir / "polygon.json") << scene.dump(2);
+  // The same path as dragging a vertex on the map; the second move would make the three
+  // vertices collinear, and is refused.
+  std::ofstream(dir / "script.json") << R"([
+    {"action": "drag_vertex", "zone": 0, "vertex": 2, "to": [9, 17]},
+    {"action": "drag_vertex", "zone": 0, "vertex": 2, "to": [8.5, 12]},
+    {"action": "save_scene", "file": ")" + d + R"(/scene.json"}])";
+  std::string out;
+  const int code = run_shell("timeout 120 xvfb-run -a " + std::string(EGOMPC_BINARY) + " gui " + d + "/polygon.json --out " + d +
+                                 "/out --script " + d + "/script.json",
+                             &out);
+  ASSERT_EQ(code, 0) << out;
+  const auto saved = nlohmann::json::parse(std::ifstream(dir / "scene.json"));
+  EXPECT_EQ(saved["zones"][0]["vertices"], nlohmann::json::parse("[[7, 12], [10, 12], [9, 17]]"));
+
+  // And with the real mouse (xdotool): press on the vertex (9, 17), drag it right and up.
+  if (run_shell("command -v xdotool") != 0) GTEST_SKIP() << "xdotool is not installed";
+  std::ofstream(dir / "polygon2.json") << saved.dump(2);
+  std::ofstream(dir / "script2.json") << R"([{"action": "sleep", "seconds": 0.5}, {"action": "locate", "x": 9, "y": 17},
+    {"action": "sleep", "seconds": 5}, {"action": "save_scene", "file": ")" + d + R"(/scene2.json"}])";
+  std::ofstream(dir / "drive.sh") << "#!/bin/bash\n"
+      << EGOMPC_BINARY << " gui " << d << "/polygon2.json --script " << d << "/script2.json --out " << d
+      << "/out > " << d << "/stdout.txt &\npid=$!\n"
+      << "for i in $(seq 100); do grep -q locate " << d << "/stdout.txt 2>/dev/null && break; sleep 0.1; done\n"
+      << "read vx vy < <(grep 'locate 9 17' " << d << "/stdout.txt | awk '{print $6, $7}')\n"
+      << "xdotool mousemove $vx $vy; sleep 0.3; xdotool mousedown 1; sleep 0.2\n"
+      << "for s in 1 2 3 4 5 6 7 8; do xdotool mousemove $((vx + 5*s)) $((vy - 4*s)); sleep 0.05; done\n"
+      << "sleep 0.2; xdotool mouseup 1\nwait $pid\n";
+  ASSERT_EQ(run_shell("timeout 120 xvfb-run -a -s '-screen 0 1600x900x24' bash " + d + "/drive.sh", &out), 0) << out;
+  const auto moved = nlohmann::json::parse(std::ifstream(dir / "scene2.json"))["zones"][0]["vertices"];
+  EXPECT_EQ(moved[0], nlohmann::json({7.0, 12.0})) << moved.dump();
+  EXPECT_EQ(moved[1], nlohmann::json({10.0, 12.0})) << moved.dump();
+  EXPECT_GT(moved[2][0].get<double>(), 10.0) << moved.dump();  // dragged 40 px right ...
+  EXPECT_GT(moved[2][1].get<double>(), 18.0) << moved.dump();  // ... and 32 px up
+}
+
 TEST(Gui, TheRealMouseResizesAZoneByItsCornerAndMovesTheGoalByAClick) {
   if (run_shell("command -v xvfb-run") != 0 || run_shell("command -v xdotool") != 0)
     GTEST_SKIP() << "xvfb-run or xdotool is not installed (Debian's xvfb, xdotool)";
