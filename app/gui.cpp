@@ -12,8 +12,8 @@
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
-#include <mutex>
 #include <memory>
+#include <mutex>
 #include <optional>
 #include <thread>
 
@@ -215,15 +215,16 @@ public:
     }
   }
   // A video is rendered one frame per window frame (advance_export), so the window stays live
-  // while it is written; the trace is held, so a re-run meanwhile does not change it. The video
+  // while it is written; the trace and the view settings are held, so a re-run or a change of
+  // slice meanwhile does not change it. The video
   // appears under its name only when complete (VideoWriter); cancelling removes the partial file.
   void export_video(const std::string& file) {
     if (steps() == 0) return void(message_ = "nothing to export: run the scene first");
     if (export_) return void(message_ = "an export is in progress: " + export_->file);
     if (!ensure_out()) return;
     try {
-      export_.emplace(Export{std::make_unique<VideoWriter>(file, view_w_, view_h_, 6), current_layout(), trace_, 0,
-                             steps(), file});
+      export_.emplace(Export{std::make_unique<VideoWriter>(file, view_w_, view_h_, 6), current_layout(),
+                             frame_spec(0, -1), trace_, 0, steps(), file});
       message_ = "exporting " + file + ": 0 of " + std::to_string(export_->total) + " frames";
     } catch (const InputError& e) {
       message_ = e.what();
@@ -233,7 +234,8 @@ public:
     if (!export_) return;
     try {
       Export& x = *export_;
-      x.video->add(render_frame(*renderer_, x.layout, *x.trace, frame_spec(x.next, -1), view_w_, view_h_));
+      x.spec.step = x.next;
+      x.video->add(render_frame(*renderer_, x.layout, *x.trace, x.spec, view_w_, view_h_));
       if (++x.next < x.total) {
         message_ = "exporting " + x.file + ": " + std::to_string(x.next) + " of " + std::to_string(x.total) + " frames";
         return;
@@ -820,9 +822,10 @@ private:
   GlfwContext& ctx_;
   Scene edit_;
   std::shared_ptr<Trace> trace_;
-  struct Export {
+  struct Export {  // what was shown when the export started: layout, slice settings, trace
     std::unique_ptr<VideoWriter> video;
     Layout layout;
+    FrameSpec spec;
     std::shared_ptr<const Trace> trace;
     int next = 0, total = 0;
     std::string file;
@@ -843,7 +846,7 @@ private:
   bool show_layer_[4] = {true, true, false, true};  // mean, std, true cost, EI
   struct Drag {
     enum Kind { None, Goal, Move, Corner, Radius, Vertex } kind = None;
-    int zone = -1, corner = 0;
+    int zone = -1, corner = 0;  // corner: a box's corner (0..3) or a polygon's vertex
     Eigen::Vector2d from{0, 0};
     Zone original;
   } drag_;
