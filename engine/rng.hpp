@@ -41,8 +41,9 @@ public:
     return x;
   }
   // `count` normals, the same values as `count` calls of normal(). The state is kept in locals
-  // for the loop: when it lived in state_, GCC merged its four stores into one vector store
-  // that the next draw's scalar loads could not forward from, and a draw cost 6.5 ns, not 3.
+  // for the loop: through state_, GCC merges its four stores into one vector store that the
+  // next draw's scalar loads cannot forward from. Measured: 3.2 ns per draw here, 7 ns per
+  // normal() call; draw in batches on hot paths.
   void fill_normal(double* out, std::size_t count) {
     const Ziggurat& z = ziggurat();
     std::uint64_t s0 = state_[0], s1 = state_[1], s2 = state_[2], s3 = state_[3];
