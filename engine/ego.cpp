@@ -349,7 +349,10 @@ SolveResult ego_minimize(const Objective& objective, const Box& box, const EgoOp
     std::vector<int> order(static_cast<std::size_t>(hist.size()));
     for (int k = 0; k < hist.size(); ++k) order[static_cast<std::size_t>(k)] = k;
     std::partial_sort(order.begin(), order.begin() + ns, order.end(),
-                      [&](int a, int b) { return hist.y()[a] < hist.y()[b]; });
+                      [&](int a, int b) {  // ties to the earlier point: order[0] is the first minimum,
+                        // the point the slices centre the drawn trust region on (minCoeff)
+                        return hist.y()[a] < hist.y()[b] || (hist.y()[a] == hist.y()[b] && a < b);
+                      });
     Eigen::MatrixXd starts(ns, d);
     for (int k = 0; k < ns; ++k) starts.row(k) = hist.X().row(order[static_cast<std::size_t>(k)]);
     it.exploit = i > options.iterations - options.exploit_last;
