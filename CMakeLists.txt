@@ -1,11 +1,19 @@
 # egompc: nonlinear MPC solved by Kriging-based global optimization (EGO), and views of how it works.
 cmake_minimum_required(VERSION 3.25)
-project(egompc VERSION 0.1.0 LANGUAGES CXX)
+project(egompc VERSION 0.2.0 LANGUAGES CXX)
+include(GNUInstallDirs)
 
 option(EGOMPC_BUILD_TESTS "Build the GoogleTest suite and register it with CTest" ON)
 option(EGOMPC_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(EGOMPC_WARNINGS_AS_ERRORS "Treat compiler warnings as errors" OFF)
-option(EGOMPC_NATIVE "Optimize Release builds for this machine's CPU (-march=native)" ON)
+option(EGOMPC_BUILD_PYTHON "Build the Python module (needs pybind11 and Python 3)" OFF)
+
+# The commit this build comes from, when built from a git checkout (recorded in traces and PNGs).
+set(EGOMPC_GIT_COMMIT "")
+if(EXISTS ${PROJECT_SOURCE_DIR}/.git)
+  execute_process(COMMAND git -C ${PROJECT_SOURCE_DIR} rev-parse --short=12 HEAD
+                  OUTPUT_VARIABLE EGOMPC_GIT_COMMIT OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+endif()
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -20,14 +28,17 @@ find_package(nlohmann_json 3.10 REQUIRED)
 find_package(Threads REQUIRED)
 find_package(NLopt 2.7 REQUIRED)   # Debian's libnlopt-dev: the reference solvers' local search
 
-# Flags shared by every target of ours (not by the third-party code we compile).
+# Flags shared by every target of ours (not by the third-party code we compile), and never by
+# the code that links our libraries: none of them changes the ABI. No -march: Eigen's object
+# layout and allocator depend on the instruction set a file is compiled for, so a library built
+# with -march=native and a program built without it disagree on every Eigen object they share
+# (it crashed with "double free or corruption"). No contraction of a*b+c into FMA either, so
+# results do not depend on the CPU the build ran on.
 add_library(egompc_flags INTERFACE)
-target_compile_options(egompc_flags INTERFACE -Wall -Wextra -Wpedantic
+target_compile_options(egompc_flags INTERFACE -Wall -Wextra -Wpedantic -ffp-contract=off
   $<$<BOOL:${EGOMPC_WARNINGS_AS_ERRORS}>:-Werror>
-  $<$<CONFIG:Release>:-O3>
-  $<$<AND:$<CONFIG:Release>,$<BOOL:${EGOMPC_NATIVE}>>:-march=native>
-  # GCC 12 warns inside its own AVX-512 intrinsic headers under -march=native (GCC PR 105593).
-  $<$<AND:$<CONFIG:Release>,$<BOOL:${EGOMPC_NATIVE}>,$<CXX_COMPILER_ID:GNU>>:-Wno-maybe-uninitialized>)
+  $<$<CONFIG:Release>:-O3>)
+target_compile_definitions(egompc_flags INTERFACE $<$<CONFIG:Release>:NDEBUG>)
 if(EGOMPC_SANITIZE)
   target_compile_options(egompc_flags INTERFACE -fsanitize=address,undefined -fno-omit-frame-pointer)
   target_link_options(egompc_flags INTERFACE -fsanitize=address,undefined)

@@ -5,7 +5,7 @@
 #include <cstdio>
 #include <sstream>
 
-#include "engine/json_io.hpp"
+#include "engine/io/json_io.hpp"
 
 namespace egompc::app {
 

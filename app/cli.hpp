@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "engine/error.hpp"
+#include "engine/io/error.hpp"
 
 namespace egompc::app {
 

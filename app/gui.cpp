@@ -22,7 +22,7 @@
 #include "app/gui_context.hpp"
 #include "app/render_support.hpp"
 #include "app/run_support.hpp"
-#include "engine/simulate.hpp"
+#include "engine/mpc/simulate.hpp"
 #include "render/gl_api.hpp"
 #include "render/video.hpp"
 #include "render/views.hpp"

@@ -7,7 +7,7 @@
 
 #include "app/cli.hpp"
 #include "app/commands.hpp"
-#include "engine/error.hpp"
+#include "engine/io/error.hpp"
 
 namespace {
 

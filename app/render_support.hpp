@@ -7,7 +7,7 @@
 #include <vector>
 
 #include "app/cli.hpp"
-#include "engine/trace.hpp"
+#include "engine/mpc/trace.hpp"
 #include "render/views.hpp"
 
 namespace egompc::app {

@@ -12,7 +12,7 @@
 #include "app/commands.hpp"
 #include "app/render_support.hpp"
 #include "app/run_support.hpp"
-#include "engine/simulate.hpp"
+#include "engine/mpc/simulate.hpp"
 
 namespace egompc::app {
 

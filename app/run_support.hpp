@@ -6,9 +6,9 @@
 #include <string>
 #include <vector>
 
-#include "engine/json_io.hpp"
-#include "engine/scene.hpp"
-#include "engine/trace.hpp"
+#include "engine/io/json_io.hpp"
+#include "engine/mpc/scene.hpp"
+#include "engine/mpc/trace.hpp"
 
 namespace egompc::app {
 

@@ -1,22 +1,33 @@
-# egompc_engine: numerics and simulation, no graphics dependency.
+# egompc_engine: numerics and simulation, no graphics dependency. Grouped by concept:
+#   gp/   Kriging, expected improvement, designs        opt/  ARS, EGO, the other solvers, boxes
+#   mpc/  models, costs, zones, problems, the loop, traces and scenes
+#   io/   JSON, errors, the random generator, statistics
 add_library(egompc_engine STATIC
-  adaptive_random_search.cpp
-  bounded_bfgs.cpp
-  box.cpp
-  dynamics.cpp
-  horizon_cost.cpp
-  test_problems.cpp
-  zones.cpp
-  ego.cpp
-  expected_improvement.cpp
-  json_io.cpp
-  kriging.cpp
-  latin_hypercube.cpp
-  reference_solvers.cpp
-  scene.cpp
-  simulate.cpp
-  trace.cpp
+  gp/expected_improvement.cpp
+  gp/kriging.cpp
+  gp/latin_hypercube.cpp
+  io/json_io.cpp
+  mpc/cost.cpp
+  mpc/model.cpp
+  mpc/problem.cpp
+  mpc/scene.cpp
+  mpc/simulate.cpp
+  mpc/trace.cpp
+  mpc/zones.cpp
+  opt/adaptive_random_search.cpp
+  opt/bounded_bfgs.cpp
+  opt/box.cpp
+  opt/ego.cpp
+  opt/reference_solvers.cpp
+  opt/test_problems.cpp
 )
-target_include_directories(egompc_engine PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(egompc_engine PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json PRIVATE egompc_flags NLopt::nlopt)
-target_compile_options(egompc_engine PUBLIC $<$<CONFIG:Release>:-DNDEBUG>)
+add_library(egompc::engine ALIAS egompc_engine)
+set_target_properties(egompc_engine PROPERTIES EXPORT_NAME engine OUTPUT_NAME egompc_engine)
+target_include_directories(egompc_engine PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
+                                                $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/egompc>)
+target_link_libraries(egompc_engine PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json
+                                    PRIVATE $<BUILD_INTERFACE:egompc_flags> NLopt::nlopt)
+target_compile_features(egompc_engine PUBLIC cxx_std_20)
+# What made a trace: the version and, from a checkout, the commit (engine/mpc/trace.cpp only).
+set_source_files_properties(mpc/trace.cpp PROPERTIES COMPILE_DEFINITIONS
+  "EGOMPC_VERSION=\"${PROJECT_VERSION}\";EGOMPC_GIT_COMMIT=\"${EGOMPC_GIT_COMMIT}\"")

@@ -2,7 +2,7 @@
 
 #include <stb_image_write.h>
 
-#include "engine/json_io.hpp"
+#include "engine/io/json_io.hpp"
 
 namespace egompc::render {
 

@@ -2,11 +2,11 @@
 
 #include <sstream>
 
-#include "engine/ego.hpp"
-#include "engine/error.hpp"
-#include "engine/expected_improvement.hpp"
-#include "engine/horizon_cost.hpp"
-#include "engine/json_io.hpp"
+#include "engine/opt/ego.hpp"
+#include "engine/io/error.hpp"
+#include "engine/gp/expected_improvement.hpp"
+#include "engine/mpc/cost.hpp"
+#include "engine/io/json_io.hpp"
 
 namespace egompc::render {
 

@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-#include "engine/trace.hpp"
+#include "engine/mpc/trace.hpp"
 
 namespace egompc::render {
 

@@ -6,7 +6,7 @@
 #include <filesystem>
 #include <sstream>
 
-#include "engine/error.hpp"
+#include "engine/io/error.hpp"
 
 namespace egompc::render {
 

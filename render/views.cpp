@@ -6,7 +6,7 @@
 #include <cstdio>
 #include <limits>
 
-#include "engine/error.hpp"
+#include "engine/io/error.hpp"
 
 namespace egompc::render {
 

@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "engine/trace.hpp"
+#include "engine/mpc/trace.hpp"
 #include "render/plot.hpp"
 #include "render/slices.hpp"
 

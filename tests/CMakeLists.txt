@@ -1,21 +1,22 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
-# One test file beside each unit of engine/ (tests/engine/X_test.cpp for engine/X.hpp).
+# One test file beside each unit of engine/ (tests/engine/gp/X_test.cpp for engine/gp/X.hpp).
 add_executable(egompc_engine_tests
-  engine/adaptive_random_search_test.cpp
-  engine/dynamics_test.cpp
-  engine/ego_test.cpp
-  engine/expected_improvement_test.cpp
-  engine/horizon_cost_test.cpp
-  engine/json_io_test.cpp
-  engine/kriging_test.cpp
-  engine/latin_hypercube_test.cpp
-  engine/rng_test.cpp
-  engine/scene_test.cpp
-  engine/simulate_test.cpp
-  engine/vector_math_test.cpp
-  engine/zones_test.cpp
+  engine/gp/expected_improvement_test.cpp
+  engine/gp/kriging_test.cpp
+  engine/gp/latin_hypercube_test.cpp
+  engine/gp/vector_math_test.cpp
+  engine/io/json_io_test.cpp
+  engine/io/rng_test.cpp
+  engine/mpc/cost_test.cpp
+  engine/mpc/model_test.cpp
+  engine/mpc/problem_test.cpp
+  engine/mpc/scene_test.cpp
+  engine/mpc/simulate_test.cpp
+  engine/mpc/zones_test.cpp
+  engine/opt/adaptive_random_search_test.cpp
+  engine/opt/ego_test.cpp
 )
 target_link_libraries(egompc_engine_tests PRIVATE egompc_engine egompc_flags GTest::gtest_main)
 target_compile_definitions(egompc_engine_tests PRIVATE EGOMPC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -3,10 +3,10 @@
 // the ML fit, at the sizes an NMPC step sees (n = 10 d to 10 d + 10, d = 1..7).
 #include <benchmark/benchmark.h>
 
-#include "engine/expected_improvement.hpp"
-#include "engine/kriging.hpp"
-#include "engine/latin_hypercube.hpp"
-#include "engine/test_problems.hpp"
+#include "engine/gp/expected_improvement.hpp"
+#include "engine/gp/kriging.hpp"
+#include "engine/gp/latin_hypercube.hpp"
+#include "engine/opt/test_problems.hpp"
 
 using namespace egompc::engine;
 

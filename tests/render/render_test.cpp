@@ -3,7 +3,7 @@
 #include <cmath>
 #include <filesystem>
 
-#include "engine/simulate.hpp"
+#include "engine/mpc/simulate.hpp"
 #include "render/plot.hpp"
 #include "render/slices.hpp"
 #include "render/views.hpp"

@@ -1,0 +1,100 @@
+#include "engine/gp/expected_improvement.hpp"
+
+#include <cmath>
+#include <limits>
+#include <numbers>
+
+#include "engine/gp/vector_math.hpp"
+
+namespace egompc::engine {
+
+namespace {
+constexpr double kInvSqrt2Pi = 0.3989422804014327;  // 1 / sqrt(2 pi)
+constexpr double kLogSqrt2Pi = 0.9189385332046728;  // log sqrt(2 pi)
+
+double normal_pdf(double w) { return kInvSqrt2Pi * std::exp(-0.5 * w * w); }
+double normal_cdf(double w) { return 0.5 * std::erfc(-w / std::numbers::sqrt2); }
+}  // namespace
+
+double ei_h(double w) { return w * normal_cdf(w) + normal_pdf(w); }
+
+double log_ei_h(double w) { return log_ei_h(w, 1.0); }
+
+double log_ei_h(double w, double scale) {
+  if (w > -5.0) return std::log(scale * ei_h(w));  // no cancellation worth the name here
+  // For w = -x, x >= 5: h = phi(x) (1 - x M(x)), M(x) = Phi(-x)/phi(x) the Mills ratio.
+  // With M(x) = 1/(x + c), c = 1/(x + 2/(x + 3/(x + ...))), 1 - x M = c / (x + c): no cancellation.
+  const double x = -w;
+  // Backward evaluation of the continued fraction. Depth for 1e-14 relative accuracy in log h,
+  // measured against depth 400: 20 terms at x = 5, 10 at x = 10, 6 at x = 20; 8 + 400/x^2 covers it.
+  const int depth = 8 + static_cast<int>(400.0 / (x * x));
+  double c = 0.0;
+  for (int k = depth; k >= 2; --k) c = k / (x + c);
+  c = 1.0 / (x + c);
+  return -0.5 * x * x - kLogSqrt2Pi + std::log(scale * c / (x + c));
+}
+
+Eigen::ArrayXd expected_improvement(const Eigen::ArrayXd& mean, const Eigen::ArrayXd& sd, double y_min) {
+  Eigen::ArrayXd ei(mean.size());
+  for (Eigen::Index i = 0; i < mean.size(); ++i) {
+    const double imp = y_min - mean[i];
+    if (!(sd[i] > 0.0)) {
+      ei[i] = std::max(imp, 0.0);  // zero-variance limit
+    } else {
+      ei[i] = sd[i] * ei_h(imp / sd[i]);  // eq. 13-14
+    }
+  }
+  return ei;
+}
+
+void log_expected_improvement(const Eigen::ArrayXd& mean, const Eigen::ArrayXd& sd, double y_min, Eigen::ArrayXd& out) {
+  const Eigen::Index n = mean.size();
+  out.resize(n);
+  // The common case, sd > 0 and w > -5, as whole-array operations (Eigen's vectorized log and
+  // our exp); the rest, point by point. erfc has no vectorized form here and stays a loop.
+  const Eigen::ArrayXd w = (y_min - mean) / sd;
+  Eigen::ArrayXd cdf(n);
+  for (Eigen::Index i = 0; i < n; ++i) cdf[i] = w[i] > -5.0 ? 0.5 * std::erfc(-w[i] / std::numbers::sqrt2) : 0.0;
+  Eigen::ArrayXd pdf(n);
+  Eigen::Index i = 0;
+  for (; i + 8 <= n; i += 8) {
+    const Vec8d wi = load8(w.data() + i);
+    store8(pdf.data() + i, kInvSqrt2Pi * exp_nonpositive(-0.5 * wi * wi));
+  }
+  for (; i < n; ++i) pdf[i] = normal_pdf(w[i]);
+  out = (sd * (w * cdf + pdf)).log();
+  for (Eigen::Index k = 0; k < n; ++k) {
+    if (sd[k] > 0.0 && w[k] > -5.0) continue;  // NaN w (sd = 0) falls through too
+    const double imp = y_min - mean[k];
+    if (!(sd[k] > 0.0)) {
+      out[k] = imp > 0.0 ? std::log(imp) : -std::numeric_limits<double>::infinity();
+    } else {
+      out[k] = log_ei_h(w[k], sd[k]);
+    }
+  }
+}
+
+Eigen::ArrayXd log_expected_improvement(const Eigen::ArrayXd& mean, const Eigen::ArrayXd& sd, double y_min) {
+  Eigen::ArrayXd out;
+  log_expected_improvement(mean, sd, y_min, out);
+  return out;
+}
+
+Eigen::ArrayXd ExpectedImprovement::operator()(const Eigen::MatrixXd& Xq) {
+  predict(model_, Xq, mean_, var_, ws_);
+  return expected_improvement(mean_.array(), var_.array().sqrt(), y_min_);
+}
+
+Eigen::ArrayXd ExpectedImprovement::log_ei(const Eigen::MatrixXd& Xq) {
+  Eigen::ArrayXd out;
+  log_ei(Xq, out);
+  return out;
+}
+
+void ExpectedImprovement::log_ei(const Eigen::MatrixXd& Xq, Eigen::ArrayXd& out) {
+  predict(model_, Xq, mean_, var_, ws_);
+  sd_ = var_.array().sqrt();
+  log_expected_improvement(mean_.array(), sd_, y_min_, out);
+}
+
+}  // namespace egompc::engine

@@ -1,0 +1,64 @@
+#include "engine/mpc/problem.hpp"
+
+#include <cmath>
+
+#include "engine/io/error.hpp"
+#include "engine/io/json_io.hpp"
+
+namespace egompc::engine {
+
+Box Problem::decision_box() const {
+  const int m = controls.dim();
+  Box b(Eigen::VectorXd(horizon.h * m), Eigen::VectorXd(horizon.h * m));
+  for (int k = 0; k < horizon.h; ++k) {
+    b.lo.segment(k * m, m) = controls.lo;
+    b.hi.segment(k * m, m) = controls.hi;
+  }
+  return b;
+}
+
+void Problem::validate() const {
+  if (!model) throw InputError("model", "is required (a Model of your own, or Unicycle)");
+  if (!cost) throw InputError("cost", "is required (a Cost of your own, or GoalCost)");
+  if (!solver) throw InputError("solver", "is required (for example EgoSolver(ml_ego_options()))");
+  controls.validate("controls");
+  if (controls.dim() != model->control_dim())
+    throw InputError("controls", "the model \"" + model->name() + "\" has " + std::to_string(model->control_dim()) +
+                                     " control input(s), the bounds have " + std::to_string(controls.dim()));
+  if (horizon.h < 1 || horizon.h > kMaxHorizon)
+    throw InputError("horizon.h", "must be in [1, " + std::to_string(kMaxHorizon) + "], got " + std::to_string(horizon.h));
+  if (decision_dim() > kMaxDecisionDim)
+    throw InputError("horizon.h", "the decision vector has m*h = " + std::to_string(decision_dim()) +
+                                      " coordinates; at most " + std::to_string(kMaxDecisionDim) + " are supported");
+  require_positive(horizon.delta, "horizon.delta");
+  require_finite(horizon.delta, "horizon.delta");
+  if (horizon.substeps < 1 || horizon.substeps > kMaxSubsteps)
+    throw InputError("horizon.substeps", "must be in [1, " + std::to_string(kMaxSubsteps) + "], got " +
+                                             std::to_string(horizon.substeps));
+  if (stop.max_steps < 1 || stop.max_steps > kMaxSteps)
+    throw InputError("stop.max_steps", "must be in [1, " + std::to_string(kMaxSteps) + "], got " +
+                                           std::to_string(stop.max_steps));
+  if (stop.goal) {
+    if (!stop.goal->allFinite()) throw InputError("stop.goal", "must be finite");
+    require_positive(stop.goal_tolerance, "stop.goal_tolerance");
+    require_finite(stop.goal_tolerance, "stop.goal_tolerance");
+  }
+  for (std::size_t i = 0; i < zones.size(); ++i) zones[i].validate("zones[" + std::to_string(i) + "]");
+  const ControlVector mid = controls.center();
+  validate_model(*model, start, mid, horizon.delta);
+  const auto names = cost->term_names();
+  if (names.empty()) throw InputError("cost", "cost \"" + cost->name() + "\": term_names() is empty");
+  // One evaluation of the cost at the middle of the box, from the start.
+  const HorizonCost y(*model, *cost, start, 0.0, horizon);
+  const Eigen::VectorXd u_mid = decision_box().center();
+  const CostTerms t = y.terms(u_mid);
+  if (t.values.size() != names.size())
+    throw InputError("cost", "cost \"" + cost->name() + "\" returned " + std::to_string(t.values.size()) +
+                                 " term values for " + std::to_string(names.size()) + " term names");
+  for (std::size_t i = 0; i < t.values.size(); ++i)
+    if (!std::isfinite(t.values[i]))
+      throw InputError("cost", "cost \"" + cost->name() + "\": term \"" + names[i] +
+                                   "\" is not finite at the middle of the control box from the start state");
+}
+
+}  // namespace egompc::engine

@@ -1,0 +1,335 @@
+#include "engine/mpc/scene.hpp"
+
+#include <cmath>
+
+#include "engine/io/error.hpp"
+
+namespace egompc::engine {
+
+EgoOptions ego_preset(const std::string& mode) {
+  if (mode == "paper") return paper_ego_options();
+  if (mode == "ml") return ml_ego_options();
+  throw InputError("solver.mode", "expected \"paper\" or \"ml\", got \"" + mode + "\"");
+}
+
+Scene default_scene() {
+  Scene s;
+  s.name = "default";
+  s.start.resize(3);
+  s.start << 2.0, 3.0, 1.0;
+  s.controls = Box::cube(1, -1.0, 1.0);
+  s.horizon.h = 2;
+  s.horizon.delta = 0.5;
+  s.solver.ego = paper_ego_options();
+  return s;
+}
+
+std::unique_ptr<Model> Scene::make_model() const {
+  if (model.type == "unicycle") return std::make_unique<Unicycle>(model.speed);
+  if (model.type == "variable_speed_unicycle") return std::make_unique<VariableSpeedUnicycle>();
+  throw InputError("model.type", "\"" + model.type +
+                                     "\" is not a built-in model (\"unicycle\", \"variable_speed_unicycle\"): a model of "
+                                     "your own is built by your program, through the library (README, \"Your own problem\")");
+}
+
+Problem make_problem(const Scene& s) {
+  s.validate();
+  Problem p;
+  p.name = s.name.empty() ? "run" : s.name;
+  p.description = s.description;
+  p.model = s.make_model();
+  p.cost = std::make_shared<GoalCost>(s.goal, s.cost, s.zones, s.controls.dim(), s.horizon.check_substeps);
+  p.controls = s.controls;
+  p.horizon = s.horizon;
+  p.solver = s.make_solver();
+  p.start = s.start;
+  p.zones = s.zones;
+  p.stop.max_steps = s.stop.max_steps;
+  p.stop.goal = s.goal;
+  p.stop.goal_tolerance = s.goal_tolerance();
+  p.stop.stop_on_zone = s.stop.stop_on_zone;
+  p.warm_start = s.solver.warm_start;
+  return p;
+}
+
+Scene describe_problem(const Problem& p, std::uint64_t seed) {
+  Scene s;
+  s.name = p.name;
+  s.description = p.description;
+  s.model.type = p.model->name();
+  s.start = p.start;
+  s.has_goal = p.stop.goal.has_value();
+  if (p.stop.goal) s.goal = *p.stop.goal;
+  s.controls = p.controls;
+  s.horizon = p.horizon;
+  s.zones = p.zones;
+  s.solver.warm_start = p.warm_start;
+  if (const auto* ego = dynamic_cast<const EgoSolver*>(p.solver.get())) {
+    s.solver.type = "ego";
+    s.solver.ego = ego->options();
+    s.solver.mode = s.solver.ego.kriging.length_scale_mode == LengthScaleMode::MaximumLikelihood ? "ml" : "paper";
+  } else {
+    s.solver.type = p.solver->name();
+  }
+  s.seed = seed;
+  s.stop.goal_tolerance = p.stop.goal ? p.stop.goal_tolerance : 0.0;
+  s.stop.max_steps = p.stop.max_steps;
+  s.stop.stop_on_zone = p.stop.stop_on_zone;
+  return s;
+}
+
+Box Scene::decision_box() const {
+  const int m = controls.dim();
+  Box b(Eigen::VectorXd(horizon.h * m), Eigen::VectorXd(horizon.h * m));
+  for (int k = 0; k < horizon.h; ++k) {
+    b.lo.segment(k * m, m) = controls.lo;
+    b.hi.segment(k * m, m) = controls.hi;
+  }
+  return b;
+}
+
+double Scene::goal_tolerance() const {
+  if (stop.goal_tolerance > 0.0) return stop.goal_tolerance;
+  const double vmax = model.type == "unicycle" ? model.speed : std::max(std::abs(controls.lo[1]), std::abs(controls.hi[1]));
+  return vmax * horizon.delta;  // ours (PAPER-NOTES): at constant speed the vehicle cannot stop
+}
+
+std::unique_ptr<Solver> Scene::make_solver() const {
+  if (solver.type == "ego") return std::make_unique<EgoSolver>(solver.ego);
+  if (solver.type == "random") return std::make_unique<RandomSearchSolver>(solver.ego);
+  if (solver.type == "grid") return std::make_unique<ReferenceSolver>(solver.reference, ReferenceSolver::Kind::Grid);
+  if (solver.type == "multistart")
+    return std::make_unique<ReferenceSolver>(solver.reference, ReferenceSolver::Kind::Multistart);
+  if (solver.type == "reference") return std::make_unique<ReferenceSolver>(solver.reference, ReferenceSolver::Kind::Auto);
+  throw InputError("solver.type", "unknown solver \"" + solver.type + "\"");
+}
+
+void Scene::validate() const {
+  if (!builtin_model()) {
+    validate_description();
+    return;
+  }
+  if (model.type == "unicycle") {
+    require_positive(model.speed, "model.speed");
+    require_finite(model.speed, "model.speed");
+  }
+  const auto m = make_model();
+  if (start.size() != m->state_dim())
+    throw InputError("start", "expected " + std::to_string(m->state_dim()) + " values [x, y, theta], got " +
+                                  std::to_string(start.size()));
+  for (Eigen::Index i = 0; i < start.size(); ++i)
+    require_finite(start[i], "start[" + std::to_string(i) + "]");
+  require_finite(goal.x(), "goal[0]");
+  require_finite(goal.y(), "goal[1]");
+  if (controls.dim() != m->control_dim())
+    throw InputError("controls.lower", "the " + m->name() + " model has " + std::to_string(m->control_dim()) +
+                                           " control input(s), got " + std::to_string(controls.dim()) + " bound(s)");
+  controls.validate("controls");
+  if (model.type == "variable_speed_unicycle" && !(controls.lo[1] >= 0.0))
+    throw InputError("controls.lower[1]", "the speed bound must be >= 0, got " + format_number(controls.lo[1]));
+  require_at_least(horizon.h, 1, "horizon.h");
+  if (horizon.h * m->control_dim() > 20)
+    throw InputError("horizon.h", "the decision vector has m*h = " + std::to_string(horizon.h * m->control_dim()) +
+                                      " coordinates; at most 20 are supported");
+  require_positive(horizon.delta, "horizon.delta");
+  require_finite(horizon.delta, "horizon.delta");
+  require_at_least(horizon.substeps, 1, "horizon.substeps");
+  require_nonnegative(cost.distance, "cost.distance_weight");
+  require_finite(cost.distance, "cost.distance_weight");
+  if (cost.control.size() != 0 && cost.control.size() != m->control_dim())
+    throw InputError("cost.control_weights", "expected " + std::to_string(m->control_dim()) + " value(s), got " +
+                                                 std::to_string(cost.control.size()));
+  for (Eigen::Index i = 0; i < cost.control.size(); ++i)
+    require_nonnegative(cost.control[i], "cost.control_weights[" + std::to_string(i) + "]");
+  require_nonnegative(cost.terminal, "cost.terminal_weight");
+  require_finite(cost.terminal, "cost.terminal_weight");
+  require_nonnegative(cost.zone, "cost.zone_weight");
+  require_finite(cost.zone, "cost.zone_weight");
+  require_nonnegative(cost.zone_margin, "cost.zone_margin");
+  require_finite(cost.zone_margin, "cost.zone_margin");
+  for (std::size_t i = 0; i < zones.size(); ++i) {
+    const std::string p = "zones[" + std::to_string(i) + "]";
+    zones[i].validate(p);
+    if (zones[i].contains(Eigen::Vector2d(start[0], start[1])))
+      throw InputError(p, "contains the start position [" + format_number(start[0]) + ", " + format_number(start[1]) + "]");
+    if (zones[i].contains(goal))
+      throw InputError(p, "contains the goal [" + format_number(goal.x()) + ", " + format_number(goal.y()) + "]");
+  }
+  const std::vector<std::string> types{"ego", "random", "grid", "multistart", "reference"};
+  if (std::find(types.begin(), types.end(), solver.type) == types.end())
+    throw InputError("solver.type", "expected one of \"ego\", \"random\", \"grid\", \"multistart\", \"reference\", got \"" +
+                                        solver.type + "\"");
+  if (solver.mode != "paper" && solver.mode != "ml")
+    throw InputError("solver.mode", "expected \"paper\" or \"ml\", got \"" + solver.mode + "\"");
+  solver.ego.validate("solver.ego");
+  solver.reference.validate("solver.reference");
+  if (solver.type == "grid" && decision_dim() > 3)
+    throw InputError("solver.type", "a dense grid is for m*h <= 3, this scene has m*h = " + std::to_string(decision_dim()));
+  require_nonnegative(stop.goal_tolerance, "stop.goal_tolerance");
+  require_finite(stop.goal_tolerance, "stop.goal_tolerance");
+  require_at_least(stop.max_steps, 1, "stop.max_steps");
+}
+
+void Scene::validate_description() const {
+  if (model.type.empty()) throw InputError("model.type", "must name the model");
+  for (Eigen::Index i = 0; i < start.size(); ++i) require_finite(start[i], "start[" + std::to_string(i) + "]");
+  if (start.size() < 2 || start.size() > kMaxStateDim)
+    throw InputError("start", "expected 2 to " + std::to_string(kMaxStateDim) + " state values, got " +
+                                  std::to_string(start.size()));
+  controls.validate("controls");
+  if (controls.dim() > kMaxControlDim)
+    throw InputError("controls.lower", "at most " + std::to_string(kMaxControlDim) + " control inputs, got " +
+                                           std::to_string(controls.dim()));
+  if (horizon.h < 1 || horizon.h > kMaxHorizon)
+    throw InputError("horizon.h", "must be in [1, " + std::to_string(kMaxHorizon) + "], got " + std::to_string(horizon.h));
+  if (decision_dim() > kMaxDecisionDim)
+    throw InputError("horizon.h", "the decision vector has m*h = " + std::to_string(decision_dim()) +
+                                      " coordinates; at most " + std::to_string(kMaxDecisionDim) + " are supported");
+  require_positive(horizon.delta, "horizon.delta");
+  require_finite(horizon.delta, "horizon.delta");
+  for (std::size_t i = 0; i < zones.size(); ++i) zones[i].validate("zones[" + std::to_string(i) + "]");
+  solver.ego.validate("solver.ego");
+}
+
+Json to_json(const Scene& s) {
+  Json zones = Json::array();
+  for (const auto& z : s.zones) zones.push_back(to_json(z));
+  Json cost{{"distance_weight", s.cost.distance},
+            {"terminal_weight", s.cost.terminal},
+            {"zone_weight", s.cost.zone},
+            {"zone_margin", s.cost.zone_margin}};
+  if (s.cost.control.size() > 0) cost["control_weights"] = vector_to_json(s.cost.control);
+  Json model{{"type", s.model.type}};
+  if (s.model.type == "unicycle") model["speed"] = s.model.speed;
+  return Json{{"name", s.name},
+              {"description", s.description},
+              {"model", model},
+              {"start", vector_to_json(s.start)},
+              {"goal", s.has_goal ? Json{s.goal.x(), s.goal.y()} : Json(nullptr)},
+              {"controls", {{"lower", vector_to_json(s.controls.lo)}, {"upper", vector_to_json(s.controls.hi)}}},
+              {"horizon",
+               {{"h", s.horizon.h},
+                {"delta", s.horizon.delta},
+                {"substeps", s.horizon.substeps},
+                {"check_substeps", s.horizon.check_substeps}}},
+              {"cost", cost},
+              {"zones", zones},
+              {"solver",
+               {{"type", s.solver.type},
+                {"mode", s.solver.mode},
+                {"warm_start", s.solver.warm_start},
+                {"ego", to_json(s.solver.ego)},
+                {"reference",
+                 {{"grid_points", s.solver.reference.grid_points},
+                  {"starts", s.solver.reference.starts},
+                  {"evaluations_per_start", s.solver.reference.evaluations_per_start},
+                  {"xtol_rel", s.solver.reference.xtol_rel}}}}},
+              {"seed", s.seed},
+              {"stop",
+               {{"goal_tolerance", s.stop.goal_tolerance},
+                {"max_steps", s.stop.max_steps},
+                {"stop_on_zone", s.stop.stop_on_zone}}}};
+}
+
+namespace {
+
+Eigen::Vector2d read_point(const Json& j, const std::string& path) {
+  const Eigen::VectorXd v = json_vector(j, path);
+  if (v.size() != 2) throw InputError(path, "expected [x, y], got an array of " + std::to_string(v.size()));
+  return {v[0], v[1]};
+}
+
+}  // namespace
+
+Scene scene_from_json(const Json& j, bool allow_custom_model) {
+  Scene s;
+  ObjectReader r(j, "");
+  r.read("name", s.name);
+  r.read("description", s.description);
+  if (const Json* m = r.child("model")) {
+    ObjectReader mr(*m, "model");
+    if (allow_custom_model) mr.read("type", s.model.type);
+    else mr.read_choice("type", s.model.type, {"unicycle", "variable_speed_unicycle"});
+    if (s.model.type == "unicycle") mr.read("speed", s.model.speed);
+    mr.finish();
+  }
+  s.start = default_scene().start;
+  r.read("start", s.start);
+  if (const Json* g = r.child("goal")) {
+    if (g->is_null() && allow_custom_model) s.has_goal = false;
+    else s.goal = read_point(*g, "goal");
+  }
+  const Json* c = r.child("controls");
+  if (!c) throw InputError("controls", "is required: {\"lower\": [...], \"upper\": [...]}");
+  {
+    ObjectReader cr(*c, "controls");
+    cr.required("lower", s.controls.lo);
+    cr.required("upper", s.controls.hi);
+    cr.finish();
+  }
+  const Json* h = r.child("horizon");
+  if (!h) throw InputError("horizon", "is required: {\"h\": steps, \"delta\": seconds}");
+  {
+    ObjectReader hr(*h, "horizon");
+    hr.required("h", s.horizon.h);
+    hr.required("delta", s.horizon.delta);
+    hr.read("substeps", s.horizon.substeps);
+    hr.read("check_substeps", s.horizon.check_substeps);
+    hr.finish();
+  }
+  if (const Json* cw = r.child("cost")) {
+    ObjectReader cr(*cw, "cost");
+    cr.read("distance_weight", s.cost.distance);
+    cr.read("control_weights", s.cost.control);
+    cr.read("terminal_weight", s.cost.terminal);
+    cr.read("zone_weight", s.cost.zone);
+    cr.read("zone_margin", s.cost.zone_margin);
+    cr.finish();
+  }
+  if (const Json* zs = r.child("zones")) {
+    if (!zs->is_array()) throw InputError("zones", "expected an array of zones, got " + describe_json(*zs));
+    for (std::size_t i = 0; i < zs->size(); ++i) s.zones.push_back(zone_from_json((*zs)[i], "zones[" + std::to_string(i) + "]"));
+  }
+  if (const Json* so = r.child("solver")) {
+    ObjectReader sr(*so, "solver");
+    if (allow_custom_model) sr.read("type", s.solver.type);
+    else sr.read_choice("type", s.solver.type, {"ego", "random", "grid", "multistart", "reference"});
+    sr.read_choice("mode", s.solver.mode, {"paper", "ml"});
+    sr.read("warm_start", s.solver.warm_start);
+    s.solver.ego = ego_preset(s.solver.mode);
+    if (const Json* e = sr.child("ego")) s.solver.ego = ego_options_from_json(*e, "solver.ego", s.solver.ego);
+    if (const Json* rf = sr.child("reference")) {
+      ObjectReader rr(*rf, "solver.reference");
+      rr.read("grid_points", s.solver.reference.grid_points);
+      rr.read("starts", s.solver.reference.starts);
+      rr.read("evaluations_per_start", s.solver.reference.evaluations_per_start);
+      rr.read("xtol_rel", s.solver.reference.xtol_rel);
+      rr.finish();
+    }
+    sr.finish();
+  } else {
+    s.solver.ego = ego_preset(s.solver.mode);
+  }
+  r.read("seed", s.seed);
+  if (const Json* st = r.child("stop")) {
+    ObjectReader sr(*st, "stop");
+    sr.read("goal_tolerance", s.stop.goal_tolerance);
+    sr.read("max_steps", s.stop.max_steps);
+    sr.read("stop_on_zone", s.stop.stop_on_zone);
+    sr.finish();
+  }
+  r.finish();
+  s.validate();
+  return s;
+}
+
+Scene load_scene(const std::string& filename) {
+  const Json j = read_json_file(filename);
+  try {
+    return scene_from_json(j);
+  } catch (const InputError& e) {
+    throw in_file(filename, e);  // the one line says where: "scenes/x.json: horizon.delta: must be > 0, got -0.5"
+  }
+}
+
+}  // namespace egompc::engine

@@ -1,0 +1,166 @@
+#include "engine/mpc/zones.hpp"
+
+#include <cmath>
+#include <limits>
+
+#include "engine/io/error.hpp"
+
+namespace egompc::engine {
+
+std::string to_string(Zone::Shape s) {
+  switch (s) {
+    case Zone::Shape::Box: return "box";
+    case Zone::Shape::Disk: return "disk";
+    case Zone::Shape::Polygon: return "polygon";
+  }
+  return "box";
+}
+
+namespace {
+double segment_distance(const Eigen::Vector2d& p, const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+  const Eigen::Vector2d ab = b - a;
+  const double l2 = ab.squaredNorm();
+  const double t = l2 > 0 ? std::clamp((p - a).dot(ab) / l2, 0.0, 1.0) : 0.0;
+  return (p - (a + t * ab)).norm();
+}
+}  // namespace
+
+bool Zone::contains(const Eigen::Vector2d& p) const {
+  switch (shape) {
+    case Shape::Box: return p.x() >= lo.x() && p.x() <= hi.x() && p.y() >= lo.y() && p.y() <= hi.y();
+    case Shape::Disk: return (p - center).squaredNorm() <= radius * radius;
+    case Shape::Polygon: {
+      // Even-odd ray casting.
+      bool in = false;
+      const std::size_t n = vertices.size();
+      for (std::size_t i = 0, j = n - 1; i < n; j = i++) {
+        const auto& a = vertices[i];
+        const auto& b = vertices[j];
+        if ((a.y() > p.y()) != (b.y() > p.y()) && p.x() < (b.x() - a.x()) * (p.y() - a.y()) / (b.y() - a.y()) + a.x())
+          in = !in;
+      }
+      return in;
+    }
+  }
+  return false;
+}
+
+double Zone::signed_distance(const Eigen::Vector2d& p) const {
+  switch (shape) {
+    case Shape::Box: {
+      const Eigen::Vector2d c = 0.5 * (lo + hi), half = 0.5 * (hi - lo);
+      const Eigen::Vector2d q = (p - c).cwiseAbs() - half;
+      return q.cwiseMax(0.0).norm() + std::min(std::max(q.x(), q.y()), 0.0);
+    }
+    case Shape::Disk: return (p - center).norm() - radius;
+    case Shape::Polygon: {
+      double d = std::numeric_limits<double>::infinity();
+      for (std::size_t i = 0, j = vertices.size() - 1; i < vertices.size(); j = i++)
+        d = std::min(d, segment_distance(p, vertices[j], vertices[i]));
+      return contains(p) ? -d : d;
+    }
+  }
+  return 0.0;
+}
+
+void Zone::validate(const std::string& path) const {
+  switch (shape) {
+    case Shape::Box:
+      if (!lo.allFinite() || !hi.allFinite()) throw InputError(path, "box corners must be finite");
+      if (!(lo.x() < hi.x()) || !(lo.y() < hi.y()))
+        throw InputError(path + ".max", "must be > min in both coordinates, got min [" + format_number(lo.x()) + ", " +
+                                            format_number(lo.y()) + "] and max [" + format_number(hi.x()) + ", " +
+                                            format_number(hi.y()) + "]");
+      break;
+    case Shape::Disk:
+      if (!center.allFinite()) throw InputError(path + ".center", "must be finite");
+      require_positive(radius, path + ".radius");
+      require_finite(radius, path + ".radius");
+      break;
+    case Shape::Polygon:
+      if (vertices.size() < 3)
+        throw InputError(path + ".vertices", "a polygon needs at least 3 vertices, got " + std::to_string(vertices.size()));
+      {
+        double area2 = 0.0;
+        for (std::size_t i = 0, j = vertices.size() - 1; i < vertices.size(); j = i++)
+          area2 += vertices[j].x() * vertices[i].y() - vertices[i].x() * vertices[j].y();
+        if (!(std::abs(area2) > 0.0)) throw InputError(path + ".vertices", "the polygon has zero area");
+      }
+      break;
+  }
+}
+
+Json to_json(const Zone& z) {
+  Json j{{"shape", to_string(z.shape)}};
+  if (!z.name.empty()) j["name"] = z.name;
+  switch (z.shape) {
+    case Zone::Shape::Box:
+      j["min"] = {z.lo.x(), z.lo.y()};
+      j["max"] = {z.hi.x(), z.hi.y()};
+      break;
+    case Zone::Shape::Disk:
+      j["center"] = {z.center.x(), z.center.y()};
+      j["radius"] = z.radius;
+      break;
+    case Zone::Shape::Polygon: {
+      Json v = Json::array();
+      for (const auto& p : z.vertices) v.push_back({p.x(), p.y()});
+      j["vertices"] = v;
+      break;
+    }
+  }
+  return j;
+}
+
+namespace {
+Eigen::Vector2d point2(const Json& j, const std::string& path) {
+  const Eigen::VectorXd v = json_vector(j, path);
+  if (v.size() != 2) throw InputError(path, "expected [x, y], got an array of " + std::to_string(v.size()));
+  return {v[0], v[1]};
+}
+}  // namespace
+
+Zone zone_from_json(const Json& j, const std::string& path) {
+  Zone z;
+  ObjectReader r(j, path);
+  std::string shape = "box";
+  if (!r.has("shape")) throw InputError(path + ".shape", "is required: one of \"box\", \"disk\", \"polygon\"");
+  r.read_choice("shape", shape, {"box", "disk", "polygon"});
+  r.read("name", z.name);
+  if (shape == "box") {
+    z.shape = Zone::Shape::Box;
+    for (const char* k : {"min", "max"})
+      if (!r.has(k)) throw InputError(r.path_of(k), "is required for a box zone");
+    z.lo = point2(*r.child("min"), r.path_of("min"));
+    z.hi = point2(*r.child("max"), r.path_of("max"));
+  } else if (shape == "disk") {
+    z.shape = Zone::Shape::Disk;
+    if (!r.has("center")) throw InputError(r.path_of("center"), "is required for a disk zone");
+    z.center = point2(*r.child("center"), r.path_of("center"));
+    r.required("radius", z.radius);
+  } else {
+    z.shape = Zone::Shape::Polygon;
+    const Json* v = r.child("vertices");
+    if (!v) throw InputError(r.path_of("vertices"), "is required for a polygon zone");
+    if (!v->is_array()) throw InputError(r.path_of("vertices"), "expected an array of [x, y], got " + describe_json(*v));
+    for (std::size_t i = 0; i < v->size(); ++i)
+      z.vertices.push_back(point2((*v)[i], r.path_of("vertices") + "[" + std::to_string(i) + "]"));
+  }
+  r.finish();
+  z.validate(path);
+  return z;
+}
+
+double clearance(const std::vector<Zone>& zones, const Eigen::Vector2d& p) {
+  double c = std::numeric_limits<double>::infinity();
+  for (const auto& z : zones) c = std::min(c, z.signed_distance(p));
+  return c;
+}
+
+bool inside_any(const std::vector<Zone>& zones, const Eigen::Vector2d& p) {
+  for (const auto& z : zones)
+    if (z.contains(p)) return true;
+  return false;
+}
+
+}  // namespace egompc::engine

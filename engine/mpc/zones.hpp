@@ -1,0 +1,35 @@
+// Forbidden zones of the plane (paper section 3.4, the set S of eq. 17): axis-aligned boxes,
+// disks and simple polygons, with membership and signed distance (clearance) to the boundary.
+#pragma once
+
+#include <Eigen/Dense>
+#include <string>
+#include <vector>
+
+#include "engine/io/json_io.hpp"
+
+namespace egompc::engine {
+
+struct Zone {
+  enum class Shape { Box, Disk, Polygon };
+  Shape shape = Shape::Box;
+  std::string name;                         // optional label, for views
+  Eigen::Vector2d lo{0, 0}, hi{0, 0};       // Box corners (m)
+  Eigen::Vector2d center{0, 0};             // Disk center (m)
+  double radius = 0.0;                      // Disk radius (m, > 0)
+  std::vector<Eigen::Vector2d> vertices;    // Polygon, >= 3 vertices, either orientation
+
+  bool contains(const Eigen::Vector2d& p) const;
+  // Distance to the boundary, negative inside (m).
+  double signed_distance(const Eigen::Vector2d& p) const;
+  void validate(const std::string& path) const;
+};
+std::string to_string(Zone::Shape);
+Json to_json(const Zone&);
+Zone zone_from_json(const Json&, const std::string& path);
+
+// Smallest signed distance from p to any zone (+inf when there are none).
+double clearance(const std::vector<Zone>& zones, const Eigen::Vector2d& p);
+bool inside_any(const std::vector<Zone>& zones, const Eigen::Vector2d& p);
+
+}  // namespace egompc::engine

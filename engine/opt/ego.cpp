@@ -1,0 +1,442 @@
+#include "engine/opt/ego.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <sstream>
+
+#include "engine/io/error.hpp"
+#include "engine/gp/expected_improvement.hpp"
+#include "engine/gp/latin_hypercube.hpp"
+
+namespace egompc::engine {
+
+// ---------------------------------------------------------------- options
+
+void EgoOptions::validate(const std::string& path) const {
+  if (initial_points != 0) require_at_least(initial_points, 2, path + ".initial_points");
+  require_at_least(iterations, 0, path + ".iterations");
+  require_at_least(maximin_candidates, 1, path + ".maximin_candidates");
+  require_at_least(ars_start_points, 1, path + ".ars_start_points");
+  require_at_least(exploit_last, 0, path + ".exploit_last");
+  require_at_least(ei_evaluations_per_dimension, 0, path + ".ei_evaluations_per_dimension");
+  if (exploit_last > iterations)
+    throw InputError(path + ".exploit_last", "must be <= iterations (" + std::to_string(iterations) + "), got " +
+                                                 std::to_string(exploit_last));
+  require_finite(trust_region, path + ".trust_region");
+  require_nonnegative(trust_region, path + ".trust_region");
+  require_nonnegative(duplicate_tolerance, path + ".duplicate_tolerance");
+  require_finite(time_budget_ms, path + ".time_budget_ms");
+  require_nonnegative(time_budget_ms, path + ".time_budget_ms");
+  kriging.validate(path + ".kriging");
+  ars.validate(path + ".ars");
+}
+
+Json to_json(const EgoOptions& o) {
+  return Json{{"initial_points", o.initial_points},
+              {"iterations", o.iterations},
+              {"maximin_candidates", o.maximin_candidates},
+              {"log_ei", o.log_ei},
+              {"ars_start_points", o.ars_start_points},
+              {"ei_evaluations_per_dimension", o.ei_evaluations_per_dimension},
+              {"exploit_last", o.exploit_last},
+              {"trust_region", o.trust_region},
+              {"duplicate_tolerance", o.duplicate_tolerance},
+              {"incremental_update", o.incremental_update},
+              {"time_budget_ms", o.time_budget_ms},
+              {"kriging", to_json(o.kriging)},
+              {"ars", to_json(o.ars)}};
+}
+
+EgoOptions ego_options_from_json(const Json& j, const std::string& path, const EgoOptions& base) {
+  EgoOptions o = base;
+  ObjectReader r(j, path);
+  r.read("initial_points", o.initial_points);
+  r.read("iterations", o.iterations);
+  r.read("maximin_candidates", o.maximin_candidates);
+  r.read("log_ei", o.log_ei);
+  r.read("ars_start_points", o.ars_start_points);
+  r.read("ei_evaluations_per_dimension", o.ei_evaluations_per_dimension);
+  r.read("exploit_last", o.exploit_last);
+  r.read("trust_region", o.trust_region);
+  r.read("duplicate_tolerance", o.duplicate_tolerance);
+  r.read("incremental_update", o.incremental_update);
+  r.read("time_budget_ms", o.time_budget_ms);
+  if (const Json* k = r.child("kriging")) o.kriging = kriging_options_from_json(*k, r.path_of("kriging"), base.kriging);
+  if (const Json* a = r.child("ars")) o.ars = ars_options_from_json(*a, r.path_of("ars"), base.ars);
+  r.finish();
+  o.validate(path);
+  return o;
+}
+
+EgoOptions paper_ego_options() { return EgoOptions{}; }
+
+EgoOptions ml_ego_options() {
+  EgoOptions o;
+  o.kriging.correlation = Correlation::Matern52;
+  o.kriging.trend = Trend::Constant;
+  o.kriging.length_scale_mode = LengthScaleMode::MaximumLikelihood;
+  o.kriging.nugget = 1e-6;
+  o.exploit_last = 2;
+  o.trust_region = 0.25;
+  return o;
+}
+
+std::string to_string(SolveStatus s) { return s == SolveStatus::Completed ? "completed" : "time_budget"; }
+
+// ---------------------------------------------------------------- result
+
+std::string SolveResult::brief_report() const {
+  std::ostringstream m;
+  m << solver << ": best " << format_number(y_best) << " after " << evaluations << " evaluations";
+  if (!iterations.empty()) m << " (" << iterations.size() << " EI iterations)";
+  m << ", " << elapsed_ms << " ms [fit " << fit_ms << ", EI search " << search_ms << ", objective " << objective_ms
+    << "]";
+  if (hit_time_budget) m << ", stopped by the time budget";
+  return m.str();
+}
+
+Json to_json(const SolveResult& r, bool with_timing) {
+  Json its = Json::array();
+  for (const auto& it : r.iterations) {
+    Json ij{{"iteration", it.iteration},
+                       {"design_size", it.design_size},
+                       {"refit", it.refit},
+                       {"length_scales", vector_to_json(it.length_scales)},
+                       {"nugget", it.nugget},
+                       {"jitter", it.jitter},
+                       {"sigma2", it.sigma2},
+                       {"beta", it.beta},
+                       {"y_mean", it.y_mean},
+                       {"y_std", it.y_std},
+                       {"log_likelihood", it.log_likelihood},
+                       {"y_min", it.y_min},
+                       {"ei_max", it.ei_max},
+                       {"log_ei_max", std::isfinite(it.log_ei_max) ? Json(it.log_ei_max) : Json(nullptr)},
+                       {"exploit", it.exploit},
+                       {"x_next", vector_to_json(it.x_next)},
+                       {"skipped", it.skipped},
+                       {"ars_evaluations", it.ars_evaluations},
+                       {"likelihood_evaluations", it.likelihood_evaluations}};
+    if (with_timing) {
+      ij["fit_ms"] = it.fit_ms;
+      ij["search_ms"] = it.search_ms;
+      ij["objective_ms"] = it.objective_ms;
+    }
+    its.push_back(std::move(ij));
+  }
+  Json j{{"solver", r.solver},
+              {"x_best", vector_to_json(r.x_best)},
+              {"y_best", r.y_best},
+              {"X", matrix_to_json(r.X)},
+              {"y", vector_to_json(r.y)},
+              {"origin", r.origin},
+              {"iterations", its},
+              {"evaluations", r.evaluations},
+              {"status", to_string(r.status)},
+              {"hit_time_budget", r.hit_time_budget}};
+  if (with_timing) {
+    j["elapsed_ms"] = r.elapsed_ms;
+    j["fit_ms"] = r.fit_ms;
+    j["search_ms"] = r.search_ms;
+    j["objective_ms"] = r.objective_ms;
+  }
+  return j;
+}
+
+SolveResult solve_result_from_json(const Json& j, const std::string& path) {
+  SolveResult r;
+  ObjectReader rd(j, path);
+  rd.required("solver", r.solver);
+  rd.required("x_best", r.x_best);
+  rd.required("y_best", r.y_best);
+  if (const Json* X = rd.child("X")) r.X = json_matrix(*X, rd.path_of("X"));
+  rd.read("y", r.y);
+  if (const Json* o = rd.child("origin")) {
+    if (!o->is_array()) throw InputError(rd.path_of("origin"), "expected an array of integers, got " + describe_json(*o));
+    for (const auto& v : *o) r.origin.push_back(v.get<int>());
+  }
+  if (r.X.rows() != r.y.size() || r.origin.size() != static_cast<std::size_t>(r.y.size()))
+    throw InputError(path, "X, y and origin must have the same length");
+  if (const Json* its = rd.child("iterations")) {
+    if (!its->is_array()) throw InputError(rd.path_of("iterations"), "expected an array, got " + describe_json(*its));
+    for (std::size_t i = 0; i < its->size(); ++i) {
+      ObjectReader ir((*its)[i], rd.path_of("iterations") + "[" + std::to_string(i) + "]");
+      EgoIteration it;
+      ir.required("iteration", it.iteration);
+      ir.required("design_size", it.design_size);
+      ir.required("refit", it.refit);
+      ir.required("length_scales", it.length_scales);
+      ir.required("nugget", it.nugget);
+      ir.required("jitter", it.jitter);
+      ir.read("sigma2", it.sigma2);
+      ir.read("beta", it.beta);
+      ir.read("y_mean", it.y_mean);
+      ir.read("y_std", it.y_std);
+      ir.read("log_likelihood", it.log_likelihood);
+      ir.read("y_min", it.y_min);
+      ir.read("ei_max", it.ei_max);
+      if (const Json* l = ir.child("log_ei_max"))
+        it.log_ei_max = l->is_null() ? -std::numeric_limits<double>::infinity() : json_number(*l, ir.path_of("log_ei_max"));
+      ir.read("exploit", it.exploit);
+      ir.read("x_next", it.x_next);
+      ir.read("skipped", it.skipped);
+      ir.read("ars_evaluations", it.ars_evaluations);
+      ir.read("likelihood_evaluations", it.likelihood_evaluations);
+      ir.read("fit_ms", it.fit_ms);
+      ir.read("search_ms", it.search_ms);
+      ir.read("objective_ms", it.objective_ms);
+      ir.finish();
+      if (it.design_size < 2 || it.design_size > r.X.rows())
+        throw InputError(ir.path_of("design_size"), "must be between 2 and the number of points, got " +
+                                                         std::to_string(it.design_size));
+      r.iterations.push_back(std::move(it));
+    }
+  }
+  rd.read("evaluations", r.evaluations);
+  std::string status = to_string(r.status);
+  rd.read_choice("status", status, {"completed", "time_budget"});
+  r.status = status == "time_budget" ? SolveStatus::TimeBudget : SolveStatus::Completed;
+  rd.read("hit_time_budget", r.hit_time_budget);
+  rd.read("elapsed_ms", r.elapsed_ms);
+  rd.read("fit_ms", r.fit_ms);
+  rd.read("search_ms", r.search_ms);
+  rd.read("objective_ms", r.objective_ms);
+  rd.finish();
+  return r;
+}
+
+// ---------------------------------------------------------------- the algorithm
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double ms_since(Clock::time_point t0) { return std::chrono::duration<double, std::milli>(Clock::now() - t0).count(); }
+
+// Evaluated points, appended in order, with a guard against non-finite objective values.
+class History {
+public:
+  History(const Objective& f, int d, int capacity) : f_(f), X_(capacity, d), y_(capacity) {}
+
+  double evaluate(const Eigen::VectorXd& x, int origin) {
+    const double v = f_(x);
+    if (!std::isfinite(v)) {
+      std::ostringstream m;
+      m << "returned " << format_number(v) << " at x = [";
+      for (Eigen::Index i = 0; i < x.size(); ++i) m << (i ? ", " : "") << format_number(x[i]);
+      m << "]; the objective must be finite everywhere in the box";
+      throw InputError("objective", m.str());
+    }
+    if (n_ == X_.rows()) {
+      X_.conservativeResize(2 * n_ + 1, Eigen::NoChange);
+      y_.conservativeResize(2 * n_ + 1);
+    }
+    X_.row(n_) = x.transpose();
+    y_[n_] = v;
+    origin_.push_back(origin);
+    ++n_;
+    return v;
+  }
+  int size() const { return n_; }
+  auto X() const { return X_.topRows(n_); }
+  auto y() const { return y_.head(n_); }
+  int best() const {
+    Eigen::Index i;
+    y_.head(n_).minCoeff(&i);
+    return static_cast<int>(i);
+  }
+  void move_into(SolveResult& r) {
+    r.X = X_.topRows(n_);
+    r.y = y_.head(n_);
+    r.origin = std::move(origin_);
+    r.evaluations = n_;
+    if (n_ > 0) {
+      const int b = best();
+      r.x_best = r.X.row(b).transpose();
+      r.y_best = r.y[b];
+    }
+  }
+
+private:
+  const Objective& f_;
+  Eigen::MatrixXd X_;
+  Eigen::VectorXd y_;
+  std::vector<int> origin_;
+  int n_ = 0;
+};
+
+void check_box_and_warm(const Box& box, const WarmStart& warm) {
+  box.validate("bounds");
+  if (warm.points.rows() > 0 && warm.points.cols() != box.dim())
+    throw InputError("warm_start.points", "have dimension " + std::to_string(warm.points.cols()) + ", the box has " +
+                                              std::to_string(box.dim()));
+}
+
+void record_model(EgoIteration& it, const KrigingModel& m) {
+  it.design_size = m.n();
+  it.length_scales = m.length_scales;
+  it.nugget = m.nugget;
+  it.jitter = m.jitter;
+  it.sigma2 = m.sigma2;
+  it.beta = m.beta;
+  it.y_mean = m.y_mean;
+  it.y_std = m.y_std;
+  it.log_likelihood = m.log_likelihood;
+}
+
+}  // namespace
+
+Box ego_search_box(const Box& box, const Eigen::VectorXd& best, double trust_region) {
+  if (!(trust_region > 0.0)) return box;
+  const Eigen::VectorXd half = trust_region * 0.5 * (box.hi - box.lo);
+  return Box((best - half).cwiseMax(box.lo), (best + half).cwiseMin(box.hi));
+}
+
+SolveResult ego_minimize(const Objective& objective, const Box& box, const EgoOptions& options, Rng& rng,
+                         const WarmStart& warm) {
+  const auto t0 = Clock::now();
+  options.validate();
+  check_box_and_warm(box, warm);
+  const int d = box.dim();
+  const int n0 = options.initial_points_for(d);
+  const bool time_limited = options.time_budget_ms > 0.0;
+  auto out_of_time = [&] { return time_limited && ms_since(t0) >= options.time_budget_ms; };
+
+  SolveResult res;
+  res.solver = "ego";
+  History hist(objective, d, n0 + static_cast<int>(warm.points.rows()) + options.iterations);
+
+  // Steps 1-2: initial design (Latin hypercube), plus any warm-start points.
+  auto t_obj = Clock::now();
+  const Eigen::MatrixXd U0 = maximin_latin_hypercube(n0, box, options.maximin_candidates, rng);
+  for (Eigen::Index i = 0; i < warm.points.rows() && !out_of_time(); ++i) hist.evaluate(box.clamp(warm.points.row(i).transpose()), -1);
+  for (int i = 0; i < n0 && !(hist.size() >= 2 && out_of_time()); ++i) hist.evaluate(U0.row(i).transpose(), 0);
+  res.objective_ms += ms_since(t_obj);
+
+  // Steps 3-10: n_max EI iterations.
+  KrigingModel model;
+  const bool fixed = options.kriging.length_scale_mode == LengthScaleMode::Fixed;
+  ArsOptions ars_options = options.ars;
+  ars_options.evaluations = options.ei_evaluations_for(d);
+  int points_in_model = 0;
+  for (int i = 1; i <= options.iterations; ++i) {
+    if (out_of_time()) {
+      res.hit_time_budget = true;
+      break;
+    }
+    EgoIteration it;
+    it.iteration = i;
+    // Step 5: fit (or, with fixed length-scales, grow the factor by the points added since).
+    auto t = Clock::now();
+    if (i == 1 || !fixed || !options.incremental_update) {
+      const KrigingHyper seed = (i == 1) ? warm.hyper : model.hyper();
+      model = fit_kriging(hist.X(), hist.y(), box, options.kriging, seed);
+      it.refit = true;
+      it.likelihood_evaluations = model.likelihood_evaluations;
+    } else {
+      for (int k = points_in_model; k < hist.size(); ++k) add_point(model, hist.X().row(k).transpose(), hist.y()[k]);
+      it.refit = false;
+    }
+    points_in_model = hist.size();
+    record_model(it, model);
+    it.fit_ms = ms_since(t);
+
+    // Steps 6-7: y_min and the EI maximizer, by ARS from the best design points.
+    t = Clock::now();
+    ExpectedImprovement ei(model);
+    it.y_min = ei.y_min();
+    const int ns = std::min(options.ars_start_points, hist.size());
+    std::vector<int> order(static_cast<std::size_t>(hist.size()));
+    for (int k = 0; k < hist.size(); ++k) order[static_cast<std::size_t>(k)] = k;
+    std::partial_sort(order.begin(), order.begin() + ns, order.end(),
+                      [&](int a, int b) {  // ties to the earlier point: order[0] is the first minimum,
+                        // the point the slices centre the drawn trust region on (minCoeff)
+                        return hist.y()[a] < hist.y()[b] || (hist.y()[a] == hist.y()[b] && a < b);
+                      });
+    Eigen::MatrixXd starts(ns, d);
+    for (int k = 0; k < ns; ++k) starts.row(k) = hist.X().row(order[static_cast<std::size_t>(k)]);
+    it.exploit = i > options.iterations - options.exploit_last;
+    PredictWorkspace ws;
+    Eigen::VectorXd mean, var;
+    const BatchObjective criterion =
+        it.exploit ? BatchObjective([&](const Eigen::MatrixXd& Xq, Eigen::ArrayXd& f) {
+          predict(model, Xq, mean, var, ws);
+          f = mean.array();
+        })
+        : options.log_ei ? BatchObjective([&](const Eigen::MatrixXd& Xq, Eigen::ArrayXd& f) {
+            ei.log_ei(Xq, f);
+            f = -f;
+          })
+                         : BatchObjective([&](const Eigen::MatrixXd& Xq, Eigen::ArrayXd& f) { f = -ei(Xq); });
+    const ArsResult ars = adaptive_random_search(criterion, ego_search_box(box, starts.row(0).transpose(), options.trust_region),
+                                                 starts, ars_options, rng);
+    it.x_next = ars.x;
+    it.ars_evaluations = ars.evaluations;
+    const Eigen::MatrixXd xq = ars.x.transpose();
+    it.ei_max = ei(xq)[0];
+    it.log_ei_max = ei.log_ei(xq)[0];
+    it.search_ms = ms_since(t);
+
+    // Step 8: evaluate, unless the point duplicates a design point (nothing to learn there).
+    const Eigen::MatrixXd s_new = box.to_scaled(xq);
+    const Eigen::MatrixXd s_old = box.to_scaled(hist.X());
+    const double nearest = (s_old.rowwise() - s_new.row(0)).rowwise().norm().minCoeff();
+    t = Clock::now();
+    if (nearest <= options.duplicate_tolerance) {
+      it.skipped = true;
+    } else {
+      hist.evaluate(ars.x, i);
+    }
+    it.objective_ms = ms_since(t);
+    res.fit_ms += it.fit_ms;
+    res.search_ms += it.search_ms;
+    res.objective_ms += it.objective_ms;
+    res.iterations.push_back(std::move(it));
+  }
+  // Step 11: the best evaluated point.
+  hist.move_into(res);
+  res.status = res.hit_time_budget ? SolveStatus::TimeBudget : SolveStatus::Completed;
+  if (!res.hit_time_budget && time_limited && hist.size() < n0 + static_cast<int>(warm.points.rows())) {
+    res.hit_time_budget = true;
+    res.status = SolveStatus::TimeBudget;
+  }
+  res.elapsed_ms = ms_since(t0);
+  return res;
+}
+
+SolveResult random_search_minimize(const Objective& objective, const Box& box, int evaluations, Rng& rng,
+                                   const WarmStart& warm) {
+  const auto t0 = Clock::now();
+  check_box_and_warm(box, warm);
+  if (evaluations < 1) throw InputError("random.evaluations", "must be >= 1, got " + std::to_string(evaluations));
+  const int d = box.dim();
+  SolveResult res;
+  res.solver = "random";
+  History hist(objective, d, evaluations + static_cast<int>(warm.points.rows()));
+  for (Eigen::Index i = 0; i < warm.points.rows(); ++i) hist.evaluate(box.clamp(warm.points.row(i).transpose()), -1);
+  Eigen::VectorXd x(d);
+  for (int k = 0; k < evaluations; ++k) {
+    for (int j = 0; j < d; ++j) x[j] = rng.uniform(box.lo[j], box.hi[j]);
+    hist.evaluate(x, 0);
+  }
+  hist.move_into(res);
+  res.elapsed_ms = ms_since(t0);
+  res.objective_ms = res.elapsed_ms;
+  return res;
+}
+
+KrigingModel ego_model_at(const SolveResult& r, int k, const Box& box, const KrigingOptions& kriging) {
+  if (k < 0 || k >= static_cast<int>(r.iterations.size()))
+    throw InputError("iteration", "must be in [0, " + std::to_string(r.iterations.size()) + "), got " + std::to_string(k));
+  // Back to the last iteration that built its model from scratch, then replay the updates.
+  int start = k;
+  while (start > 0 && !r.iterations[static_cast<std::size_t>(start)].refit) --start;
+  const EgoIteration& base = r.iterations[static_cast<std::size_t>(start)];
+  KrigingModel m = assemble_kriging(r.X.topRows(base.design_size), r.y.head(base.design_size), box, kriging,
+                                    {base.length_scales, base.nugget, base.jitter});
+  const int target = r.iterations[static_cast<std::size_t>(k)].design_size;
+  for (int p = base.design_size; p < target; ++p) add_point(m, r.X.row(p).transpose(), r.y[p]);
+  return m;
+}
+
+}  // namespace egompc::engine

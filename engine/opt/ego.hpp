@@ -1,0 +1,160 @@
+// Efficient Global Optimization (Jones et al. 1998; the paper's Algorithm 1): a Latin
+// hypercube design, a Kriging model of the objective, then n_max points chosen one at a time
+// by maximizing expected improvement with adaptive random search, on a fixed budget so that
+// one NMPC step fits in real time. Also pure random search with the same budget (the
+// baseline of Frew 2005) behind the same Solver interface, so the NMPC loop can swap them.
+#pragma once
+
+#include <Eigen/Dense>
+#include <algorithm>
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "engine/opt/adaptive_random_search.hpp"
+#include "engine/opt/box.hpp"
+#include "engine/io/json_io.hpp"
+#include "engine/gp/kriging.hpp"
+#include "engine/io/rng.hpp"
+
+namespace egompc::engine {
+
+// The expensive function y(u_h): a finite value for every point of the box.
+using Objective = std::function<double(const Eigen::VectorXd& x)>;
+
+struct EgoOptions {
+  int initial_points = 0;          // n0; 0 means 10 * d (Jones et al. 1998; paper: 10 * m * h)
+  int iterations = 10;             // n_max, EI iterations (paper: 10)
+  int maximin_candidates = 1;      // > 1: best of that many Latin hypercubes by maximin (ours)
+  bool log_ei = true;              // ARS maximizes log EI: same argmax as EI, no flat zeros (ours)
+  int ars_start_points = 1;        // ARS starts from this many best design points (and uniform draws)
+  int ei_evaluations_per_dimension = 200;  // ARS budget per iteration: min(ars.evaluations, this * d); 0: ars.evaluations (ours)
+  int exploit_last = 0;            // the last this many iterations minimize the Kriging mean instead of
+                                   // maximizing EI: with a fixed budget, nothing is left to explore for (ours)
+  double trust_region = 0.0;       // > 0: each iteration searches only within this many half-ranges of the
+                                   // best design point, per coordinate (0: the whole box, as the paper) (ours)
+  double duplicate_tolerance = 1e-8;  // an EI point this close (scaled units) to a design point is skipped
+  bool incremental_update = true;  // fixed length-scales: grow the Cholesky factor in O(n^2) per point
+  double time_budget_ms = 0.0;     // > 0: anytime stop after this wall time, returning the best so far
+  KrigingOptions kriging;          // paper: squared exponential, zero trend, unit length-scale
+  ArsOptions ars;                  // paper: fixed budget of EI evaluations (we use 1000)
+
+  int initial_points_for(int d) const { return initial_points > 0 ? initial_points : 10 * d; }
+  int ei_evaluations_for(int d) const {
+    return ei_evaluations_per_dimension > 0 ? std::min(ars.evaluations, ei_evaluations_per_dimension * d) : ars.evaluations;
+  }
+  void validate(const std::string& path = "ego") const;
+};
+Json to_json(const EgoOptions&);
+// Keys present in the JSON override `base` (the defaults unless given), nested objects too.
+EgoOptions ego_options_from_json(const Json&, const std::string& path = "ego", const EgoOptions& base = {});
+
+// The paper's method as printed: SE correlation with unit length-scale, simple Kriging.
+EgoOptions paper_ego_options();
+// Ours: Matern 5/2, ordinary Kriging, anisotropic length-scales by maximum likelihood, a
+// nugget of 1e-6, the EI search kept within a quarter of each half-range of the best point
+// (trust_region = 0.25), and the last two iterations spent on the Kriging mean's minimizer.
+EgoOptions ml_ego_options();
+
+// What one EI iteration did, with enough to rebuild its Kriging model exactly.
+struct EgoIteration {
+  int iteration = 0;               // 1-based
+  int design_size = 0;             // the model was fit on the first design_size points of the history
+  bool refit = true;               // model built from scratch (else: previous model plus add_point)
+  Eigen::VectorXd length_scales;   // scaled units
+  double nugget = 0.0;
+  double jitter = 0.0;
+  double sigma2 = 0.0, beta = 0.0, y_mean = 0.0, y_std = 1.0, log_likelihood = 0.0;  // diagnostics
+  double y_min = 0.0;              // best value known when EI was maximized
+  double ei_max = 0.0;             // EI at the chosen point (caller's units)
+  double log_ei_max = 0.0;
+  bool exploit = false;            // x_next minimizes the Kriging mean (EgoOptions::exploit_last), not -EI
+  Eigen::VectorXd x_next;          // the point the criterion chose
+  bool skipped = false;            // x_next duplicated a design point and was not evaluated
+  int ars_evaluations = 0, likelihood_evaluations = 0;
+  double fit_ms = 0.0, search_ms = 0.0, objective_ms = 0.0;
+};
+
+enum class SolveStatus { Completed, TimeBudget };
+std::string to_string(SolveStatus);
+
+// Points with origin: 0 = initial design, k >= 1 = chosen by EI iteration k, -1 = warm start.
+struct SolveResult {
+  std::string solver;              // "ego", "random", ...
+  Eigen::VectorXd x_best;          // best evaluated point (Algorithm 1, step 11)
+  double y_best = 0.0;
+  Eigen::MatrixXd X;               // every evaluated point, in order, one a row
+  Eigen::VectorXd y;
+  std::vector<int> origin;
+  std::vector<EgoIteration> iterations;  // EGO only
+  int evaluations = 0;             // objective evaluations
+  SolveStatus status = SolveStatus::Completed;
+  bool hit_time_budget = false;
+  double elapsed_ms = 0.0, fit_ms = 0.0, search_ms = 0.0, objective_ms = 0.0;
+
+  std::string brief_report() const;  // one line
+};
+// with_timing = false leaves out every wall-clock field, so that the same run serializes to
+// the same bytes (traces); solve_result_from_json reads either form.
+Json to_json(const SolveResult&, bool with_timing = true);
+SolveResult solve_result_from_json(const Json&, const std::string& path = "result");
+
+// Beyond the paper: what the previous NMPC step knew.
+struct WarmStart {
+  Eigen::MatrixXd points;          // extra initial points (e.g. the previous u_h* shifted), one a row
+  KrigingHyper hyper;              // seeds the first ML fit (empty length-scales: cold)
+};
+
+SolveResult ego_minimize(const Objective& objective, const Box& box, const EgoOptions& options, Rng& rng,
+                         const WarmStart& warm = {});
+
+// Where an EGO iteration searches its criterion: the whole box, or (trust_region > 0) the part
+// of it within trust_region half-ranges of `best`, the best design point so far.
+Box ego_search_box(const Box& box, const Eigen::VectorXd& best, double trust_region);
+
+// Uniform random sampling of `evaluations` points (plus the warm-start points), best kept.
+SolveResult random_search_minimize(const Objective& objective, const Box& box, int evaluations, Rng& rng,
+                                   const WarmStart& warm = {});
+
+// The Kriging model of iteration k (0-based index into result.iterations), rebuilt from the
+// history bit for bit as ego_minimize built it.
+KrigingModel ego_model_at(const SolveResult& result, int k, const Box& box, const KrigingOptions& kriging);
+
+class Solver {
+public:
+  virtual ~Solver() = default;
+  virtual std::string name() const = 0;
+  virtual int evaluations_for(int d) const = 0;  // the objective budget at dimension d
+  virtual SolveResult minimize(const Objective& objective, const Box& box, Rng& rng, const WarmStart& warm) const = 0;
+};
+
+class EgoSolver : public Solver {
+public:
+  explicit EgoSolver(EgoOptions options) : options_(std::move(options)) { options_.validate(); }
+  std::string name() const override { return "ego"; }
+  int evaluations_for(int d) const override { return options_.initial_points_for(d) + options_.iterations; }
+  SolveResult minimize(const Objective& f, const Box& box, Rng& rng, const WarmStart& warm) const override {
+    return ego_minimize(f, box, options_, rng, warm);
+  }
+  const EgoOptions& options() const { return options_; }
+
+private:
+  EgoOptions options_;
+};
+
+// Random search with EGO's budget for the same options: n0 + n_max evaluations.
+class RandomSearchSolver : public Solver {
+public:
+  explicit RandomSearchSolver(EgoOptions budget_of) : budget_(std::move(budget_of)) { budget_.validate(); }
+  std::string name() const override { return "random"; }
+  int evaluations_for(int d) const override { return budget_.initial_points_for(d) + budget_.iterations; }
+  SolveResult minimize(const Objective& f, const Box& box, Rng& rng, const WarmStart& warm) const override {
+    return random_search_minimize(f, box, evaluations_for(box.dim()), rng, warm);
+  }
+
+private:
+  EgoOptions budget_;
+};
+
+}  // namespace egompc::engine

@@ -1,0 +1,135 @@
+#include "engine/opt/reference_solvers.hpp"
+
+#include <nlopt.h>
+
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <vector>
+
+#include "engine/io/error.hpp"
+#include "engine/gp/latin_hypercube.hpp"
+
+namespace egompc::engine {
+
+void ReferenceOptions::validate(const std::string& path) const {
+  if (grid_points != 0) require_at_least(grid_points, 2, path + ".grid_points");
+  require_at_least(starts, 1, path + ".starts");
+  require_at_least(evaluations_per_start, 10, path + ".evaluations_per_start");
+  require_positive(xtol_rel, path + ".xtol_rel");
+}
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+struct Tracker {
+  explicit Tracker(const Objective& objective) : f(objective) {}
+  const Objective& f;
+  long evaluations = 0;
+  double best = std::numeric_limits<double>::infinity();
+  Eigen::VectorXd best_x;
+  double operator()(const Eigen::VectorXd& x) {
+    const double v = f(x);
+    if (!std::isfinite(v)) throw InputError("objective", "returned a non-finite value during the reference search");
+    ++evaluations;
+    if (v < best) {
+      best = v;
+      best_x = x;
+    }
+    return v;
+  }
+};
+
+double nlopt_objective(unsigned n, const double* x, double*, void* data) {
+  auto* t = static_cast<Tracker*>(data);
+  return (*t)(Eigen::Map<const Eigen::VectorXd>(x, n));
+}
+
+// Subplex from x0 inside the box; improvements are recorded by the tracker.
+void local_search(Tracker& t, const Box& box, const Eigen::VectorXd& x0, const ReferenceOptions& o) {
+  const unsigned d = static_cast<unsigned>(box.dim());
+  nlopt_opt opt = nlopt_create(NLOPT_LN_SBPLX, d);
+  nlopt_set_lower_bounds(opt, box.lo.data());
+  nlopt_set_upper_bounds(opt, box.hi.data());
+  nlopt_set_min_objective(opt, nlopt_objective, &t);
+  nlopt_set_maxeval(opt, o.evaluations_per_start);
+  nlopt_set_xtol_rel(opt, o.xtol_rel);
+  std::vector<double> steps(d);
+  for (unsigned i = 0; i < d; ++i) steps[i] = 0.05 * (box.hi[i] - box.lo[i]);
+  nlopt_set_initial_step(opt, steps.data());
+  std::vector<double> x(x0.data(), x0.data() + d);
+  double fx = 0.0;
+  nlopt_optimize(opt, x.data(), &fx);  // its status is not needed: the tracker holds the best point
+  nlopt_destroy(opt);
+}
+
+SolveResult finish(const Tracker& t, const std::string& name, Clock::time_point t0) {
+  SolveResult r;
+  r.solver = name;
+  r.x_best = t.best_x;
+  r.y_best = t.best;
+  r.X = t.best_x.transpose();  // the full history of a reference search is not kept
+  r.y = Eigen::VectorXd::Constant(1, t.best);
+  r.origin = {0};
+  r.evaluations = static_cast<int>(t.evaluations);
+  r.elapsed_ms = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+  r.objective_ms = r.elapsed_ms;
+  return r;
+}
+
+}  // namespace
+
+SolveResult grid_minimize(const Objective& f, const Box& box, const ReferenceOptions& o, const WarmStart& warm) {
+  const auto t0 = Clock::now();
+  box.validate("bounds");
+  o.validate();
+  const int d = box.dim();
+  if (d > 3) throw InputError("solver.type", "a dense grid is for d <= 3, got d = " + std::to_string(d) + "; use multistart");
+  const int n = o.grid_points > 0 ? o.grid_points : (d == 1 ? 2001 : d == 2 ? 201 : 41);
+  Tracker t{f};
+  Eigen::VectorXd x(d);
+  std::vector<int> idx(static_cast<std::size_t>(d), 0);
+  while (true) {
+    for (int j = 0; j < d; ++j) x[j] = box.lo[j] + (box.hi[j] - box.lo[j]) * idx[static_cast<std::size_t>(j)] / (n - 1);
+    t(x);
+    int j = 0;
+    while (j < d && ++idx[static_cast<std::size_t>(j)] == n) idx[static_cast<std::size_t>(j++)] = 0;
+    if (j == d) break;
+  }
+  for (Eigen::Index i = 0; i < warm.points.rows(); ++i) t(box.clamp(warm.points.row(i).transpose()));
+  local_search(t, box, t.best_x, o);
+  return finish(t, "grid", t0);
+}
+
+SolveResult multistart_minimize(const Objective& f, const Box& box, const ReferenceOptions& o, Rng& rng,
+                                const WarmStart& warm) {
+  const auto t0 = Clock::now();
+  box.validate("bounds");
+  o.validate();
+  Tracker t{f};
+  const Eigen::MatrixXd S = latin_hypercube(o.starts, box, rng);
+  for (Eigen::Index i = 0; i < warm.points.rows(); ++i) local_search(t, box, box.clamp(warm.points.row(i).transpose()), o);
+  for (Eigen::Index i = 0; i < S.rows(); ++i) local_search(t, box, S.row(i).transpose(), o);
+  return finish(t, "multistart", t0);
+}
+
+std::string ReferenceSolver::name() const {
+  return kind_ == Kind::Grid ? "grid" : kind_ == Kind::Multistart ? "multistart" : "reference";
+}
+
+int ReferenceSolver::evaluations_for(int d) const {
+  const bool grid = kind_ == Kind::Grid || (kind_ == Kind::Auto && d <= 3);
+  if (grid) {
+    const int n = options_.grid_points > 0 ? options_.grid_points : (d == 1 ? 2001 : d == 2 ? 201 : 41);
+    return static_cast<int>(std::pow(n, d)) + options_.evaluations_per_start;
+  }
+  return options_.starts * options_.evaluations_per_start;
+}
+
+SolveResult ReferenceSolver::minimize(const Objective& f, const Box& box, Rng& rng, const WarmStart& warm) const {
+  const bool grid = kind_ == Kind::Grid || (kind_ == Kind::Auto && box.dim() <= 3);
+  return grid ? grid_minimize(f, box, options_, warm) : multistart_minimize(f, box, options_, rng, warm);
+}
+
+}  // namespace egompc::engine

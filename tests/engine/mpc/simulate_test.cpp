@@ -1,0 +1,131 @@
+#include "engine/mpc/simulate.hpp"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+
+#include "engine/gp/expected_improvement.hpp"
+
+using namespace egompc::engine;
+
+namespace {
+Scene scene_named(const std::string& name) {
+  return load_scene((std::filesystem::path(EGOMPC_SOURCE_DIR) / "scenes" / (name + ".json")).string());
+}
+Trace run(Scene s, std::uint64_t seed) {
+  s.seed = seed;
+  Rng rng(seed);
+  return simulate(s, rng);
+}
+}  // namespace
+
+TEST(Simulate, EveryFig2ConfigurationReachesTheGoal) {
+  for (const char* name : {"fig2_200ms", "fig2_250ms", "fig2_335ms", "fig2_500ms"}) {
+    for (std::uint64_t seed : {1, 2, 3}) {
+      const Trace t = run(scene_named(name), seed);
+      EXPECT_EQ(t.summary.status, RunStatus::GoalReached) << name << " seed " << seed;
+      EXPECT_LT(t.summary.final_distance, t.scene.goal_tolerance());
+      // 25.5 m at 2.5 m/s is about 10 s; a detour would show here.
+      EXPECT_LT(t.summary.time_to_goal, 11.5) << name;
+    }
+  }
+}
+
+TEST(Simulate, LimitedRangeScenesKeepTheTurnRateWithinItsBounds) {
+  for (const char* name : {"fig6_500ms", "fig7_north", "fig7_east"}) {
+    const Trace t = run(scene_named(name), 4);
+    ASSERT_GT(t.steps.size(), 10u);
+    for (const auto& s : t.steps) {
+      ASSERT_LE(std::abs(s.control[0]), 0.1) << name << " step " << s.index;
+      for (Eigen::Index i = 0; i < s.u_h.size(); ++i) ASSERT_LE(std::abs(s.u_h[i]), 0.1);
+    }
+  }
+  // Fig. 7's goals are reachable; Fig. 6's lies inside the turning circle (see the scene).
+  EXPECT_EQ(run(scene_named("fig7_north"), 1).summary.status, RunStatus::GoalReached);
+  EXPECT_EQ(run(scene_named("fig6_500ms"), 1).summary.status, RunStatus::MaxSteps);
+}
+
+TEST(Simulate, Fig8NeverEntersTheZoneOver20SeedsAndEntersItWithThePapersWeight) {
+  for (std::uint64_t seed = 1; seed <= 20; ++seed) {
+    const Trace t = run(scene_named("fig8"), seed);
+    EXPECT_EQ(t.summary.status, RunStatus::GoalReached) << "seed " << seed;
+    EXPECT_GT(t.summary.min_clearance, 0.0) << "seed " << seed;
+  }
+  Scene paper_weight = scene_named("fig8");
+  paper_weight.cost.zone = 1.0;  // eq. 17 as printed: a penalty of 1 against a squared distance of ~650
+  paper_weight.cost.zone_margin = 0.0;
+  const Trace t = run(paper_weight, 1);
+  EXPECT_EQ(t.summary.status, RunStatus::ZoneEntered);
+  EXPECT_LT(t.summary.min_clearance, 0.0);
+}
+
+TEST(Simulate, TheTwoInputTeachingSceneGoesAroundItsDiskAndSoDoesTheExactMpc) {
+  // With a 1 s horizon even the exact per-step optimum flew into the disk; at 1.5 s (the scene)
+  // EGO in ml mode and the reference MPC both go around it.
+  for (std::uint64_t seed = 1; seed <= 4; ++seed) {
+    const Trace t = run(scene_named("teach_variable_speed"), seed);
+    EXPECT_EQ(t.summary.status, RunStatus::GoalReached) << "seed " << seed;
+    EXPECT_GT(t.summary.min_clearance, 0.0) << "seed " << seed;
+  }
+  Scene reference = scene_named("teach_variable_speed");
+  reference.solver.type = "reference";
+  EXPECT_EQ(run(reference, 1).summary.status, RunStatus::GoalReached);
+  reference.horizon.h = 2;
+  EXPECT_EQ(run(reference, 1).summary.status, RunStatus::ZoneEntered);
+}
+
+TEST(Simulate, SameSceneAndSeedGiveByteIdenticalTraces) {
+  for (const char* name : {"fig8", "teach_variable_speed"}) {
+    const std::string a = to_json(run(scene_named(name), 7)).dump();
+    const std::string b = to_json(run(scene_named(name), 7)).dump();
+    EXPECT_EQ(a, b) << name;
+    EXPECT_NE(a, to_json(run(scene_named(name), 8)).dump()) << name;
+  }
+}
+
+TEST(Simulate, TraceRoundTripsAndRebuildsEachStepsKrigingModelExactly) {
+  Scene s = scene_named("fig8");
+  s.solver.mode = "ml";
+  s.solver.ego = ego_preset("ml");
+  const Trace t = run(s, 2);
+  const Json j = to_json(t);
+  const Trace back = trace_from_json(Json::parse(j.dump()));
+  EXPECT_EQ(to_json(back), j);
+  for (std::size_t k : {std::size_t{0}, back.steps.size() / 2, back.steps.size() - 1}) {
+    const SolveResult& r = back.steps[k].solve;
+    ASSERT_EQ(r.iterations.size(), 10u);
+    for (int i : {0, 5, 9}) {
+      const KrigingModel m = ego_model_at(r, i, back.scene.decision_box(), back.scene.solver.ego.kriging);
+      ExpectedImprovement ei(m);
+      const EgoIteration& it = r.iterations[static_cast<std::size_t>(i)];
+      EXPECT_EQ(ei(it.x_next.transpose())[0], it.ei_max);
+      EXPECT_EQ(m.sigma2, it.sigma2);
+    }
+  }
+}
+
+TEST(Simulate, WarmStartAddsTheShiftedPreviousSolutionToEachDesign) {
+  Scene s = scene_named("fig2_250ms");
+  s.solver.warm_start = true;
+  const Trace t = run(s, 3);
+  ASSERT_GT(t.steps.size(), 5u);
+  EXPECT_EQ(std::count(t.steps[0].solve.origin.begin(), t.steps[0].solve.origin.end(), -1), 0);
+  for (std::size_t k = 1; k < t.steps.size(); ++k) {
+    const SolveResult& r = t.steps[k].solve;
+    ASSERT_EQ(r.origin[0], -1);
+    const Eigen::VectorXd& prev = t.steps[k - 1].u_h;
+    EXPECT_TRUE(r.X.row(0).head(3).transpose() == prev.tail(3)) << "step " << k;
+    EXPECT_EQ(r.X(0, 3), prev[3]);
+  }
+  EXPECT_EQ(t.summary.status, RunStatus::GoalReached);
+}
+
+TEST(Simulate, EverySolverRunsTheSameSceneToTheGoal) {
+  for (const char* solver : {"random", "grid", "multistart"}) {
+    Scene s = scene_named("fig2_500ms");
+    s.solver.type = solver;
+    s.solver.reference.starts = 3;
+    const Trace t = run(s, 1);
+    EXPECT_EQ(t.summary.status, RunStatus::GoalReached) << solver;
+  }
+}

@@ -1,0 +1,51 @@
+#include "engine/mpc/zones.hpp"
+
+#include <gtest/gtest.h>
+
+#include "engine/io/error.hpp"
+
+using namespace egompc::engine;
+
+TEST(Zones, MembershipAndSignedDistanceForEachShape) {
+  Zone box;
+  box.shape = Zone::Shape::Box;
+  box.lo = {7, 12};
+  box.hi = {10, 16};
+  EXPECT_TRUE(box.contains({8.5, 14}));
+  EXPECT_FALSE(box.contains({6.9, 14}));
+  EXPECT_NEAR(box.signed_distance({8.5, 14}), -1.5, 1e-12);
+  EXPECT_NEAR(box.signed_distance({5, 14}), 2.0, 1e-12);
+  EXPECT_NEAR(box.signed_distance({13, 20}), 5.0, 1e-12);  // to the corner (10, 16)
+
+  Zone disk;
+  disk.shape = Zone::Shape::Disk;
+  disk.center = {8.5, 14};
+  disk.radius = 2.5;
+  EXPECT_TRUE(disk.contains({8.5, 16.4}));
+  EXPECT_NEAR(disk.signed_distance({8.5, 20}), 3.5, 1e-12);
+
+  Zone tri;  // clockwise on purpose
+  tri.shape = Zone::Shape::Polygon;
+  tri.vertices = {{0, 0}, {0, 4}, {4, 0}};
+  EXPECT_TRUE(tri.contains({1, 1}));
+  EXPECT_FALSE(tri.contains({3, 3}));
+  EXPECT_NEAR(tri.signed_distance({1, 1}), -1.0, 1e-12);
+  EXPECT_NEAR(tri.signed_distance({-2, 1}), 2.0, 1e-12);
+
+  const std::vector<Zone> zones{box, disk, tri};
+  EXPECT_NEAR(clearance(zones, {5, 14}), 1.0, 1e-12);  // the disk is nearer than the box
+  EXPECT_TRUE(inside_any(zones, {1, 1}));
+}
+
+TEST(Zones, JsonRoundTripAndValidation) {
+  for (const char* text : {R"({"shape": "box", "name": "a", "min": [1, 2], "max": [3, 4]})",
+                           R"({"shape": "disk", "center": [1, 2], "radius": 0.5})",
+                           R"({"shape": "polygon", "vertices": [[0, 0], [1, 0], [0, 1]]})"}) {
+    const Json j = Json::parse(text);
+    EXPECT_EQ(to_json(zone_from_json(j, "zones[0]")), j) << text;
+  }
+  EXPECT_THROW(zone_from_json(Json::parse(R"({"shape": "box", "min": [3, 2], "max": [1, 4]})"), "z"), InputError);
+  EXPECT_THROW(zone_from_json(Json::parse(R"({"shape": "polygon", "vertices": [[0, 0], [1, 1], [2, 2]]})"), "z"),
+               InputError);  // zero area
+  EXPECT_THROW(zone_from_json(Json::parse(R"({"shape": "disk", "center": [0, 0]})"), "z"), InputError);
+}

@@ -1,0 +1,259 @@
+#include "engine/opt/ego.hpp"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <thread>
+
+#include "engine/io/error.hpp"
+#include "engine/gp/expected_improvement.hpp"
+#include "engine/opt/test_problems.hpp"
+
+using namespace egompc::engine;
+
+namespace {
+
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  const std::size_t n = v.size();
+  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+// Median over seeds of the gap to the known minimum, for EGO and for random search with
+// EGO's budget, using the same seeds.
+void compare_with_random_search(const TestProblem& p, const EgoOptions& o, int seeds, double& ego_gap, double& rs_gap) {
+  std::vector<double> ego, rs;
+  const EgoSolver solver(o);
+  const RandomSearchSolver baseline(o);
+  for (int s = 1; s <= seeds; ++s) {
+    Rng r1(s), r2(s);
+    ego.push_back(solver.minimize(p.f, p.box, r1, {}).y_best - p.minimum);
+    rs.push_back(baseline.minimize(p.f, p.box, r2, {}).y_best - p.minimum);
+  }
+  ego_gap = median(ego);
+  rs_gap = median(rs);
+}
+
+std::string message_of(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "no exception";
+}
+
+}  // namespace
+
+TEST(Ego, BeatsRandomSearchWithTheSameBudgetOnBranin) {
+  for (const EgoOptions& o : {paper_ego_options(), ml_ego_options()}) {
+    double ego, rs;
+    // Paper mode only beats random search on Branin by a median gap of ~0.6 against ~0.8-1.5:
+    // 41 seeds keep that comparison stable (checked on five disjoint seed ranges).
+    compare_with_random_search(branin_problem(), o, 41, ego, rs);
+    EXPECT_LT(ego, rs) << to_json(o).dump();
+  }
+}
+
+TEST(Ego, BeatsRandomSearchWithTheSameBudgetOnHartmann6) {
+  EgoOptions o = ml_ego_options();
+  double ego, rs;
+  compare_with_random_search(hartmann6_problem(), o, 11, ego, rs);
+  EXPECT_LT(ego, rs);
+}
+
+TEST(Ego, HistoryRecordsTheBudgetAndWhereEachPointCameFrom) {
+  const TestProblem p = uav_problem(3);
+  EgoOptions o = ml_ego_options();
+  Rng rng(7);
+  WarmStart warm;
+  warm.points = Eigen::MatrixXd::Zero(1, 3);
+  const SolveResult r = ego_minimize(p.f, p.box, o, rng, warm);
+  ASSERT_EQ(r.iterations.size(), 10u);
+  EXPECT_EQ(std::count(r.origin.begin(), r.origin.end(), -1), 1);
+  EXPECT_EQ(std::count(r.origin.begin(), r.origin.end(), 0), 30);
+  int skipped = 0;
+  for (const auto& it : r.iterations) skipped += it.skipped;
+  EXPECT_EQ(r.evaluations, 31 + 10 - skipped);
+  EXPECT_EQ(r.X.rows(), r.evaluations);
+  for (int k = 1; k <= 10; ++k) {
+    const auto& it = r.iterations[static_cast<std::size_t>(k - 1)];
+    EXPECT_EQ(it.iteration, k);
+    EXPECT_EQ(it.length_scales.size(), 3);
+    EXPECT_EQ(it.exploit, k > 10 - o.exploit_last);
+    if (!it.skipped) {
+      EXPECT_EQ(std::count(r.origin.begin(), r.origin.end(), k), 1);
+    }
+  }
+  // The answer is the best evaluated point.
+  Eigen::Index best;
+  r.y.minCoeff(&best);
+  EXPECT_EQ(r.y_best, r.y[best]);
+  EXPECT_TRUE(r.x_best == r.X.row(best).transpose());
+  EXPECT_EQ(p.f(r.x_best), r.y_best);
+}
+
+TEST(Ego, SameSeedSameHistoryBitForBit) {
+  const TestProblem p = hartmann6_problem();
+  for (const EgoOptions& o : {paper_ego_options(), ml_ego_options()}) {
+    Rng a(99), b(99), c(100);
+    const SolveResult ra = ego_minimize(p.f, p.box, o, a);
+    const SolveResult rb = ego_minimize(p.f, p.box, o, b);
+    const SolveResult rc = ego_minimize(p.f, p.box, o, c);
+    EXPECT_TRUE(ra.X == rb.X);
+    EXPECT_TRUE(ra.y == rb.y);
+    EXPECT_EQ(ra.origin, rb.origin);
+    for (std::size_t k = 0; k < ra.iterations.size(); ++k) {
+      EXPECT_TRUE(ra.iterations[k].length_scales == rb.iterations[k].length_scales);
+      EXPECT_EQ(ra.iterations[k].ei_max, rb.iterations[k].ei_max);
+    }
+    EXPECT_FALSE(ra.X == rc.X);
+  }
+}
+
+TEST(Ego, EachIterationsModelRebuildsExactlyFromTheHistory) {
+  const TestProblem p = uav_problem(2);
+  for (const EgoOptions& o : {paper_ego_options(), ml_ego_options()}) {
+    Rng rng(3);
+    const SolveResult r = ego_minimize(p.f, p.box, o, rng);
+    // Through JSON too, as a renderer reading trace.json would.
+    const SolveResult back = solve_result_from_json(to_json(r));
+    for (int k = 0; k < static_cast<int>(back.iterations.size()); ++k) {
+      const auto& it = back.iterations[static_cast<std::size_t>(k)];
+      const KrigingModel m = ego_model_at(back, k, p.box, o.kriging);
+      EXPECT_EQ(m.n(), it.design_size);
+      EXPECT_EQ(m.sigma2, it.sigma2) << "iteration " << k;
+      ExpectedImprovement ei(m);
+      EXPECT_EQ(ei(it.x_next.transpose())[0], it.ei_max) << "iteration " << k;
+    }
+  }
+}
+
+TEST(Ego, TimeBudgetStopsEarlyAndReturnsTheBestSoFar) {
+  const TestProblem p = branin_problem();
+  const Objective slow = [&](const Eigen::VectorXd& x) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));
+    return p.f(x);
+  };
+  EgoOptions o;
+  o.time_budget_ms = 15.0;
+  Rng rng(1);
+  const SolveResult r = ego_minimize(slow, p.box, o, rng);
+  EXPECT_TRUE(r.hit_time_budget);
+  EXPECT_EQ(r.status, SolveStatus::TimeBudget);
+  EXPECT_LT(r.evaluations, 30);
+  EXPECT_GE(r.evaluations, 2);
+  EXPECT_EQ(r.y_best, r.y.minCoeff());
+  // Without the budget the same solve runs to the end.
+  o.time_budget_ms = 0.0;
+  Rng rng2(1);
+  const SolveResult full = ego_minimize(p.f, p.box, o, rng2);
+  EXPECT_FALSE(full.hit_time_budget);
+  EXPECT_EQ(full.iterations.size(), 10u);
+}
+
+TEST(Ego, BadInputGetsAMessageNamingTheProblem) {
+  const TestProblem p = branin_problem();
+  Rng rng(1);
+  const EgoOptions ok;
+  EXPECT_NE(message_of([&] { ego_minimize(p.f, Box(Eigen::VectorXd(0), Eigen::VectorXd(0)), ok, rng); })
+                .find("dimension must be >= 1"),
+            std::string::npos);
+  EXPECT_NE(message_of([&] { ego_minimize(p.f, Box::cube(2, 1.0, -1.0), ok, rng); }).find("lower < upper"),
+            std::string::npos);
+  Box inf_box = Box::cube(2, 0.0, 1.0);
+  inf_box.hi[1] = INFINITY;
+  EXPECT_NE(message_of([&] { ego_minimize(p.f, inf_box, ok, rng); }).find("must be finite"), std::string::npos);
+  EgoOptions o = ok;
+  o.initial_points = 1;
+  EXPECT_NE(message_of([&] { ego_minimize(p.f, p.box, o, rng); }).find("ego.initial_points: must be >= 2, got 1"),
+            std::string::npos);
+  o = ok;
+  o.iterations = -1;
+  EXPECT_NE(message_of([&] { ego_minimize(p.f, p.box, o, rng); }).find("ego.iterations"), std::string::npos);
+  o = ok;
+  o.ars.evaluations = -10;
+  EXPECT_NE(message_of([&] { ego_minimize(p.f, p.box, o, rng); }).find("ego.ars.evaluations"), std::string::npos);
+  o = ok;
+  o.trust_region = -0.1;
+  EXPECT_NE(message_of([&] { ego_minimize(p.f, p.box, o, rng); }).find("ego.trust_region: must be >= 0, got -0.1"),
+            std::string::npos);
+  o = ok;
+  o.time_budget_ms = -1.0;
+  EXPECT_NE(message_of([&] { ego_minimize(p.f, p.box, o, rng); }).find("ego.time_budget_ms: must be >= 0"),
+            std::string::npos);
+  const Objective nan_at_some = [](const Eigen::VectorXd& x) { return x[0] > 2.0 ? std::nan("") : x.squaredNorm(); };
+  EXPECT_NE(message_of([&] { ego_minimize(nan_at_some, p.box, ok, rng); }).find("objective: returned NaN"),
+            std::string::npos);
+  const Objective inf_everywhere = [](const Eigen::VectorXd&) { return INFINITY; };
+  EXPECT_NE(message_of([&] { random_search_minimize(inf_everywhere, p.box, 10, rng); }).find("returned inf"),
+            std::string::npos);
+  EXPECT_NE(message_of([&] { random_search_minimize(p.f, p.box, -3, rng); }).find("must be >= 1, got -3"),
+            std::string::npos);
+}
+
+TEST(Ego, OptionsRoundTripThroughJson) {
+  EgoOptions o = ml_ego_options();
+  o.time_budget_ms = 40.0;
+  o.trust_region = 0.3;
+  o.ars.evaluations = 500;
+  const Json j = to_json(o);
+  EXPECT_EQ(to_json(ego_options_from_json(j)), j);
+  Json bad = j;
+  bad["ars"]["evalutions"] = 3;
+  EXPECT_NE(message_of([&] { ego_options_from_json(bad); }).find("ego.ars.evalutions: unknown key (did you mean \"evaluations\"?)"),
+            std::string::npos);
+  bad = j;
+  bad["iterations"] = "ten";
+  EXPECT_NE(message_of([&] { ego_options_from_json(bad); }).find("ego.iterations: expected an integer, got a string \"ten\""),
+            std::string::npos);
+}
+
+TEST(Ego, ATrustRegionKeepsEachSearchNearTheBestPointSoFar) {
+  // Each iteration's new point lies within trust_region half-ranges of the best point of the
+  // design its model was fit on, coordinate by coordinate; with 0, points go beyond that.
+  const TestProblem p = hartmann6_problem();
+  const Eigen::VectorXd half = 0.5 * (p.box.hi - p.box.lo);
+  for (const double tr : {0.2, 0.0}) {
+    EgoOptions o = paper_ego_options();
+    o.trust_region = tr;
+    double farthest = 0.0;  // in half-ranges
+    for (int s = 1; s <= 3; ++s) {
+      Rng rng(s);
+      const SolveResult r = ego_minimize(p.f, p.box, o, rng);
+      ASSERT_EQ(r.iterations.size(), 10u);
+      for (const EgoIteration& it : r.iterations) {
+        Eigen::Index best;
+        r.y.head(it.design_size).minCoeff(&best);
+        const Eigen::ArrayXd off = (it.x_next - r.X.row(best).transpose()).array().abs() / half.array();
+        farthest = std::max(farthest, off.maxCoeff());
+        ASSERT_TRUE(p.box.contains(it.x_next));
+      }
+    }
+    if (tr > 0.0) {
+      EXPECT_LE(farthest, tr * (1.0 + 1e-12));
+    } else {
+      EXPECT_GT(farthest, 0.2);
+    }
+  }
+}
+
+TEST(Ego, TheTrustRegionHalvesTheMlGapOnTheSevenStepUavProblem) {
+  // The case it was added for (bench ego, uav7, ml): the whole-box EI search spends most
+  // iterations 10 to 70 above the optimum, in corners of the 7-cube; within a quarter
+  // half-range of the best point it refines the minimizer instead. Measured over 40 seeds:
+  // median gap 0.29 with, 0.57 without. 12 seeds here.
+  const TestProblem p = uav_problem(7);
+  std::vector<double> with, without;
+  for (int s = 1; s <= 12; ++s) {
+    EgoOptions o = ml_ego_options();
+    Rng r1(s), r2(s);
+    with.push_back(ego_minimize(p.f, p.box, o, r1).y_best - p.minimum);
+    o.trust_region = 0.0;
+    without.push_back(ego_minimize(p.f, p.box, o, r2).y_best - p.minimum);
+  }
+  EXPECT_LT(median(with), 0.4);
+  EXPECT_LT(median(with), 0.8 * median(without));
+}
