@@ -35,7 +35,8 @@ find_package(NLopt 2.7 REQUIRED)   # Debian's libnlopt-dev: the reference solver
 # (it crashed with "double free or corruption"). No contraction of a*b+c into FMA either, so
 # results do not depend on the CPU the build ran on.
 add_library(egompc_flags INTERFACE)
-target_compile_options(egompc_flags INTERFACE -Wall -Wextra -Wpedantic -ffp-contract=off
+# -Wno-psabi: 64-byte vector types are passed only between static functions of one file (vector_math.hpp).
+target_compile_options(egompc_flags INTERFACE -Wall -Wextra -Wpedantic -Wno-psabi -ffp-contract=off
   $<$<BOOL:${EGOMPC_WARNINGS_AS_ERRORS}>:-Werror>
   $<$<CONFIG:Release>:-O3>)
 target_compile_definitions(egompc_flags INTERFACE $<$<CONFIG:Release>:NDEBUG>)
@@ -47,6 +48,24 @@ endif()
 add_subdirectory(engine)
 add_subdirectory(render)
 add_subdirectory(app)
+
+# cmake --install: headers under include/egompc/, the libraries, a CMake package (find_package(egompc)
+# gives egompc::engine and egompc::render) and a pkg-config file for the engine.
+include(CMakePackageConfigHelpers)
+install(DIRECTORY engine render DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/egompc
+        FILES_MATCHING PATTERN "*.hpp" PATTERN "kernels_impl.inc" EXCLUDE)
+install(TARGETS egompc_engine egompc_render egompc_imgui_opengl3 EXPORT egompcTargets
+        ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(TARGETS egompc RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(EXPORT egompcTargets NAMESPACE egompc:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/egompc)
+configure_package_config_file(cmake/egompcConfig.cmake.in ${PROJECT_BINARY_DIR}/egompcConfig.cmake
+                              INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/egompc)
+write_basic_package_version_file(${PROJECT_BINARY_DIR}/egompcConfigVersion.cmake COMPATIBILITY SameMinorVersion)
+install(FILES ${PROJECT_BINARY_DIR}/egompcConfig.cmake ${PROJECT_BINARY_DIR}/egompcConfigVersion.cmake
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/egompc)
+configure_file(cmake/egompc-engine.pc.in ${PROJECT_BINARY_DIR}/egompc-engine.pc @ONLY)
+install(FILES ${PROJECT_BINARY_DIR}/egompc-engine.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)
+install(DIRECTORY scenes DESTINATION ${CMAKE_INSTALL_DATADIR}/egompc)
 
 if(EGOMPC_BUILD_TESTS)
   enable_testing()

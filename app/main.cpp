@@ -2,12 +2,15 @@
 // works. This file only dispatches commands and turns errors into one line and an exit code:
 // 2 for bad input (a bad flag, scene or folder), 1 for an internal failure.
 #include <cstdio>
+#include <cstdlib>
 #include <exception>
 #include <string>
 
 #include "app/cli.hpp"
 #include "app/commands.hpp"
+#include "engine/gp/kernels.hpp"
 #include "engine/io/error.hpp"
+#include "engine/mpc/trace.hpp"
 
 namespace {
 
@@ -22,7 +25,7 @@ const char* kHelp =
     "  figures   the paper's Figures 2 to 8 and Table 1: 'egompc figures --out out/figures'\n"
     "  gui       the interactive window: 'egompc gui scenes/fig8.json'\n"
     "  bench     benchmarks: 'egompc bench ego' (also table1, quality, render)\n\n"
-    "Run 'egompc COMMAND --help' for a command's flags.\n";
+    "Run 'egompc COMMAND --help' for a command's flags; 'egompc --version' for the version.\n";
 
 }  // namespace
 
@@ -38,6 +41,13 @@ int main(int argc, char** argv) {
       std::fputs(kHelp, stdout);
       return 0;
     }
+    if (cmd == "--version") {
+      std::printf("%s, Kriging kernels %s\n", engine::version_string().c_str(), engine::kernels::active().name);
+      return 0;
+    }
+    if (const char* forced = std::getenv("EGOMPC_KERNELS"); forced && !engine::kernels::by_name(forced))
+      throw engine::InputError("EGOMPC_KERNELS", "expected baseline, x86-64-v3 or x86-64-v4 (one this CPU runs), got \"" +
+                                                     std::string(forced) + "\"");
     if (cmd == "run") return app::run_command(argc, argv, 2);
     if (cmd == "render") return app::render_command(argc, argv, 2);
     if (cmd == "figures") return app::figures_command(argc, argv, 2);

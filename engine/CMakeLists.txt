@@ -4,6 +4,8 @@
 #   io/   JSON, errors, the random generator, statistics
 add_library(egompc_engine STATIC
   gp/expected_improvement.cpp
+  gp/kernels.cpp
+  gp/kernels_baseline.cpp
   gp/kriging.cpp
   gp/latin_hypercube.cpp
   io/json_io.cpp
@@ -31,3 +33,18 @@ target_compile_features(egompc_engine PUBLIC cxx_std_20)
 # What made a trace: the version and, from a checkout, the commit (engine/mpc/trace.cpp only).
 set_source_files_properties(mpc/trace.cpp PROPERTIES COMPILE_DEFINITIONS
   "EGOMPC_VERSION=\"${PROJECT_VERSION}\";EGOMPC_GIT_COMMIT=\"${EGOMPC_GIT_COMMIT}\"")
+
+# The Kriging kernels, three copies (gp/kernels.hpp says why). Each copy renames Eigen, so that
+# none of its template code is merged with code built for another instruction set.
+include(CheckCXXCompilerFlag)
+check_cxx_compiler_flag(-march=x86-64-v4 EGOMPC_HAVE_X86_64_V4)
+set_source_files_properties(gp/kernels_baseline.cpp PROPERTIES COMPILE_OPTIONS "-DEigen=EigenKernelsBaseline;-fno-math-errno")
+if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64" AND EGOMPC_HAVE_X86_64_V4)
+  target_sources(egompc_engine PRIVATE gp/kernels_v3.cpp gp/kernels_v4.cpp)
+  set_source_files_properties(gp/kernels.cpp PROPERTIES COMPILE_DEFINITIONS EGOMPC_KERNELS_X86_64)
+  set_source_files_properties(gp/kernels_v3.cpp PROPERTIES COMPILE_OPTIONS
+    "-march=x86-64-v3;-mtune=generic;-DEigen=EigenKernelsV3;-fno-math-errno")
+  # GCC 12 warns inside its own AVX-512 intrinsic headers (GCC PR 105593).
+  set_source_files_properties(gp/kernels_v4.cpp PROPERTIES COMPILE_OPTIONS
+    "-march=x86-64-v4;-mtune=generic;-DEigen=EigenKernelsV4;-fno-math-errno;-Wno-maybe-uninitialized")
+endif()

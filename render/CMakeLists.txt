@@ -15,6 +15,7 @@ target_compile_definitions(egompc_imgui_opengl3 PRIVATE IMGUI_IMPL_OPENGL_LOADER
 target_compile_options(egompc_imgui_opengl3 PRIVATE -include ${CMAKE_CURRENT_SOURCE_DIR}/gl_api.hpp -w)
 target_include_directories(egompc_imgui_opengl3 PRIVATE ${PROJECT_SOURCE_DIR} /usr/include/imgui/backends)
 target_link_libraries(egompc_imgui_opengl3 PUBLIC PkgConfig::IMGUI)
+set_target_properties(egompc_imgui_opengl3 PROPERTIES EXPORT_NAME imgui_opengl3 POSITION_INDEPENDENT_CODE ON)
 
 add_library(egompc_render STATIC
   gl_api.cpp
@@ -26,6 +27,9 @@ add_library(egompc_render STATIC
   video.cpp
   views.cpp
 )
-target_include_directories(egompc_render PUBLIC ${PROJECT_SOURCE_DIR} /usr/include/imgui)
+add_library(egompc::render ALIAS egompc_render)
+set_target_properties(egompc_render PROPERTIES EXPORT_NAME render)
+target_include_directories(egompc_render PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
+                                                $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/egompc> /usr/include/imgui)
 target_link_libraries(egompc_render PUBLIC egompc_engine egompc_imgui_opengl3 PkgConfig::IMGUI
-                      PRIVATE egompc_flags PkgConfig::OSMESA PkgConfig::EGL)
+                      PRIVATE $<BUILD_INTERFACE:egompc_flags> PkgConfig::OSMESA PkgConfig::EGL)

@@ -17,7 +17,10 @@ struct Image {
   std::uint8_t* pixel(int x, int y) { return &rgba[(static_cast<std::size_t>(y) * width + x) * 4]; }
 };
 
+// The PNG carries a tEXt chunk "Software" = engine::version_string(): a figure says what made it.
 std::vector<std::uint8_t> encode_png(const Image&);
+// A PNG tEXt chunk (length, type, keyword NUL text, CRC-32).
+std::vector<std::uint8_t> png_text_chunk(const std::string& keyword, const std::string& text);
 // Atomic: a temporary name in the same folder, then a rename. Throws engine::InputError.
 void write_png(const Image&, const std::string& filename);
 

@@ -7,7 +7,7 @@
 
 #include "engine/opt/bounded_bfgs.hpp"
 #include "engine/io/error.hpp"
-#include "engine/gp/vector_math.hpp"
+#include "engine/gp/kernels.hpp"
 
 namespace egompc::engine {
 
@@ -104,17 +104,6 @@ void apply_correlation(Correlation c, Eigen::MatrixXd& Q) {
   } else {
     const Eigen::ArrayXXd r = (5.0 * Q.array().max(0.0)).sqrt();
     Q = ((1.0 + r + r.square() / 3.0) * (-r).exp()).matrix();
-  }
-}
-
-// For the likelihood gradient: dk/d(log l_k) = C_ij * (z_ik - z_jk)^2, with C = R for the
-// squared exponential and C = 5/3 (1 + r) exp(-r), r = sqrt(5 q), for Matern 5/2.
-void gradient_factor(Correlation c, const Eigen::MatrixXd& Q, const Eigen::MatrixXd& R, Eigen::MatrixXd& C) {
-  if (c == Correlation::SquaredExponential) {
-    C = R;
-  } else {
-    const Eigen::ArrayXXd r = (5.0 * Q.array().max(0.0)).sqrt();
-    C = ((5.0 / 3.0) * (1.0 + r) * (-r).exp()).matrix();
   }
 }
 
@@ -219,79 +208,49 @@ void solve_for_weights(KrigingModel& m) {
                      0.5 * n * (1.0 + std::log(2.0 * std::numbers::pi));
 }
 
-// Everything needed for one likelihood evaluation, allocated once per fit.
+// One likelihood evaluation at a time through the kernels (kernels.hpp), with a workspace
+// allocated once per fit (allocating inside the likelihood cost ~45% of the fit time).
 class LikelihoodEvaluator {
 public:
   // with_nugget: theta carries log nugget after the d log length-scales; else `nugget` is fixed.
   LikelihoodEvaluator(const Eigen::MatrixXd& X, const Eigen::VectorXd& y, const Box& domain, const KrigingOptions& o,
                       bool with_nugget, double nugget)
-      : o_(o), S_(domain.to_scaled(X)), n_(static_cast<int>(X.rows())), d_(static_cast<int>(X.cols())),
-        with_nugget_(with_nugget), nugget_(nugget) {
+      : S_(domain.to_scaled(X)), kernels_(kernels::active()), p_(static_cast<int>(X.cols()) + (with_nugget ? 1 : 0)) {
     double mean, sd;
     standardize(y, mean, sd);
     ys_ = (y.array() - mean) / sd;
+    kernels::LikelihoodData data;
+    data.S = S_.data();
+    data.ys = ys_.data();
+    data.n = static_cast<int>(X.rows());
+    data.d = static_cast<int>(X.cols());
+    data.matern52 = o.correlation == Correlation::Matern52;
+    data.constant_trend = o.trend == Trend::Constant;
+    data.with_nugget = with_nugget;
+    data.nugget = nugget;
+    data.initial_jitter = o.initial_jitter;
+    data.max_jitter = o.max_jitter;
+    workspace_ = kernels_.likelihood_create(data);
   }
+  ~LikelihoodEvaluator() { kernels_.likelihood_destroy(workspace_); }
+  LikelihoodEvaluator(const LikelihoodEvaluator&) = delete;
+  LikelihoodEvaluator& operator=(const LikelihoodEvaluator&) = delete;
 
   // -log L at theta, and its gradient.
   double operator()(const Eigen::VectorXd& theta, Eigen::VectorXd& grad) {
     ++evaluations;
-    const Eigen::VectorXd ls = theta.head(d_).array().exp();
-    const double nugget = with_nugget_ ? std::exp(theta[d_]) : nugget_;
-    Z_ = (S_.array().rowwise() / ls.transpose().array()).matrix();
-    sq_ = Z_.rowwise().squaredNorm();
-    Q_ = pairwise_sqdist(Z_, sq_);
-    R_ = Q_;
-    apply_correlation(o_.correlation, R_);
-    bool ok = false;
-    for (double j = o_.initial_jitter; j <= o_.max_jitter * (1.0 + 1e-12); j *= 10.0) {
-      if (try_cholesky(R_, nugget + j, L_)) {
-        ok = true;
-        break;
-      }
-    }
-    if (!ok) {
-      grad.setZero(theta.size());
-      return std::numeric_limits<double>::infinity();
-    }
-    const auto Lt = L_.triangularView<Eigen::Lower>();
-    Eigen::VectorXd w = Lt.solve(ys_);
-    if (o_.trend == Trend::Constant) {
-      const Eigen::VectorXd u = Lt.solve(Eigen::VectorXd::Ones(n_));
-      w -= (u.dot(w) / u.squaredNorm()) * u;
-    }
-    const double sigma2 = std::max(w.squaredNorm() / n_, std::numeric_limits<double>::min());
-    const double nll = 0.5 * n_ * std::log(sigma2) + L_.diagonal().array().log().sum();
-    // Gradient: dl/dlog l_k = 1/2 sum_ij W_ij C_ij (z_ik - z_jk)^2,  W = a a'/sigma2 - R^-1.
-    const Eigen::VectorXd a = L_.transpose().triangularView<Eigen::Upper>().solve(w);
-    Linv_.setIdentity(n_, n_);
-    Lt.solveInPlace(Linv_);
-    W_.noalias() = -Linv_.transpose() * Linv_;
-    W_.noalias() += (a / sigma2) * a.transpose();
-    gradient_factor(o_.correlation, Q_, R_, C_);
-    M_ = W_.cwiseProduct(C_);
-    const Eigen::VectorXd m1 = M_.rowwise().sum();
-    MZ_.noalias() = M_ * Z_;
-    // sum_ij M_ij (z_ik - z_jk)^2 = 2 sum_i z_ik^2 (M 1)_i - 2 z_k' M z_k
-    const Eigen::VectorXd dl = Z_.array().square().matrix().transpose() * m1 -
-                               (Z_.array() * MZ_.array()).colwise().sum().matrix().transpose();
-    grad.resize(theta.size());
-    grad.head(d_) = -dl;  // minimize -l
-    // dl/dlog(nugget) = 1/2 tr(W dR), dR = nugget I
-    if (with_nugget_) grad[d_] = -0.5 * nugget * W_.trace();
-    return nll;
+    grad.resize(p_);
+    return kernels_.likelihood_eval(workspace_, theta.data(), grad.data());
   }
 
   int evaluations = 0;
 
 private:
-  const KrigingOptions& o_;
   Eigen::MatrixXd S_;
   Eigen::VectorXd ys_;
-  int n_, d_;
-  bool with_nugget_;
-  double nugget_;
-  Eigen::MatrixXd Z_, Q_, R_, L_, Linv_, W_, C_, M_, MZ_;
-  Eigen::VectorXd sq_;
+  const kernels::Table& kernels_;
+  int p_;
+  void* workspace_ = nullptr;
 };
 
 }  // namespace
@@ -452,79 +411,7 @@ void predict(const KrigingModel& m, const Eigen::MatrixXd& Xq, Eigen::VectorXd& 
   predict(m, Xq, mean, variance, ws);
 }
 
-namespace {
-
-// A batch's prediction needs, for each query with cross-correlations c (a row of C), the
-// mean's w = alpha' c and the variance's s = ||L^-1 c||^2 and, for ordinary Kriging,
-// t = u' L^-1 c. Each query has its own lane, so its result does not depend on its batch.
-// L^-1 is lower triangular, so the sums over j stop at the diagonal: half the work of a dense
-// product, and no packing. Queries go in chunks of kChunk = 8 (Eigen fixed-size arrays, SIMD
-// packets) and rows of L^-1 in blocks of kRows = 6, whose partial sums stay in registers while
-// each chunk of a column of C is loaded once per block. Measured against Eigen's GEMM + norms
-// (n = 20..80, batches of 20 and 100): 2.0 to 4.0x; 6 rows beat 4 and 8 by 10-15% at n = 55,
-// chunks of 4 lose 40%. Plain loops with unroll pragmas were as fast for some shapes, 8x
-// slower for others, and read past the end of L^-1 under GCC 12 -O3 -march=native: keep the
-// packets.
-constexpr Eigen::Index kChunk = 8;
-constexpr Eigen::Index kRows = 6;
-using Chunk = Eigen::Array<double, kChunk, 1>;
-
-// Chunks [q0, q0 + kGroup * kChunk) of C (q x n, column-major, leading dimension ldc);
-// Li: n x n. kGroup chunks share each load of a row block of Li.
-template <int kGroup>
-void batch_forms_group(const double* C, Eigen::Index ldc, Eigen::Index q0, const double* alpha, const double* Li,
-                       Eigen::Index n, const double* u, double* w, double* s, double* t) {
-  Chunk ww[kGroup], ss[kGroup], tt[kGroup];
-  for (int g = 0; g < kGroup; ++g) {
-    ww[g].setZero();
-    ss[g].setZero();
-    tt[g].setZero();
-  }
-  for (Eigen::Index j = 0; j < n; ++j)
-    for (int g = 0; g < kGroup; ++g) ww[g] += alpha[j] * Eigen::Map<const Chunk>(C + j * ldc + q0 + g * kChunk);
-  Eigen::Index i0 = 0;
-  for (; i0 + kRows <= n; i0 += kRows) {
-    Chunk a[kRows][kGroup];
-    for (auto& row : a)
-      for (Chunk& x : row) x.setZero();
-    for (Eigen::Index j = 0; j < i0 + kRows; ++j) {  // Li(i0 + r, j) = 0 for j > i0 + r
-      const double* l = Li + j * n + i0;
-      for (int g = 0; g < kGroup; ++g) {
-        const Eigen::Map<const Chunk> c(C + j * ldc + q0 + g * kChunk);
-        for (Eigen::Index r = 0; r < kRows; ++r) a[r][g] += l[r] * c;
-      }
-    }
-    for (Eigen::Index r = 0; r < kRows; ++r)
-      for (int g = 0; g < kGroup; ++g) {
-        ss[g] += a[r][g].square();
-        tt[g] += u[i0 + r] * a[r][g];
-      }
-  }
-  for (; i0 < n; ++i0) {  // the last n mod kRows rows
-    for (int g = 0; g < kGroup; ++g) {
-      Chunk a = Chunk::Zero();
-      for (Eigen::Index j = 0; j <= i0; ++j) a += Li[j * n + i0] * Eigen::Map<const Chunk>(C + j * ldc + q0 + g * kChunk);
-      ss[g] += a.square();
-      tt[g] += u[i0] * a;
-    }
-  }
-  for (int g = 0; g < kGroup; ++g) {
-    Eigen::Map<Chunk>(w + q0 + g * kChunk) = ww[g];
-    Eigen::Map<Chunk>(s + q0 + g * kChunk) = ss[g];
-    Eigen::Map<Chunk>(t + q0 + g * kChunk) = tt[g];
-  }
-}
-
-// q a multiple of kChunk: groups of 3 chunks (6 x 3 partial sums measured 10% faster than
-// 6 x 1 at n = 55 and 24 queries, an ARS batch of 20 padded), then single chunks.
-void batch_forms(const double* C, Eigen::Index ldc, Eigen::Index q, const double* alpha, const double* Li,
-                 Eigen::Index n, const double* u, double* w, double* s, double* t) {
-  Eigen::Index q0 = 0;
-  for (; q0 + 3 * kChunk <= q; q0 += 3 * kChunk) batch_forms_group<3>(C, ldc, q0, alpha, Li, n, u, w, s, t);
-  for (; q0 < q; q0 += kChunk) batch_forms_group<1>(C, ldc, q0, alpha, Li, n, u, w, s, t);
-}
-
-}  // namespace
+constexpr Eigen::Index kChunk = 8;  // the kernels take queries in chunks of 8
 
 void predict(const KrigingModel& m, const Eigen::MatrixXd& Xq, Eigen::VectorXd& mean, Eigen::VectorXd& variance,
              PredictWorkspace& ws) {
@@ -537,23 +424,8 @@ void predict(const KrigingModel& m, const Eigen::MatrixXd& Xq, Eigen::VectorXd& 
   // r for the whole batch, one row a query point (qp x n): a chunk of squared distances is
   // summed over the dimensions and turned into correlations in registers, then stored once.
   ws.cross.resize(qp, n);
-  const bool se = m.options.correlation == Correlation::SquaredExponential;
-  for (Eigen::Index j = 0; j < n; ++j) {
-    for (Eigen::Index q0 = 0; q0 < qp; q0 += kChunk) {
-      Chunk acc = (Eigen::Map<const Chunk>(ws.zq.col(0).data() + q0) - m.Z(j, 0)).square();
-      for (Eigen::Index k = 1; k < d; ++k) acc += (Eigen::Map<const Chunk>(ws.zq.col(k).data() + q0) - m.Z(j, k)).square();
-      double* out = ws.cross.col(j).data() + q0;
-      if (se) {
-        store8(out, exp_nonpositive(-0.5 * load8(acc.data())));  // eq. 9
-      } else {
-        const Chunk r = (5.0 * acc).sqrt();  // Matern 5/2
-        Chunk e;
-        store8(e.data(), exp_nonpositive(-load8(r.data())));
-        Eigen::Map<Chunk> result(out);
-        result = (1.0 + r + r.square() / 3.0) * e;
-      }
-    }
-  }
+  const kernels::Table& k = kernels::active();
+  k.cross(ws.zq.data(), qp, d, m.Z.data(), n, m.options.correlation == Correlation::SquaredExponential, ws.cross.data());
   // eq. 10: mean = beta + r' R^-1 (y - beta); eq. 12: s^2 = sigma^2 (1 - r'R^-1 r) with
   // r'R^-1 r = ||L^-1 r||^2
   ws.w.resize(qp);
@@ -561,7 +433,7 @@ void predict(const KrigingModel& m, const Eigen::MatrixXd& Xq, Eigen::VectorXd& 
   ws.t.resize(qp);
   if (m.u_one.size() != n && ws.zero_u.size() != n) ws.zero_u.setZero(n);  // simple Kriging: t unused
   const double* u = m.u_one.size() == n ? m.u_one.data() : ws.zero_u.data();
-  batch_forms(ws.cross.data(), qp, qp, m.alpha.data(), m.L_inv.data(), n, u, ws.w.data(), ws.s.data(), ws.t.data());
+  k.forms(ws.cross.data(), qp, qp, m.alpha.data(), m.L_inv.data(), n, u, ws.w.data(), ws.s.data(), ws.t.data());
   mean = (ws.w.head(q).array() + m.beta).matrix();
   variance = (1.0 - ws.s.head(q).array()).max(0.0).matrix();
   if (m.options.trend == Trend::Constant) {

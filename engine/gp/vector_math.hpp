@@ -2,7 +2,7 @@
 // (exp(-q/2) and exp(-sqrt(5 q)) only ever take arguments <= 0). Eigen's packet exp spends
 // most of its time in a general ldexp that guards against overflow, which cannot happen here;
 // this one builds 2^n from its bits. Written with GCC/Clang vector extensions, which compile
-// to AVX-512, AVX2 or SSE2 as the target allows.
+// to AVX-512, AVX2 or SSE2 as the target allows. Static: each kernel copy (kernels.hpp) keeps its own.
 //
 //   n = round(x / ln 2), g = x - n ln 2 (Cody-Waite, two parts), |g| <= ln(2) / 2
 //   exp(g) by a polynomial of degree 11 (approximation error 3e-18), times 2^n
@@ -20,14 +20,14 @@ namespace egompc::engine {
 using Vec8d = double __attribute__((vector_size(64)));
 using Vec8l = std::int64_t __attribute__((vector_size(64)));
 
-inline Vec8d load8(const double* p) {
+static inline Vec8d load8(const double* p) {
   Vec8d v;
   std::memcpy(&v, p, sizeof v);
   return v;
 }
-inline void store8(double* p, Vec8d v) { std::memcpy(p, &v, sizeof v); }
+static inline void store8(double* p, Vec8d v) { std::memcpy(p, &v, sizeof v); }
 
-inline Vec8d exp_nonpositive(Vec8d x) {
+static inline Vec8d exp_nonpositive(Vec8d x) {
   constexpr double kLowest = -708.0;
   constexpr double kRound = 0x1.8p52;  // adding it rounds to an integer held in the low bits
   constexpr double kLog2e = 1.4426950408889634;

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <limits>
 
+#include "engine/gp/kernels.hpp"
 #include "engine/io/error.hpp"
 #include "engine/io/statistics.hpp"
 
@@ -131,7 +132,7 @@ TraceInfo trace_info(const Model& model, const Cost& cost, bool builtin) {
 #define EGOMPC_GIT_COMMIT ""
 #endif
 
-SoftwareInfo this_software() { return {EGOMPC_VERSION, EGOMPC_GIT_COMMIT}; }
+SoftwareInfo this_software() { return {EGOMPC_VERSION, EGOMPC_GIT_COMMIT, kernels::active().name}; }
 
 std::string version_string() {
   const SoftwareInfo s = this_software();
@@ -173,7 +174,7 @@ Json to_json(const Trace& t) {
   const RunSummary& m = t.summary;
   return Json{{"format", "egompc-trace"},
               {"version", 2},
-              {"software", {{"version", t.software.version}, {"commit", t.software.commit}}},
+              {"software", {{"version", t.software.version}, {"commit", t.software.commit}, {"kernels", t.software.kernels}}},
               {"problem", info_to_json(t.info)},
               {"scene", to_json(t.scene)},
               {"summary",
@@ -203,6 +204,7 @@ Trace trace_from_json(const Json& j) {
     ObjectReader wr(*sw, "software");
     wr.read("version", t.software.version);
     wr.read("commit", t.software.commit);
+    wr.read("kernels", t.software.kernels);
     wr.finish();
   }
   const Json* sc = r.child("scene");

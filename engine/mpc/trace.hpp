@@ -35,6 +35,7 @@ TraceInfo trace_info(const Model& model, const Cost& cost, bool builtin);
 struct SoftwareInfo {
   std::string version;
   std::string commit;    // "" when unknown
+  std::string kernels;   // the Kriging kernel copy that ran (engine/gp/kernels.hpp)
 };
 SoftwareInfo this_software();          // this build's
 std::string version_string();          // "egompc 0.2.0 (commit abc1234)"
