@@ -23,10 +23,9 @@ namespace {
 
 std::string steps_csv(const Trace& t) {
   std::ostringstream c;
-  const auto model = t.scene.make_model();
   c << "step,t";
-  for (const auto& n : model->state_names()) c << "," << n;
-  for (const auto& n : model->control_names()) c << "," << n;
+  for (const auto& v : t.info.states) c << "," << v.name;
+  for (const auto& v : t.info.controls) c << "," << v.name;
   c << ",cost,step_ms,jitter,evaluations,solver_status\n";
   for (const auto& s : t.steps) {
     c << s.index << "," << format_number(s.time);

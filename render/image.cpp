@@ -2,6 +2,7 @@
 
 #include <stb_image_write.h>
 
+#include <algorithm>
 #include <array>
 
 #include "engine/io/json_io.hpp"
@@ -27,21 +28,21 @@ std::uint32_t crc32(const std::uint8_t* p, std::size_t n) {
   return c ^ 0xFFFFFFFFu;
 }
 
-void put_u32(std::vector<std::uint8_t>& v, std::uint32_t x) {
-  for (int s = 24; s >= 0; s -= 8) v.push_back(static_cast<std::uint8_t>(x >> s));
+void put_u32(std::uint8_t* p, std::uint32_t x) {
+  for (int i = 0; i < 4; ++i) p[i] = static_cast<std::uint8_t>(x >> (24 - 8 * i));
 }
 
 }  // namespace
 
 std::vector<std::uint8_t> png_text_chunk(const std::string& keyword, const std::string& text) {
-  std::string raw = "tEXt" + keyword;
-  raw.push_back('\0');
-  raw += text;
-  const std::vector<std::uint8_t> body(raw.begin(), raw.end());
-  std::vector<std::uint8_t> chunk;
-  put_u32(chunk, static_cast<std::uint32_t>(body.size() - 4));
-  chunk.insert(chunk.end(), body.begin(), body.end());
-  put_u32(chunk, crc32(body.data(), body.size()));
+  // length (4) | "tEXt" keyword NUL text | CRC (4); the CRC covers the middle part.
+  const std::size_t data = keyword.size() + 1 + text.size();
+  std::vector<std::uint8_t> chunk(4 + 4 + data + 4, 0);
+  put_u32(chunk.data(), static_cast<std::uint32_t>(data));
+  std::copy_n("tEXt", 4, chunk.begin() + 4);
+  std::copy(keyword.begin(), keyword.end(), chunk.begin() + 8);
+  std::copy(text.begin(), text.end(), chunk.begin() + 8 + static_cast<std::ptrdiff_t>(keyword.size()) + 1);
+  put_u32(chunk.data() + 8 + data, crc32(chunk.data() + 4, 4 + data));
   return chunk;
 }
 

@@ -95,7 +95,7 @@ SliceGrids compute_slice(const Trace& trace, const SliceSpec& spec) {
     g.origin = st.solve.origin;
     g.y_min = st.solve.y_best;
   }
-  if (spec.with_truth) {
+  if (spec.with_truth && trace.info.builtin) {  // a user's cost lives in their program, not in the trace
     const auto model = scene.make_model();
     StateVector x0 = st.state;
     const HorizonCost cost(*model, x0, scene.goal, scene.horizon, scene.cost, scene.zones);

@@ -18,7 +18,7 @@ struct SliceSpec {
   int iteration = -1;    // index into the step's EGO iterations; -1: the last one
   int dim_x = 0, dim_y = 1;
   int resolution = 128;  // cells per axis, >= 2
-  bool with_truth = true;
+  bool with_truth = true;  // the true cost, for traces of built-in problems (a user's cost is not in the trace)
 };
 
 struct SliceGrids {

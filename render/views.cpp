@@ -39,7 +39,27 @@ std::string control_symbol(const std::string& name) {
   return name;
 }
 
-std::string control_unit(const std::string& name) { return name == "omega" ? "rad/s" : name == "v" ? "m/s" : ""; }
+// The unit of control input j of a trace, as its model declared it ("" when dimensionless).
+std::string control_unit(const Trace& t, int j) {
+  const auto& c = t.info.controls;
+  return j >= 0 && j < static_cast<int>(c.size()) ? c[static_cast<std::size_t>(j)].unit : std::string();
+}
+std::string with_unit(const std::string& label, const std::string& unit) {
+  return unit.empty() ? label : label + " (" + unit + ")";
+}
+
+// Where the map finds the vehicle in a state: the model's planar() indices, recorded in the trace.
+Eigen::Vector2d planar(const Trace& t, const Eigen::VectorXd& x) {
+  return {x[t.info.planar.x], x[t.info.planar.y]};
+}
+// An arrow along the heading where the model has one, else a dot.
+void draw_vehicle(Plot& p, const Trace& t, const Eigen::VectorXd& x, float length) {
+  const Eigen::Vector2d q = planar(t, x);
+  if (t.info.planar.heading >= 0 && t.info.planar.heading < x.size())
+    p.arrow(q.x(), q.y(), x[t.info.planar.heading], length, rgba(20, 20, 20), 2.5f);
+  else
+    p.marker(q.x(), q.y(), Marker::FilledCircle, rgba(20, 20, 20), 5.0f);
+}
 
 void draw_zones(Plot& p, const std::vector<Zone>& zones) {
   for (const auto& z : zones) {
@@ -67,24 +87,24 @@ std::string to_string(SliceLayer l) {
   return "mean";
 }
 
-std::string decision_label(const Scene& scene, int j) {
-  const auto model = scene.make_model();
-  const auto names = model->control_names();
-  const int m = static_cast<int>(names.size());
-  return control_symbol(names[static_cast<std::size_t>(j % m)]) + subscript(j / m);
+std::string decision_label(const TraceInfo& info, int j) {
+  const int m = std::max<int>(1, static_cast<int>(info.controls.size()));
+  const std::string name = info.controls.empty() ? "u" : info.controls[static_cast<std::size_t>(j % m)].name;
+  return control_symbol(name) + subscript(j / m);
 }
 
 void map_range(const Trace& t, double& rx0, double& rx1, double& ry0, double& ry1) {
   const Scene& s = t.scene;
-  double x0 = std::min(s.start[0], s.goal.x()), x1 = std::max(s.start[0], s.goal.x());
-  double y0 = std::min(s.start[1], s.goal.y()), y1 = std::max(s.start[1], s.goal.y());
+  const Eigen::Vector2d a = planar(t, s.start), b = s.has_goal ? s.goal : a;
+  double x0 = std::min(a.x(), b.x()), x1 = std::max(a.x(), b.x());
+  double y0 = std::min(a.y(), b.y()), y1 = std::max(a.y(), b.y());
   auto grow = [&](double x, double y) {
     x0 = std::min(x0, x);
     x1 = std::max(x1, x);
     y0 = std::min(y0, y);
     y1 = std::max(y1, y);
   };
-  for (const auto& q : t.path) grow(q[0], q[1]);
+  for (const auto& q : t.path) grow(q[t.info.planar.x], q[t.info.planar.y]);
   for (const auto& z : s.zones) {
     if (z.shape == Zone::Shape::Box) grow(z.lo.x(), z.lo.y()), grow(z.hi.x(), z.hi.y());
     if (z.shape == Zone::Shape::Disk) grow(z.center.x() - z.radius, z.center.y() - z.radius), grow(z.center.x() + z.radius, z.center.y() + z.radius);
@@ -129,35 +149,40 @@ void draw_map(Renderer& r, ImDrawList& dl, Rect rect, const Trace& t, int step) 
   p.axes("x (m)", "y (m)");
   draw_zones(p, s.zones);
   // The goal and the radius within which the run stops.
-  std::vector<Eigen::Vector2d> ring;
-  for (int k = 0; k <= 64; ++k)
-    ring.emplace_back(s.goal.x() + s.goal_tolerance() * std::cos(k * M_PI / 32), s.goal.y() + s.goal_tolerance() * std::sin(k * M_PI / 32));
-  p.line(ring, rgba(180, 140, 0), 1.2f, true);
+  if (s.has_goal) {
+    std::vector<Eigen::Vector2d> ring;
+    for (int k = 0; k <= 64; ++k)
+      ring.emplace_back(s.goal.x() + s.goal_tolerance() * std::cos(k * M_PI / 32), s.goal.y() + s.goal_tolerance() * std::sin(k * M_PI / 32));
+    p.line(ring, rgba(180, 140, 0), 1.2f, true);
+  }
   // Flown so far, and the rest of the run faintly.
-  const int sub = s.horizon.substeps;
   const int nsteps = static_cast<int>(t.steps.size());
+  // Path entries per step: the RK4 sub-steps, or one for a model with its own discrete step.
+  const int sub = nsteps > 0 && t.path.size() > 1 ? static_cast<int>((t.path.size() - 1) / static_cast<std::size_t>(nsteps))
+                                                  : s.horizon.substeps;
   const int k = std::clamp(step, 0, std::max(0, nsteps));
   const std::size_t upto = std::min(t.path.size(), static_cast<std::size_t>(k) * sub + 1);
   std::vector<Eigen::Vector2d> flown, future;
-  for (std::size_t i = 0; i < t.path.size(); ++i) (i < upto ? flown : future).emplace_back(t.path[i][0], t.path[i][1]);
+  for (std::size_t i = 0; i < t.path.size(); ++i) (i < upto ? flown : future).push_back(planar(t, t.path[i]));
   if (!flown.empty() && !future.empty()) future.insert(future.begin(), flown.back());
   p.line(future, kFuture, 1.5f, true);
   p.line(flown, kFlown, 2.5f);
-  p.marker(s.start[0], s.start[1], Marker::Square, rgba(120, 120, 120), 5.0f);
-  p.marker(s.goal.x(), s.goal.y(), Marker::Star, kGoal, 8.0f);
+  p.marker(planar(t, s.start).x(), planar(t, s.start).y(), Marker::Square, rgba(120, 120, 120), 5.0f);
+  if (s.has_goal) p.marker(s.goal.x(), s.goal.y(), Marker::Star, kGoal, 8.0f);
   if (k < nsteps) {
     const TraceStep& st = t.steps[static_cast<std::size_t>(k)];
     std::vector<Eigen::Vector2d> pred;
-    for (const auto& q : st.predicted) pred.emplace_back(q[0], q[1]);
+    for (const auto& q : st.predicted) pred.push_back(planar(t, q));
     p.line(pred, kPredicted, 2.5f);
     for (std::size_t i = 1; i < pred.size(); ++i) p.marker(pred[i].x(), pred[i].y(), Marker::FilledCircle, kPredicted, 3.5f);
-    p.arrow(st.state[0], st.state[1], st.state[2], 26.0f, rgba(20, 20, 20), 2.5f);
-  } else if (t.final_state.size() >= 3) {
-    p.arrow(t.final_state[0], t.final_state[1], t.final_state[2], 26.0f, rgba(20, 20, 20), 2.5f);
+    draw_vehicle(p, t, st.state, 26.0f);
+  } else if (t.final_state.size() == s.start.size()) {
+    draw_vehicle(p, t, t.final_state, 26.0f);
   }
   std::vector<Plot::LegendEntry> legend{{"flown", kFlown, Marker::FilledCircle, true},
                                         {"predicted (h = " + std::to_string(s.horizon.h) + ")", kPredicted, Marker::FilledCircle, true},
-                                        {"goal", kGoal}};
+                                        };
+  if (s.has_goal) legend.push_back({"goal", kGoal});
   if (!s.zones.empty()) legend.push_back({"forbidden zone", rgba(60, 170, 80)});
   p.legend(legend, false);
 }
@@ -166,16 +191,14 @@ void draw_controls(Renderer& r, ImDrawList& dl, Rect rect, const Trace& t, int s
   Plot p(r, dl, rect);
   p.set_title(title);
   const Scene& s = t.scene;
-  const auto model = s.make_model();
-  const auto names = model->control_names();
-  const int m = static_cast<int>(names.size());
+  const int m = s.controls.dim();
   const double T = std::max(1, static_cast<int>(t.steps.size())) * s.horizon.delta;
   double lo = s.controls.lo.minCoeff(), hi = s.controls.hi.maxCoeff();
   const double pad = 0.08 * (hi - lo);
   p.set_range(0.0, T, lo - pad, hi + pad);
-  std::string unit = control_unit(names[0]);
-  for (int j = 1; j < m; ++j) unit += ", " + control_unit(names[static_cast<std::size_t>(j)]);
-  p.axes("t (s)", "u (" + unit + ")");
+  std::string unit = control_unit(t, 0);
+  for (int j = 1; j < m; ++j) unit += ", " + control_unit(t, j);
+  p.axes("t (s)", with_unit("u", unit));
   const ImU32 colors[] = {rgba(31, 94, 191), rgba(150, 60, 170), rgba(40, 150, 90)};
   std::vector<Plot::LegendEntry> legend;
   for (int j = 0; j < m; ++j) {
@@ -187,7 +210,8 @@ void draw_controls(Renderer& r, ImDrawList& dl, Rect rect, const Trace& t, int s
       stairs.emplace_back(st.time + s.horizon.delta, st.control[j]);
     }
     p.line(stairs, colors[j % 3], 2.0f);
-    legend.push_back({control_symbol(names[static_cast<std::size_t>(j)]) + " (" + control_unit(names[static_cast<std::size_t>(j)]) + ")", colors[j % 3], Marker::FilledCircle, true});
+    const std::string name = j < static_cast<int>(t.info.controls.size()) ? t.info.controls[static_cast<std::size_t>(j)].name : "u";
+    legend.push_back({with_unit(control_symbol(name), control_unit(t, j)), colors[j % 3], Marker::FilledCircle, true});
   }
   legend.push_back({"bounds", kBound, Marker::FilledCircle, true});
   if (step >= 0 && step < static_cast<int>(t.steps.size())) {
@@ -203,15 +227,15 @@ void draw_slice(Renderer& r, ImDrawList& dl, Rect rect, const Trace& t, const Sl
   const std::string title = titles[static_cast<int>(layer)];
   const Eigen::MatrixXd& v = layer == SliceLayer::Mean ? g.mean : layer == SliceLayer::Sd ? g.sd : layer == SliceLayer::Truth ? g.truth : g.ei;
   const Colormap& cmap = !colormap.empty() ? colormap_by_name(colormap) : layer == SliceLayer::Ei ? magma() : viridis();
-  const std::string xl = decision_label(t.scene, g.dim_x);
+  const std::string xl = decision_label(t.info, g.dim_x);
 
   if (g.dim_y < 0) {  // m*h = 1: each layer as a curve over u
     Plot p(r, dl, rect);
     p.set_title(title);
-    const std::string unit = control_unit(t.scene.make_model()->control_names()[0]);
+    const std::string unit = control_unit(t, 0);
     if (v.size() == 0) {
       p.set_range(g.xs[0], g.xs[g.xs.size() - 1], 0, 1);
-      p.axes(xl + " (" + unit + ")", "");
+      p.axes(with_unit(xl, unit), "");
       p.note(g.has_model ? "true cost not computed" : "no Kriging model (solver: " + g.solver + ")");
       return;
     }
@@ -231,7 +255,7 @@ void draw_slice(Renderer& r, ImDrawList& dl, Rect rect, const Trace& t, const Sl
     if (layer == SliceLayer::Ei || layer == SliceLayer::Sd) y0 = 0.0;
     const double pad = 0.06 * (y1 - y0) + 1e-300;
     p.set_range(g.xs[0], g.xs[g.xs.size() - 1], y0 - (y0 == 0.0 ? 0.0 : pad), y1 + pad);
-    p.axes(xl + " (" + unit + ")", layer == SliceLayer::Sd ? "\u03C3 (cost)" : layer == SliceLayer::Ei ? "EI (cost)" : "cost");
+    p.axes(with_unit(xl, unit), layer == SliceLayer::Sd ? "\u03C3 (cost)" : layer == SliceLayer::Ei ? "EI (cost)" : "cost");
     std::vector<Plot::LegendEntry> legend;
     if (layer == SliceLayer::Mean) {
       p.band(xs, lo, hi, rgba(31, 94, 191, 60));
@@ -267,9 +291,9 @@ void draw_slice(Renderer& r, ImDrawList& dl, Rect rect, const Trace& t, const Sl
   p.set_title(title);
   p.reserve_colorbar();
   p.set_range(g.xs[0], g.xs[g.xs.size() - 1], g.ys[0], g.ys[g.ys.size() - 1]);
-  const std::string unit = control_unit(t.scene.make_model()->control_names()[static_cast<std::size_t>(g.dim_x % t.scene.controls.dim())]);
+  const std::string unit = control_unit(t, g.dim_x % t.scene.controls.dim());
   if (v.size() == 0) {
-    p.axes(xl, decision_label(t.scene, g.dim_y));
+    p.axes(xl, decision_label(t.info, g.dim_y));
     p.note(g.has_model ? "true cost not computed" : "no Kriging model (solver: " + g.solver + ")");
     return;
   }
@@ -280,7 +304,7 @@ void draw_slice(Renderer& r, ImDrawList& dl, Rect rect, const Trace& t, const Sl
     std::vector<double> levels = nice_ticks(vmin, vmax, 8, &step);
     p.contours(g.xs, g.ys, v, levels, rgba(255, 255, 255, 110), 1.0f);
   }
-  p.axes(xl + " (" + unit + ")", decision_label(t.scene, g.dim_y) + " (" + control_unit(t.scene.make_model()->control_names()[static_cast<std::size_t>(g.dim_y % t.scene.controls.dim())]) + ")", false);
+  p.axes(with_unit(xl, unit), with_unit(decision_label(t.info, g.dim_y), control_unit(t, g.dim_y % t.scene.controls.dim())), false);
   for (Eigen::Index i = 0; i < g.points.rows(); ++i) {
     const int o = g.origin[static_cast<std::size_t>(i)];
     const double px = g.points(i, g.dim_x), py = g.points(i, g.dim_y);
@@ -366,7 +390,7 @@ void draw_trajectories(Renderer& r, ImDrawList& dl, Rect rect, const std::vector
   std::vector<Plot::LegendEntry> legend;
   for (std::size_t i = 0; i < traces.size(); ++i) {
     std::vector<Eigen::Vector2d> path;
-    for (const auto& q : traces[i]->path) path.emplace_back(q[0], q[1]);
+    for (const auto& q : traces[i]->path) path.push_back(planar(*traces[i], q));
     const ImU32 c = many ? rgba(31, 94, 191, 110) : palette[i % 8];
     p.line(path, c, many ? 1.5f : 2.2f);
     if (!many && i < labels.size()) legend.push_back({labels[i], c, Marker::FilledCircle, true});
@@ -374,13 +398,15 @@ void draw_trajectories(Renderer& r, ImDrawList& dl, Rect rect, const std::vector
   if (many && !labels.empty()) legend.push_back({labels.front(), rgba(31, 94, 191), Marker::FilledCircle, true});
   std::vector<Eigen::Vector2d> goals;
   for (const Trace* t : traces) {
+    if (!t->scene.has_goal) continue;
     const auto g = t->scene.goal;
     if (std::none_of(goals.begin(), goals.end(), [&](const Eigen::Vector2d& q) { return (q - g).norm() < 1e-9; })) goals.push_back(g);
   }
   for (const auto& g : goals) p.marker(g.x(), g.y(), Marker::Star, kGoal, 8.0f);
-  p.marker(s0.start[0], s0.start[1], Marker::Square, rgba(120, 120, 120), 5.0f);
-  p.arrow(s0.start[0], s0.start[1], s0.start[2], 24.0f, rgba(20, 20, 20), 2.0f);
-  legend.push_back({goals.size() > 1 ? "goals" : "goal", kGoal});
+  const Eigen::Vector2d a = planar(*traces.front(), s0.start);
+  p.marker(a.x(), a.y(), Marker::Square, rgba(120, 120, 120), 5.0f);
+  draw_vehicle(p, *traces.front(), s0.start, 24.0f);
+  if (!goals.empty()) legend.push_back({goals.size() > 1 ? "goals" : "goal", kGoal});
   if (!s0.zones.empty()) legend.push_back({"forbidden zone", rgba(60, 170, 80)});
   p.legend(legend, false);
 }
@@ -507,7 +533,7 @@ Image render_frame(Renderer& r, const Layout& L, const Trace& t, const FrameSpec
     spec.dim_x = f.dim_x;
     spec.dim_y = f.dim_y;
     spec.resolution = f.resolution;
-    spec.with_truth = L.needs_truth() || t.scene.decision_dim() == 1;  // 1-D: the truth is the point of the plot
+    spec.with_truth = t.info.builtin && (L.needs_truth() || t.scene.decision_dim() == 1);  // 1-D: the truth is the point of the plot
     grids = compute_slice(t, spec);
     if (grids_out) grids_out->push_back(grids);
   }

@@ -85,6 +85,6 @@ Image render_frame(Renderer&, const Layout&, const engine::Trace&, const FrameSp
                    std::vector<SliceGrids>* grids_out = nullptr);
 
 // Coordinate j of u_h as a label: "ω₀" is omega(t), "v₁" is v(t + delta), ...
-std::string decision_label(const engine::Scene&, int j);
+std::string decision_label(const engine::TraceInfo&, int j);
 
 }  // namespace egompc::render
