@@ -41,13 +41,13 @@ int main(int argc, char** argv) {
       std::fputs(kHelp, stdout);
       return 0;
     }
+    if (const char* forced = std::getenv("EGOMPC_KERNELS"); forced && !engine::kernels::by_name(forced))
+      throw engine::InputError("EGOMPC_KERNELS", "expected baseline, x86-64-v3 or x86-64-v4 (one this CPU runs), got \"" +
+                                                     std::string(forced) + "\"");
     if (cmd == "--version") {
       std::printf("%s, Kriging kernels %s\n", engine::version_string().c_str(), engine::kernels::active().name);
       return 0;
     }
-    if (const char* forced = std::getenv("EGOMPC_KERNELS"); forced && !engine::kernels::by_name(forced))
-      throw engine::InputError("EGOMPC_KERNELS", "expected baseline, x86-64-v3 or x86-64-v4 (one this CPU runs), got \"" +
-                                                     std::string(forced) + "\"");
     if (cmd == "run") return app::run_command(argc, argv, 2);
     if (cmd == "render") return app::render_command(argc, argv, 2);
     if (cmd == "figures") return app::figures_command(argc, argv, 2);

@@ -52,6 +52,12 @@ std::string with_unit(const std::string& label, const std::string& unit) {
 Eigen::Vector2d planar(const Trace& t, const Eigen::VectorXd& x) {
   return {x[t.info.planar.x], x[t.info.planar.y]};
 }
+// "px (m)": state component i as its model named it, or `fallback` for an older trace.
+std::string state_label(const Trace& t, int i, const std::string& fallback) {
+  if (i < 0 || i >= static_cast<int>(t.info.states.size())) return fallback;
+  const Variable& v = t.info.states[static_cast<std::size_t>(i)];
+  return with_unit(v.name, v.unit);
+}
 // An arrow along the heading where the model has one, else a dot.
 void draw_vehicle(Plot& p, const Trace& t, const Eigen::VectorXd& x, float length) {
   const Eigen::Vector2d q = planar(t, x);
@@ -146,7 +152,7 @@ void draw_map(Renderer& r, ImDrawList& dl, Rect rect, const Trace& t, int step) 
   double x0, x1, y0, y1;
   map_range(t, x0, x1, y0, y1);
   p.set_range(x0, x1, y0, y1, true);
-  p.axes("x (m)", "y (m)");
+  p.axes(state_label(t, t.info.planar.x, "x (m)"), state_label(t, t.info.planar.y, "y (m)"));
   draw_zones(p, s.zones);
   // The goal and the radius within which the run stops.
   if (s.has_goal) {
@@ -381,7 +387,8 @@ void draw_trajectories(Renderer& r, ImDrawList& dl, Rect rect, const std::vector
     x0 = std::min(x0, a), x1 = std::max(x1, b), y0 = std::min(y0, c), y1 = std::max(y1, d);
   }
   p.set_range(x0, x1, y0, y1, true);
-  p.axes("x (m)", "y (m)");
+  p.axes(state_label(*traces.front(), traces.front()->info.planar.x, "x (m)"),
+         state_label(*traces.front(), traces.front()->info.planar.y, "y (m)"));
   const Scene& s0 = traces.front()->scene;
   draw_zones(p, s0.zones);
   static const ImU32 palette[] = {rgba(31, 94, 191), rgba(220, 90, 20), rgba(40, 150, 60), rgba(180, 40, 140),

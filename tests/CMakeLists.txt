@@ -4,6 +4,7 @@ include(GoogleTest)
 # One test file beside each unit of engine/ (tests/engine/gp/X_test.cpp for engine/gp/X.hpp).
 add_executable(egompc_engine_tests
   engine/gp/expected_improvement_test.cpp
+  engine/gp/kernels_test.cpp
   engine/gp/kriging_test.cpp
   engine/gp/latin_hypercube_test.cpp
   engine/gp/vector_math_test.cpp
@@ -49,3 +50,7 @@ gtest_discover_tests(egompc_gui_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 40
 find_package(benchmark REQUIRED)
 add_executable(egompc_kernels_bench benchmarks/kernels_bench.cpp)
 target_link_libraries(egompc_kernels_bench PRIVATE egompc_engine egompc_flags benchmark::benchmark)
+
+# The kernel copies built for wider instruction sets share no code with the rest (engine/gp/kernels.hpp).
+add_test(NAME Build.KernelCopiesShareNoSymbolsWithTheRestOfTheLibrary
+         COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/check_kernel_symbols.sh $<TARGET_FILE:egompc_engine>)

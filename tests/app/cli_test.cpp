@@ -207,3 +207,33 @@ TEST(Cli, RenderWritesPngFramesAndGridCsvs) {
   const std::string png = slurp(out / "frame_00000.png");
   EXPECT_EQ(png.substr(1, 3), "PNG");
 }
+
+TEST(Cli, VersionNamesTheReleaseAndTheKernelsAndTracesRecordIt) {
+  const Result v = egompc("--version");
+  EXPECT_EQ(v.code, 0);
+  EXPECT_EQ(v.out.rfind("egompc 0.", 0), 0u) << v.out;
+  EXPECT_NE(v.out.find("Kriging kernels "), std::string::npos) << v.out;
+  const fs::path d = fresh_dir("version");
+  ASSERT_EQ(egompc("run " + kScenes + "fig2_500ms.json --out " + d.string()).code, 0);
+  const auto t = nlohmann::json::parse(slurp(d / "trace.json"));
+  const std::string version = t["software"]["version"];
+  EXPECT_NE(v.out.find("egompc " + version), std::string::npos) << v.out;
+  EXPECT_EQ(t["problem"]["model"], "unicycle");
+  EXPECT_EQ(t["problem"]["controls"][0]["unit"], "rad/s");
+  ::setenv("EGOMPC_KERNELS", "avx9000", 1);
+  const Result bad = egompc("--version");
+  ::unsetenv("EGOMPC_KERNELS");
+  EXPECT_EQ(bad.code, 2);
+  EXPECT_NE(bad.out.find("EGOMPC_KERNELS: expected baseline, x86-64-v3 or x86-64-v4"), std::string::npos) << bad.out;
+  fs::remove_all(d);
+}
+
+TEST(Cli, AVersionOneTraceOfAnEarlierReleaseStillRenders) {
+  const fs::path d = fresh_dir("v1");
+  const std::string trace = std::string(EGOMPC_SOURCE_DIR) + "/tests/data/traces/fig8_two_steps_v1.json";
+  const Result r = egompc("render " + trace + " --all --size 480x320 --out " + d.string());
+  EXPECT_EQ(r.code, 0) << r.out;
+  EXPECT_TRUE(fs::exists(d / "frame_00000.png"));
+  EXPECT_TRUE(fs::exists(d / "frame_00001.png"));
+  fs::remove_all(d);
+}

@@ -4,6 +4,7 @@
 #include <filesystem>
 
 #include "engine/mpc/simulate.hpp"
+#include "render/image.hpp"
 #include "render/plot.hpp"
 #include "render/slices.hpp"
 #include "render/views.hpp"
@@ -185,4 +186,98 @@ TEST(Render, SlicesRebuildTheStepModelAndExportEveryCell) {
   EXPECT_EQ(csv.rfind("u0,u1,mean,sd,truth,ei\n", 0), 0u);
   spec.dim_y = 0;
   EXPECT_THROW(compute_slice(t, spec), InputError);
+}
+
+namespace {
+// A user's model: a point mass whose position sits at state indices 2 and 3, with no heading.
+class PointMass : public Model {
+public:
+  std::string name() const override { return "point_mass"; }
+  int state_dim() const override { return 4; }
+  int control_dim() const override { return 2; }
+  std::vector<Variable> states() const override { return {{"vx", "m/s"}, {"vy", "m/s"}, {"px", "m"}, {"py", "m"}}; }
+  std::vector<Variable> controls() const override { return {{"ax", "m/s²"}, {"ay", "m/s²"}}; }
+  PlanarIndices planar() const override { return {2, 3, -1}; }
+  void derivative(const StateVector& x, const ControlVector& u, StateVector& dx) const override {
+    dx.resize(4);
+    dx << u[0], u[1], x[0], x[1];
+  }
+};
+
+Trace point_mass_trace() {
+  Problem p;
+  p.name = "point_mass";
+  p.model = std::make_shared<PointMass>();
+  p.controls = Box(Eigen::Vector2d(-1, -1), Eigen::Vector2d(1, 1));
+  p.cost = std::make_shared<GoalCost>(Eigen::Vector2d(6, 4), CostWeights{}, std::vector<Zone>{}, 2, false);
+  p.horizon.h = 2;
+  p.solver = std::make_shared<EgoSolver>(paper_ego_options());
+  p.start = StateVector::Zero(4);
+  p.stop.max_steps = 6;
+  Rng rng(2);
+  return simulate(p, rng, {}, 2);
+}
+}  // namespace
+
+TEST(Render, AUsersTraceIsDrawnFromItsPlanarIndicesWithItsOwnLabels) {
+  const Trace t = point_mass_trace();
+  EXPECT_EQ(decision_label(t.info, 0), "ax₀");
+  EXPECT_EQ(decision_label(t.info, 3), "ay₁");
+  // The map's range covers the flown positions (state indices 2 and 3), not the velocities.
+  double x0, x1, y0, y1;
+  map_range(t, x0, x1, y0, y1);
+  for (const auto& q : t.path) {
+    EXPECT_GE(q[2], x0);
+    EXPECT_LE(q[2], x1);
+    EXPECT_GE(q[3], y0);
+    EXPECT_LE(q[3], y1);
+  }
+  // The dashboard renders (no truth layer: the user's cost is not in the trace).
+  Renderer r(context());
+  std::vector<SliceGrids> grids;
+  const Image img = render_frame(r, layout_by_name_or_file("dashboard"), t, {}, 640, 400, &grids);
+  EXPECT_EQ(img.width, 640);
+  ASSERT_FALSE(grids.empty());
+  EXPECT_TRUE(grids[0].has_model);
+  EXPECT_EQ(grids[0].truth.size(), 0);
+  // The flown path is drawn where the position components put it: the last position's pixel is
+  // the flown colour (blue), or the vehicle dot over it (near black).
+  const auto m = map_transform(r, layout_by_name_or_file("map"), t, 640, 400);
+  ASSERT_TRUE(m.has_value());
+  FrameSpec last;
+  last.step = static_cast<int>(t.steps.size()) - 1;
+  const Image map = render_frame(r, layout_by_name_or_file("map"), t, last, 640, 400);
+  const Eigen::VectorXd& q = t.path[2];
+  const std::uint8_t* px = at(map, m->to_pixel(q[2], q[3]));
+  EXPECT_LT(px[0], 80);
+  EXPECT_GT(px[2], 150) << "expected the blue of the flown path (31, 94, 191)";
+  if (const char* dir = std::getenv("EGOMPC_TEST_PICTURES")) write_png(img, std::string(dir) + "/point_mass.png");
+}
+
+TEST(Render, PngFilesSayWhichVersionMadeThemInATextChunkWithAValidCrc) {
+  // The CRC of the PNG specification: IEND's is AE 42 60 82.
+  const auto iend = png_text_chunk("", "");
+  ASSERT_EQ(iend.size(), 4u + 4u + 1u + 4u);
+  Image img(4, 3);
+  const auto png = encode_png(img);
+  const std::string bytes(png.begin(), png.end());
+  const auto at_text = bytes.find("tEXtSoftware");
+  ASSERT_NE(at_text, std::string::npos);
+  EXPECT_EQ(at_text, 8u + 25u + 4u) << "right after the IHDR chunk";
+  EXPECT_NE(bytes.find(version_string()), std::string::npos);
+  // Recompute the chunk's CRC with a bitwise CRC-32 and compare with the stored one.
+  const std::size_t len = (static_cast<unsigned char>(bytes[33]) << 24) | (static_cast<unsigned char>(bytes[34]) << 16) |
+                          (static_cast<unsigned char>(bytes[35]) << 8) | static_cast<unsigned char>(bytes[36]);
+  std::uint32_t c = 0xFFFFFFFFu;
+  for (std::size_t i = 37; i < 37 + 4 + len; ++i) {
+    c ^= static_cast<unsigned char>(bytes[i]);
+    for (int k = 0; k < 8; ++k) c = (c & 1u) ? 0xEDB88320u ^ (c >> 1) : c >> 1;
+  }
+  c ^= 0xFFFFFFFFu;
+  const std::size_t at_crc = 37 + 4 + len;
+  const std::uint32_t stored = (static_cast<std::uint32_t>(static_cast<unsigned char>(bytes[at_crc])) << 24) |
+                               (static_cast<unsigned char>(bytes[at_crc + 1]) << 16) |
+                               (static_cast<unsigned char>(bytes[at_crc + 2]) << 8) |
+                               static_cast<unsigned char>(bytes[at_crc + 3]);
+  EXPECT_EQ(stored, c);
 }
