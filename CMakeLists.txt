@@ -59,10 +59,12 @@ install(TARGETS egompc_engine egompc_render egompc_imgui_opengl3 EXPORT egompcTa
 install(TARGETS egompc RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(EXPORT egompcTargets NAMESPACE egompc:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/egompc)
 configure_package_config_file(cmake/egompcConfig.cmake.in ${PROJECT_BINARY_DIR}/egompcConfig.cmake
-                              INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/egompc)
+                              INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/egompc
+                              PATH_VARS CMAKE_INSTALL_DATADIR)
 write_basic_package_version_file(${PROJECT_BINARY_DIR}/egompcConfigVersion.cmake COMPATIBILITY SameMinorVersion)
 install(FILES ${PROJECT_BINARY_DIR}/egompcConfig.cmake ${PROJECT_BINARY_DIR}/egompcConfigVersion.cmake
         DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/egompc)
+file(RELATIVE_PATH EGOMPC_PC_PREFIX_REL "${CMAKE_INSTALL_FULL_LIBDIR}/pkgconfig" "${CMAKE_INSTALL_PREFIX}")
 configure_file(cmake/egompc-engine.pc.in ${PROJECT_BINARY_DIR}/egompc-engine.pc @ONLY)
 install(FILES ${PROJECT_BINARY_DIR}/egompc-engine.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)
 install(DIRECTORY scenes DESTINATION ${CMAKE_INSTALL_DATADIR}/egompc)

@@ -19,6 +19,7 @@ set_target_properties(egompc_imgui_opengl3 PROPERTIES EXPORT_NAME imgui_opengl3 
 
 add_library(egompc_render STATIC
   gl_api.cpp
+  export.cpp
   gl_context.cpp
   image.cpp
   plot.cpp

@@ -54,3 +54,8 @@ target_link_libraries(egompc_kernels_bench PRIVATE egompc_engine egompc_flags be
 # The kernel copies built for wider instruction sets share no code with the rest (engine/gp/kernels.hpp).
 add_test(NAME Build.KernelCopiesShareNoSymbolsWithTheRestOfTheLibrary
          COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/check_kernel_symbols.sh $<TARGET_FILE:egompc_engine>)
+
+# The examples, built against the installed package out of tree and run (scripts/test_examples.sh).
+add_test(NAME Examples.BuildAgainstTheInstalledPackageAndRun
+         COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/test_examples.sh ${PROJECT_BINARY_DIR})
+set_tests_properties(Examples.BuildAgainstTheInstalledPackageAndRun PROPERTIES TIMEOUT 900)

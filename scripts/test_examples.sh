@@ -1,0 +1,34 @@
+#!/usr/bin/env bash
+# The library as a user meets it: install the build into a temporary prefix, build examples/
+# against it out of tree with no flags of ours (no build type: the consumer keeps its own
+# defaults, assertions on), build hello once more by pkg-config, and run each program.
+#   bash scripts/test_examples.sh BUILD_DIR
+set -euo pipefail
+build=$(cd "$1" && pwd)
+src=$(cd "$(dirname "$0")/.." && pwd)
+work=$(mktemp -d "${TMPDIR:-/tmp}/egompc_examples.XXXXXX")
+trap 'rm -rf "$work"' EXIT
+cmake --install "$build" --prefix "$work/prefix" > "$work/install.log"
+test -f "$work/prefix/lib/cmake/egompc/egompcConfig.cmake"
+test -f "$work/prefix/lib/pkgconfig/egompc-engine.pc"
+test -f "$work/prefix/include/egompc/engine/egompc.hpp"
+cmake -S "$src/examples" -B "$work/build" -DCMAKE_PREFIX_PATH="$work/prefix" > "$work/configure.log"
+cmake --build "$work/build" -j "$(nproc)" > "$work/build.log" || { cat "$work/build.log"; exit 1; }
+cd "$work"
+./build/hello | tee hello.txt
+grep -q '^goal_reached after' hello.txt
+test -s hello_trace.json
+./build/bicycle_disks "$work/bicycle.mp4" | tee bicycle.txt
+grep -q '^goal_reached after' bicycle.txt
+test -s "$work/bicycle.mp4" && test -s bicycle_disks_trace.json
+./build/smooth_barrier "$src/scenes/fig8.json" "$work/barrier.png" | tee barrier.txt
+test "$(grep -c 'goal_reached after' barrier.txt)" = 2
+test -s "$work/barrier.png"
+# The installed egompc renders a user's trace it has no model for, from the trace alone.
+"$work/prefix/bin/egompc" render bicycle_disks_trace.json --step 2 --out "$work/frames" > /dev/null
+test -s "$work/frames/frame_00000.png"
+# The engine by pkg-config, with the compiler's defaults.
+PKG_CONFIG_PATH="$work/prefix/lib/pkgconfig" g++ "$src/examples/hello/main.cpp" -o hello_pc \
+  $(PKG_CONFIG_PATH="$work/prefix/lib/pkgconfig" pkg-config --cflags --libs egompc-engine)
+./hello_pc | grep -q '^goal_reached after'
+echo "examples: installed, built against the package and by pkg-config, and run"
