@@ -82,6 +82,10 @@ public:
       message_ = "a run is already going; Cancel it first";
       return;
     }
+    if (!edit_.builtin_model()) {
+      message_ = "not run: \"" + edit_.model.type + "\" is a model of your own; run the program that defines it";
+      return;
+    }
     try {
       edit_.validate();
     } catch (const InputError& e) {
@@ -490,9 +494,30 @@ public:
     try_zone(static_cast<std::size_t>(i), z);
   }
 
+  // A trace of a user's own model: what it is, read-only. Its model and cost live in the
+  // program that made it, so the window can show and export it but not re-run it.
+  void user_problem_panel() {
+    if (!trace_) return;
+    const TraceInfo& info = trace_->info;
+    if (ImGui::CollapsingHeader("Problem (your own model)", ImGuiTreeNodeFlags_DefaultOpen)) {
+      ImGui::TextWrapped("model \"%s\", cost \"%s\"", info.model.c_str(), info.cost.c_str());
+      for (std::size_t i = 0; i < info.states.size() && i < static_cast<std::size_t>(edit_.start.size()); ++i)
+        ImGui::Text("start %s = %.3f %s", info.states[i].name.c_str(), edit_.start[static_cast<Eigen::Index>(i)],
+                    info.states[i].unit.c_str());
+      for (std::size_t j = 0; j < info.controls.size(); ++j)
+        ImGui::Text("%s in [%.3f, %.3f] %s", info.controls[j].name.c_str(), edit_.controls.lo[static_cast<Eigen::Index>(j)],
+                    edit_.controls.hi[static_cast<Eigen::Index>(j)], info.controls[j].unit.c_str());
+      ImGui::Text("h = %d, delta = %.3f s, %zu zone(s)", edit_.horizon.h, edit_.horizon.delta, edit_.zones.size());
+      ImGui::TextWrapped("View and export only: to re-run it, run the program that defines the model.");
+    }
+  }
+
   void scene_editor() {
     ImGui::PushItemWidth(-118.0f);  // room for the labels
     ImGui::TextWrapped("%s", edit_.name.empty() ? "(unnamed scene)" : edit_.name.c_str());
+    if (!edit_.builtin_model()) {
+      user_problem_panel();
+    } else {
     if (ImGui::CollapsingHeader("Vehicle and goal", ImGuiTreeNodeFlags_DefaultOpen)) {
       double st[3] = {edit_.start[0], edit_.start[1], edit_.start[2]};
       if (ImGui::InputScalarN("start x,y,\u03B8", ImGuiDataType_Double, st, 3, nullptr, nullptr, "%.3f"))
@@ -592,6 +617,7 @@ public:
       ImGui::SameLine();
       if (ImGui::Button("Cancel")) cancel_run();
     }
+    }  // built-in model
     if (ImGui::CollapsingHeader("View", ImGuiTreeNodeFlags_DefaultOpen)) {
       const int d = edit_.decision_dim();
       int dx = dim_x_, dy = dim_y_;

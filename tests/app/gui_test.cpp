@@ -180,3 +180,31 @@ TEST(Gui, TheRealMouseResizesAZoneByItsCornerAndMovesTheGoalByAClick) {
   EXPECT_NEAR(scene["goal"][0].get<double>(), 18.0, 0.3);
   EXPECT_NEAR(scene["goal"][1].get<double>(), 8.0, 0.3);
 }
+
+TEST(Gui, AUsersTraceIsShownAndExportedButNotReRun) {
+  if (run_shell("command -v xvfb-run") != 0) GTEST_SKIP() << "xvfb-run is not installed (Debian's xvfb)";
+  const fs::path dir = fs::temp_directory_path() / ("egompc_gui_user_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const std::string d = dir.string();
+  std::ofstream(dir / "script.json") << R"([
+    {"action": "run"}, {"action": "wait"}, {"action": "step", "value": 2},
+    {"action": "export_png", "file": ")" + d + R"(/frame.png"},
+    {"action": "save_trace", "file": ")" + d + R"(/trace.json"}
+  ])";
+  std::string out;
+  const int code = run_shell("timeout 120 xvfb-run -a " + std::string(EGOMPC_BINARY) + " gui " + EGOMPC_SOURCE_DIR +
+                                 "/tests/data/traces/double_integrator_user.json --script " + d + "/script.json",
+                             &out);
+  ASSERT_EQ(code, 0) << out;
+  // The run was refused (the model lives in the program that made the trace): the trace is the one loaded.
+  const auto trace = nlohmann::json::parse(std::ifstream(dir / "trace.json"));
+  EXPECT_EQ(trace["problem"]["model"], "double_integrator");
+  EXPECT_EQ(trace["steps"].size(), 3u);
+  int w = 0, h = 0, n = 0;
+  unsigned char* frame = stbi_load((dir / "frame.png").c_str(), &w, &h, &n, 4);
+  ASSERT_NE(frame, nullptr);
+  EXPECT_GE(w, 640);
+  stbi_image_free(frame);
+  fs::remove_all(dir);
+}
