@@ -91,7 +91,7 @@ Box Scene::decision_box() const {
 double Scene::goal_tolerance() const {
   if (stop.goal_tolerance > 0.0 || !builtin_model()) return stop.goal_tolerance;
   const double vmax = model.type == "unicycle" ? model.speed : std::max(std::abs(controls.lo[1]), std::abs(controls.hi[1]));
-  return vmax * horizon.delta;  // ours (PAPER-NOTES): at constant speed the vehicle cannot stop
+  return vmax * horizon.delta;  // ours (README, "Scenes"): at constant speed the vehicle cannot stop
 }
 
 std::unique_ptr<Solver> Scene::make_solver() const {
