@@ -7,15 +7,7 @@
 
 namespace egompc::engine {
 
-Box Problem::decision_box() const {
-  const int m = controls.dim();
-  Box b(Eigen::VectorXd(horizon.h * m), Eigen::VectorXd(horizon.h * m));
-  for (int k = 0; k < horizon.h; ++k) {
-    b.lo.segment(k * m, m) = controls.lo;
-    b.hi.segment(k * m, m) = controls.hi;
-  }
-  return b;
-}
+Box Problem::decision_box() const { return repeat_box(controls, horizon.h); }
 
 void Problem::validate() const {
   if (!model) throw InputError("model", "is required (a Model of your own, or Unicycle)");

@@ -78,15 +78,7 @@ Scene describe_problem(const Problem& p, std::uint64_t seed) {
   return s;
 }
 
-Box Scene::decision_box() const {
-  const int m = controls.dim();
-  Box b(Eigen::VectorXd(horizon.h * m), Eigen::VectorXd(horizon.h * m));
-  for (int k = 0; k < horizon.h; ++k) {
-    b.lo.segment(k * m, m) = controls.lo;
-    b.hi.segment(k * m, m) = controls.hi;
-  }
-  return b;
-}
+Box Scene::decision_box() const { return repeat_box(controls, horizon.h); }
 
 double Scene::goal_tolerance() const {
   if (stop.goal_tolerance > 0.0 || !builtin_model()) return stop.goal_tolerance;

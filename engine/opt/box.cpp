@@ -38,4 +38,14 @@ Eigen::MatrixXd Box::from_scaled(const Eigen::MatrixXd& S) const {
   return ((S.array() + 1.0).rowwise() * half_width.array()).rowwise() + lo.transpose().array();
 }
 
+Box repeat_box(const Box& per_step, int times) {
+  const int m = per_step.dim();
+  Box b(Eigen::VectorXd(times * m), Eigen::VectorXd(times * m));
+  for (int k = 0; k < times; ++k) {
+    b.lo.segment(k * m, m) = per_step.lo;
+    b.hi.segment(k * m, m) = per_step.hi;
+  }
+  return b;
+}
+
 }  // namespace egompc::engine

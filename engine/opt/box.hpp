@@ -35,4 +35,7 @@ struct Box {
   Eigen::VectorXd clamp(const Eigen::VectorXd& x) const { return x.cwiseMax(lo).cwiseMin(hi); }
 };
 
+// The box of a horizon: `per_step` repeated `times` times (eq. 5: u_h = [u(t); ...; u(t + T - delta)]).
+Box repeat_box(const Box& per_step, int times);
+
 }  // namespace egompc::engine
