@@ -6,7 +6,7 @@ include(GNUInstallDirs)
 option(EGOMPC_BUILD_TESTS "Build the GoogleTest suite and register it with CTest" ON)
 option(EGOMPC_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(EGOMPC_WARNINGS_AS_ERRORS "Treat compiler warnings as errors" OFF)
-option(EGOMPC_BUILD_PYTHON "Build the Python module (needs pybind11 and Python 3)" OFF)
+option(EGOMPC_BUILD_PYTHON "Build the Python module where pybind11 and Python 3 are found" ON)
 
 # The commit this build comes from, when built from a git checkout (recorded in traces and PNGs).
 set(EGOMPC_GIT_COMMIT "")
@@ -45,9 +45,26 @@ if(EGOMPC_SANITIZE)
   target_link_options(egompc_flags INTERFACE -fsanitize=address,undefined)
 endif()
 
+if(EGOMPC_BUILD_TESTS)
+  enable_testing()
+endif()
+
 add_subdirectory(engine)
 add_subdirectory(render)
 add_subdirectory(app)
+if(EGOMPC_BUILD_PYTHON)
+  # Debian's interpreter, where its numpy and pytest live (a python3 earlier on PATH may lack them).
+  if(NOT DEFINED Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
+    set(Python3_EXECUTABLE /usr/bin/python3)
+  endif()
+  find_package(Python3 3.9 COMPONENTS Interpreter Development.Module)
+  find_package(pybind11 2.6 CONFIG QUIET)
+  if(Python3_FOUND AND pybind11_FOUND)
+    add_subdirectory(python)
+  else()
+    message(STATUS "egompc: the Python module is not built (pybind11 or Python 3 development files not found)")
+  endif()
+endif()
 
 # cmake --install: headers under include/egompc/, the libraries, a CMake package (find_package(egompc)
 # gives egompc::engine and egompc::render) and a pkg-config file for the engine.
@@ -70,6 +87,5 @@ install(FILES ${PROJECT_BINARY_DIR}/egompc-engine.pc DESTINATION ${CMAKE_INSTALL
 install(DIRECTORY scenes DESTINATION ${CMAKE_INSTALL_DATADIR}/egompc)
 
 if(EGOMPC_BUILD_TESTS)
-  enable_testing()
   add_subdirectory(tests)
 endif()

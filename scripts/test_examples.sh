@@ -31,4 +31,9 @@ test -s "$work/frames/frame_00000.png"
 PKG_CONFIG_PATH="$work/prefix/lib/pkgconfig" g++ "$src/examples/hello/main.cpp" -o hello_pc \
   $(PKG_CONFIG_PATH="$work/prefix/lib/pkgconfig" pkg-config --cflags --libs egompc-engine)
 ./hello_pc | grep -q '^goal_reached after'
+# The Python module from the prefix, where the build has it.
+if [ -d "$work/prefix/lib/python3/dist-packages/egompc" ]; then
+  PYTHONPATH="$work/prefix/lib/python3/dist-packages" /usr/bin/python3 -c \
+    "import egompc, numpy; r = egompc.ego_minimize(lambda x: float((x**2).sum()), [-1], [1]); assert r.y_best < 1e-3; print('python:', egompc.version())"
+fi
 echo "examples: installed, built against the package and by pkg-config, and run"

@@ -406,15 +406,16 @@ void add_point(KrigingModel& m, const Eigen::VectorXd& x, double y) {
 
 // ---------------------------------------------------------------- prediction
 
-void predict(const KrigingModel& m, const Eigen::MatrixXd& Xq, Eigen::VectorXd& mean, Eigen::VectorXd& variance) {
+void predict(const KrigingModel& m, const Eigen::Ref<const Eigen::MatrixXd>& Xq, Eigen::VectorXd& mean,
+             Eigen::VectorXd& variance) {
   PredictWorkspace ws;
   predict(m, Xq, mean, variance, ws);
 }
 
 constexpr Eigen::Index kChunk = 8;  // the kernels take queries in chunks of 8
 
-void predict(const KrigingModel& m, const Eigen::MatrixXd& Xq, Eigen::VectorXd& mean, Eigen::VectorXd& variance,
-             PredictWorkspace& ws) {
+void predict(const KrigingModel& m, const Eigen::Ref<const Eigen::MatrixXd>& Xq, Eigen::VectorXd& mean,
+             Eigen::VectorXd& variance, PredictWorkspace& ws) {
   const Eigen::Index q = Xq.rows(), n = m.n(), d = m.dim();
   const Eigen::Index qp = (q + kChunk - 1) / kChunk * kChunk;  // padded with zero queries
   ws.zq.resize(qp, d);

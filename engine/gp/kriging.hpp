@@ -107,9 +107,10 @@ struct PredictWorkspace {
 // Mean and variance (caller's units) at the rows of Xq (m x d), the whole batch at once: the
 // cross-correlations as one matrix, the mean as one product, and ||L^-1 r||^2 by a kernel
 // that uses the triangle of L^-1. Variance is clamped at 0.
-void predict(const KrigingModel& model, const Eigen::MatrixXd& Xq, Eigen::VectorXd& mean, Eigen::VectorXd& variance);
-void predict(const KrigingModel& model, const Eigen::MatrixXd& Xq, Eigen::VectorXd& mean, Eigen::VectorXd& variance,
-             PredictWorkspace& workspace);
+void predict(const KrigingModel& model, const Eigen::Ref<const Eigen::MatrixXd>& Xq, Eigen::VectorXd& mean,
+             Eigen::VectorXd& variance);
+void predict(const KrigingModel& model, const Eigen::Ref<const Eigen::MatrixXd>& Xq, Eigen::VectorXd& mean,
+             Eigen::VectorXd& variance, PredictWorkspace& workspace);
 
 // Concentrated log-likelihood of (X, y) at the given length-scales and nugget (jitter and
 // standardization as fit_kriging uses them) and, if `gradient` is non-null, its gradient with

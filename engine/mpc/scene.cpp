@@ -86,7 +86,9 @@ double Scene::goal_tolerance() const {
   return vmax * horizon.delta;  // ours (README, "Scenes"): at constant speed the vehicle cannot stop
 }
 
-std::unique_ptr<Solver> Scene::make_solver() const {
+std::unique_ptr<Solver> Scene::make_solver() const { return engine::make_solver(solver); }
+
+std::unique_ptr<Solver> make_solver(const SolverSpec& solver) {
   if (solver.type == "ego") return std::make_unique<EgoSolver>(solver.ego);
   if (solver.type == "random") return std::make_unique<RandomSearchSolver>(solver.ego);
   if (solver.type == "grid") return std::make_unique<ReferenceSolver>(solver.reference, ReferenceSolver::Kind::Grid);
@@ -233,6 +235,27 @@ Eigen::Vector2d read_point(const Json& j, const std::string& path) {
 
 }  // namespace
 
+SolverSpec solver_spec_from_json(const Json& j, const std::string& path, bool allow_custom_type) {
+  SolverSpec spec;
+  ObjectReader sr(j, path);
+  if (allow_custom_type) sr.read("type", spec.type);
+  else sr.read_choice("type", spec.type, {"ego", "random", "grid", "multistart", "reference"});
+  sr.read_choice("mode", spec.mode, {"paper", "ml"});
+  sr.read("warm_start", spec.warm_start);
+  spec.ego = ego_preset(spec.mode);
+  if (const Json* e = sr.child("ego")) spec.ego = ego_options_from_json(*e, path + ".ego", spec.ego);
+  if (const Json* rf = sr.child("reference")) {
+    ObjectReader rr(*rf, path + ".reference");
+    rr.read("grid_points", spec.reference.grid_points);
+    rr.read("starts", spec.reference.starts);
+    rr.read("evaluations_per_start", spec.reference.evaluations_per_start);
+    rr.read("xtol_rel", spec.reference.xtol_rel);
+    rr.finish();
+  }
+  sr.finish();
+  return spec;
+}
+
 Scene scene_from_json(const Json& j, bool allow_custom_model) {
   Scene s;
   ObjectReader r(j, "");
@@ -282,26 +305,8 @@ Scene scene_from_json(const Json& j, bool allow_custom_model) {
     if (!zs->is_array()) throw InputError("zones", "expected an array of zones, got " + describe_json(*zs));
     for (std::size_t i = 0; i < zs->size(); ++i) s.zones.push_back(zone_from_json((*zs)[i], "zones[" + std::to_string(i) + "]"));
   }
-  if (const Json* so = r.child("solver")) {
-    ObjectReader sr(*so, "solver");
-    if (allow_custom_model) sr.read("type", s.solver.type);
-    else sr.read_choice("type", s.solver.type, {"ego", "random", "grid", "multistart", "reference"});
-    sr.read_choice("mode", s.solver.mode, {"paper", "ml"});
-    sr.read("warm_start", s.solver.warm_start);
-    s.solver.ego = ego_preset(s.solver.mode);
-    if (const Json* e = sr.child("ego")) s.solver.ego = ego_options_from_json(*e, "solver.ego", s.solver.ego);
-    if (const Json* rf = sr.child("reference")) {
-      ObjectReader rr(*rf, "solver.reference");
-      rr.read("grid_points", s.solver.reference.grid_points);
-      rr.read("starts", s.solver.reference.starts);
-      rr.read("evaluations_per_start", s.solver.reference.evaluations_per_start);
-      rr.read("xtol_rel", s.solver.reference.xtol_rel);
-      rr.finish();
-    }
-    sr.finish();
-  } else {
-    s.solver.ego = ego_preset(s.solver.mode);
-  }
+  if (const Json* so = r.child("solver")) s.solver = solver_spec_from_json(*so, "solver", allow_custom_model);
+  else s.solver.ego = ego_preset(s.solver.mode);
   r.read("seed", s.seed);
   if (const Json* st = r.child("stop")) {
     ObjectReader sr(*st, "stop");

@@ -35,6 +35,11 @@ struct SolverSpec {
   bool warm_start = false;         // ours: previous u_h* shifted joins the design; previous hyper-parameters seed ML
 };
 
+// The solver a spec names (its options validated); InputError for an unknown type.
+std::unique_ptr<Solver> make_solver(const SolverSpec&);
+// A scene's "solver" block: {"type", "mode", "warm_start", "ego": {...}, "reference": {...}}, strict.
+SolverSpec solver_spec_from_json(const Json&, const std::string& path = "solver", bool allow_custom_type = false);
+
 struct StopSpec {
   double goal_tolerance = 0.0;     // m; 0 means the distance covered in one step at top speed (v0 * delta)
   int max_steps = 200;

@@ -220,6 +220,10 @@ public:
 
   double evaluate(const Eigen::VectorXd& x, int origin) {
     const double v = f_(x);
+    append(x, v, origin);
+    return v;
+  }
+  void append(const Eigen::VectorXd& x, double v, int origin) {
     if (!std::isfinite(v)) {
       std::ostringstream m;
       m << "returned " << format_number(v) << " at x = [";
@@ -235,7 +239,14 @@ public:
     y_[n_] = v;
     origin_.push_back(origin);
     ++n_;
-    return v;
+  }
+  // Rows of X with their origins, by one call of a batched objective.
+  void evaluate_rows(const BatchedObjective& batch, const Eigen::MatrixXd& X, const std::vector<int>& origins) {
+    const Eigen::VectorXd v = batch(X);
+    if (v.size() != X.rows())
+      throw InputError("objective", "a batched objective returned " + std::to_string(v.size()) + " values for " +
+                                        std::to_string(X.rows()) + " points");
+    for (Eigen::Index i = 0; i < X.rows(); ++i) append(X.row(i).transpose(), v[i], origins[static_cast<std::size_t>(i)]);
   }
   int size() const { return n_; }
   auto X() const { return X_.topRows(n_); }
@@ -292,8 +303,11 @@ Box ego_search_box(const Box& box, const Eigen::VectorXd& best, double trust_reg
   return Box((best - half).cwiseMax(box.lo), (best + half).cwiseMin(box.hi));
 }
 
-SolveResult ego_minimize(const Objective& objective, const Box& box, const EgoOptions& options, Rng& rng,
-                         const WarmStart& warm) {
+namespace {
+// Algorithm 1 for either kind of objective: `batched`, when given, evaluates the whole initial
+// design in one call (the EI points, one at a time, go through `objective`).
+SolveResult ego_run(const Objective& objective, const BatchedObjective* batched, const Box& box,
+                    const EgoOptions& options, Rng& rng, const WarmStart& warm) {
   const auto t0 = Clock::now();
   options.validate();
   check_box_and_warm(box, warm);
@@ -309,8 +323,20 @@ SolveResult ego_minimize(const Objective& objective, const Box& box, const EgoOp
   // Steps 1-2: initial design (Latin hypercube), plus any warm-start points.
   auto t_obj = Clock::now();
   const Eigen::MatrixXd U0 = maximin_latin_hypercube(n0, box, options.maximin_candidates, rng);
-  for (Eigen::Index i = 0; i < warm.points.rows() && !out_of_time(); ++i) hist.evaluate(box.clamp(warm.points.row(i).transpose()), -1);
-  for (int i = 0; i < n0 && !(hist.size() >= 2 && out_of_time()); ++i) hist.evaluate(U0.row(i).transpose(), 0);
+  if (batched) {
+    Eigen::MatrixXd first(warm.points.rows() + n0, d);
+    std::vector<int> origins;
+    for (Eigen::Index i = 0; i < warm.points.rows(); ++i) {
+      first.row(i) = box.clamp(warm.points.row(i).transpose()).transpose();
+      origins.push_back(-1);
+    }
+    first.bottomRows(n0) = U0;
+    origins.insert(origins.end(), static_cast<std::size_t>(n0), 0);
+    hist.evaluate_rows(*batched, first, origins);
+  } else {
+    for (Eigen::Index i = 0; i < warm.points.rows() && !out_of_time(); ++i) hist.evaluate(box.clamp(warm.points.row(i).transpose()), -1);
+    for (int i = 0; i < n0 && !(hist.size() >= 2 && out_of_time()); ++i) hist.evaluate(U0.row(i).transpose(), 0);
+  }
   res.objective_ms += ms_since(t_obj);
 
   // Steps 3-10: n_max EI iterations.
@@ -403,6 +429,24 @@ SolveResult ego_minimize(const Objective& objective, const Box& box, const EgoOp
   res.elapsed_ms = ms_since(t0);
   return res;
 }
+}  // namespace
+
+SolveResult ego_minimize(const Objective& objective, const Box& box, const EgoOptions& options, Rng& rng,
+                         const WarmStart& warm) {
+  return ego_run(objective, nullptr, box, options, rng, warm);
+}
+
+SolveResult ego_minimize_batched(const BatchedObjective& objective, const Box& box, const EgoOptions& options,
+                                 Rng& rng, const WarmStart& warm) {
+  const Objective one = [&](const Eigen::VectorXd& x) {
+    const Eigen::VectorXd v = objective(x.transpose());
+    if (v.size() != 1)
+      throw InputError("objective", "a batched objective returned " + std::to_string(v.size()) + " values for 1 point");
+    return v[0];
+  };
+  return ego_run(one, &objective, box, options, rng, warm);
+}
+
 
 SolveResult random_search_minimize(const Objective& objective, const Box& box, int evaluations, Rng& rng,
                                    const WarmStart& warm) {

@@ -22,6 +22,8 @@ namespace egompc::engine {
 
 // The expensive function y(u_h): a finite value for every point of the box.
 using Objective = std::function<double(const Eigen::VectorXd& x)>;
+// The same for a whole matrix of points at once, one a row: n values for n rows.
+using BatchedObjective = std::function<Eigen::VectorXd(const Eigen::MatrixXd& X)>;
 
 struct EgoOptions {
   int initial_points = 0;          // n0; 0 means 10 * d (Jones et al. 1998; paper: 10 * m * h)
@@ -108,6 +110,11 @@ struct WarmStart {
 
 SolveResult ego_minimize(const Objective& objective, const Box& box, const EgoOptions& options, Rng& rng,
                          const WarmStart& warm = {});
+
+// The same with a vectorized objective: the initial design (and warm-start points) in one call,
+// then each EI point as a one-row matrix. Identical history to ego_minimize for the same values.
+SolveResult ego_minimize_batched(const BatchedObjective& objective, const Box& box, const EgoOptions& options,
+                                 Rng& rng, const WarmStart& warm = {});
 
 // Where an EGO iteration searches its criterion: the whole box, or (trust_region > 0) the part
 // of it within trust_region half-ranges of `best`, the best design point so far.

@@ -1,0 +1,590 @@
+// egompc for Python: the engine and the offscreen renderer behind pybind11, numpy arrays in and
+// out. No numerics of its own: every number comes from the C++ library, so what Python sees is
+// what `egompc run`, `egompc render --export-grids` and the views compute.
+//
+// Threads: long C++ work that calls no Python (a Kriging fit, a built-in closed loop, slices,
+// frames) runs with the GIL released. A Python objective, model or cost takes the GIL back for
+// each call, checks for Ctrl-C there, and an exception it raises propagates to the caller.
+#include <pybind11/eigen.h>
+#include <pybind11/functional.h>
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+
+#include <mutex>
+
+#include "engine/egompc.hpp"
+#include "engine/gp/kernels.hpp"
+#include "render/gl_context.hpp"
+#include "render/renderer.hpp"
+#include "render/slices.hpp"
+#include "render/views.hpp"
+
+namespace py = pybind11;
+using namespace egompc::engine;
+namespace render = egompc::render;
+
+namespace {
+
+// ---------------------------------------------------------------- Python values <-> JSON
+
+Json to_json_value(const py::handle& h, const std::string& path) {
+  if (h.is_none()) return nullptr;
+  if (py::isinstance<py::bool_>(h)) return h.cast<bool>();
+  if (py::isinstance<py::int_>(h)) {
+    const long long v = h.cast<long long>();
+    return v >= 0 ? Json(static_cast<std::uint64_t>(v)) : Json(v);  // as nlohmann reads a JSON file
+  }
+  if (py::isinstance<py::float_>(h)) return h.cast<double>();
+  if (py::isinstance<py::str>(h)) return h.cast<std::string>();
+  if (py::isinstance<py::dict>(h)) {
+    Json o = Json::object();
+    for (auto item : h.cast<py::dict>()) {
+      if (!py::isinstance<py::str>(item.first)) throw InputError(path, "keys must be strings");
+      const std::string k = item.first.cast<std::string>();
+      o[k] = to_json_value(item.second, path.empty() ? k : path + "." + k);
+    }
+    return o;
+  }
+  if (py::isinstance<py::array>(h)) return to_json_value(h.attr("tolist")(), path);
+  if (py::isinstance<py::sequence>(h)) {
+    Json a = Json::array();
+    std::size_t i = 0;
+    for (auto item : h.cast<py::sequence>()) a.push_back(to_json_value(item, path + "[" + std::to_string(i++) + "]"));
+    return a;
+  }
+  if (py::hasattr(h, "__float__")) return h.cast<double>();  // numpy scalars
+  throw InputError(path, "expected a number, string, bool, list or dict, got " +
+                             py::str(h.get_type().attr("__name__")).cast<std::string>());
+}
+
+py::object from_json_value(const Json& j) { return py::module_::import("json").attr("loads")(j.dump()); }
+
+EgoOptions ego_options(const py::object& options, const std::string& mode) {
+  EgoOptions base = ego_preset(mode);
+  if (options.is_none()) return base;
+  return ego_options_from_json(to_json_value(options, "options"), "options", base);
+}
+
+Box box_of(const Eigen::VectorXd& lower, const Eigen::VectorXd& upper) {
+  Box b(lower, upper);
+  b.validate("bounds");
+  return b;
+}
+
+// A Python callable as an objective: the GIL for each call, Ctrl-C checked there.
+Objective python_objective(const py::function& f) {
+  return [f](const Eigen::VectorXd& x) {
+    py::gil_scoped_acquire gil;
+    if (PyErr_CheckSignals() != 0) throw py::error_already_set();
+    const py::object v = f(py::array_t<double>(x.size(), x.data()));
+    return v.cast<double>();
+  };
+}
+
+BatchedObjective python_batched_objective(const py::function& f) {
+  return [f](const Eigen::MatrixXd& X) {
+    py::gil_scoped_acquire gil;
+    if (PyErr_CheckSignals() != 0) throw py::error_already_set();
+    const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> rows = X;
+    const py::object v = f(py::array_t<double>({rows.rows(), rows.cols()}, rows.data()));
+    return py::cast<Eigen::VectorXd>(v);
+  };
+}
+
+// ---------------------------------------------------------------- Python models and costs
+
+std::vector<Variable> variables_of(const py::object& list, const std::string& what) {
+  std::vector<Variable> out;
+  for (auto item : list) {
+    if (py::isinstance<py::str>(item)) {
+      out.push_back({item.cast<std::string>(), ""});
+    } else {
+      const auto t = item.cast<py::sequence>();
+      if (t.size() != 2) throw InputError(what, "expected (name, unit) pairs or names");
+      out.push_back({t[0].cast<std::string>(), t[1].cast<std::string>()});
+    }
+  }
+  return out;
+}
+
+// Any Python object with name(), states(), controls(), derivative(x, u) and optionally planar()
+// and step(x, u, dt) (a discrete model). The metadata is read once.
+class PythonModel final : public Model {
+public:
+  explicit PythonModel(py::object obj) : obj_(std::move(obj)) {
+    name_ = py::hasattr(obj_, "name") ? obj_.attr("name")().cast<std::string>() : "python_model";
+    states_ = variables_of(obj_.attr("states")(), "model.states()");
+    controls_ = variables_of(obj_.attr("controls")(), "model.controls()");
+    if (py::hasattr(obj_, "planar")) {
+      const auto p = obj_.attr("planar")().cast<std::vector<int>>();
+      if (p.size() != 3) throw InputError("model.planar()", "expected (x, y, heading) state indices");
+      planar_ = {p[0], p[1], p[2]};
+    }
+    discrete_ = py::hasattr(obj_, "step");
+    if (!discrete_ && !py::hasattr(obj_, "derivative"))
+      throw InputError("model", "a Python model needs derivative(x, u) or step(x, u, dt)");
+  }
+  ~PythonModel() override {
+    py::gil_scoped_acquire gil;
+    obj_ = py::object();
+  }
+  std::string name() const override { return name_; }
+  int state_dim() const override { return static_cast<int>(states_.size()); }
+  int control_dim() const override { return static_cast<int>(controls_.size()); }
+  std::vector<Variable> states() const override { return states_; }
+  std::vector<Variable> controls() const override { return controls_; }
+  PlanarIndices planar() const override { return planar_; }
+  void derivative(const StateVector& x, const ControlVector& u, StateVector& dx) const override {
+    py::gil_scoped_acquire gil;
+    if (PyErr_CheckSignals() != 0) throw py::error_already_set();
+    const py::object r = obj_.attr("derivative")(array(x), array(u));
+    dx = StateVector(py::cast<Eigen::VectorXd>(r));
+  }
+  StateVector advance(const StateVector& x, const ControlVector& u, double dt, int substeps,
+                      std::vector<StateVector>* path) const override {
+    if (!discrete_) return Model::advance(x, u, dt, substeps, path);
+    StateVector next;
+    {
+      py::gil_scoped_acquire gil;
+      if (PyErr_CheckSignals() != 0) throw py::error_already_set();
+      next = StateVector(py::cast<Eigen::VectorXd>(obj_.attr("step")(array(x), array(u), dt)));
+    }
+    if (path) path->push_back(next);
+    return next;
+  }
+
+private:
+  template <class V>
+  static py::array_t<double> array(const V& v) {
+    return py::array_t<double>(v.size(), v.data());
+  }
+  py::object obj_;
+  std::string name_;
+  std::vector<Variable> states_, controls_;
+  PlanarIndices planar_;
+  bool discrete_ = false;
+};
+
+// Any Python object with name(), term_names() and evaluate(p) returning the term values, where
+// p has states (h+1 x n), controls (h x m), positions (h+1 x 2), time, delta.
+class PythonCost final : public Cost {
+public:
+  explicit PythonCost(py::object obj) : obj_(std::move(obj)) {
+    name_ = py::hasattr(obj_, "name") ? obj_.attr("name")().cast<std::string>() : "python_cost";
+    terms_ = obj_.attr("term_names")().cast<std::vector<std::string>>();
+  }
+  ~PythonCost() override {
+    py::gil_scoped_acquire gil;
+    obj_ = py::object();
+  }
+  std::string name() const override { return name_; }
+  std::vector<std::string> term_names() const override { return terms_; }
+  void evaluate(const Prediction& p, CostTerms& out) const override {
+    const int n = p.model->state_dim();
+    Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> S(p.h + 1, n), U(p.h, p.m), P(p.h + 1, 2);
+    for (int k = 0; k <= p.h; ++k) {
+      S.row(k) = p.states[static_cast<std::size_t>(k)].transpose();
+      P.row(k) = p.position(k).transpose();
+    }
+    for (int k = 0; k < p.h; ++k) U.row(k) = p.control(k).transpose();
+    py::gil_scoped_acquire gil;
+    if (PyErr_CheckSignals() != 0) throw py::error_already_set();
+    py::object types = py::module_::import("types");
+    py::object pred = types.attr("SimpleNamespace")(
+        py::arg("states") = py::array_t<double>({S.rows(), S.cols()}, S.data()),
+        py::arg("controls") = py::array_t<double>({U.rows(), U.cols()}, U.data()),
+        py::arg("positions") = py::array_t<double>({P.rows(), P.cols()}, P.data()), py::arg("time") = p.time,
+        py::arg("delta") = p.delta, py::arg("h") = p.h);
+    out.values = obj_.attr("evaluate")(pred).cast<std::vector<double>>();
+  }
+
+private:
+  py::object obj_;
+  std::string name_;
+  std::vector<std::string> terms_;
+};
+
+std::shared_ptr<const Model> model_of(const py::object& m) {
+  if (py::isinstance<py::str>(m)) {
+    Scene s = default_scene();
+    s.model.type = m.cast<std::string>();
+    return s.make_model();
+  }
+  return std::make_shared<PythonModel>(m);
+}
+
+// ---------------------------------------------------------------- traces
+
+Eigen::MatrixXd rows_of(const std::vector<Eigen::VectorXd>& xs) {
+  if (xs.empty()) return {};
+  Eigen::MatrixXd m(static_cast<Eigen::Index>(xs.size()), xs.front().size());
+  for (std::size_t i = 0; i < xs.size(); ++i) m.row(static_cast<Eigen::Index>(i)) = xs[i].transpose();
+  return m;
+}
+
+py::dict slice_dict(const render::SliceGrids& g) {
+  py::dict d;
+  d["step"] = g.step;
+  d["iteration"] = g.iteration;
+  d["dims"] = py::make_tuple(g.dim_x, g.dim_y);
+  d["xs"] = g.xs;
+  d["ys"] = g.ys;
+  d["mean"] = g.mean;
+  d["sd"] = g.sd;
+  d["truth"] = g.truth;
+  d["ei"] = g.ei;
+  d["points"] = g.points;
+  d["point_values"] = g.point_values;
+  d["origin"] = g.origin;
+  d["u_best"] = g.u_best;
+  d["x_next"] = g.x_next;
+  d["y_min"] = g.y_min;
+  d["length_scales"] = g.length_scales;
+  return d;
+}
+
+// One offscreen context and renderer for the process, made on first use.
+std::mutex render_mutex;
+render::Renderer& shared_renderer() {
+  static std::unique_ptr<render::GlContext> context = render::create_offscreen_context("auto");
+  static render::Renderer renderer(*context);
+  return renderer;
+}
+
+render::Image frame_of(const Trace& t, int step, int iteration, const std::string& layout, int width, int height,
+                       std::pair<int, int> dims, int resolution) {
+  if (width < 64 || width > 8192 || height < 64 || height > 8192)
+    throw InputError("size", "width and height must be in [64, 8192], got " + std::to_string(width) + "x" +
+                                 std::to_string(height));
+  if (step < 0 || step >= static_cast<int>(t.steps.size()))
+    throw InputError("step", "must be in [0, " + std::to_string(static_cast<int>(t.steps.size()) - 1) + "], got " +
+                                 std::to_string(step));
+  render::FrameSpec f;
+  f.step = step;
+  f.iteration = iteration;
+  f.dim_x = dims.first;
+  f.dim_y = dims.second;
+  f.resolution = resolution;
+  const render::Layout L = render::layout_by_name_or_file(layout);
+  std::lock_guard<std::mutex> lock(render_mutex);
+  return render::render_frame(shared_renderer(), L, t, f, width, height);
+}
+
+}  // namespace
+
+PYBIND11_MODULE(_egompc, m) {
+  m.doc() = "egompc: NMPC solved by Kriging-based global optimization (EGO), and views of how it works";
+  m.attr("__version__") = this_software().version;
+  m.def("version", &version_string, "'egompc 0.2.0 (commit ...)'");
+  m.def("kernels", [] { return std::string(kernels::active().name); }, "the Kriging kernel copy in use");
+
+  static py::exception<InputError> input_error(m, "InputError", PyExc_ValueError);
+  py::register_exception_translator([](std::exception_ptr p) {
+    try {
+      if (p) std::rethrow_exception(p);
+    } catch (const InputError& e) {
+      input_error(e.what());
+    }
+  });
+
+  // -------------------------------------------------------------- results
+  py::class_<EgoIteration>(m, "EgoIteration", "What one EI iteration did (SolveResult.iterations)")
+      .def_readonly("iteration", &EgoIteration::iteration)
+      .def_readonly("design_size", &EgoIteration::design_size)
+      .def_readonly("refit", &EgoIteration::refit)
+      .def_readonly("length_scales", &EgoIteration::length_scales)
+      .def_readonly("nugget", &EgoIteration::nugget)
+      .def_readonly("jitter", &EgoIteration::jitter)
+      .def_readonly("sigma2", &EgoIteration::sigma2)
+      .def_readonly("log_likelihood", &EgoIteration::log_likelihood)
+      .def_readonly("y_min", &EgoIteration::y_min)
+      .def_readonly("ei_max", &EgoIteration::ei_max)
+      .def_readonly("log_ei_max", &EgoIteration::log_ei_max)
+      .def_readonly("exploit", &EgoIteration::exploit)
+      .def_readonly("x_next", &EgoIteration::x_next)
+      .def_readonly("skipped", &EgoIteration::skipped)
+      .def_readonly("fit_ms", &EgoIteration::fit_ms)
+      .def_readonly("search_ms", &EgoIteration::search_ms)
+      .def_readonly("objective_ms", &EgoIteration::objective_ms);
+
+  py::class_<SolveResult>(m, "SolveResult", "An EGO (or other solver's) result: the best point and the whole history")
+      .def_readonly("solver", &SolveResult::solver)
+      .def_readonly("x_best", &SolveResult::x_best)
+      .def_readonly("y_best", &SolveResult::y_best)
+      .def_readonly("X", &SolveResult::X)
+      .def_readonly("y", &SolveResult::y)
+      .def_readonly("origin", &SolveResult::origin, "0 initial design, k EI iteration k, -1 warm start")
+      .def_readonly("iterations", &SolveResult::iterations)
+      .def_readonly("evaluations", &SolveResult::evaluations)
+      .def_readonly("hit_time_budget", &SolveResult::hit_time_budget)
+      .def_readonly("elapsed_ms", &SolveResult::elapsed_ms)
+      .def_readonly("fit_ms", &SolveResult::fit_ms)
+      .def_readonly("search_ms", &SolveResult::search_ms)
+      .def_readonly("objective_ms", &SolveResult::objective_ms)
+      .def("brief_report", &SolveResult::brief_report)
+      .def("to_dict", [](const SolveResult& r) { return from_json_value(to_json(r)); })
+      .def("__repr__", [](const SolveResult& r) { return "<egompc.SolveResult " + r.brief_report() + ">"; });
+
+  // -------------------------------------------------------------- the optimizer
+  m.def(
+      "ego_minimize",
+      [](const py::function& f, const Eigen::VectorXd& lower, const Eigen::VectorXd& upper, const py::object& options,
+         std::uint64_t seed, const std::string& mode, bool batched) {
+        const Box box = box_of(lower, upper);
+        const EgoOptions o = ego_options(options, mode);
+        Rng rng(seed);
+        if (batched) {
+          const BatchedObjective g = python_batched_objective(f);
+          py::gil_scoped_release release;
+          return ego_minimize_batched(g, box, o, rng);
+        }
+        const Objective g = python_objective(f);
+        py::gil_scoped_release release;
+        return ego_minimize(g, box, o, rng);
+      },
+      py::arg("f"), py::arg("lower"), py::arg("upper"), py::arg("options") = py::none(), py::arg("seed") = 1,
+      py::arg("mode") = "paper", py::arg("batched") = false,
+      "Minimize f over the box [lower, upper] by EGO (Latin hypercube, Kriging, expected improvement).\n"
+      "f takes a 1-D array (or, batched=True, a 2-D array of points as rows, returning one value a row).\n"
+      "options: a dict with the keys of a scene's solver.ego block, over the preset `mode` ('paper' or 'ml').");
+
+  // -------------------------------------------------------------- Kriging on its own
+  py::class_<KrigingModel>(m, "KrigingModel", "A fitted Kriging model (inputs in the caller's units)")
+      .def_readonly("X", &KrigingModel::X)
+      .def_readonly("y", &KrigingModel::y)
+      .def_readonly("length_scales", &KrigingModel::length_scales)
+      .def_readonly("nugget", &KrigingModel::nugget)
+      .def_readonly("jitter", &KrigingModel::jitter)
+      .def_readonly("sigma2", &KrigingModel::sigma2)
+      .def_readonly("beta", &KrigingModel::beta)
+      .def_readonly("log_likelihood", &KrigingModel::log_likelihood)
+      .def_property_readonly("process_variance", &KrigingModel::process_variance)
+      .def(
+          "predict",
+          [](const KrigingModel& k, const Eigen::Ref<const Eigen::MatrixXd>& Xq) {
+            if (Xq.cols() != k.dim())
+              throw InputError("Xq", "expected " + std::to_string(k.dim()) + " columns, got " + std::to_string(Xq.cols()));
+            Eigen::VectorXd mean, var;
+            {
+              py::gil_scoped_release release;
+              predict(k, Xq, mean, var);
+            }
+            return py::make_tuple(mean, Eigen::VectorXd(var.array().sqrt()));
+          },
+          py::arg("Xq"), "(mean, sd) at the rows of Xq; an F-ordered float64 array is read without a copy")
+      .def(
+          "expected_improvement",
+          [](const KrigingModel& k, const Eigen::Ref<const Eigen::MatrixXd>& Xq, std::optional<double> y_min) {
+            if (Xq.cols() != k.dim())
+              throw InputError("Xq", "expected " + std::to_string(k.dim()) + " columns, got " + std::to_string(Xq.cols()));
+            Eigen::VectorXd mean, var;
+            py::gil_scoped_release release;
+            predict(k, Xq, mean, var);
+            return Eigen::VectorXd(
+                expected_improvement(mean.array(), var.array().sqrt(), y_min ? *y_min : k.y.minCoeff()).matrix());
+          },
+          py::arg("Xq"), py::arg("y_min") = py::none(), "EI (eq. 13-14) at the rows of Xq");
+
+  m.def(
+      "fit_kriging",
+      [](const Eigen::MatrixXd& X, const Eigen::VectorXd& y, const Eigen::VectorXd& lower,
+         const Eigen::VectorXd& upper, const py::object& options, std::optional<Eigen::VectorXd> length_scales,
+         std::optional<double> nugget) {
+        const Box box = box_of(lower, upper);
+        KrigingOptions o;
+        if (!options.is_none()) o = kriging_options_from_json(to_json_value(options, "options"), "options");
+        py::gil_scoped_release release;
+        if (length_scales) return assemble_kriging(X, y, box, o, {*length_scales, nugget ? *nugget : o.nugget});
+        return fit_kriging(X, y, box, o);
+      },
+      py::arg("X"), py::arg("y"), py::arg("lower"), py::arg("upper"), py::arg("options") = py::none(),
+      py::arg("length_scales") = py::none(), py::arg("nugget") = py::none(),
+      "Fit Kriging to (X, y) in the box [lower, upper]: maximum likelihood when options say\n"
+      "length_scale_mode='ml', else the given length_scales (scaled units) or options' length_scale.");
+
+  // -------------------------------------------------------------- traces
+  py::class_<TraceStep>(m, "TraceStep", "One NMPC step of a trace")
+      .def_readonly("index", &TraceStep::index)
+      .def_readonly("time", &TraceStep::time)
+      .def_readonly("state", &TraceStep::state)
+      .def_readonly("control", &TraceStep::control)
+      .def_readonly("u_h", &TraceStep::u_h)
+      .def_readonly("cost", &TraceStep::cost)
+      .def_property_readonly("predicted", [](const TraceStep& s) { return rows_of(s.predicted); })
+      .def_readonly("solve", &TraceStep::solve)
+      .def_readonly("step_ms", &TraceStep::step_ms);
+
+  py::class_<Trace>(m, "Trace", "What a closed-loop run produced (egompc run's trace.json)")
+      .def_readonly("steps", &Trace::steps)
+      .def_property_readonly("path", [](const Trace& t) { return rows_of(t.path); })
+      .def_property_readonly("states", [](const Trace& t) {
+        std::vector<Eigen::VectorXd> xs;
+        for (const auto& s : t.steps) xs.push_back(s.state);
+        return rows_of(xs);
+      })
+      .def_property_readonly("controls", [](const Trace& t) {
+        std::vector<Eigen::VectorXd> us;
+        for (const auto& s : t.steps) us.push_back(s.control);
+        return rows_of(us);
+      })
+      .def_property_readonly("times", [](const Trace& t) {
+        Eigen::VectorXd ts(static_cast<Eigen::Index>(t.steps.size()));
+        for (std::size_t i = 0; i < t.steps.size(); ++i) ts[static_cast<Eigen::Index>(i)] = t.steps[i].time;
+        return ts;
+      })
+      .def_readonly("final_state", &Trace::final_state)
+      .def_property_readonly("summary", [](const Trace& t) { return from_json_value(to_json(t)["summary"]); })
+      .def_property_readonly("problem", [](const Trace& t) { return from_json_value(to_json(t)["problem"]); })
+      .def_property_readonly("scene", [](const Trace& t) { return from_json_value(to_json(t.scene)); })
+      .def("cost_terms", [](const Trace& t, int k) {
+        py::dict d;
+        const auto& st = t.steps.at(static_cast<std::size_t>(k));
+        for (std::size_t i = 0; i < t.info.cost_terms.size() && i < st.cost_terms.values.size(); ++i)
+          d[py::str(t.info.cost_terms[i])] = st.cost_terms.values[i];
+        return d;
+      }, py::arg("step"))
+      .def("to_json", [](const Trace& t) { return to_json(t).dump(1) + "\n"; })
+      .def("save", [](const Trace& t, const std::string& f) { save_trace(t, f); }, py::arg("filename"))
+      .def(
+          "model_at",
+          [](const Trace& t, int step, int iteration) {
+            const auto& st = t.steps.at(static_cast<std::size_t>(step));
+            const int n = static_cast<int>(st.solve.iterations.size());
+            if (n == 0) throw InputError("step", "step " + std::to_string(step) + "'s solver built no Kriging model");
+            const int k = iteration < 0 ? n - 1 : iteration;
+            if (k >= n) throw InputError("iteration", "must be in [0, " + std::to_string(n - 1) + "], got " + std::to_string(k));
+            return ego_model_at(st.solve, k, t.scene.decision_box(), t.scene.solver.ego.kriging);
+          },
+          py::arg("step"), py::arg("iteration") = -1, "the Kriging model of an EGO iteration, rebuilt bit for bit")
+      .def(
+          "slice",
+          [](const Trace& t, int step, int iteration, std::pair<int, int> dims, int resolution, bool truth) {
+            render::SliceSpec s;
+            s.step = step;
+            s.iteration = iteration;
+            s.dim_x = dims.first;
+            s.dim_y = dims.second;
+            s.resolution = resolution;
+            s.with_truth = truth;
+            render::SliceGrids g;
+            {
+              py::gil_scoped_release release;
+              g = render::compute_slice(t, s);
+            }
+            return slice_dict(g);
+          },
+          py::arg("step"), py::arg("iteration") = -1, py::arg("dims") = std::make_pair(0, 1), py::arg("resolution") = 128,
+          py::arg("truth") = true,
+          "Slice grids over two coordinates of u_h (the others at u_h*): xs, ys, mean, sd, truth, ei (rows: ys),\n"
+          "the same numbers as `egompc render --export-grids`")
+      .def(
+          "render",
+          [](const Trace& t, int step, int iteration, const std::string& layout, int width, int height,
+             std::pair<int, int> dims, int resolution) {
+            render::Image img;
+            {
+              py::gil_scoped_release release;
+              img = frame_of(t, step, iteration, layout, width, height, dims, resolution);
+            }
+            py::array_t<std::uint8_t> rgb({img.height, img.width, 3});
+            auto r = rgb.mutable_unchecked<3>();
+            for (int y = 0; y < img.height; ++y)
+              for (int x = 0; x < img.width; ++x)
+                for (int c = 0; c < 3; ++c) r(y, x, c) = img.pixel(x, y)[c];
+            return rgb;
+          },
+          py::arg("step") = 0, py::arg("iteration") = -1, py::arg("layout") = "dashboard", py::arg("width") = 1280,
+          py::arg("height") = 720, py::arg("dims") = std::make_pair(0, 1), py::arg("resolution") = 128,
+          "A frame of the stock views as an (height, width, 3) uint8 RGB array")
+      .def(
+          "render_png",
+          [](const Trace& t, const std::string& filename, int step, int iteration, const std::string& layout, int width,
+             int height, std::pair<int, int> dims, int resolution) {
+            py::gil_scoped_release release;
+            render::write_png(frame_of(t, step, iteration, layout, width, height, dims, resolution), filename);
+          },
+          py::arg("filename"), py::arg("step") = 0, py::arg("iteration") = -1, py::arg("layout") = "dashboard",
+          py::arg("width") = 1280, py::arg("height") = 720, py::arg("dims") = std::make_pair(0, 1),
+          py::arg("resolution") = 128, "The same frame as a PNG file (with the version in a tEXt chunk)");
+
+  m.def("load_trace", &load_trace, py::arg("filename"), py::call_guard<py::gil_scoped_release>());
+
+  // -------------------------------------------------------------- scenes and the closed loop
+  py::class_<Scene>(m, "Scene", "A built-in problem, as in scenes/*.json")
+      .def_readonly("name", &Scene::name)
+      .def_readonly("seed", &Scene::seed)
+      .def("to_dict", [](const Scene& s) { return from_json_value(to_json(s)); });
+  m.def("load_scene", &load_scene, py::arg("filename"));
+  m.def(
+      "scene_from_dict", [](const py::dict& d) { return scene_from_json(to_json_value(d, "")); }, py::arg("scene"),
+      "A scene from a dict with the JSON schema's keys (unknown keys name the nearest valid one)");
+
+  auto hooks_with_interrupt = [] {
+    SimulateHooks h;
+    h.on_step = [](const Trace&) {
+      py::gil_scoped_acquire gil;
+      if (PyErr_CheckSignals() != 0) throw py::error_already_set();
+    };
+    return h;
+  };
+  m.def(
+      "run",
+      [hooks_with_interrupt](Scene scene, const std::optional<std::uint64_t>& seed, const py::object& solver) {
+        if (seed) scene.seed = *seed;
+        if (!solver.is_none()) scene.solver = solver_spec_from_json(to_json_value(solver, "solver"), "solver");
+        scene.validate();
+        Rng rng(scene.seed);
+        py::gil_scoped_release release;
+        return simulate(scene, rng, hooks_with_interrupt());
+      },
+      py::arg("scene"), py::arg("seed") = py::none(), py::arg("solver") = py::none(),
+      "Run a scene's closed loop; solver: a dict like a scene's solver block, e.g. {'type': 'ego', 'mode': 'ml'}");
+
+  m.def(
+      "simulate",
+      [hooks_with_interrupt](const py::object& model, const py::object& cost, const Eigen::VectorXd& lower,
+                             const Eigen::VectorXd& upper, const Eigen::VectorXd& start, int h, double delta,
+                             const py::object& goal, double goal_tolerance, const py::object& zones,
+                             const py::object& solver, int max_steps, int substeps, bool warm_start, std::uint64_t seed,
+                             const std::string& name) {
+        Problem p;
+        p.name = name;
+        p.model = model_of(model);
+        p.controls = Box(lower, upper);
+        p.start = start;
+        p.horizon.h = h;
+        p.horizon.delta = delta;
+        p.horizon.substeps = substeps;
+        if (!zones.is_none())
+          for (auto z : zones.cast<py::sequence>()) p.zones.push_back(zone_from_json(to_json_value(z, "zone"), "zones"));
+        if (!goal.is_none()) {
+          p.stop.goal = py::cast<Eigen::Vector2d>(goal);
+          p.stop.goal_tolerance = goal_tolerance;
+        }
+        if (cost.is_none()) {
+          if (!p.stop.goal) throw InputError("cost", "without a cost of your own, give a goal for the stock GoalCost");
+          CostWeights w;
+          w.zone = 1e4;
+          p.cost = std::make_shared<GoalCost>(*p.stop.goal, w, p.zones, p.controls.dim(), false);
+        } else {
+          p.cost = std::make_shared<PythonCost>(cost);
+        }
+        const SolverSpec spec =
+            solver.is_none() ? SolverSpec{} : solver_spec_from_json(to_json_value(solver, "solver"), "solver");
+        p.solver = make_solver(spec);
+        p.warm_start = warm_start || spec.warm_start;
+        p.stop.max_steps = max_steps;
+        Rng rng(seed);
+        py::gil_scoped_release release;
+        return simulate(p, rng, hooks_with_interrupt(), seed);
+      },
+      py::arg("model"), py::arg("cost") = py::none(), py::kw_only(), py::arg("lower"), py::arg("upper"),
+      py::arg("start"), py::arg("h") = 2, py::arg("delta") = 0.5, py::arg("goal") = py::none(),
+      py::arg("goal_tolerance") = 1.0, py::arg("zones") = py::none(), py::arg("solver") = py::none(),
+      py::arg("max_steps") = 200, py::arg("substeps") = 1, py::arg("warm_start") = false, py::arg("seed") = 1,
+      py::arg("name") = "python_problem",
+      "The closed loop for a model of your own (an object with name(), states(), controls(), planar() and\n"
+      "derivative(x, u) or step(x, u, dt)), or a built-in model's name, with your cost (name(), term_names(),\n"
+      "evaluate(p)) or, given a goal, the stock cost of eq. 16/17 (zone weight 1e4).");
+}

@@ -1,0 +1,91 @@
+"""egompc.ego_minimize: the optimizer from Python, its options, its errors and interrupts."""
+import os
+import signal
+import subprocess
+import sys
+import time
+import traceback
+
+import numpy as np
+import pytest
+
+import egompc
+
+
+def sphere(x):
+    return float(((x - 0.3) ** 2).sum())
+
+
+def test_result_has_the_history_and_per_iteration_record():
+    r = egompc.ego_minimize(sphere, [-1, -1], [1, 1], seed=3)
+    assert r.solver == "ego"
+    assert r.X.shape == (r.evaluations, 2) and r.y.shape == (r.evaluations,)
+    assert len(r.origin) == r.evaluations and r.origin.count(0) == 20  # n0 = 10 d
+    assert len(r.iterations) == 10
+    it = r.iterations[0]
+    assert it.design_size == 20 and it.length_scales.shape == (2,) and it.x_next.shape == (2,)
+    assert it.ei_max >= 0 and it.fit_ms >= 0 and it.search_ms >= 0
+    assert r.y_best == pytest.approx(sphere(r.x_best))
+    assert r.y_best == r.y.min()
+    assert np.all(r.X >= -1) and np.all(r.X <= 1)
+    assert r.y_best < 0.05
+
+
+def test_same_seed_same_history_and_batched_gives_the_same_history():
+    a = egompc.ego_minimize(sphere, [-1, -1], [1, 1], seed=5)
+    b = egompc.ego_minimize(sphere, [-1, -1], [1, 1], seed=5)
+    assert np.array_equal(a.X, b.X) and np.array_equal(a.y, b.y)
+    calls = []
+
+    def vectorized(X):
+        calls.append(X.shape)
+        return ((X - 0.3) ** 2).sum(axis=1)
+
+    c = egompc.ego_minimize(vectorized, [-1, -1], [1, 1], seed=5, batched=True)
+    assert calls[0] == (20, 2), "the whole initial design in one call"
+    assert all(s == (1, 2) for s in calls[1:])
+    assert np.array_equal(a.X, c.X) and np.array_equal(a.y, c.y)
+
+
+def test_options_use_the_scene_keys_and_an_unknown_key_names_the_nearest():
+    r = egompc.ego_minimize(sphere, [-1, -1], [1, 1], options={"iterations": 3, "initial_points": 8}, mode="ml")
+    assert r.evaluations == 11 and len(r.iterations) == 3
+    with pytest.raises(egompc.InputError, match=r"options.iteratons.*iterations"):
+        egompc.ego_minimize(sphere, [-1, -1], [1, 1], options={"iteratons": 3})
+    with pytest.raises(egompc.InputError, match="kriging"):
+        egompc.ego_minimize(sphere, [-1, -1], [1, 1], options={"kriging": {"nuget": 1e-6}})
+    with pytest.raises(ValueError):  # InputError is a ValueError
+        egompc.ego_minimize(sphere, [1, -1], [-1, 1])
+
+
+def test_an_exception_in_f_propagates_with_its_traceback_and_nan_is_a_clear_error():
+    def broken(x):
+        raise RuntimeError("the plant model failed")
+
+    with pytest.raises(RuntimeError, match="the plant model failed") as e:
+        egompc.ego_minimize(broken, [0], [1])
+    assert "broken" in "".join(traceback.format_tb(e.value.__traceback__))
+    with pytest.raises(egompc.InputError, match="objective: returned NaN"):
+        egompc.ego_minimize(lambda x: float("nan"), [0], [1])
+
+
+def test_ctrl_c_interrupts_a_long_solve():
+    script = (
+        "import time, egompc\n"
+        "def slow(x):\n"
+        "    time.sleep(0.01)\n"
+        "    return float((x**2).sum())\n"
+        "print('started', flush=True)\n"
+        "try:\n"
+        "    egompc.ego_minimize(slow, [-1]*5, [1]*5, options={'iterations': 1000})\n"
+        "except KeyboardInterrupt:\n"
+        "    print('interrupted', flush=True)\n"
+    )
+    p = subprocess.Popen([sys.executable, "-c", script], stdout=subprocess.PIPE, text=True, env=os.environ.copy())
+    assert p.stdout.readline().strip() == "started"
+    time.sleep(0.5)
+    t0 = time.monotonic()
+    p.send_signal(signal.SIGINT)
+    out, _ = p.communicate(timeout=60)
+    assert "interrupted" in out
+    assert time.monotonic() - t0 < 10
