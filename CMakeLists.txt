@@ -8,12 +8,13 @@ option(EGOMPC_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitiz
 option(EGOMPC_WARNINGS_AS_ERRORS "Treat compiler warnings as errors" OFF)
 option(EGOMPC_BUILD_PYTHON "Build the Python module where pybind11 and Python 3 are found" ON)
 
-# The commit this build comes from, when built from a git checkout (recorded in traces and PNGs).
-set(EGOMPC_GIT_COMMIT "")
-if(EXISTS ${PROJECT_SOURCE_DIR}/.git)
-  execute_process(COMMAND git -C ${PROJECT_SOURCE_DIR} rev-parse --short=12 HEAD
-                  OUTPUT_VARIABLE EGOMPC_GIT_COMMIT OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
-endif()
+# The commit this build comes from, when built from a git checkout (recorded in traces and PNGs):
+# written at every build into generated/egompc_commit.hpp (cmake/write_commit.cmake).
+add_custom_target(egompc_commit ALL
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DOUTPUT=${PROJECT_BINARY_DIR}/generated/egompc_commit.hpp
+          -P ${PROJECT_SOURCE_DIR}/cmake/write_commit.cmake
+  BYPRODUCTS ${PROJECT_BINARY_DIR}/generated/egompc_commit.hpp
+  COMMENT "egompc: recording the git commit")
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)

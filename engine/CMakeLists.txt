@@ -31,8 +31,9 @@ target_link_libraries(egompc_engine PUBLIC Eigen3::Eigen nlohmann_json::nlohmann
                                     PRIVATE $<BUILD_INTERFACE:egompc_flags> NLopt::nlopt)
 target_compile_features(egompc_engine PUBLIC cxx_std_20)
 # What made a trace: the version and, from a checkout, the commit (engine/mpc/trace.cpp only).
-set_source_files_properties(mpc/trace.cpp PROPERTIES COMPILE_DEFINITIONS
-  "EGOMPC_VERSION=\"${PROJECT_VERSION}\";EGOMPC_GIT_COMMIT=\"${EGOMPC_GIT_COMMIT}\"")
+set_source_files_properties(mpc/trace.cpp PROPERTIES COMPILE_DEFINITIONS "EGOMPC_VERSION=\"${PROJECT_VERSION}\""
+  INCLUDE_DIRECTORIES ${PROJECT_BINARY_DIR}/generated OBJECT_DEPENDS ${PROJECT_BINARY_DIR}/generated/egompc_commit.hpp)
+add_dependencies(egompc_engine egompc_commit)
 
 # The Kriging kernels, three copies (gp/kernels.hpp says why). Each copy renames Eigen, so that
 # none of its template code is merged with code built for another instruction set.

@@ -128,9 +128,7 @@ TraceInfo trace_info(const Model& model, const Cost& cost, bool builtin) {
 #ifndef EGOMPC_VERSION
 #define EGOMPC_VERSION "unknown"
 #endif
-#ifndef EGOMPC_GIT_COMMIT
-#define EGOMPC_GIT_COMMIT ""
-#endif
+#include "egompc_commit.hpp"  // EGOMPC_GIT_COMMIT, written at build time (cmake/write_commit.cmake)
 
 SoftwareInfo this_software() { return {EGOMPC_VERSION, EGOMPC_GIT_COMMIT, kernels::active().name}; }
 
