@@ -25,8 +25,8 @@ void KrigingOptions::validate(const std::string& path) const {
   if (!(max_length_scale > min_length_scale))
     throw InputError(path + ".max_length_scale", "must be > min_length_scale (" + format_number(min_length_scale) +
                                                      "), got " + format_number(max_length_scale));
-  require_at_least(ml_starts, 1, path + ".ml_starts");
-  require_at_least(ml_max_evaluations, 2, path + ".ml_max_evaluations");
+  require_in_range(ml_starts, 1, 100, path + ".ml_starts");
+  require_in_range(ml_max_evaluations, 2, 100000, path + ".ml_max_evaluations");
   require_nonnegative(nugget, path + ".nugget");
   require_finite(nugget, path + ".nugget");
   require_positive(min_nugget, path + ".min_nugget");

@@ -90,6 +90,12 @@ Json parse_json_text(const std::string& text, const std::string& source) {
     std::ostringstream m;
     m << "invalid JSON at line " << line << ", column " << col << ": " << what;
     throw InputError(source, m.str());
+  } catch (const Json::out_of_range& e) {
+    // A number literal beyond double range (1e400): nlohmann says which, without a position.
+    std::string what = e.what();
+    const auto pos = what.find("number overflow");
+    throw InputError(source, "invalid JSON: " + (pos != std::string::npos ? what.substr(pos) : what) +
+                                 " (numbers must fit in a double, |x| < 1.8e308)");
   }
 }
 
@@ -257,6 +263,15 @@ void require_finite(double x, const std::string& path) {
 void require_nonnegative(double x, const std::string& path) {
   if (!(x >= 0.0)) throw InputError(path, "must be >= 0, got " + format_number(x));
 }
+void require_in_range(int x, int min, int max, const std::string& path) {
+  if (x < min || x > max)
+    throw InputError(path, "must be in [" + std::to_string(min) + ", " + std::to_string(max) + "], got " + std::to_string(x));
+}
+
+void require_at_most(double x, double max, const std::string& path) {
+  if (!(x <= max)) throw InputError(path, "must be <= " + format_number(max) + ", got " + format_number(x));
+}
+
 void require_at_least(int x, int min, const std::string& path) {
   if (x < min) throw InputError(path, "must be >= " + std::to_string(min) + ", got " + std::to_string(x));
 }

@@ -82,6 +82,9 @@ Eigen::MatrixXd json_matrix(const Json& j, const std::string& path);  // array o
 void require_positive(double x, const std::string& path);
 void require_finite(double x, const std::string& path);
 void require_at_least(int x, int min, const std::string& path);
+// Size-like values have an upper bound too (README, "Bounds"): a typo of 1e9 fails at once.
+void require_in_range(int x, int min, int max, const std::string& path);
+void require_at_most(double x, double max, const std::string& path);
 void require_nonnegative(double x, const std::string& path);
 
 }  // namespace egompc::engine

@@ -105,7 +105,7 @@ void Scene::validate() const {
   }
   if (model.type == "unicycle") {
     require_positive(model.speed, "model.speed");
-    require_finite(model.speed, "model.speed");
+    require_at_most(model.speed, 1000.0, "model.speed");
   }
   const auto m = make_model();
   if (start.size() != m->state_dim())
@@ -121,13 +121,13 @@ void Scene::validate() const {
   controls.validate("controls");
   if (model.type == "variable_speed_unicycle" && !(controls.lo[1] >= 0.0))
     throw InputError("controls.lower[1]", "the speed bound must be >= 0, got " + format_number(controls.lo[1]));
-  require_at_least(horizon.h, 1, "horizon.h");
-  if (horizon.h * m->control_dim() > 20)
+  require_in_range(horizon.h, 1, kMaxHorizon, "horizon.h");
+  if (horizon.h * m->control_dim() > kMaxDecisionDim)
     throw InputError("horizon.h", "the decision vector has m*h = " + std::to_string(horizon.h * m->control_dim()) +
                                       " coordinates; at most 20 are supported");
   require_positive(horizon.delta, "horizon.delta");
-  require_finite(horizon.delta, "horizon.delta");
-  require_at_least(horizon.substeps, 1, "horizon.substeps");
+  require_at_most(horizon.delta, 3600.0, "horizon.delta");
+  require_in_range(horizon.substeps, 1, kMaxSubsteps, "horizon.substeps");
   require_nonnegative(cost.distance, "cost.distance_weight");
   require_finite(cost.distance, "cost.distance_weight");
   if (cost.control.size() != 0 && cost.control.size() != m->control_dim())
@@ -161,7 +161,25 @@ void Scene::validate() const {
     throw InputError("solver.type", "a dense grid is for m*h <= 3, this scene has m*h = " + std::to_string(decision_dim()));
   require_nonnegative(stop.goal_tolerance, "stop.goal_tolerance");
   require_finite(stop.goal_tolerance, "stop.goal_tolerance");
-  require_at_least(stop.max_steps, 1, "stop.max_steps");
+  require_in_range(stop.max_steps, 1, kMaxSteps, "stop.max_steps");
+  if (solver.type == "grid" || solver.type == "reference") {
+    const int d = decision_dim();
+    const double per_axis = solver.reference.grid_points > 0 ? solver.reference.grid_points
+                            : d == 1                        ? 2001
+                            : d == 2                        ? 201
+                                                            : 41;
+    if (d <= 3 && std::pow(per_axis, d) > 1e8)
+      throw InputError("solver.reference.grid_points", "the grid would have " + format_number(std::pow(per_axis, d)) +
+                                                           " points at m*h = " + std::to_string(d) + "; at most 1e8");
+  }
+  // The run stops within the tolerance of the goal: one that already covers the start flies nothing.
+  const double tol = goal_tolerance();
+  const double dist = (Eigen::Vector2d(start[0], start[1]) - goal).norm();
+  if (tol >= dist)
+    throw InputError(stop.goal_tolerance > 0.0 ? "stop.goal_tolerance" : "horizon.delta",
+                     "the stop radius around the goal (" + format_number(tol) + " m" +
+                         (stop.goal_tolerance > 0.0 ? std::string() : ", speed x delta by default") +
+                         ") reaches the start, " + format_number(dist) + " m away: the run would end before it begins");
 }
 
 void Scene::validate_description() const {

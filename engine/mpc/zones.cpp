@@ -1,5 +1,8 @@
 #include "engine/mpc/zones.hpp"
 
+#include <algorithm>
+#include <optional>
+
 #include <cmath>
 #include <limits>
 
@@ -63,6 +66,33 @@ double Zone::signed_distance(const Eigen::Vector2d& p) const {
   return 0.0;
 }
 
+namespace {
+// Orientation of the triangle (a, b, c): > 0 counter-clockwise.
+double orient(const Eigen::Vector2d& a, const Eigen::Vector2d& b, const Eigen::Vector2d& c) {
+  return (b.x() - a.x()) * (c.y() - a.y()) - (b.y() - a.y()) * (c.x() - a.x());
+}
+bool on_segment(const Eigen::Vector2d& a, const Eigen::Vector2d& b, const Eigen::Vector2d& p) {
+  return std::min(a.x(), b.x()) <= p.x() && p.x() <= std::max(a.x(), b.x()) && std::min(a.y(), b.y()) <= p.y() &&
+         p.y() <= std::max(a.y(), b.y());
+}
+bool segments_meet(const Eigen::Vector2d& a, const Eigen::Vector2d& b, const Eigen::Vector2d& c, const Eigen::Vector2d& d) {
+  const double o1 = orient(a, b, c), o2 = orient(a, b, d), o3 = orient(c, d, a), o4 = orient(c, d, b);
+  if (((o1 > 0 && o2 < 0) || (o1 < 0 && o2 > 0)) && ((o3 > 0 && o4 < 0) || (o3 < 0 && o4 > 0))) return true;
+  return (o1 == 0 && on_segment(a, b, c)) || (o2 == 0 && on_segment(a, b, d)) || (o3 == 0 && on_segment(c, d, a)) ||
+         (o4 == 0 && on_segment(c, d, b));
+}
+}  // namespace
+
+std::optional<std::pair<int, int>> self_intersection(const std::vector<Eigen::Vector2d>& v) {
+  const int n = static_cast<int>(v.size());
+  for (int i = 0; i < n; ++i)
+    for (int j = i + 1; j < n; ++j) {
+      if (j == i + 1 || (i == 0 && j == n - 1)) continue;  // neighbours share a vertex
+      if (segments_meet(v[i], v[(i + 1) % n], v[j], v[(j + 1) % n])) return std::make_pair(i, j);
+    }
+  return std::nullopt;
+}
+
 void Zone::validate(const std::string& path) const {
   switch (shape) {
     case Shape::Box:
@@ -80,6 +110,15 @@ void Zone::validate(const std::string& path) const {
     case Shape::Polygon:
       if (vertices.size() < 3)
         throw InputError(path + ".vertices", "a polygon needs at least 3 vertices, got " + std::to_string(vertices.size()));
+      if (vertices.size() > static_cast<std::size_t>(kMaxPolygonVertices))
+        throw InputError(path + ".vertices", "a polygon may have at most " + std::to_string(kMaxPolygonVertices) +
+                                                 " vertices, got " + std::to_string(vertices.size()));
+      for (std::size_t i = 0; i < vertices.size(); ++i)
+        if (!vertices[i].allFinite()) throw InputError(path + ".vertices[" + std::to_string(i) + "]", "must be finite");
+      if (const auto crossing = self_intersection(vertices))
+        throw InputError(path + ".vertices", "the polygon crosses itself: edge " + std::to_string(crossing->first) +
+                                                 " meets edge " + std::to_string(crossing->second) +
+                                                 " (give the vertices in order around the boundary)");
       {
         double area2 = 0.0;
         for (std::size_t i = 0, j = vertices.size() - 1; i < vertices.size(); j = i++)

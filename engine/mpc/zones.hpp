@@ -3,12 +3,16 @@
 #pragma once
 
 #include <Eigen/Dense>
+#include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "engine/io/json_io.hpp"
 
 namespace egompc::engine {
+
+constexpr int kMaxPolygonVertices = 10000;
 
 struct Zone {
   enum class Shape { Box, Disk, Polygon };
@@ -27,6 +31,10 @@ struct Zone {
 std::string to_string(Zone::Shape);
 Json to_json(const Zone&);
 Zone zone_from_json(const Json&, const std::string& path);
+
+// The first pair of non-adjacent edges (i: v[i]-v[i+1]) that meet, if the polygon crosses itself
+// (O(n^2) for n <= kMaxPolygonVertices).
+std::optional<std::pair<int, int>> self_intersection(const std::vector<Eigen::Vector2d>& vertices);
 
 // Smallest signed distance from p to any zone (+inf when there are none).
 double clearance(const std::vector<Zone>& zones, const Eigen::Vector2d& p);

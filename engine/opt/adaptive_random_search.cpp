@@ -9,14 +9,14 @@
 namespace egompc::engine {
 
 void ArsOptions::validate(const std::string& path) const {
-  require_at_least(evaluations, 1, path + ".evaluations");
-  require_at_least(radii, 1, path + ".radii");
-  require_at_least(selection_trials, 1, path + ".selection_trials");
-  require_at_least(exploitation_trials, 0, path + ".exploitation_trials");
-  require_at_least(restart_after, 1, path + ".restart_after");
-  require_at_least(initial_draws, 0, path + ".initial_draws");
-  require_at_least(restart_draws, 1, path + ".restart_draws");
-  require_at_least(batch, 1, path + ".batch");
+  require_in_range(evaluations, 1, 10000000, path + ".evaluations");
+  require_in_range(radii, 1, 15, path + ".radii");
+  require_in_range(selection_trials, 1, 100000, path + ".selection_trials");
+  require_in_range(exploitation_trials, 0, 1000000, path + ".exploitation_trials");
+  require_in_range(restart_after, 1, 1000, path + ".restart_after");
+  require_in_range(initial_draws, 0, 100000, path + ".initial_draws");
+  require_in_range(restart_draws, 1, 100000, path + ".restart_draws");
+  require_in_range(batch, 1, 10000, path + ".batch");
 }
 
 Json to_json(const ArsOptions& o) {

@@ -14,12 +14,12 @@ namespace egompc::engine {
 // ---------------------------------------------------------------- options
 
 void EgoOptions::validate(const std::string& path) const {
-  if (initial_points != 0) require_at_least(initial_points, 2, path + ".initial_points");
-  require_at_least(iterations, 0, path + ".iterations");
-  require_at_least(maximin_candidates, 1, path + ".maximin_candidates");
-  require_at_least(ars_start_points, 1, path + ".ars_start_points");
-  require_at_least(exploit_last, 0, path + ".exploit_last");
-  require_at_least(ei_evaluations_per_dimension, 0, path + ".ei_evaluations_per_dimension");
+  if (initial_points != 0) require_in_range(initial_points, 2, 10000, path + ".initial_points");
+  require_in_range(iterations, 0, 10000, path + ".iterations");
+  require_in_range(maximin_candidates, 1, 1000, path + ".maximin_candidates");
+  require_in_range(ars_start_points, 1, 1000, path + ".ars_start_points");
+  require_in_range(exploit_last, 0, 10000, path + ".exploit_last");
+  require_in_range(ei_evaluations_per_dimension, 0, 1000000, path + ".ei_evaluations_per_dimension");
   if (exploit_last > iterations)
     throw InputError(path + ".exploit_last", "must be <= iterations (" + std::to_string(iterations) + "), got " +
                                                  std::to_string(exploit_last));
@@ -28,6 +28,7 @@ void EgoOptions::validate(const std::string& path) const {
   require_nonnegative(duplicate_tolerance, path + ".duplicate_tolerance");
   require_finite(time_budget_ms, path + ".time_budget_ms");
   require_nonnegative(time_budget_ms, path + ".time_budget_ms");
+  require_at_most(time_budget_ms, 3.6e6, path + ".time_budget_ms");
   kriging.validate(path + ".kriging");
   ars.validate(path + ".ars");
 }

@@ -13,9 +13,9 @@
 namespace egompc::engine {
 
 void ReferenceOptions::validate(const std::string& path) const {
-  if (grid_points != 0) require_at_least(grid_points, 2, path + ".grid_points");
-  require_at_least(starts, 1, path + ".starts");
-  require_at_least(evaluations_per_start, 10, path + ".evaluations_per_start");
+  if (grid_points != 0) require_in_range(grid_points, 2, 1000000, path + ".grid_points");
+  require_in_range(starts, 1, 10000, path + ".starts");
+  require_in_range(evaluations_per_start, 10, 10000000, path + ".evaluations_per_start");
   require_positive(xtol_rel, path + ".xtol_rel");
 }
 

@@ -168,7 +168,7 @@ TEST(Ego, BadInputGetsAMessageNamingTheProblem) {
   EXPECT_NE(message_of([&] { ego_minimize(p.f, inf_box, ok, rng); }).find("must be finite"), std::string::npos);
   EgoOptions o = ok;
   o.initial_points = 1;
-  EXPECT_NE(message_of([&] { ego_minimize(p.f, p.box, o, rng); }).find("ego.initial_points: must be >= 2, got 1"),
+  EXPECT_NE(message_of([&] { ego_minimize(p.f, p.box, o, rng); }).find("ego.initial_points: must be in [2, 10000], got 1"),
             std::string::npos);
   o = ok;
   o.iterations = -1;
