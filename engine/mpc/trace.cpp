@@ -279,6 +279,10 @@ Trace trace_from_json(const Json& j) {
       need(st.state, state_dim, "state");
       need(st.control, control_dim, "control");
       need(st.u_h, t.scene.decision_dim(), "u_h");
+      if (st.solve.X.rows() > 0 && st.solve.X.cols() != t.scene.decision_dim())
+        throw InputError(p + ".solve.X", "expected points of " + std::to_string(t.scene.decision_dim()) +
+                                             " coordinates (m*h), got " + std::to_string(st.solve.X.cols()));
+      need(st.solve.x_best, t.scene.decision_dim(), "solve.x_best");
       if (!st.predicted.empty() && static_cast<int>(st.predicted.size()) != t.scene.horizon.h + 1)
         throw InputError(p + ".predicted", "expected " + std::to_string(t.scene.horizon.h + 1) + " states, got " +
                                                std::to_string(st.predicted.size()));

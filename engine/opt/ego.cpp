@@ -155,10 +155,20 @@ SolveResult solve_result_from_json(const Json& j, const std::string& path) {
   rd.read("y", r.y);
   if (const Json* o = rd.child("origin")) {
     if (!o->is_array()) throw InputError(rd.path_of("origin"), "expected an array of integers, got " + describe_json(*o));
-    for (const auto& v : *o) r.origin.push_back(v.get<int>());
+    for (std::size_t i = 0; i < o->size(); ++i) {
+      const Json& v = (*o)[i];
+      if (!v.is_number_integer() || v.get<long long>() < -1 || v.get<long long>() > 1000000)
+        throw InputError(rd.path_of("origin") + "[" + std::to_string(i) + "]",
+                         "expected an integer >= -1 (-1 warm start, 0 initial design, k EI iteration k), got " +
+                             describe_json(v));
+      r.origin.push_back(v.get<int>());
+    }
   }
   if (r.X.rows() != r.y.size() || r.origin.size() != static_cast<std::size_t>(r.y.size()))
     throw InputError(path, "X, y and origin must have the same length");
+  if (r.x_best.size() != r.X.cols() && r.X.rows() > 0)
+    throw InputError(rd.path_of("x_best"), "expected " + std::to_string(r.X.cols()) + " values (the points' dimension), got " +
+                                               std::to_string(r.x_best.size()));
   if (const Json* its = rd.child("iterations")) {
     if (!its->is_array()) throw InputError(rd.path_of("iterations"), "expected an array, got " + describe_json(*its));
     for (std::size_t i = 0; i < its->size(); ++i) {
@@ -188,6 +198,17 @@ SolveResult solve_result_from_json(const Json& j, const std::string& path) {
       ir.read("search_ms", it.search_ms);
       ir.read("objective_ms", it.objective_ms);
       ir.finish();
+      const Eigen::Index d = r.X.cols();
+      if (it.length_scales.size() != d)
+        throw InputError(ir.path_of("length_scales"), "expected " + std::to_string(d) + " values (the points' dimension), got " +
+                                                          std::to_string(it.length_scales.size()));
+      if (!(it.length_scales.array() > 0.0).all() || !it.length_scales.allFinite())
+        throw InputError(ir.path_of("length_scales"), "must all be finite and > 0");
+      if (it.x_next.size() != 0 && it.x_next.size() != d)
+        throw InputError(ir.path_of("x_next"), "expected " + std::to_string(d) + " values, got " +
+                                                   std::to_string(it.x_next.size()));
+      if (!(it.nugget >= 0.0) || !std::isfinite(it.nugget) || !(it.jitter >= 0.0) || !std::isfinite(it.jitter))
+        throw InputError(ir.path_of("nugget"), "nugget and jitter must be finite and >= 0");
       if (it.design_size < 2 || it.design_size > r.X.rows())
         throw InputError(ir.path_of("design_size"), "must be between 2 and the number of points, got " +
                                                          std::to_string(it.design_size));
