@@ -20,6 +20,7 @@
 #include "app/cli.hpp"
 #include "app/commands.hpp"
 #include "app/gui_context.hpp"
+#include "app/gui_script.hpp"
 #include "app/render_support.hpp"
 #include "app/run_support.hpp"
 #include "engine/mpc/simulate.hpp"
@@ -917,7 +918,7 @@ int gui_command(int argc, char** argv, int first) {
   Json script = Json::array();
   if (args.has("--script")) {
     script = read_json_file(args.value("--script"));
-    if (!script.is_array()) throw InputError(args.value("--script"), "expected a JSON array of actions");
+    validate_script(script, args.value("--script"));
   }
   Scene scene = default_scene();
   std::optional<Trace> trace;

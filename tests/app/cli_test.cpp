@@ -3,7 +3,9 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <array>
+#include <vector>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -235,5 +237,33 @@ TEST(Cli, AVersionOneTraceOfAnEarlierReleaseStillRenders) {
   EXPECT_EQ(r.code, 0) << r.out;
   EXPECT_TRUE(fs::exists(d / "frame_00000.png"));
   EXPECT_TRUE(fs::exists(d / "frame_00001.png"));
+  fs::remove_all(d);
+}
+
+TEST(Cli, BadGuiScriptsAreOneLineAndExit2BeforeAnyWindow) {
+  const fs::path d = fresh_dir("scripts");
+  fs::create_directories(d);
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {R"([{"action": "set", "field": "goal", "value": []}])", "[0].value: expected [x, y], got an array of 0"},
+      {R"([{"action": "set", "field": "goal", "value": [1]}])", "[0].value: expected [x, y], got an array of 1"},
+      {R"([{"action": "set", "field": "dims", "value": [0]}])", "[0].value: expected [i, j]"},
+      {R"([{"action": "drag_zone", "zone": 0, "to": [1]}])", "[0].to: expected [x, y], got an array of 1"},
+      {R"([{"action": "drag_vertex", "zone": 0, "to": [1, 2]}])", "[0].vertex: is required by \"drag_vertex\""},
+      {R"([{"action": "click_map", "x": 3}])", "[0].y: is required by \"click_map\" but missing"},
+      {R"([{"action": "step", "value": "two"}])", "[0].value: expected an integer"},
+      {R"([{"action": "set", "field": "goa", "value": [1, 2]}])", "unknown field \"goa\" (did you mean \"goal\"?)"},
+      {R"([{"action": "screenshot"}])", "[0].file: is required by \"screenshot\""},
+      {R"([{"action": "sleep", "seconds": 1e9}])", "[0].seconds: must be in [0, 600]"},
+      {R"([3])", "[0]: expected an object, got a number 3"},
+      {R"([{"action": "jum"}])", "unknown action \"jum\" (did you mean \"run\"?)"},
+      {R"({"action": "run"})", "expected a JSON array of actions"},
+  };
+  for (const auto& [script, message] : cases) {
+    std::ofstream(d / "s.json") << script;
+    const Result r = egompc("gui " + kScenes + "fig8.json --script " + (d / "s.json").string());
+    EXPECT_EQ(r.code, 2) << script << "\n" << r.out;
+    EXPECT_NE(r.out.find(message), std::string::npos) << script << "\n" << r.out;
+    EXPECT_EQ(std::count(r.out.begin(), r.out.end(), '\n'), 1) << r.out;
+  }
   fs::remove_all(d);
 }
