@@ -1,6 +1,7 @@
 // egompc: nonlinear MPC solved by EGO (Kriging + expected improvement), and views of how it
 // works. This file only dispatches commands and turns errors into one line and an exit code:
 // 2 for bad input (a bad flag, scene or folder), 1 for an internal failure.
+#include <csignal>
 #include <cstdio>
 #include <cstdlib>
 #include <exception>
@@ -27,10 +28,30 @@ const char* kHelp =
     "  bench     benchmarks: 'egompc bench ego' (also table1, quality, render)\n\n"
     "Run 'egompc COMMAND --help' for a command's flags; 'egompc --version' for the version.\n";
 
+// A message as one printable line: control characters of the input (a key holding a newline or
+// an ESC) shown escaped, never sent to the terminal, and at most kMaxMessage bytes.
+std::string printable(const std::string& m) {
+  constexpr std::size_t kMaxMessage = 600;
+  std::string out;
+  for (unsigned char c : m) {
+    if (c == '\n') out += "\\n";
+    else if (c == '\t') out += "\\t";
+    else if (c < 0x20 || c == 0x7f) {
+      char b[8];
+      std::snprintf(b, sizeof b, "\\x%02x", c);
+      out += b;
+    } else out += static_cast<char>(c);
+    if (out.size() > kMaxMessage) return out.substr(0, kMaxMessage) + "... (message cut)";
+  }
+  return out;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   using namespace egompc;
+  // A helper that exits early (ffmpeg) is an error message, not a SIGPIPE that kills us silently.
+  std::signal(SIGPIPE, SIG_IGN);
   try {
     if (argc < 2) {
       std::fputs(kHelp, stderr);
@@ -55,10 +76,13 @@ int main(int argc, char** argv) {
     if (cmd == "bench") return app::bench_command(argc, argv, 2);
     throw app::UsageError("", "unknown command '" + cmd + "'; see 'egompc --help'");
   } catch (const engine::InputError& e) {
-    std::fprintf(stderr, "egompc: error: %s\n", e.what());
+    std::fprintf(stderr, "egompc: error: %s\n", printable(e.what()).c_str());
     return 2;
+  } catch (const engine::SystemError& e) {
+    std::fprintf(stderr, "egompc: failed: %s\n", printable(e.what()).c_str());
+    return 1;
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "egompc: internal error: %s\n", e.what());
+    std::fprintf(stderr, "egompc: internal error: %s\n", printable(e.what()).c_str());
     return 1;
   }
 }

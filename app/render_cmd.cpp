@@ -13,20 +13,24 @@ namespace egompc::app {
 using namespace egompc::engine;
 using namespace egompc::render;
 
+namespace {
+// A whole string of decimal digits as an int (no sign, no spaces, no trailing text).
+bool parse_digits(const std::string& s, int& out) {
+  if (s.empty() || s.size() > 9 || s.find_first_not_of("0123456789") != std::string::npos) return false;
+  out = std::stoi(s);
+  return true;
+}
+}  // namespace
+
 std::pair<int, int> parse_size(const std::string& s, const std::string& flag) {
   const auto x = s.find('x');
-  try {
-    if (x == std::string::npos) throw 0;
-    std::size_t a = 0, b = 0;
-    const int w = std::stoi(s.substr(0, x), &a), h = std::stoi(s.substr(x + 1), &b);
-    if (a != x || b != s.size() - x - 1) throw 0;
-    if (w < 200 || h < 150 || w > 8192 || h > 8192) throw UsageError(flag, "must be between 200x150 and 8192x8192, got " + s);
-    return {w, h};
-  } catch (const UsageError&) {
-    throw;
-  } catch (...) {
+  int w = 0, h = 0;
+  if (x == std::string::npos || !parse_digits(s.substr(0, x), w) || !parse_digits(s.substr(x + 1), h))
     throw UsageError(flag, "expects WIDTHxHEIGHT, e.g. 1280x720, got \"" + s + "\"");
-  }
+  if (w < 200 || h < 150 || w > kMaxFrameSide || h > kMaxFrameSide)
+    throw UsageError(flag, "must be between 200x150 and " + std::to_string(kMaxFrameSide) + "x" +
+                               std::to_string(kMaxFrameSide) + ", got " + s);
+  return {w, h};
 }
 
 std::unique_ptr<GlContext> offscreen_context_for_flag(const std::string& gl) {
@@ -134,17 +138,13 @@ RenderOptions render_options_from(const Args& a) {
   o.iterations = a.has("--iterations");
   if (a.has("--size")) std::tie(o.width, o.height) = parse_size(a.value("--size"), "--size");
   if (a.has("--dims")) {
-    const auto parts = split_list(a.value("--dims"));
-    try {
-      if (parts.size() != 2) throw 0;
-      o.dim_x = std::stoi(parts[0]);
-      o.dim_y = std::stoi(parts[1]);
-      if (o.dim_x < 0 || o.dim_y < 0) throw 0;
-    } catch (...) {
-      throw UsageError("--dims", "expects two coordinates I,J, e.g. 0,1, got \"" + a.value("--dims") + "\"");
-    }
+    const std::string v = a.value("--dims");
+    const auto comma = v.find(',');
+    if (comma == std::string::npos || !parse_digits(v.substr(0, comma), o.dim_x) ||
+        !parse_digits(v.substr(comma + 1), o.dim_y))
+      throw UsageError("--dims", "expects two coordinates I,J, e.g. 0,1, got \"" + v + "\"");
   }
-  o.resolution = static_cast<int>(a.integer("--resolution", 128, 2, 2048));
+  o.resolution = static_cast<int>(a.integer("--resolution", 128, 2, kMaxResolution));
   o.colormap = a.value("--colormap", "");
   if (!o.colormap.empty() && o.colormap != "viridis" && o.colormap != "magma" && o.colormap != "diverging")
     throw UsageError("--colormap", "expected viridis, magma or diverging, got \"" + o.colormap + "\"");

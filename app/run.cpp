@@ -2,6 +2,7 @@
 // print a summary.
 #include <unistd.h>
 
+#include <cctype>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -91,6 +92,27 @@ void apply_solver_flag(Scene& scene, const std::string& name) {
   }
 }
 
+void check_output_folder(const std::string& dir, const std::string& flag) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  if (fs::exists(dir, ec) && !fs::is_directory(dir, ec)) throw InputError(flag, "\"" + dir + "\" exists and is not a folder");
+  // The folder, or the nearest ancestor that exists: it must be a writable folder.
+  fs::path p = fs::absolute(fs::path(dir), ec);
+  while (!p.empty() && !fs::exists(p, ec)) p = p.parent_path();
+  if (p.empty() || !fs::is_directory(p, ec))
+    throw InputError(flag, "cannot create folder \"" + dir + "\": \"" + p.string() + "\" is not a folder");
+  if (::access(p.c_str(), W_OK) != 0)
+    throw InputError(flag, "folder \"" + (p == fs::absolute(fs::path(dir), ec) ? dir : p.string()) + "\" is not writable");
+}
+
+std::string folder_name(const std::string& name) {
+  std::string out;
+  for (char c : name) out += (std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-' || c == '.') ? c : '_';
+  if (out.empty() || out.find_first_not_of('.') == std::string::npos) out = "run";
+  if (out.front() == '.') out.front() = '_';
+  return out.substr(0, 100);
+}
+
 void prepare_output_folder(const std::string& dir, const std::string& flag) {
   namespace fs = std::filesystem;
   std::error_code ec;
@@ -133,8 +155,16 @@ int run_command(int argc, char** argv, int first) {
   if (args.has("--seed")) scene.seed = static_cast<std::uint64_t>(args.integer("--seed", 1, 0, (1LL << 62)));
   if (args.has("--solver")) apply_solver_flag(scene, args.value("--solver"));
   scene.validate();
-  const std::string out = args.value("--out", "out/" + (scene.name.empty() ? std::string("run") : scene.name));
-  prepare_output_folder(out, "--out");
+  // The default folder is named after the scene, made safe (a name "../../x" stays inside out/).
+  const std::string out = args.value("--out", "out/" + folder_name(scene.name));
+  check_output_folder(out, "--out");  // refused before running; created only when there is something to write
+  {
+    namespace fs = std::filesystem;
+    std::error_code ec;
+    if (fs::equivalent(fs::path(out) / "trace.json", args.positional()[0], ec) ||
+        fs::equivalent(fs::path(out) / "steps.csv", args.positional()[0], ec))
+      throw InputError("--out", "\"" + out + "\" would overwrite the scene file itself; choose another folder");
+  }
 
   Rng rng(scene.seed);
   ProgressLine progress;
@@ -149,6 +179,7 @@ int run_command(int argc, char** argv, int first) {
   };
   const Trace trace = simulate(scene, rng, hooks);
   progress.done();
+  prepare_output_folder(out, "--out");
   namespace fs = std::filesystem;
   save_trace(trace, (fs::path(out) / "trace.json").string());
   write_file_atomically((fs::path(out) / "steps.csv").string(), steps_csv(trace));

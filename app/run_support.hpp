@@ -18,6 +18,11 @@ void print_summary(const engine::Trace&, std::FILE* out);
 void apply_solver_flag(engine::Scene&, const std::string& name);
 // Creates the folder if needed; InputError naming `flag` if it cannot be created or written.
 void prepare_output_folder(const std::string& dir, const std::string& flag);
+// The same checks without creating anything: the folder, or its nearest existing ancestor, must
+// be a writable folder (InputError naming `flag`).
+void check_output_folder(const std::string& dir, const std::string& flag);
+// A scene name as a folder name: letters, digits, '_', '-', '.' kept, the rest '_', never ".." (at most 100).
+std::string folder_name(const std::string& name);
 
 // One row of the paper's Table 1, measured here (egompc bench table1, egompc figures).
 struct Table1Row {

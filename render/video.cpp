@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "engine/io/error.hpp"
+#include "engine/io/json_io.hpp"
 
 namespace egompc::render {
 
@@ -47,8 +48,10 @@ VideoWriter::VideoWriter(const std::string& filename, int width, int height, int
   std::error_code ec;
   const fs::path dir = target.parent_path().empty() ? fs::path(".") : target.parent_path();
   if (!fs::is_directory(dir, ec)) throw InputError("--video", "folder \"" + dir.string() + "\" does not exist");
+  if (fs::is_directory(target, ec)) throw InputError("--video", "\"" + filename + "\" is a folder, expected a file name");
   if (::access(dir.c_str(), W_OK) != 0) throw InputError("--video", "folder \"" + dir.string() + "\" is not writable");
-  tmp_ = (dir / (".tmp." + target.filename().string())).string();
+  engine::remove_stale_temp_files(dir.string());
+  tmp_ = engine::temp_name_for((dir / target.filename()).string());  // unique per process
   std::ostringstream cmd;
   cmd << quote(ffmpeg) << " -y -loglevel error -f rawvideo -pix_fmt rgba -s " << width << "x" << height << " -r " << fps
       << " -i - ";
@@ -62,7 +65,7 @@ VideoWriter::VideoWriter(const std::string& filename, int width, int height, int
 void VideoWriter::add(const Image& f) {
   if (f.width != width_ || f.height != height_) throw InputError("--video", "frames must all have the same size");
   if (std::fwrite(f.rgba.data(), 1, f.rgba.size(), pipe_) != f.rgba.size())
-    throw InputError("--video", "ffmpeg stopped reading frames (see its message above)");
+    throw engine::SystemError("--video: ffmpeg stopped reading frames (see its message above)");
   ++frames_;
 }
 
@@ -72,7 +75,7 @@ void VideoWriter::finish() {
   std::error_code ec;
   if (status != 0) {
     std::filesystem::remove(tmp_, ec);
-    throw InputError("--video", "ffmpeg failed writing \"" + filename_ + "\" (exit status " + std::to_string(status) + ")");
+    throw engine::SystemError("--video: ffmpeg failed writing \"" + filename_ + "\" (exit status " + std::to_string(status) + ")");
   }
   std::filesystem::rename(tmp_, filename_, ec);
   if (ec) throw InputError("--video", "cannot rename the video into place: " + ec.message());

@@ -20,4 +20,11 @@ private:
   std::string path_;
 };
 
+// A failure of the system or of ours, not of the input: a full disk, a helper process that died.
+// app/ turns it into one line and exit code 1.
+class SystemError : public std::runtime_error {
+public:
+  using std::runtime_error::runtime_error;
+};
+
 }  // namespace egompc::engine

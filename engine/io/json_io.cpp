@@ -1,6 +1,10 @@
 #include "engine/io/json_io.hpp"
 
 #include <algorithm>
+#include <cerrno>
+#include <csignal>
+#include <mutex>
+#include <set>
 #include <charconv>
 #include <cmath>
 #include <cstdio>
@@ -115,10 +119,44 @@ InputError in_file(const std::string& filename, const InputError& e) {
   return InputError(filename + ": " + e.path(), what.substr(e.path().size() + 2));
 }
 
+std::string temp_name_for(const std::string& filename) {
+  namespace fs = std::filesystem;
+  const fs::path target(filename);
+  return (target.parent_path() / (".tmp." + target.filename().string() + "." + std::to_string(::getpid()))).string();
+}
+
+int remove_stale_temp_files(const std::string& folder) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  int removed = 0;
+  for (fs::directory_iterator it(folder.empty() ? "." : folder, ec), end; !ec && it != end; it.increment(ec)) {
+    const std::string name = it->path().filename().string();
+    if (name.rfind(".tmp.", 0) != 0) continue;
+    const auto dot = name.find_last_of('.');
+    const std::string pid = name.substr(dot + 1);
+    if (pid.empty() || pid.size() > 9 || pid.find_first_not_of("0123456789") != std::string::npos) continue;
+    const pid_t p = static_cast<pid_t>(std::stol(pid));
+    if (p == ::getpid() || (::kill(p, 0) == 0 || errno != ESRCH)) continue;  // its writer may still be at work
+    std::error_code rm;
+    fs::remove_all(it->path(), rm);
+    if (!rm) ++removed;
+  }
+  return removed;
+}
+
 void write_file_atomically(const std::string& filename, const std::string& text) {
   namespace fs = std::filesystem;
   const fs::path target(filename);
-  const fs::path tmp = target.parent_path() / (".tmp." + target.filename().string() + "." + std::to_string(::getpid()));
+  {  // once per folder and process: temp files of writers killed earlier go
+    static std::mutex m;
+    static std::set<std::string> cleaned;
+    const std::string folder = target.parent_path().string();
+    std::lock_guard<std::mutex> lock(m);
+    if (cleaned.insert(folder).second) remove_stale_temp_files(folder);
+  }
+  std::error_code dir_ec;
+  if (fs::is_directory(target, dir_ec)) throw InputError(filename, "is a folder, expected a file name");
+  const fs::path tmp = temp_name_for(filename);
   {
     std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
     if (!out) throw InputError(filename, "cannot be written (is the folder writable?)");
@@ -128,7 +166,7 @@ void write_file_atomically(const std::string& filename, const std::string& text)
       out.close();
       std::error_code ec;
       fs::remove(tmp, ec);
-      throw InputError(filename, "writing failed (disk full?)");
+      throw SystemError(filename + ": writing failed (disk full?)");
     }
   }
   std::error_code ec;

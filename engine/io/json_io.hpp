@@ -31,7 +31,15 @@ Json read_json_file(const std::string& filename);
 InputError in_file(const std::string& filename, const InputError& e);
 // Write text to `filename` through a temporary file in the same folder and a rename, so a
 // reader never sees a half-written file. Throws InputError naming the file on failure.
+// Throws InputError naming the file when it cannot be created, SystemError when writing fails.
+// Temp files are named by temp_name_for(); the first write into a folder removes those of
+// writers that are no longer alive (remove_stale_temp_files), so a killed run leaves nothing
+// behind after the next one.
 void write_file_atomically(const std::string& filename, const std::string& text);
+// ".tmp.NAME.PID" beside `filename`.
+std::string temp_name_for(const std::string& filename);
+// Removes ".tmp.*.PID" files and folders in `folder` whose process PID is gone; returns how many.
+int remove_stale_temp_files(const std::string& folder);
 
 class ObjectReader {
 public:

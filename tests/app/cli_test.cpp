@@ -1,6 +1,7 @@
 // The egompc command as a user meets it: exit codes, one-line errors, files written or not.
 #include <gtest/gtest.h>
 #include <sys/wait.h>
+#include <csignal>
 #include <unistd.h>
 
 #include <algorithm>
@@ -265,5 +266,52 @@ TEST(Cli, BadGuiScriptsAreOneLineAndExit2BeforeAnyWindow) {
     EXPECT_NE(r.out.find(message), std::string::npos) << script << "\n" << r.out;
     EXPECT_EQ(std::count(r.out.begin(), r.out.end(), '\n'), 1) << r.out;
   }
+  fs::remove_all(d);
+}
+
+TEST(Cli, TempFilesOfKilledRunsGoNamesStayInsideOutAndTheInputIsNeverOverwritten) {
+  const fs::path d = fresh_dir("files");
+  fs::create_directories(d / "run");
+  // A temp file left by a writer that no longer exists (PID 4194303 is above Linux's default
+  // pid_max of 4194304 - 1 only when nothing runs there; checked), and one of a live process (us).
+  ASSERT_NE(::kill(4194303, 0), 0);
+  std::ofstream(d / "run" / ".tmp.trace.json.4194303") << "partial";
+  std::ofstream(d / "run" / (".tmp.steps.csv." + std::to_string(::getpid()))) << "in progress";
+  ASSERT_EQ(egompc("run " + kScenes + "fig2_500ms.json --out " + (d / "run").string()).code, 0);
+  EXPECT_FALSE(fs::exists(d / "run" / ".tmp.trace.json.4194303")) << "a dead writer's temp file is removed";
+  EXPECT_TRUE(fs::exists(d / "run" / (".tmp.steps.csv." + std::to_string(::getpid())))) << "a live one is kept";
+  // A scene named "../../x" writes its default folder inside out/.
+  auto s = nlohmann::json::parse(slurp(kScenes + "fig2_500ms.json"));
+  s["name"] = "../../x";
+  std::ofstream(d / "evil.json") << s.dump();
+  const std::string cmd = "cd " + d.string() + " && " + std::string(EGOMPC_BINARY) + " run evil.json > /dev/null 2>&1";
+  ASSERT_EQ(std::system(cmd.c_str()), 0);
+  EXPECT_TRUE(fs::exists(d / "out" / "_._.._x" / "trace.json"));
+  EXPECT_FALSE(fs::exists(d.parent_path() / "x"));
+  // --out the scene's own folder, with the scene named trace.json: refused, the scene kept.
+  fs::create_directories(d / "same");
+  fs::copy_file(kScenes + "fig2_500ms.json", d / "same" / "trace.json");
+  const std::string before = slurp(d / "same" / "trace.json");
+  const Result r = egompc("run " + (d / "same" / "trace.json").string() + " --out " + (d / "same").string());
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.out.find("would overwrite the scene file itself"), std::string::npos) << r.out;
+  EXPECT_EQ(slurp(d / "same" / "trace.json"), before);
+  // --video onto a folder: refused, no temp file.
+  const Result v = egompc("render " + (d / "run" / "trace.json").string() + " --video " + (d / "run").string());
+  EXPECT_EQ(v.code, 2) << v.out;
+  // Bad render flags that used to pass.
+  for (const std::string flag : {"--dims 0x,1y", "--dims 0,1,", "--size +300x200", "--size 8192x8192", "--resolution 2048"}) {
+    const Result f = egompc("render " + (d / "run" / "trace.json").string() + " --step 1 " + flag + " --out " +
+                            (d / "frames").string());
+    EXPECT_EQ(f.code, 2) << flag << ": " << f.out;
+  }
+  EXPECT_FALSE(fs::exists(d / "frames")) << "nothing written for bad flags";
+  // Control characters of the input are shown escaped, never sent raw to the terminal.
+  std::ofstream(d / "esc.json") << "{\"controls\": {\"lower\": [-1], \"upper\": [1]}, \"horizon\": {\"h\": 1, \"delta\": 0.5}, "
+                                   "\"a\\u001b[31mb\\nc\": 1}";
+  const Result e = egompc("run " + (d / "esc.json").string());
+  EXPECT_EQ(e.code, 2);
+  EXPECT_EQ(e.out.find('\x1b'), std::string::npos) << e.out;
+  EXPECT_NE(e.out.find("a\\x1b[31mb\\nc: unknown key"), std::string::npos) << e.out;
   fs::remove_all(d);
 }
