@@ -60,3 +60,14 @@ add_test(NAME Build.KernelCopiesShareNoSymbolsWithTheRestOfTheLibrary
 add_test(NAME Examples.BuildAgainstTheInstalledPackageAndRun
          COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/test_examples.sh ${PROJECT_BINARY_DIR})
 set_tests_properties(Examples.BuildAgainstTheInstalledPackageAndRun PROPERTIES TIMEOUT 900)
+
+# The readers under mutation (tests/fuzz/fuzz_readers.cpp): a short smoke run here; the asan preset
+# runs it under AddressSanitizer and UBSan, and the README gives the longer command.
+add_executable(egompc_fuzz fuzz/fuzz_readers.cpp ${PROJECT_SOURCE_DIR}/app/gui_script.cpp)
+target_include_directories(egompc_fuzz PRIVATE ${PROJECT_SOURCE_DIR})
+target_link_libraries(egompc_fuzz PRIVATE egompc_render egompc_flags)
+file(GLOB EGOMPC_FUZZ_CORPUS ${PROJECT_SOURCE_DIR}/scenes/*.json ${PROJECT_SOURCE_DIR}/tests/data/traces/*.json
+     ${PROJECT_SOURCE_DIR}/tests/fuzz/corpus/*.json)
+add_test(NAME Fuzz.ReadersRejectMutatedInputsOnlyAsBadInput
+         COMMAND egompc_fuzz --iterations 20000 --seed 1 --save ${PROJECT_BINARY_DIR} ${EGOMPC_FUZZ_CORPUS})
+set_tests_properties(Fuzz.ReadersRejectMutatedInputsOnlyAsBadInput PROPERTIES TIMEOUT 600)

@@ -114,9 +114,8 @@ Json read_json_file(const std::string& filename) {
 }
 
 InputError in_file(const std::string& filename, const InputError& e) {
-  const std::string what = e.what();
-  if (e.path().empty()) return InputError(filename, what);
-  return InputError(filename + ": " + e.path(), what.substr(e.path().size() + 2));
+  if (e.path().empty()) return InputError(filename, e.message());
+  return InputError(filename + ": " + e.path(), e.message());
 }
 
 std::string temp_name_for(const std::string& filename) {

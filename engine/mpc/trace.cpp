@@ -210,7 +210,7 @@ Trace trace_from_json(const Json& j) {
   try {
     t.scene = scene_from_json(*sc, /*allow_custom_model=*/true);
   } catch (const InputError& e) {
-    throw InputError("scene." + e.path(), std::string(e.what()).substr(e.path().size() + 2));
+    throw e.under("scene");
   }
   if (const Json* pr = r.child("problem")) {
     t.info = info_from_json(*pr, "problem");
