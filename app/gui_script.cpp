@@ -28,7 +28,7 @@ void require_vector(const Json& v, const std::string& path, int min_size, int ma
 }
 
 // set FIELD VALUE: the value each field takes.
-void check_set(ObjectReader& r, const std::string& path) {
+void check_set(ObjectReader& r) {
   std::string field;
   r.required("field", field);
   static const std::vector<std::string> fields{"goal", "start", "h",    "delta",  "seed",   "solver",  "mode",
@@ -94,7 +94,7 @@ void validate_script(const Json& script, const std::string& file) {
         throw InputError(r.path_of("action"), "unknown action \"" + what + "\"" +
                                                   (near.empty() ? "" : " (did you mean \"" + near + "\"?)"));
       }
-      if (what == "set") check_set(r, path);
+      if (what == "set") check_set(r);
       for (const std::string& key : it->second) {
         if (!r.has(key)) throw InputError(r.path_of(key), "is required by \"" + what + "\" but missing");
         if (key == "to") {

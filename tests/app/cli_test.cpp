@@ -20,17 +20,23 @@ namespace {
 
 struct Result {
   int code;
-  std::string out;  // stdout and stderr
+  std::string out;      // stdout, then stderr (for messages)
+  std::string stdout_;  // stdout alone (for what a program parses: a progress line on stderr never mixes in)
 };
 
 Result egompc(const std::string& args) {
-  const std::string cmd = std::string(EGOMPC_BINARY) + " " + args + " 2>&1";
+  const std::string err_file = (fs::temp_directory_path() / ("egompc_cli_stderr_" + std::to_string(::getpid()))).string();
+  const std::string cmd = std::string(EGOMPC_BINARY) + " " + args + " 2>" + err_file;
   FILE* p = popen(cmd.c_str(), "r");
   std::string out;
   std::array<char, 4096> buf{};
   while (std::size_t n = std::fread(buf.data(), 1, buf.size(), p)) out.append(buf.data(), n);
   const int status = pclose(p);
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
+  std::ifstream e(err_file, std::ios::binary);
+  std::ostringstream err;
+  err << e.rdbuf();
+  fs::remove(err_file);
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out + err.str(), out};
 }
 
 std::string slurp(const fs::path& p) {
@@ -89,7 +95,7 @@ TEST(Cli, RunWritesTraceAndStepsAndIsByteIdenticalForTheSameSeed) {
   ASSERT_EQ(ra.code, 0) << ra.out;
   ASSERT_EQ(rb.code, 0) << rb.out;
   EXPECT_EQ(slurp(a / "trace.json"), slurp(b / "trace.json"));
-  const auto summary = nlohmann::json::parse(ra.out);
+  const auto summary = nlohmann::json::parse(ra.stdout_);
   for (const char* key : {"status", "steps", "closed_loop_cost", "min_clearance", "step_ms_mean", "step_ms_median"})
     EXPECT_TRUE(summary.contains(key)) << key;
   EXPECT_EQ(summary["status"], "goal_reached");
@@ -118,7 +124,7 @@ TEST(Cli, AnUnusableOutputFolderIsRefusedBeforeRunning) {
 TEST(Cli, BenchEgoPrintsJsonRowsWithTheDocumentedKeys) {
   const Result r = egompc("bench ego --seeds 2 --problems branin,uav2 --json");
   ASSERT_EQ(r.code, 0) << r.out;
-  const auto rows = nlohmann::json::parse(r.out);
+  const auto rows = nlohmann::json::parse(r.stdout_);
   ASSERT_EQ(rows.size(), 4u);  // 2 problems x 2 modes
   for (const auto& row : rows)
     for (const char* key : {"problem", "d", "mode", "median_ms", "median_gap", "seeds"}) EXPECT_TRUE(row.contains(key)) << key;
