@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Set up a fresh Debian 12 machine (as root), build egompc in Release, then run either the
-# main job on the default scene (`run`) or every test through CTest (`test`).
+# main job on the default scene (`run`) or every test (`test`: a sanitizer smoke run of the
+# engine's tests and the fuzzer, then the whole suite through CTest).
 #   bash scripts/setup.sh run     # install what is missing, build, run the main job
 #   bash scripts/setup.sh test    # install what is missing, build, run every test
 # Idempotent: packages already installed are skipped, and the build is incremental.
@@ -46,5 +47,15 @@ if [ "$mode" = run ]; then
   # The default scene: guidance to the goal around a forbidden zone (paper Fig. 8).
   ./build/release/app/egompc run scenes/fig8.json --out out/fig8
 else
+  # Sanitizer smoke run first (AddressSanitizer + UBSan): the engine's tests and the readers'
+  # fuzzer; then the whole suite in Release, whose CTest summary closes the run.
+  cmake --preset asan > /dev/null
+  cmake --build --preset asan -j "$jobs" --target egompc_engine_tests egompc_fuzz
+  export LSAN_OPTIONS="suppressions=$PWD/tests/lsan.supp:print_suppressions=0"
+  export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"
+  ./build/asan/tests/egompc_engine_tests --gtest_brief=1
+  ./build/asan/tests/egompc_fuzz --iterations 5000 --seed "${EGOMPC_FUZZ_SEED:-1}" --save build/asan \
+    scenes/*.json tests/data/traces/*.json tests/fuzz/corpus/*.json
+  unset LSAN_OPTIONS UBSAN_OPTIONS
   ctest --preset release -j "$jobs"
 fi

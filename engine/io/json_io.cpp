@@ -301,8 +301,10 @@ void require_nonnegative(double x, const std::string& path) {
   if (!(x >= 0.0)) throw InputError(path, "must be >= 0, got " + format_number(x));
 }
 void require_in_range(int x, int min, int max, const std::string& path) {
-  if (x < min || x > max)
-    throw InputError(path, "must be in [" + std::to_string(min) + ", " + std::to_string(max) + "], got " + std::to_string(x));
+  if (x >= min && x <= max) return;
+  char m[96];
+  std::snprintf(m, sizeof m, "must be in [%d, %d], got %d", min, max, x);
+  throw InputError(path, m);
 }
 
 void require_at_most(double x, double max, const std::string& path) {
