@@ -221,8 +221,8 @@ Trace trace_from_json(const Json& j) {
   }
   const int state_dim = static_cast<int>(t.info.states.size());
   const int control_dim = static_cast<int>(t.info.controls.size());
-  if (t.scene.builtin_model() && state_dim != static_cast<int>(t.scene.start.size()))
-    throw InputError("problem.states", "expected " + std::to_string(t.scene.start.size()) + " states for the scene's model, got " +
+  if (state_dim != static_cast<int>(t.scene.start.size()))
+    throw InputError("problem.states", "expected " + std::to_string(t.scene.start.size()) + " states (scene.start), got " +
                                            std::to_string(state_dim));
   if (control_dim != t.scene.controls.dim())
     throw InputError("problem.controls", "expected " + std::to_string(t.scene.controls.dim()) +
@@ -242,6 +242,9 @@ Trace trace_from_json(const Json& j) {
     sr.finish();
   }
   r.read("final_state", t.final_state);
+  if (t.final_state.size() != 0 && t.final_state.size() != state_dim)
+    throw InputError("final_state", "expected " + std::to_string(state_dim) + " values, got " +
+                                        std::to_string(t.final_state.size()));
   if (const Json* p = r.child("path")) t.path = states_from_json(*p, "path");
   for (std::size_t k = 0; k < t.path.size(); ++k)
     if (t.path[k].size() != state_dim)

@@ -54,6 +54,11 @@ TEST(Trace, EverySizeTheViewsUseIsCheckedWithItsPath) {
        "steps[0].solve.origin[0]: expected an integer >= -1"},
       {[](Json& t) { t["steps"][0]["solve"]["y"].erase(0); }, "steps[0].solve: X, y and origin must have the same length"},
       {[](Json& t) { t["version"] = 7; }, "version: expected 1 or 2, got 7"},
+      {[](Json& t) { t["final_state"] = {1.0}; }, "final_state: expected 3 values, got 1"},
+      {[](Json& t) {
+         t["scene"]["start"] = {2.0, 3.0};
+       },
+       "scene.start: expected 3 values"},
       {[](Json& t) { t["problem"] = {{"model", "m"}, {"cost", "c"}, {"position", {0, 5}}}; },
        "problem.position: must index the 0 states"},
   };
