@@ -7,6 +7,16 @@
 
 namespace egompc::engine {
 
+void validate_horizon(const HorizonSpec& horizon, int control_dim) {
+  require_in_range(horizon.h, 1, kMaxHorizon, "horizon.h");
+  if (horizon.h * control_dim > kMaxDecisionDim)
+    throw InputError("horizon.h", "the decision vector has m*h = " + std::to_string(horizon.h * control_dim) +
+                                      " coordinates; at most " + std::to_string(kMaxDecisionDim) + " are supported");
+  require_positive(horizon.delta, "horizon.delta");
+  require_at_most(horizon.delta, 3600.0, "horizon.delta");
+  require_in_range(horizon.substeps, 1, kMaxSubsteps, "horizon.substeps");
+}
+
 Box Problem::decision_box() const { return repeat_box(controls, horizon.h); }
 
 void Problem::validate() const {
@@ -17,19 +27,8 @@ void Problem::validate() const {
   if (controls.dim() != model->control_dim())
     throw InputError("controls", "the model \"" + model->name() + "\" has " + std::to_string(model->control_dim()) +
                                      " control input(s), the bounds have " + std::to_string(controls.dim()));
-  if (horizon.h < 1 || horizon.h > kMaxHorizon)
-    throw InputError("horizon.h", "must be in [1, " + std::to_string(kMaxHorizon) + "], got " + std::to_string(horizon.h));
-  if (decision_dim() > kMaxDecisionDim)
-    throw InputError("horizon.h", "the decision vector has m*h = " + std::to_string(decision_dim()) +
-                                      " coordinates; at most " + std::to_string(kMaxDecisionDim) + " are supported");
-  require_positive(horizon.delta, "horizon.delta");
-  require_finite(horizon.delta, "horizon.delta");
-  if (horizon.substeps < 1 || horizon.substeps > kMaxSubsteps)
-    throw InputError("horizon.substeps", "must be in [1, " + std::to_string(kMaxSubsteps) + "], got " +
-                                             std::to_string(horizon.substeps));
-  if (stop.max_steps < 1 || stop.max_steps > kMaxSteps)
-    throw InputError("stop.max_steps", "must be in [1, " + std::to_string(kMaxSteps) + "], got " +
-                                           std::to_string(stop.max_steps));
+  validate_horizon(horizon, controls.dim());
+  require_in_range(stop.max_steps, 1, kMaxSteps, "stop.max_steps");
   if (stop.goal) {
     if (!stop.goal->allFinite()) throw InputError("stop.goal", "must be finite");
     require_positive(stop.goal_tolerance, "stop.goal_tolerance");

@@ -22,6 +22,11 @@ namespace egompc::engine {
 constexpr int kMaxDecisionDim = 20;    // m*h, the dimension EGO searches
 constexpr int kMaxSteps = 1000000;     // closed-loop steps of one run
 
+// Throws InputError ("horizon.h", "horizon.delta", "horizon.substeps") unless h is in
+// [1, kMaxHorizon], m*h at most kMaxDecisionDim, delta in (0, 3600] s and substeps in
+// [1, kMaxSubsteps]: the checks shared by problems, scenes and the scenes of users' traces.
+void validate_horizon(const HorizonSpec& horizon, int control_dim);
+
 struct StopRule {
   int max_steps = 200;                         // 1..kMaxSteps
   std::optional<Eigen::Vector2d> goal;         // stop when the planar position is within goal_tolerance of it

@@ -121,13 +121,7 @@ void Scene::validate() const {
   controls.validate("controls");
   if (model.type == "variable_speed_unicycle" && !(controls.lo[1] >= 0.0))
     throw InputError("controls.lower[1]", "the speed bound must be >= 0, got " + format_number(controls.lo[1]));
-  require_in_range(horizon.h, 1, kMaxHorizon, "horizon.h");
-  if (horizon.h * m->control_dim() > kMaxDecisionDim)
-    throw InputError("horizon.h", "the decision vector has m*h = " + std::to_string(horizon.h * m->control_dim()) +
-                                      " coordinates; at most 20 are supported");
-  require_positive(horizon.delta, "horizon.delta");
-  require_at_most(horizon.delta, 3600.0, "horizon.delta");
-  require_in_range(horizon.substeps, 1, kMaxSubsteps, "horizon.substeps");
+  validate_horizon(horizon, m->control_dim());
   require_nonnegative(cost.distance, "cost.distance_weight");
   require_finite(cost.distance, "cost.distance_weight");
   if (cost.control.size() != 0 && cost.control.size() != m->control_dim())
@@ -192,13 +186,7 @@ void Scene::validate_description() const {
   if (controls.dim() > kMaxControlDim)
     throw InputError("controls.lower", "at most " + std::to_string(kMaxControlDim) + " control inputs, got " +
                                            std::to_string(controls.dim()));
-  if (horizon.h < 1 || horizon.h > kMaxHorizon)
-    throw InputError("horizon.h", "must be in [1, " + std::to_string(kMaxHorizon) + "], got " + std::to_string(horizon.h));
-  if (decision_dim() > kMaxDecisionDim)
-    throw InputError("horizon.h", "the decision vector has m*h = " + std::to_string(decision_dim()) +
-                                      " coordinates; at most " + std::to_string(kMaxDecisionDim) + " are supported");
-  require_positive(horizon.delta, "horizon.delta");
-  require_finite(horizon.delta, "horizon.delta");
+  validate_horizon(horizon, controls.dim());
   for (std::size_t i = 0; i < zones.size(); ++i) zones[i].validate("zones[" + std::to_string(i) + "]");
   solver.ego.validate("solver.ego");
 }
