@@ -9,6 +9,8 @@
 #include "render/slices.hpp"
 #include "render/views.hpp"
 
+#include "tests/support/point_mass.hpp"
+
 using namespace egompc::engine;
 using namespace egompc::render;
 
@@ -189,20 +191,7 @@ TEST(Render, SlicesRebuildTheStepModelAndExportEveryCell) {
 }
 
 namespace {
-// A user's model: a point mass whose position sits at state indices 2 and 3, with no heading.
-class PointMass : public Model {
-public:
-  std::string name() const override { return "point_mass"; }
-  int state_dim() const override { return 4; }
-  int control_dim() const override { return 2; }
-  std::vector<Variable> states() const override { return {{"vx", "m/s"}, {"vy", "m/s"}, {"px", "m"}, {"py", "m"}}; }
-  std::vector<Variable> controls() const override { return {{"ax", "m/s²"}, {"ay", "m/s²"}}; }
-  PlanarIndices planar() const override { return {2, 3, -1}; }
-  void derivative(const StateVector& x, const ControlVector& u, StateVector& dx) const override {
-    dx.resize(4);
-    dx << u[0], u[1], x[0], x[1];
-  }
-};
+using egompc::test::PointMass;
 
 Trace point_mass_trace() {
   Problem p;

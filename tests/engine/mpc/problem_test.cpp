@@ -12,25 +12,13 @@
 #include "engine/mpc/simulate.hpp"
 #include "engine/mpc/trace.hpp"
 
+#include "tests/support/point_mass.hpp"
+
 using namespace egompc::engine;
 
 namespace {
 
-// A point mass with velocity states, position at indices 2 and 3, and no heading:
-// state [vx, vy, px, py], controls [ax, ay] (m/s^2).
-class PointMass : public Model {
-public:
-  std::string name() const override { return "point_mass"; }
-  int state_dim() const override { return 4; }
-  int control_dim() const override { return 2; }
-  std::vector<Variable> states() const override { return {{"vx", "m/s"}, {"vy", "m/s"}, {"px", "m"}, {"py", "m"}}; }
-  std::vector<Variable> controls() const override { return {{"ax", "m/s^2"}, {"ay", "m/s^2"}}; }
-  PlanarIndices planar() const override { return {2, 3, -1}; }
-  void derivative(const StateVector& x, const ControlVector& u, StateVector& dx) const override {
-    dx.resize(4);
-    dx << u[0], u[1], x[0], x[1];
-  }
-};
+using egompc::test::PointMass;
 
 // The same plant as a discrete model (explicit Euler), to check that advance() is used.
 class EulerPointMass : public DiscreteModel {
@@ -222,7 +210,11 @@ TEST(Problem, AModelOfThirtyTwoStatesRunsAndThirtyThreeIsRefused) {
     int control_dim() const override { return 1; }
     std::vector<Variable> states() const override {
       std::vector<Variable> v;
-      for (int i = 0; i < n_; ++i) v.push_back({"s" + std::to_string(i), ""});
+      for (int i = 0; i < n_; ++i) {
+        std::string name(1, 's');  // (not "s" + to_string: GCC 12 warns falsely, PR 105651)
+        name += std::to_string(i);
+        v.push_back({name, ""});
+      }
       return v;
     }
     std::vector<Variable> controls() const override { return {{"u", ""}}; }
