@@ -214,6 +214,11 @@ std::shared_ptr<const Model> model_of(const py::object& m) {
   return std::make_shared<PythonModel>(m);
 }
 
+void check_columns(const KrigingModel& k, const Eigen::Ref<const Eigen::MatrixXd>& Xq) {
+  if (Xq.cols() != k.dim())
+    throw InputError("Xq", "expected " + std::to_string(k.dim()) + " columns, got " + std::to_string(Xq.cols()));
+}
+
 // ---------------------------------------------------------------- traces
 
 Eigen::MatrixXd rows_of(const std::vector<Eigen::VectorXd>& xs) {
@@ -363,8 +368,7 @@ PYBIND11_MODULE(_egompc, m) {
       .def(
           "predict",
           [](const KrigingModel& k, const Eigen::Ref<const Eigen::MatrixXd>& Xq) {
-            if (Xq.cols() != k.dim())
-              throw InputError("Xq", "expected " + std::to_string(k.dim()) + " columns, got " + std::to_string(Xq.cols()));
+            check_columns(k, Xq);
             Eigen::VectorXd mean, var;
             {
               py::gil_scoped_release release;
@@ -376,8 +380,7 @@ PYBIND11_MODULE(_egompc, m) {
       .def(
           "expected_improvement",
           [](const KrigingModel& k, const Eigen::Ref<const Eigen::MatrixXd>& Xq, std::optional<double> y_min) {
-            if (Xq.cols() != k.dim())
-              throw InputError("Xq", "expected " + std::to_string(k.dim()) + " columns, got " + std::to_string(Xq.cols()));
+            check_columns(k, Xq);
             Eigen::VectorXd mean, var;
             py::gil_scoped_release release;
             predict(k, Xq, mean, var);
