@@ -35,17 +35,17 @@ set_source_files_properties(mpc/trace.cpp PROPERTIES COMPILE_DEFINITIONS "EGOMPC
   INCLUDE_DIRECTORIES ${PROJECT_BINARY_DIR}/generated OBJECT_DEPENDS ${PROJECT_BINARY_DIR}/generated/egompc_commit.hpp)
 add_dependencies(egompc_engine egompc_commit)
 
-# The Kriging kernels, three copies (gp/kernels.hpp says why). Each copy renames Eigen, so that
-# none of its template code is merged with code built for another instruction set.
+# The Kriging kernels, three copies (gp/kernels.hpp says why). They use no library templates, so
+# none of their code is merged with code built for another instruction set.
 include(CheckCXXCompilerFlag)
 check_cxx_compiler_flag(-march=x86-64-v4 EGOMPC_HAVE_X86_64_V4)
-set_source_files_properties(gp/kernels_baseline.cpp PROPERTIES COMPILE_OPTIONS "-DEigen=EigenKernelsBaseline;-fno-math-errno")
+set_source_files_properties(gp/kernels_baseline.cpp PROPERTIES COMPILE_OPTIONS "-fno-math-errno")
 if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64" AND EGOMPC_HAVE_X86_64_V4)
   target_sources(egompc_engine PRIVATE gp/kernels_v3.cpp gp/kernels_v4.cpp)
   set_source_files_properties(gp/kernels.cpp PROPERTIES COMPILE_DEFINITIONS EGOMPC_KERNELS_X86_64)
   set_source_files_properties(gp/kernels_v3.cpp PROPERTIES COMPILE_OPTIONS
-    "-march=x86-64-v3;-mtune=generic;-DEigen=EigenKernelsV3;-fno-math-errno")
+    "-march=x86-64-v3;-mtune=generic;-fno-math-errno")
   # GCC 12 warns inside its own AVX-512 intrinsic headers (GCC PR 105593).
   set_source_files_properties(gp/kernels_v4.cpp PROPERTIES COMPILE_OPTIONS
-    "-march=x86-64-v4;-mtune=generic;-DEigen=EigenKernelsV4;-fno-math-errno;-Wno-maybe-uninitialized")
+    "-march=x86-64-v4;-mtune=generic;-fno-math-errno;-Wno-maybe-uninitialized")
 endif()

@@ -4,6 +4,7 @@ include(GoogleTest)
 # One test file beside each unit of engine/ (tests/engine/gp/X_test.cpp for engine/gp/X.hpp).
 add_executable(egompc_engine_tests
   engine/gp/expected_improvement_test.cpp
+  engine/gp/fixed_order_test.cpp
   engine/gp/kernels_test.cpp
   engine/gp/kriging_test.cpp
   engine/gp/latin_hypercube_test.cpp
@@ -55,6 +56,12 @@ target_link_libraries(egompc_kernels_bench PRIVATE egompc_engine egompc_flags be
 # The kernel copies built for wider instruction sets share no code with the rest (engine/gp/kernels.hpp).
 add_test(NAME Build.KernelCopiesShareNoSymbolsWithTheRestOfTheLibrary
          COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/check_kernel_symbols.sh $<TARGET_FILE:egompc_engine>)
+
+# The same traces from the portable build, as on an old CPU, and from a -march=native build of
+# the same source (scripts/check_identity.sh builds the second tree).
+add_test(NAME Build.NativeAndPortableBuildsGiveTheSameTraces
+         COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/check_identity.sh ${PROJECT_BINARY_DIR})
+set_tests_properties(Build.NativeAndPortableBuildsGiveTheSameTraces PROPERTIES TIMEOUT 1500)
 
 # The examples, built against the installed package out of tree and run (scripts/test_examples.sh).
 add_test(NAME Examples.BuildAgainstTheInstalledPackageAndRun

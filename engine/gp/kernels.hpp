@@ -6,10 +6,8 @@
 // namespace (kernels_impl.inc), so no object crosses between code built for different
 // instruction sets. EGOMPC_KERNELS=baseline|x86-64-v3|x86-64-v4 forces a copy.
 //
-// The prediction kernels use no multiply-add contraction and sum in a fixed order, so every
-// copy gives the same bits. The likelihood copies use Eigen's products and Cholesky, whose
-// summation order follows the vector width: they agree to rounding (~1e-13 relative), which
-// can steer an ML fit differently; a trace records the copy that made it.
+// Every kernel uses no multiply-add contraction and sums in a fixed order (fixed_order.hpp),
+// so every copy gives the same bits, and a trace does not depend on the CPU it was made on.
 #pragma once
 
 namespace egompc::engine::kernels {
@@ -18,10 +16,12 @@ namespace egompc::engine::kernels {
 // multiple of 8) and of Z (n x d, column-major): exp(-q/2) (squared exponential) or Matern 5/2.
 using CrossFn = void (*)(const double* zq, long qp, long d, const double* Z, long n, bool squared_exponential,
                          double* C);
-// For each of the q columns of C' (q a multiple of 8): w = alpha' c, s = ||L^-1 c||^2, t = u' L^-1 c,
-// with Li = L^-1 (n x n, column-major, lower).
-using FormsFn = void (*)(const double* C, long ldc, long q, const double* alpha, const double* Li, long n,
-                         const double* u, double* w, double* s, double* t);
+// For each of the q columns c of C' (q a multiple of 8): w = alpha' c, s = ||L^-1 c||^2,
+// t = u' L^-1 c, with L lower triangular (n x n, column-major) and L^-1 c by forward
+// substitution. `scratch` holds at least 25 n doubles.
+using FormsFn = void (*)(const double* C, long ldc, long q, const double* alpha, const double* L, long n,
+                         const double* u, double* scratch, double* w, double* s, double* t);
+constexpr long kFormsScratchPerPoint = 25;
 
 // The concentrated negative log-likelihood of standardized data ys at the scaled inputs S
 // (n x d, column-major), as a function of theta = [log length-scales (d), log nugget if

@@ -1,13 +1,14 @@
 // The body of every copy of the Kriging kernels (kernels.hpp). Included by kernels_*.cpp, each
-// compiled with its own -march, with EGOMPC_KERNEL_NS naming its namespace and Eigen renamed
-// (-DEigen=...) so that none of its template code is shared with another copy. Only raw
-// pointers cross the interface; no standard-library container is used here.
-#include <Eigen/Dense>
+// compiled with its own -march, with EGOMPC_KERNEL_NS naming its namespace. Only raw pointers
+// cross the interface, and no template of a library (Eigen, the standard containers) is used
+// here, so no code is shared with another copy; every helper is static or in an anonymous
+// namespace (scripts/check_kernel_symbols.sh checks it).
 #include <cmath>
 #include <cstring>
 #include <limits>
 
 #include "engine/gp/kernels.hpp"
+#include "engine/gp/fixed_order.hpp"
 #include "engine/gp/vector_math.hpp"
 
 namespace egompc::engine::kernels::EGOMPC_KERNEL_NS {
@@ -46,43 +47,57 @@ void cross(const double* zq, long qp, long d, const double* Z, long n, bool se, 
 }
 
 // A batch's prediction needs, for each query with cross-correlations c, the mean's w = alpha' c
-// and the variance's s = ||L^-1 c||^2 and, for ordinary Kriging, t = u' L^-1 c. Each query has
-// its own lane, so its result does not depend on its batch. L^-1 is lower triangular, so the
-// sums over j stop at the diagonal: half the work of a dense product, and no packing. Rows of
-// L^-1 go in blocks of kRows = 6 whose partial sums stay in registers while each chunk of a
-// column of C is loaded once per block; kGroup chunks of 8 queries share each load of L^-1.
-// Measured against Eigen's GEMM + norms (n = 20..80, batches of 20 and 100): 2.0 to 4.0x.
+// and, with a = L^-1 c by forward substitution, the variance's s = ||a||^2 and, for ordinary
+// Kriging, t = u' a. A triangular solve rather than a product with an explicit L^-1: when R is
+// nearly singular (paper mode, one input) the explicit inverse loses digits that the solve
+// keeps. Each query has its own lane, so its result does not depend on its batch, and every
+// lane runs the same sequence (ascending j in each row), so no vector width changes a bit.
+// Rows go in blocks of kRows = 6: the contributions of all earlier rows are subtracted with the
+// partial sums in registers, each chunk of a_j loaded once per block, then the block's own
+// triangle is solved; kGroup chunks of 8 queries share each load of L. `a` holds the solved
+// values, n x kGroup x 8; inv_diag the 1 / L_ii.
 template <int kGroup>
-void forms_group(const double* C, long ldc, long q0, const double* alpha, const double* Li, long n, const double* u,
-                 double* w, double* s, double* t) {
+void forms_group(const double* C, long ldc, long q0, const double* alpha, const double* L, const double* inv_diag,
+                 long n, const double* u, double* a, double* w, double* s, double* t) {
   V ww[kGroup], ss[kGroup], tt[kGroup];
   for (int g = 0; g < kGroup; ++g) ww[g] = ss[g] = tt[g] = V{};
   for (long j = 0; j < n; ++j)
     for (int g = 0; g < kGroup; ++g) ww[g] += alpha[j] * load8(C + j * ldc + q0 + g * kChunk);
+  auto a_at = [&](long j, int g) { return a + (j * kGroup + g) * kChunk; };
   long i0 = 0;
   for (; i0 + kRows <= n; i0 += kRows) {
-    V a[kRows][kGroup];
-    for (auto& row : a)
-      for (V& x : row) x = V{};
-    for (long j = 0; j < i0 + kRows; ++j) {  // Li(i0 + r, j) = 0 for j > i0 + r
-      const double* l = Li + j * n + i0;
+    V acc[kRows][kGroup];
+    for (long r = 0; r < kRows; ++r)
+      for (int g = 0; g < kGroup; ++g) acc[r][g] = load8(C + (i0 + r) * ldc + q0 + g * kChunk);
+    for (long j = 0; j < i0; ++j) {
+      const double* l = L + j * n + i0;
       for (int g = 0; g < kGroup; ++g) {
-        const V c = load8(C + j * ldc + q0 + g * kChunk);
-        for (long r = 0; r < kRows; ++r) a[r][g] += l[r] * c;
+        const V aj = load8(a_at(j, g));
+        for (long r = 0; r < kRows; ++r) acc[r][g] -= l[r] * aj;
       }
     }
-    for (long r = 0; r < kRows; ++r)
-      for (int g = 0; g < kGroup; ++g) {
-        ss[g] += a[r][g] * a[r][g];
-        tt[g] += u[i0 + r] * a[r][g];
+    for (long r = 0; r < kRows; ++r) {
+      const long i = i0 + r;
+      for (long j = i0; j < i; ++j) {
+        const double lij = L[j * n + i];
+        for (int g = 0; g < kGroup; ++g) acc[r][g] -= lij * acc[j - i0][g];
       }
+      for (int g = 0; g < kGroup; ++g) {
+        acc[r][g] = acc[r][g] * inv_diag[i];
+        store8(a_at(i, g), acc[r][g]);
+        ss[g] += acc[r][g] * acc[r][g];
+        tt[g] += u[i] * acc[r][g];
+      }
+    }
   }
   for (; i0 < n; ++i0) {  // the last n mod kRows rows
     for (int g = 0; g < kGroup; ++g) {
-      V a = V{};
-      for (long j = 0; j <= i0; ++j) a += Li[j * n + i0] * load8(C + j * ldc + q0 + g * kChunk);
-      ss[g] += a * a;
-      tt[g] += u[i0] * a;
+      V acc = load8(C + i0 * ldc + q0 + g * kChunk);
+      for (long j = 0; j < i0; ++j) acc -= L[j * n + i0] * load8(a_at(j, g));
+      acc = acc * inv_diag[i0];
+      store8(a_at(i0, g), acc);
+      ss[g] += acc * acc;
+      tt[g] += u[i0] * acc;
     }
   }
   for (int g = 0; g < kGroup; ++g) {
@@ -92,111 +107,117 @@ void forms_group(const double* C, long ldc, long q0, const double* alpha, const 
   }
 }
 
-// Groups of 3 chunks (6 x 3 partial sums measured 10% faster than 6 x 1 at n = 55 and 24
-// queries, an ARS batch of 20 padded), then single chunks.
-void forms(const double* C, long ldc, long q, const double* alpha, const double* Li, long n, const double* u,
-           double* w, double* s, double* t) {
+// Groups of 3 chunks, then single chunks (3 shared each load of L^-1 10% faster than 1 at n = 55
+// and 24 queries, an ARS batch of 20 padded, when the kernel multiplied by L^-1).
+void forms(const double* C, long ldc, long q, const double* alpha, const double* L, long n, const double* u,
+           double* scratch, double* w, double* s, double* t) {
+  // Multiplying by 1 / L_ii: a division in each row's dependency chain cost 10% of a search.
+  double* inv_diag = scratch + 3 * kChunk * n;
+  for (long i = 0; i < n; ++i) inv_diag[i] = 1.0 / L[i * n + i];
   long q0 = 0;
-  for (; q0 + 3 * kChunk <= q; q0 += 3 * kChunk) forms_group<3>(C, ldc, q0, alpha, Li, n, u, w, s, t);
-  for (; q0 < q; q0 += kChunk) forms_group<1>(C, ldc, q0, alpha, Li, n, u, w, s, t);
+  for (; q0 + 3 * kChunk <= q; q0 += 3 * kChunk) forms_group<3>(C, ldc, q0, alpha, L, inv_diag, n, u, scratch, w, s, t);
+  for (; q0 < q; q0 += kChunk) forms_group<1>(C, ldc, q0, alpha, L, inv_diag, n, u, scratch, w, s, t);
 }
 
 // ---------------------------------------------------------------- likelihood
-
-using Matrix = Eigen::MatrixXd;
-using Vector = Eigen::VectorXd;
+// In the fixed order of fixed_order.hpp, so that every copy gives the same bits. One
+// allocation per fit holds every array (n x n or n x d, column-major).
 
 struct Likelihood {
   LikelihoodData data;
-  Matrix S, Z, Q, R, A, L, Linv, W, Cf, M, MZ;
-  Vector ys, sq, w, u, a, m1, dl;
+  double* block = nullptr;
+  double *S, *ys, *Z, *Q, *Cf, *L, *T, *W, *acc, *w, *u, *a, *dl;
 };
 
 void* likelihood_create(const LikelihoodData& d) {
   auto* lk = new Likelihood;
   lk->data = d;
-  lk->S = Eigen::Map<const Matrix>(d.S, d.n, d.d);
-  lk->ys = Eigen::Map<const Vector>(d.ys, d.n);
+  const long n = d.n, p = d.d;
+  const long sizes[] = {n * p, n, n * p, n * n, n * n, n * n, n * n, n * n, 8 * p, n, n, n, p};
+  long total = 0;
+  for (long s : sizes) total += s;
+  lk->block = new double[static_cast<unsigned long>(total)];
+  double** fields[] = {&lk->S, &lk->ys, &lk->Z, &lk->Q, &lk->Cf, &lk->L, &lk->T,
+                       &lk->W, &lk->acc, &lk->w, &lk->u, &lk->a, &lk->dl};
+  double* at = lk->block;
+  for (int i = 0; i < 13; ++i) {
+    *fields[i] = at;
+    at += sizes[i];
+  }
+  std::memcpy(lk->S, d.S, static_cast<unsigned long>(n * p) * sizeof(double));
+  std::memcpy(lk->ys, d.ys, static_cast<unsigned long>(n) * sizeof(double));
   lk->data.S = nullptr;
   lk->data.ys = nullptr;
   return lk;
 }
 
-void likelihood_destroy(void* p) { delete static_cast<Likelihood*>(p); }
-
-// Cholesky of R + added I; the smallest eigenvalue is then at least `added`, so every squared
-// pivot must be too: demand half of it, and never less than the rounding level 8 n eps.
-bool cholesky(Likelihood& k, double added) {
-  k.A = k.R;
-  k.A.diagonal().array() += added;
-  Eigen::LLT<Eigen::Ref<Matrix>> llt(k.A);
-  if (llt.info() != Eigen::Success) return false;
-  k.L = k.A.triangularView<Eigen::Lower>();
-  const double floor =
-      std::max(0.5 * added, 8.0 * static_cast<double>(k.R.rows()) * std::numeric_limits<double>::epsilon());
-  return (k.L.diagonal().array().square() > floor).all();
+void likelihood_destroy(void* p) {
+  auto* lk = static_cast<Likelihood*>(p);
+  delete[] lk->block;
+  delete lk;
 }
 
 double likelihood_eval(void* p, const double* theta, double* grad) {
   Likelihood& k = *static_cast<Likelihood*>(p);
   const LikelihoodData& o = k.data;
-  const int n = o.n, d = o.d, np = d + (o.with_nugget ? 1 : 0);
-  const Vector ls = Eigen::Map<const Vector>(theta, d).array().exp();
-  const double nugget = o.with_nugget ? std::exp(theta[d]) : o.nugget;
-  k.Z = (k.S.array().rowwise() / ls.transpose().array()).matrix();
-  k.sq = k.Z.rowwise().squaredNorm();
-  // Squared distances between the rows of Z, exact zeros on the diagonal.
-  k.Q.noalias() = -2.0 * (k.Z * k.Z.transpose());
-  k.Q.colwise() += k.sq;
-  k.Q.rowwise() += k.sq.transpose();
-  k.Q = k.Q.cwiseMax(0.0);
-  k.Q.diagonal().setZero();
-  if (o.matern52) {
-    const Eigen::ArrayXXd r = (5.0 * k.Q.array()).sqrt();
-    k.R = ((1.0 + r + r.square() / 3.0) * (-r).exp()).matrix();
-  } else {
-    k.R = (-0.5 * k.Q.array()).exp();
+  const long n = o.n, d = o.d, np = d + (o.with_nugget ? 1 : 0);
+  const double nugget = o.with_nugget ? fixed::exp_any(theta[d]) : o.nugget;
+  for (long c = 0; c < d; ++c) {
+    const double l = fixed::exp_any(theta[c]);
+    for (long i = 0; i < n; ++i) k.Z[c * n + i] = k.S[c * n + i] / l;
   }
+  fixed::sqdist_lower(k.Z, n, d, k.Q);
+  for (long j = 0; j < n; ++j)  // lower triangles: R in Q, the gradient factor C in Cf
+    fixed::correlate(k.Q + j * n + j, n - j, !o.matern52, o.matern52 ? k.Cf + j * n + j : nullptr);
+  const double* R = k.Q;
+  const double* Cf = o.matern52 ? k.Cf : k.Q;
+  // The smallest eigenvalue of R + added I is at least `added`, so every squared pivot must be
+  // too: demand half of it, and never less than the rounding level 8 n eps.
   bool ok = false;
   for (double j = o.initial_jitter; j <= o.max_jitter * (1.0 + 1e-12); j *= 10.0) {
-    if (cholesky(k, nugget + j)) {
+    const double added = nugget + j;
+    const double rounding = 8.0 * static_cast<double>(n) * std::numeric_limits<double>::epsilon();
+    const double floor = 0.5 * added > rounding ? 0.5 * added : rounding;
+    if (fixed::cholesky(R, n, added, floor, k.L)) {
       ok = true;
       break;
     }
   }
   if (!ok) {
-    for (int i = 0; i < np; ++i) grad[i] = 0.0;
+    for (long i = 0; i < np; ++i) grad[i] = 0.0;
     return std::numeric_limits<double>::infinity();
   }
-  const auto Lt = k.L.triangularView<Eigen::Lower>();
-  k.w = Lt.solve(k.ys);
+  std::memcpy(k.w, k.ys, static_cast<unsigned long>(n) * sizeof(double));
+  fixed::forward_solve(k.L, n, k.w);  // w = L^-1 ys
   if (o.constant_trend) {
-    k.u = Lt.solve(Vector::Ones(n));
-    k.w -= (k.u.dot(k.w) / k.u.squaredNorm()) * k.u;
+    for (long i = 0; i < n; ++i) k.u[i] = 1.0;
+    fixed::forward_solve(k.L, n, k.u);
+    const double c = fixed::dot(k.u, k.w, n) / fixed::dot(k.u, k.u, n);
+    for (long i = 0; i < n; ++i) k.w[i] -= c * k.u[i];
   }
-  const double sigma2 = std::max(k.w.squaredNorm() / n, std::numeric_limits<double>::min());
-  const double nll = 0.5 * n * std::log(sigma2) + k.L.diagonal().array().log().sum();
+  const double wsq = fixed::dot(k.w, k.w, n) / static_cast<double>(n);
+  const double sigma2 = wsq > std::numeric_limits<double>::min() ? wsq : std::numeric_limits<double>::min();
+  double log_det = 0.0;
+  for (long i = 0; i < n; ++i) log_det += fixed::log_positive(k.L[i * n + i]);
+  const double nll = 0.5 * static_cast<double>(n) * fixed::log_positive(sigma2) + log_det;
   // Gradient: dl/dlog l_k = 1/2 sum_ij W_ij C_ij (z_ik - z_jk)^2,  W = a a'/sigma2 - R^-1, with
   // C = R for the squared exponential and C = 5/3 (1 + r) exp(-r), r = sqrt(5 q), for Matern 5/2.
-  k.a = k.L.transpose().triangularView<Eigen::Upper>().solve(k.w);
-  k.Linv.setIdentity(n, n);
-  Lt.solveInPlace(k.Linv);
-  k.W.noalias() = -k.Linv.transpose() * k.Linv;
-  k.W.noalias() += (k.a / sigma2) * k.a.transpose();
-  if (o.matern52) {
-    const Eigen::ArrayXXd r = (5.0 * k.Q.array()).sqrt();
-    k.Cf = ((5.0 / 3.0) * (1.0 + r) * (-r).exp()).matrix();
-  } else {
-    k.Cf = k.R;
+  std::memcpy(k.a, k.w, static_cast<unsigned long>(n) * sizeof(double));
+  fixed::backward_solve_transposed(k.L, n, k.a);  // a = R^-1 (ys - beta)
+  fixed::inverse_from_cholesky(k.L, n, k.T, k.W);  // W <- lower triangle of R^-1
+  // M = W o C (lower triangle, in W), and tr W.
+  double trace_w = 0.0;
+  for (long j = 0; j < n; ++j) {
+    double* wj = k.W + j * n;
+    const double aj = k.a[j] / sigma2;
+    trace_w += k.a[j] * aj - wj[j];
+    for (long i = j; i < n; ++i) wj[i] = (k.a[i] * aj - wj[i]) * Cf[j * n + i];
   }
-  k.M = k.W.cwiseProduct(k.Cf);
-  k.m1 = k.M.rowwise().sum();
-  k.MZ.noalias() = k.M * k.Z;
-  // sum_ij M_ij (z_ik - z_jk)^2 = 2 sum_i z_ik^2 (M 1)_i - 2 z_k' M z_k
-  k.dl = k.Z.array().square().matrix().transpose() * k.m1 - (k.Z.array() * k.MZ.array()).colwise().sum().matrix().transpose();
-  for (int i = 0; i < d; ++i) grad[i] = -k.dl[i];  // minimize -l
+  // sum_ij M_ij (z_ik - z_jk)^2 / 2 = sum_{i>j} M_ij (z_ik - z_jk)^2
+  fixed::weighted_sqdist_sums(k.W, k.Z, n, d, k.acc, k.dl);
+  for (long c = 0; c < d; ++c) grad[c] = -k.dl[c];  // minimize -l
   // dl/dlog(nugget) = 1/2 tr(W dR), dR = nugget I
-  if (o.with_nugget) grad[d] = -0.5 * nugget * k.W.trace();
+  if (o.with_nugget) grad[d] = -0.5 * nugget * trace_w;
   return nll;
 }
 

@@ -7,6 +7,7 @@
 
 #include "engine/opt/bounded_bfgs.hpp"
 #include "engine/io/error.hpp"
+#include "engine/gp/fixed_order.hpp"
 #include "engine/gp/kernels.hpp"
 
 namespace egompc::engine {
@@ -89,23 +90,11 @@ KrigingOptions kriging_options_from_json(const Json& j, const std::string& path,
 // ---------------------------------------------------------------- correlation
 
 double correlation_of_sqdist(Correlation c, double q) {
-  q = std::max(q, 0.0);
-  if (c == Correlation::SquaredExponential) return std::exp(-0.5 * q);  // eq. 9
-  const double r = std::sqrt(5.0 * q);                                 // Matern 5/2
-  return (1.0 + r + r * r / 3.0) * std::exp(-r);
+  fixed::correlate(&q, 1, c == Correlation::SquaredExponential);
+  return q;
 }
 
 namespace {
-
-// In place: squared scaled distances -> correlations.
-void apply_correlation(Correlation c, Eigen::MatrixXd& Q) {
-  if (c == Correlation::SquaredExponential) {
-    Q = (-0.5 * Q.array().max(0.0)).exp();
-  } else {
-    const Eigen::ArrayXXd r = (5.0 * Q.array().max(0.0)).sqrt();
-    Q = ((1.0 + r + r.square() / 3.0) * (-r).exp()).matrix();
-  }
-}
 
 void check_data(const Eigen::MatrixXd& X, const Eigen::VectorXd& y, const Box& domain) {
   domain.validate("kriging.domain");
@@ -123,9 +112,13 @@ void check_data(const Eigen::MatrixXd& X, const Eigen::VectorXd& y, const Box& d
   }
 }
 
+// Mean and (population) standard deviation, summed in index order (fixed_order.hpp).
 void standardize(const Eigen::VectorXd& y, double& mean, double& std_dev) {
-  mean = y.mean();
-  std_dev = std::sqrt((y.array() - mean).square().mean());
+  const long n = y.size();
+  mean = fixed::sum(y.data(), n) / static_cast<double>(n);
+  double ss = 0.0;
+  for (long i = 0; i < n; ++i) ss += (y[i] - mean) * (y[i] - mean);
+  std_dev = std::sqrt(ss / static_cast<double>(n));
   if (!(std_dev > 0.0) || !std::isfinite(std_dev)) std_dev = 1.0;  // constant data: nothing to scale
 }
 
@@ -133,27 +126,32 @@ Eigen::MatrixXd scaled_over_length(const Box& domain, const Eigen::MatrixXd& X, 
   return (domain.to_scaled(X).array().rowwise() / ls.transpose().array()).matrix();
 }
 
-// Squared distances between the rows of Z (n x n), exact zeros on the diagonal.
-Eigen::MatrixXd pairwise_sqdist(const Eigen::MatrixXd& Z, const Eigen::VectorXd& sq) {
-  Eigen::MatrixXd Q = -2.0 * (Z * Z.transpose());
-  Q.colwise() += sq;
-  Q.rowwise() += sq.transpose();
-  Q = Q.cwiseMax(0.0);
-  Q.diagonal().setZero();
-  return Q;
+double squared_norm(const double* x, long n, long stride) {
+  double s = 0.0;
+  for (long i = 0; i < n; ++i) s += x[i * stride] * x[i * stride];
+  return s;
+}
+
+// The correlation matrix of the rows of Z (lower triangle; the strict upper one is zero).
+Eigen::MatrixXd correlation_matrix(Correlation c, const Eigen::MatrixXd& Z) {
+  const long n = Z.rows();
+  Eigen::MatrixXd R = Eigen::MatrixXd::Zero(n, n);
+  fixed::sqdist_lower(Z.data(), n, Z.cols(), R.data());
+  for (long j = 0; j < n; ++j) fixed::correlate(R.data() + j * n + j, n - j, c == Correlation::SquaredExponential);
+  return R;
 }
 
 // Cholesky of R + (nugget + jitter) I (the caller escalates the jitter x10 on failure). The
 // smallest eigenvalue is at least `added`, so every squared pivot must be too; we demand half
 // of it, and never less than the rounding level 8 n eps (below it a pivot is noise).
+double pivot_floor(double added, long n) {
+  return std::max(0.5 * added, 8.0 * static_cast<double>(n) * std::numeric_limits<double>::epsilon());
+}
+
 bool try_cholesky(const Eigen::MatrixXd& R, double added, Eigen::MatrixXd& L) {
-  Eigen::MatrixXd A = R;
-  A.diagonal().array() += added;
-  Eigen::LLT<Eigen::MatrixXd> llt(A);
-  if (llt.info() != Eigen::Success) return false;
-  L = llt.matrixL();
-  const double floor = std::max(0.5 * added, 8.0 * static_cast<double>(R.rows()) * std::numeric_limits<double>::epsilon());
-  return (L.diagonal().array().square() > floor).all();
+  const long n = R.rows();
+  L.resize(n, n);
+  return fixed::cholesky(R.data(), n, added, pivot_floor(added, n), L.data());
 }
 
 double factor_with_jitter(const Eigen::MatrixXd& R, const KrigingOptions& o, double nugget, double requested_jitter,
@@ -178,34 +176,32 @@ void set_input_map(KrigingModel& m) {
   m.offset = ((-2.0 * m.domain.lo.array() / w - 1.0) / l).matrix().transpose();
 }
 
-void invert_factor(KrigingModel& m) {
-  m.L_inv.setIdentity(m.n(), m.n());
-  m.L.triangularView<Eigen::Lower>().solveInPlace(m.L_inv);
-}
-
 // Fill beta, alpha, u_one, sigma2 and the log-likelihood from L and the standardized data.
 void solve_for_weights(KrigingModel& m) {
-  const int n = m.n();
-  const Eigen::VectorXd ys = (m.y.array() - m.y_mean) / m.y_std;
-  const auto Lt = m.L.triangularView<Eigen::Lower>();
-  const Eigen::VectorXd w = Lt.solve(ys);  // L^-1 ys
+  const long n = m.n();
+  const double* L = m.L.data();
+  Eigen::VectorXd wr = (m.y.array() - m.y_mean) / m.y_std;
+  fixed::forward_solve(L, n, wr.data());  // L^-1 ys
   double beta = 0.0;
-  Eigen::VectorXd wr = w;
   if (m.options.trend == Trend::Constant) {
-    m.u_one = Lt.solve(Eigen::VectorXd::Ones(n));
-    m.one_rinv_one = m.u_one.squaredNorm();
-    beta = m.u_one.dot(w) / m.one_rinv_one;  // GLS: 1'R^-1 y / 1'R^-1 1
-    wr = w - beta * m.u_one;                  // L^-1 (ys - beta)
+    m.u_one = Eigen::VectorXd::Ones(n);
+    fixed::forward_solve(L, n, m.u_one.data());
+    m.one_rinv_one = fixed::dot(m.u_one.data(), m.u_one.data(), n);
+    beta = fixed::dot(m.u_one.data(), wr.data(), n) / m.one_rinv_one;  // GLS: 1'R^-1 y / 1'R^-1 1
+    for (long i = 0; i < n; ++i) wr[i] -= beta * m.u_one[i];            // L^-1 (ys - beta)
   } else {
     m.u_one.resize(0);
     m.one_rinv_one = 0.0;
   }
   m.beta = beta;
-  m.alpha = m.L.transpose().triangularView<Eigen::Upper>().solve(wr);  // R^-1 (ys - beta)
-  m.sigma2 = wr.squaredNorm() / n;                                      // sigma_Y^2 = y'R^-1 y / n
+  m.alpha = wr;
+  fixed::backward_solve_transposed(L, n, m.alpha.data());  // R^-1 (ys - beta)
+  m.sigma2 = fixed::dot(wr.data(), wr.data(), n) / static_cast<double>(n);  // sigma_Y^2 = y'R^-1 y / n
   const double s2 = std::max(m.sigma2, std::numeric_limits<double>::min());
-  m.log_likelihood = -0.5 * n * std::log(s2) - m.L.diagonal().array().log().sum() -
-                     0.5 * n * (1.0 + std::log(2.0 * std::numbers::pi));
+  double log_det = 0.0;
+  for (long i = 0; i < n; ++i) log_det += fixed::log_positive(m.L(i, i));
+  m.log_likelihood = -0.5 * static_cast<double>(n) * fixed::log_positive(s2) - log_det -
+                     0.5 * static_cast<double>(n) * (1.0 + std::log(2.0 * std::numbers::pi));
 }
 
 // One likelihood evaluation at a time through the kernels (kernels.hpp), with a workspace
@@ -277,11 +273,10 @@ KrigingModel assemble_kriging(const Eigen::MatrixXd& X, const Eigen::VectorXd& y
   m.nugget = hyper.nugget;
   standardize(y, m.y_mean, m.y_std);
   m.Z = scaled_over_length(domain, X, length_scales);
-  m.z_sqnorm = m.Z.rowwise().squaredNorm();
-  Eigen::MatrixXd R = pairwise_sqdist(m.Z, m.z_sqnorm);
-  apply_correlation(options.correlation, R);
+  m.z_sqnorm.resize(m.n());
+  for (long i = 0; i < m.n(); ++i) m.z_sqnorm[i] = squared_norm(m.Z.data() + i, m.dim(), m.n());
+  const Eigen::MatrixXd R = correlation_matrix(options.correlation, m.Z);
   m.jitter = factor_with_jitter(R, options, m.nugget, hyper.jitter, m.L);
-  invert_factor(m);
   set_input_map(m);
   solve_for_weights(m);
   return m;
@@ -298,26 +293,29 @@ KrigingModel fit_kriging(const Eigen::MatrixXd& X, const Eigen::VectorXd& y, con
   // Maximum likelihood over theta = [log length-scales, (log nugget)] in a box.
   const bool with_nugget = options.estimate_nugget;
   const int p = d + (with_nugget ? 1 : 0);
-  Eigen::VectorXd lo = Eigen::VectorXd::Constant(p, std::log(options.min_length_scale));
-  Eigen::VectorXd hi = Eigen::VectorXd::Constant(p, std::log(options.max_length_scale));
+  // Logarithms and exponentials here by fixed_order.hpp, like the likelihood's, so that the
+  // fit is the same on every CPU.
+  using fixed::log_positive;
+  Eigen::VectorXd lo = Eigen::VectorXd::Constant(p, log_positive(options.min_length_scale));
+  Eigen::VectorXd hi = Eigen::VectorXd::Constant(p, log_positive(options.max_length_scale));
   double nugget0 = std::clamp(options.nugget, options.min_nugget, options.max_nugget);
   if (with_nugget) {
-    lo[d] = std::log(options.min_nugget);
-    hi[d] = std::log(options.max_nugget);
+    lo[d] = log_positive(options.min_nugget);
+    hi[d] = log_positive(options.max_nugget);
     if (warm.nugget > 0.0) nugget0 = std::clamp(warm.nugget, options.min_nugget, options.max_nugget);
   }
   std::vector<Eigen::VectorXd> starts;
   auto start_at = [&](const Eigen::VectorXd& log_ls) {
     Eigen::VectorXd t(p);
     t.head(d) = log_ls;
-    if (with_nugget) t[d] = std::log(nugget0);
+    if (with_nugget) t[d] = log_positive(nugget0);
     starts.push_back(t);
   };
   if (warm.length_scales.size() == d && (warm.length_scales.array() > 0.0).all()) {
-    start_at(warm.length_scales.array().log().matrix());
+    start_at(warm.length_scales.unaryExpr([](double l) { return log_positive(l); }));
   } else {
     // Isotropic starts: the configured guess, then spread geometrically across the bounds.
-    start_at(Eigen::VectorXd::Constant(d, std::log(options.length_scale)));
+    start_at(Eigen::VectorXd::Constant(d, log_positive(options.length_scale)));
     for (int s = 1; s < options.ml_starts; ++s) {
       const double t = (s - 0.5) / (options.ml_starts - 1);
       start_at(Eigen::VectorXd::Constant(d, lo[0] + t * (hi[0] - lo[0])));
@@ -337,8 +335,8 @@ KrigingModel fit_kriging(const Eigen::MatrixXd& X, const Eigen::VectorXd& y, con
     }
   }
   KrigingHyper h;
-  h.length_scales = best_theta.head(d).array().exp();
-  h.nugget = with_nugget ? std::exp(best_theta[d]) : options.nugget;
+  h.length_scales = best_theta.head(d).unaryExpr([](double t) { return fixed::exp_any(t); });
+  h.nugget = with_nugget ? fixed::exp_any(best_theta[d]) : options.nugget;
   KrigingModel m = assemble_kriging(X, y, domain, options, h);
   m.likelihood_evaluations = nll.evaluations;
   return m;
@@ -350,8 +348,8 @@ double kriging_log_likelihood(const Eigen::MatrixXd& X, const Eigen::VectorXd& y
   check_data(X, y, domain);
   LikelihoodEvaluator nll(X, y, domain, options, with_nugget, nugget);
   Eigen::VectorXd theta(length_scales.size() + (with_nugget ? 1 : 0)), g;
-  theta.head(length_scales.size()) = length_scales.array().log();
-  if (with_nugget) theta[length_scales.size()] = std::log(nugget);
+  theta.head(length_scales.size()) = length_scales.unaryExpr([](double l) { return fixed::log_positive(l); });
+  if (with_nugget) theta[length_scales.size()] = fixed::log_positive(nugget);
   const double f = nll(theta, g);
   if (gradient) *gradient = -g;
   return -f - 0.5 * X.rows() * (1.0 + std::log(2.0 * std::numbers::pi));
@@ -364,42 +362,38 @@ void add_point(KrigingModel& m, const Eigen::VectorXd& x, double y) {
   const int n = m.n();
   const Eigen::RowVectorXd z = scaled_over_length(m.domain, x.transpose(), m.length_scales);
   // Cross-correlations with the existing points, then the new row of L: l = L^-1 r.
-  Eigen::MatrixXd q = ((m.Z.rowwise() - z).rowwise().squaredNorm()).transpose();
-  apply_correlation(m.options.correlation, q);
-  Eigen::VectorXd l = q.transpose();
-  m.L.triangularView<Eigen::Lower>().solveInPlace(l);
+  Eigen::VectorXd l(n);
+  for (long i = 0; i < n; ++i) {
+    double q = 0.0;
+    for (long k = 0; k < m.dim(); ++k) q += (m.Z(i, k) - z[k]) * (m.Z(i, k) - z[k]);
+    l[i] = q;
+  }
+  fixed::correlate(l.data(), n, m.options.correlation == Correlation::SquaredExponential);
+  fixed::forward_solve(m.L.data(), n, l.data());
   const double added = m.nugget + m.jitter;
-  const double d2 = 1.0 + added - l.squaredNorm();
+  const double d2 = 1.0 + added - fixed::dot(l.data(), l.data(), n);
 
   Eigen::MatrixXd X(n + 1, m.dim());
   X << m.X, x.transpose();
   Eigen::VectorXd Y(n + 1);
   Y << m.y, y;
-  const double floor = std::max(0.5 * added, 8.0 * (n + 1) * std::numeric_limits<double>::epsilon());
-  if (!(d2 > floor)) {  // lost definiteness: refit at these length-scales, escalating jitter
+  if (!(d2 > pivot_floor(added, n + 1))) {  // lost definiteness: refit at these length-scales, escalating jitter
     const int evals = m.likelihood_evaluations;
     m = assemble_kriging(X, Y, m.domain, m.options, {m.length_scales, m.nugget});
     m.likelihood_evaluations = evals;
     return;
   }
-  const double dnn = std::sqrt(d2);
   Eigen::MatrixXd L = Eigen::MatrixXd::Zero(n + 1, n + 1);
   L.topLeftCorner(n, n) = m.L;
   L.row(n).head(n) = l.transpose();
-  L(n, n) = dnn;
+  L(n, n) = std::sqrt(d2);
   m.L = std::move(L);
-  // [L 0; l' d]^-1 = [L^-1 0; -l' L^-1 / d, 1/d]
-  Eigen::MatrixXd Li = Eigen::MatrixXd::Zero(n + 1, n + 1);
-  Li.topLeftCorner(n, n) = m.L_inv;
-  Li.row(n).head(n) = -(l.transpose() * m.L_inv.triangularView<Eigen::Lower>()) / dnn;
-  Li(n, n) = 1.0 / dnn;
-  m.L_inv = std::move(Li);
   m.X = std::move(X);
   m.y = std::move(Y);
   m.Z.conservativeResize(n + 1, Eigen::NoChange);
   m.Z.row(n) = z;
   m.z_sqnorm.conservativeResize(n + 1);
-  m.z_sqnorm[n] = z.squaredNorm();
+  m.z_sqnorm[n] = squared_norm(z.data(), m.dim(), 1);
   standardize(m.y, m.y_mean, m.y_std);
   solve_for_weights(m);
 }
@@ -434,7 +428,9 @@ void predict(const KrigingModel& m, const Eigen::Ref<const Eigen::MatrixXd>& Xq,
   ws.t.resize(qp);
   if (m.u_one.size() != n && ws.zero_u.size() != n) ws.zero_u.setZero(n);  // simple Kriging: t unused
   const double* u = m.u_one.size() == n ? m.u_one.data() : ws.zero_u.data();
-  k.forms(ws.cross.data(), qp, qp, m.alpha.data(), m.L_inv.data(), n, u, ws.w.data(), ws.s.data(), ws.t.data());
+  ws.scratch.resize(kernels::kFormsScratchPerPoint * n);
+  k.forms(ws.cross.data(), qp, qp, m.alpha.data(), m.L.data(), n, u, ws.scratch.data(), ws.w.data(), ws.s.data(),
+          ws.t.data());
   mean = (ws.w.head(q).array() + m.beta).matrix();
   variance = (1.0 - ws.s.head(q).array()).max(0.0).matrix();
   if (m.options.trend == Trend::Constant) {

@@ -64,8 +64,7 @@ struct KrigingModel {
   double y_mean = 0.0, y_std = 1.0;  // standardization: ys = (y - y_mean) / y_std
   Eigen::MatrixXd Z;               // n x d, scaled inputs divided by the length-scales
   Eigen::VectorXd z_sqnorm;        // n, squared norms of the rows of Z
-  Eigen::MatrixXd L;               // n x n, lower Cholesky factor of R + (nugget + jitter) I
-  Eigen::MatrixXd L_inv;           // n x n, L^-1 (lower): a batch's L^-1 r is then one matrix product
+  Eigen::MatrixXd L;               // n x n, lower Cholesky factor of R + (nugget + jitter) I (upper triangle 0)
   Eigen::RowVectorXd scale, offset;  // z = x .* scale + offset maps inputs to scaled / length-scale units
   Eigen::VectorXd alpha;           // R^-1 (ys - beta)
   Eigen::VectorXd u_one;           // L^-1 1 (ordinary Kriging)
@@ -101,12 +100,14 @@ void add_point(KrigingModel& model, const Eigen::VectorXd& x, double y);
 struct PredictWorkspace {
   Eigen::MatrixXd zq, cross;       // padded batch (rows a multiple of 8) x d, and x n
   Eigen::VectorXd w, s, t, zero_u; // per query: r'R^-1 (ys - beta), ||L^-1 r||^2, 1'R^-1 r
+  Eigen::VectorXd scratch;         // the forward substitution's solved values
   Eigen::VectorXd mean, variance;  // for callers that want them kept here
 };
 
 // Mean and variance (caller's units) at the rows of Xq (m x d), the whole batch at once: the
-// cross-correlations as one matrix, the mean as one product, and ||L^-1 r||^2 by a kernel
-// that uses the triangle of L^-1. Variance is clamped at 0.
+// cross-correlations as one matrix, the mean as one product, and ||L^-1 r||^2 by a batched
+// forward substitution. Variance is clamped at 0. Every sum runs in a fixed order, so the
+// same model and queries give the same bits on every x86-64 CPU and build (fixed_order.hpp).
 void predict(const KrigingModel& model, const Eigen::Ref<const Eigen::MatrixXd>& Xq, Eigen::VectorXd& mean,
              Eigen::VectorXd& variance);
 void predict(const KrigingModel& model, const Eigen::Ref<const Eigen::MatrixXd>& Xq, Eigen::VectorXd& mean,

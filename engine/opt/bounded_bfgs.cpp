@@ -3,9 +3,23 @@
 #include <cmath>
 #include <limits>
 
+#include "engine/gp/fixed_order.hpp"
+
 namespace egompc::engine {
 
 namespace {
+// Products and norms in a fixed order (engine/gp/fixed_order.hpp), so that a fit takes the same
+// path on every CPU and build: Eigen's sum in packets whose width follows the instruction set.
+double dot(const Eigen::VectorXd& a, const Eigen::VectorXd& b) { return fixed::dot(a.data(), b.data(), a.size()); }
+double norm(const Eigen::VectorXd& a) { return std::sqrt(dot(a, a)); }
+// H v, column by column (each output sums over ascending j).
+Eigen::VectorXd times(const Eigen::MatrixXd& H, const Eigen::VectorXd& v) {
+  Eigen::VectorXd out = Eigen::VectorXd::Zero(H.rows());
+  for (Eigen::Index j = 0; j < H.cols(); ++j)
+    for (Eigen::Index i = 0; i < H.rows(); ++i) out[i] += H(i, j) * v[j];
+  return out;
+}
+
 // Which coordinates are free: not at a bound with the gradient pushing outward.
 Eigen::ArrayXd free_mask(const Eigen::VectorXd& x, const Eigen::VectorXd& g, const Eigen::VectorXd& lo,
                          const Eigen::VectorXd& hi) {
@@ -36,9 +50,9 @@ BfgsResult minimize_bounded_bfgs(const ValueAndGradient& fg, const Eigen::Vector
       break;
     }
     // Quasi-Newton direction on the free variables; steepest descent if it is not downhill.
-    Eigen::VectorXd p = -(H * pg);
+    Eigen::VectorXd p = -times(H, pg);
     p = (p.array() * mask).matrix();
-    if (p.dot(pg) >= 0.0) {
+    if (dot(p, pg) >= 0.0) {
       p = -pg;
       H.setIdentity();
       h_is_identity = true;
@@ -52,7 +66,7 @@ BfgsResult minimize_bounded_bfgs(const ValueAndGradient& fg, const Eigen::Vector
       x_new = (res.x + t * p).cwiseMax(lo).cwiseMin(hi);
       f_new = fg(x_new, g_new);
       ++res.evaluations;
-      if (std::isfinite(f_new) && f_new <= res.f + 1e-4 * g.dot(x_new - res.x)) {
+      if (std::isfinite(f_new) && f_new <= res.f + 1e-4 * dot(g, x_new - res.x)) {
         accepted = true;
         break;
       }
@@ -76,12 +90,14 @@ BfgsResult minimize_bounded_bfgs(const ValueAndGradient& fg, const Eigen::Vector
       res.converged = true;
       break;
     }
-    const double sy = s.dot(yv);
-    if (sy > 1e-12 * s.norm() * yv.norm()) {
+    const double sy = dot(s, yv);
+    if (sy > 1e-12 * norm(s) * norm(yv)) {
       // BFGS update of the inverse Hessian.
       const double rho = 1.0 / sy;
-      const Eigen::VectorXd Hy = H * yv;
-      H += ((sy + yv.dot(Hy)) * rho * rho) * (s * s.transpose()) - rho * (Hy * s.transpose() + s * Hy.transpose());
+      const Eigen::VectorXd Hy = times(H, yv);
+      const double c = (sy + dot(yv, Hy)) * rho * rho;
+      for (Eigen::Index j = 0; j < d; ++j)
+        for (Eigen::Index i = 0; i < d; ++i) H(i, j) += c * (s[i] * s[j]) - rho * (Hy[i] * s[j] + s[i] * Hy[j]);
       h_is_identity = false;
     }
   }

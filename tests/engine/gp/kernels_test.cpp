@@ -1,5 +1,5 @@
-// Every copy of the Kriging kernels that this CPU runs gives the same prediction bits, and
-// likelihoods equal to rounding (engine/gp/kernels.hpp).
+// Every copy of the Kriging kernels that this CPU runs gives the same bits, for predictions and
+// for the likelihood with its gradient (engine/gp/kernels.hpp).
 #include "engine/gp/kernels.hpp"
 
 #include <gtest/gtest.h>
@@ -30,31 +30,38 @@ TEST(Kernels, TheBaselineCopyAlwaysExistsAndTheActiveOneIsAvailable) {
 TEST(Kernels, EveryCopyGivesTheSamePredictionBits) {
   const long n = 37, d = 5, qp = 48;
   Rng rng(11);
-  Eigen::MatrixXd zq(qp, d), Z(n, d), Li = Eigen::MatrixXd::Zero(n, n);
+  Eigen::MatrixXd zq(qp, d), Z(n, d), L = Eigen::MatrixXd::Zero(n, n);
   Eigen::VectorXd alpha(n), u(n);
   for (long i = 0; i < zq.size(); ++i) zq.data()[i] = rng.uniform(-2, 2);
   for (long i = 0; i < Z.size(); ++i) Z.data()[i] = rng.uniform(-2, 2);
   for (long j = 0; j < n; ++j) {
     alpha[j] = rng.uniform(-1, 1);
     u[j] = rng.uniform(-1, 1);
-    for (long i = j; i < n; ++i) Li(i, j) = rng.uniform(-1, 1);
+    for (long i = j; i < n; ++i) L(i, j) = rng.uniform(-1, 1);
+    L(j, j) = 2.0 + rng.uniform(0, 1);  // well conditioned
   }
+  const auto Lt = L.triangularView<Eigen::Lower>();
+  std::vector<double> scratch(kernels::kFormsScratchPerPoint * n);
   const auto copies = available();
   for (bool se : {true, false}) {
     Eigen::MatrixXd C0(qp, n), C(qp, n);
     Eigen::VectorXd w0(qp), s0(qp), t0(qp), w(qp), s(qp), t(qp);
     copies[0]->cross(zq.data(), qp, d, Z.data(), n, se, C0.data());
-    copies[0]->forms(C0.data(), qp, qp, alpha.data(), Li.data(), n, u.data(), w0.data(), s0.data(), t0.data());
+    copies[0]->forms(C0.data(), qp, qp, alpha.data(), L.data(), n, u.data(), scratch.data(), w0.data(), s0.data(),
+                     t0.data());
     // The baseline agrees with a plain evaluation of the formulas.
     const double q = (zq.row(3) - Z.row(5)).squaredNorm();
     const double r = std::sqrt(5.0 * q);
     EXPECT_NEAR(C0(3, 5), se ? std::exp(-0.5 * q) : (1 + r + r * r / 3) * std::exp(-r), 1e-15);
     EXPECT_NEAR(w0[7], alpha.dot(C0.row(7)), 1e-12);
-    EXPECT_NEAR(s0[7], (Li * C0.row(7).transpose()).squaredNorm(), 1e-10);
-    EXPECT_NEAR(t0[7], u.dot(Li * C0.row(7).transpose()), 1e-11);
+    for (int row : {0, 7, 40}) {  // in a group of three chunks, and in a single chunk
+      const Eigen::VectorXd a = Lt.solve(C0.row(row).transpose());
+      EXPECT_NEAR(s0[row], a.squaredNorm(), 1e-12 * (1 + a.squaredNorm()));
+      EXPECT_NEAR(t0[row], u.dot(a), 1e-12 * (1 + a.norm()));
+    }
     for (const auto* k : copies) {
       k->cross(zq.data(), qp, d, Z.data(), n, se, C.data());
-      k->forms(C.data(), qp, qp, alpha.data(), Li.data(), n, u.data(), w.data(), s.data(), t.data());
+      k->forms(C.data(), qp, qp, alpha.data(), L.data(), n, u.data(), scratch.data(), w.data(), s.data(), t.data());
       EXPECT_TRUE((C.array() == C0.array()).all()) << k->name;
       EXPECT_TRUE((w.array() == w0.array()).all() && (s.array() == s0.array()).all() && (t.array() == t0.array()).all())
           << k->name;
@@ -62,7 +69,7 @@ TEST(Kernels, EveryCopyGivesTheSamePredictionBits) {
   }
 }
 
-TEST(Kernels, EveryCopyGivesTheSameLikelihoodToRounding) {
+TEST(Kernels, EveryCopyGivesTheSameLikelihoodBits) {
   const int n = 30, d = 4;
   Rng rng(5);
   Eigen::MatrixXd S(n, d);
@@ -78,13 +85,17 @@ TEST(Kernels, EveryCopyGivesTheSameLikelihoodToRounding) {
   data.matern52 = true;
   data.constant_trend = true;
   data.nugget = 1e-6;
-  const Eigen::Vector4d theta(0.2, -0.3, 0.5, 1.0);
+  for (bool matern : {true, false})
+  for (bool with_nugget : {false, true}) {
+  data.matern52 = matern;
+  data.with_nugget = with_nugget;
+  const Eigen::Matrix<double, 5, 1> theta(0.2, -0.3, 0.5, 1.0, std::log(1e-5));
   double f0 = 0;
-  Eigen::Vector4d g0;
+  Eigen::Matrix<double, 5, 1> g0, g;
   bool first = true;
   for (const auto* k : available()) {
     void* ws = k->likelihood_create(data);
-    Eigen::Vector4d g;
+    g.setZero();
     const double f = k->likelihood_eval(ws, theta.data(), g.data());
     k->likelihood_destroy(ws);
     ASSERT_TRUE(std::isfinite(f)) << k->name;
@@ -93,7 +104,8 @@ TEST(Kernels, EveryCopyGivesTheSameLikelihoodToRounding) {
       g0 = g;
       first = false;
     }
-    EXPECT_NEAR(f, f0, 1e-10 * std::abs(f0)) << k->name;
-    EXPECT_LT((g - g0).norm(), 1e-9 * (1 + g0.norm())) << k->name;
+    EXPECT_EQ(f, f0) << k->name;
+    EXPECT_TRUE((g.array() == g0.array()).all()) << k->name;
+  }
   }
 }

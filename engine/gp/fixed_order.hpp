@@ -1,0 +1,235 @@
+// Dense linear algebra for Kriging in a fixed order of operations, so that the same inputs give
+// the same bits whatever the instruction set the code is compiled for (x86-64 baseline, v3,
+// v4, or a user's -march=native). With multiply-add contraction off (-ffp-contract=off, set
+// for the whole project) and no -ffast-math, a compiler may vectorize a loop only across
+// independent outputs; it never reorders a sum. Every loop below is written so that each
+// output is one sequence of operations: the sums run in ascending index order, and the loops
+// that vectorize do so across rows (the innermost index is the output's). Eigen's products,
+// reductions and factorizations, by contrast, sum in packet-sized partial sums whose order
+// follows the vector width.
+//
+// Matrices are column-major with leading dimension n. Static inline: each kernel copy
+// (kernels.hpp) keeps its own, compiled for its instruction set.
+#pragma once
+
+#include <cstdint>
+#include <cstring>
+
+#include "engine/gp/vector_math.hpp"
+
+namespace egompc::engine::fixed {
+
+// Natural logarithm of a finite x > 0 in a fixed sequence of operations (std::log is chosen by
+// the C library at run time among variants that may differ in the last bit between CPUs with
+// and without FMA). x = 2^e m, m in [sqrt(1/2), sqrt(2)); log m = 2 atanh(s), s = (m-1)/(m+1),
+// |s| < 0.172, by its series to s^23 (truncation below 1e-19). Within 2 ulp of std::log.
+static inline double log_positive(double x) {
+  std::uint64_t bits;
+  std::memcpy(&bits, &x, sizeof bits);
+  int e = 0;
+  if ((bits >> 52) == 0) {  // subnormal: scale into the normal range first
+    x *= 0x1p54;
+    std::memcpy(&bits, &x, sizeof bits);
+    e = -54;
+  }
+  e += static_cast<int>(bits >> 52) - 1022;
+  bits = (bits & 0x000fffffffffffffULL) | 0x3fe0000000000000ULL;  // m in [0.5, 1)
+  double m;
+  std::memcpy(&m, &bits, sizeof m);
+  if (m < 0.70710678118654752440) {
+    m *= 2.0;
+    e -= 1;
+  }
+  const double s = (m - 1.0) / (m + 1.0);
+  const double s2 = s * s;
+  double p = 1.0 / 23.0;
+  for (int k = 21; k >= 1; k -= 2) p = p * s2 + 1.0 / k;
+  constexpr double kLn2Hi = 0.693145751953125, kLn2Lo = 1.42860682030941723212e-6;
+  const double de = static_cast<double>(e);
+  return de * kLn2Hi + (2.0 * s * p + de * kLn2Lo);
+}
+
+// exp(x) of any finite x, from the fixed-order exp of vector_math.hpp (1/exp(-x) for x > 0).
+// For log length-scales and log nuggets, |x| < 700.
+static inline double exp_any(double x) {
+  const Vec8d v = exp_nonpositive(Vec8d{} + (x <= 0.0 ? x : -x));
+  return x <= 0.0 ? v[0] : 1.0 / v[0];
+}
+
+// Sum of x[0..n) in index order.
+static inline double sum(const double* x, long n) {
+  double s = 0.0;
+  for (long i = 0; i < n; ++i) s += x[i];
+  return s;
+}
+static inline double dot(const double* x, const double* y, long n) {
+  double s = 0.0;
+  for (long i = 0; i < n; ++i) s += x[i] * y[i];
+  return s;
+}
+
+// Correlations of `count` squared distances (each >= 0) in place: exp(-q/2) (squared
+// exponential, eq. 9) or Matern 5/2; if `derivative_factor` is non-null it also receives the
+// Matern likelihood-gradient factor 5/3 (1 + r) exp(-r), r = sqrt(5 q). Uses the same exp as
+// the prediction kernel, so a model's R and a query's r are computed alike.
+static inline void correlate(double* q, long count, bool squared_exponential, double* derivative_factor = nullptr) {
+  for (long i0 = 0; i0 < count; i0 += 8) {
+    const long len = count - i0 < 8 ? count - i0 : 8;
+    double buf[8] = {0, 0, 0, 0, 0, 0, 0, 0};
+    std::memcpy(buf, q + i0, static_cast<std::size_t>(len) * sizeof(double));
+    Vec8d v = load8(buf);
+    v = v < 0.0 ? Vec8d{} : v;
+    if (squared_exponential) {
+      store8(buf, exp_nonpositive(-0.5 * v));
+    } else {
+      Vec8d r;
+      for (int k = 0; k < 8; ++k) r[k] = __builtin_sqrt(5.0 * v[k]);
+      const Vec8d e = exp_nonpositive(-r);
+      store8(buf, (1.0 + r + r * r / 3.0) * e);
+      if (derivative_factor) {
+        double dbuf[8];
+        store8(dbuf, (5.0 / 3.0) * (1.0 + r) * e);
+        std::memcpy(derivative_factor + i0, dbuf, static_cast<std::size_t>(len) * sizeof(double));
+      }
+    }
+    std::memcpy(q + i0, buf, static_cast<std::size_t>(len) * sizeof(double));
+  }
+}
+
+// Loads and stores of len <= 8 values, the other lanes zero.
+static inline Vec8d load_partial(const double* p, long len) {
+  if (len == 8) return load8(p);
+  double buf[8] = {0, 0, 0, 0, 0, 0, 0, 0};
+  std::memcpy(buf, p, static_cast<std::size_t>(len) * sizeof(double));
+  return load8(buf);
+}
+static inline void store_partial(double* p, Vec8d v, long len) {
+  if (len == 8) return store8(p, v);
+  double buf[8];
+  store8(buf, v);
+  std::memcpy(p, buf, static_cast<std::size_t>(len) * sizeof(double));
+}
+// Lanes 0..7 summed in order.
+static inline double lane_sum(Vec8d v) {
+  double s = v[0];
+  for (int k = 1; k < 8; ++k) s += v[k];
+  return s;
+}
+
+// The lower triangle (diagonal included, exact zeros) of the squared distances between the
+// rows of Z (n x d): Q(i, j) = sum_k (Z(i, k) - Z(j, k))^2, from the differences (not from
+// ||a||^2 + ||b||^2 - 2 a'b, which cancels), k ascending; eight rows at a time in registers.
+// The strict upper triangle is left untouched.
+static inline void sqdist_lower(const double* Z, long n, long d, double* Q) {
+  for (long j = 0; j < n; ++j) {
+    double* col = Q + j * n;
+    col[j] = 0.0;
+    for (long i0 = j + 1; i0 < n; i0 += 8) {
+      const long len = n - i0 < 8 ? n - i0 : 8;
+      Vec8d acc{};
+      for (long k = 0; k < d; ++k) {
+        const Vec8d t = load_partial(Z + k * n + i0, len) - Z[k * n + j];
+        acc += t * t;
+      }
+      store_partial(col + i0, acc, len);
+    }
+  }
+}
+
+// Lower Cholesky factor L of A + added I from the lower triangle of A (left-looking: column j
+// of L is column j of A minus the earlier columns' contributions, k ascending, eight rows at a
+// time in registers). Returns false unless every squared pivot exceeds `pivot_floor` (the
+// upper triangle of L is zeroed).
+static inline bool cholesky(const double* A, long n, double added, double pivot_floor, double* L) {
+  for (long j = 0; j < n; ++j) {
+    double* lj = L + j * n;
+    for (long i = 0; i < j; ++i) lj[i] = 0.0;
+    for (long i0 = j; i0 < n; i0 += 8) {
+      const long len = n - i0 < 8 ? n - i0 : 8;
+      Vec8d acc = load_partial(A + j * n + i0, len);
+      for (long k = 0; k < j; ++k) acc -= load_partial(L + k * n + i0, len) * L[k * n + j];
+      store_partial(lj + i0, acc, len);
+    }
+    const double pivot = lj[j] + added;
+    if (!(pivot > pivot_floor)) return false;
+    const double djj = __builtin_sqrt(pivot);
+    lj[j] = djj;
+    for (long i = j + 1; i < n; ++i) lj[i] /= djj;
+  }
+  return true;
+}
+
+// x <- L^-1 x (forward substitution, column-oriented: x_i = (x_i - sum_{j<i} L_ij x_j) / L_ii
+// with the sum in ascending j).
+static inline void forward_solve(const double* L, long n, double* x) {
+  for (long j = 0; j < n; ++j) {
+    const double* lj = L + j * n;
+    const double xj = x[j] / lj[j];
+    x[j] = xj;
+    for (long i = j + 1; i < n; ++i) x[i] -= lj[i] * xj;
+  }
+}
+
+// x <- L^-T x (back substitution: x_i = (x_i - sum_{j>i} L_ji x_j) / L_ii, the sum in ascending j).
+static inline void backward_solve_transposed(const double* L, long n, double* x) {
+  for (long i = n - 1; i >= 0; --i) {
+    const double* li = L + i * n;
+    double s = x[i];
+    for (long j = i + 1; j < n; ++j) s -= li[j] * x[j];
+    x[i] = s / li[i];
+  }
+}
+
+// T = (L^-1)' (upper triangular, n x n), eight columns of L^-1 at a time: lane c solves
+// L x = e_c by rows, x_i = (e_ci - sum_{j<i} L_ij x_j) / L_ii, j ascending from the block's
+// first column (the x_j before column c are exactly 0), and row i of the block's columns of
+// L^-1 is T's column i. The strict lower triangle of T is zeroed.
+static inline void inverse_transposed(const double* L, long n, double* T) {
+  for (long i = 0; i < n * n; ++i) T[i] = 0.0;
+  for (long c0 = 0; c0 < n; c0 += 8) {
+    const long len = n - c0 < 8 ? n - c0 : 8;
+    for (long i = c0; i < n; ++i) {
+      Vec8d acc{};
+      if (i - c0 < 8) acc[i - c0] = 1.0;
+      for (long j = c0; j < i; ++j) acc -= L[j * n + i] * load_partial(T + j * n + c0, len);
+      acc = acc / L[i * n + i];
+      store_partial(T + i * n + c0, acc, len);
+    }
+  }
+}
+
+// Lower triangle of R^-1 = L^-T L^-1 into Rinv (strict upper triangle untouched), T = (L^-1)'
+// as workspace (n x n): Rinv(i, j) = sum_{k >= i0} T(i, k) T(j, k) for i >= j, k ascending
+// from the first row i0 of i's block of eight (T(i, k) = 0 for k < i adds exact zeros).
+static inline void inverse_from_cholesky(const double* L, long n, double* T, double* Rinv) {
+  inverse_transposed(L, n, T);
+  for (long j = 0; j < n; ++j) {
+    for (long i0 = j; i0 < n; i0 += 8) {
+      const long len = n - i0 < 8 ? n - i0 : 8;
+      Vec8d acc{};
+      for (long k = i0; k < n; ++k) acc += load_partial(T + k * n + i0, len) * T[k * n + j];
+      store_partial(Rinv + j * n + i0, acc, len);
+    }
+  }
+}
+
+// Sum over i > j of M(i, j) (Z(i, c) - Z(j, c))^2 for each column c of Z (n x d), M's lower
+// triangle given: the likelihood gradient's sum_ij M_ij (z_ic - z_jc)^2 / 2 for a symmetric M
+// with M's diagonal irrelevant. Partial sums in eight fixed lanes (acc: d x 8 workspace),
+// added lane by lane at the end.
+static inline void weighted_sqdist_sums(const double* M, const double* Z, long n, long d, double* acc, double* out) {
+  for (long c = 0; c < d; ++c) store8(acc + 8 * c, Vec8d{});
+  for (long j = 0; j < n; ++j) {
+    for (long i0 = j + 1; i0 < n; i0 += 8) {
+      const long len = n - i0 < 8 ? n - i0 : 8;
+      const Vec8d m = load_partial(M + j * n + i0, len);
+      for (long c = 0; c < d; ++c) {
+        const Vec8d t = load_partial(Z + c * n + i0, len) - Z[c * n + j];
+        store8(acc + 8 * c, load8(acc + 8 * c) + m * (t * t));
+      }
+    }
+  }
+  for (long c = 0; c < d; ++c) out[c] = lane_sum(load8(acc + 8 * c));
+}
+
+}  // namespace egompc::engine::fixed
