@@ -654,7 +654,7 @@ public:
       }
       if (ImGui::Button("scene JSON (Ctrl+S)")) save_scene((fs::path(out_) / "scene.json").string());
       ImGui::SameLine();
-      if (ImGui::Button("trace JSON")) save_trace_to((fs::path(out_) / "trace.json").string());
+      if (ImGui::Button("trace JSON")) save_trace_to((fs::path(out_) / "trace.jsonl").string());
     }
     ImGui::Separator();
     ImGui::TextWrapped("%s", message_.c_str());

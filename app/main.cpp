@@ -22,7 +22,7 @@ const char* kHelp =
     "points chosen by maximizing expected improvement, on a fixed budget.\n\n"
     "commands:\n"
     "  run       simulate a scene's closed loop: 'egompc run scenes/fig8.json'\n"
-    "  render    draw a saved trace: 'egompc render out/fig8/trace.json --all --video fig8.mp4'\n"
+    "  render    draw a saved trace: 'egompc render out/fig8/trace.jsonl --all --video fig8.mp4'\n"
     "  figures   the paper's Figures 2 to 8 and Table 1: 'egompc figures --out out/figures'\n"
     "  gui       the interactive window: 'egompc gui scenes/fig8.json'\n"
     "  bench     benchmarks: 'egompc bench ego' (also table1, quality, render)\n\n"

@@ -1,6 +1,8 @@
 // `egompc render TRACE.json`: frames, videos and grid exports of a saved run, without re-running it.
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
+#include <vector>
 
 #include "app/cli.hpp"
 #include "app/commands.hpp"
@@ -41,11 +43,11 @@ std::unique_ptr<GlContext> offscreen_context_for_flag(const std::string& gl) {
   }
 }
 
-std::vector<FrameSpec> plan_frames(const Trace& t, const RenderOptions& o) {
+std::vector<FrameSpec> plan_frames(const TraceFile& t, const RenderOptions& o) {
   std::vector<FrameSpec> frames;
-  const int n = static_cast<int>(t.steps.size());
+  const int n = t.steps();
   if (n == 0) throw InputError("trace", "has no steps to render");
-  auto iterations_of = [&](int k) { return static_cast<int>(t.steps[static_cast<std::size_t>(k)].solve.iterations.size()); };
+  auto iterations_of = [&](int k) { return t.iterations(k); };
   auto add = [&](int k, int it) {
     FrameSpec f;
     f.step = k;
@@ -70,39 +72,94 @@ std::vector<FrameSpec> plan_frames(const Trace& t, const RenderOptions& o) {
   return frames;
 }
 
-int render_trace(const Trace& trace, const RenderOptions& o) {
+namespace {
+
+bool frames_dir_needed(const RenderOptions& o) { return o.video.empty() || o.export_grids; }
+
+bool is_frame_set_file(const std::string& name) {
+  auto ends = [&](const char* e) {
+    const std::size_t n = std::strlen(e);
+    return name.size() >= n && name.compare(name.size() - n, n, e) == 0;
+  };
+  return (name.rfind("frame_", 0) == 0 && ends(".png")) || (name.rfind("grid_step", 0) == 0 && ends(".csv"));
+}
+
+// Removes the previous frame_*.png and grid_*.csv of `out`, then moves the staged ones in.
+void replace_frame_set(const std::string& staging, const std::string& out) {
   namespace fs = std::filesystem;
+  std::error_code ec;
+  std::vector<fs::path> old;
+  for (fs::directory_iterator it(out, ec), end; !ec && it != end; it.increment(ec))
+    if (it->is_regular_file() && is_frame_set_file(it->path().filename().string())) old.push_back(it->path());
+  for (const auto& p : old) fs::remove(p, ec);
+  for (fs::directory_iterator it(staging, ec), end; !ec && it != end; it.increment(ec)) {
+    std::error_code mv;
+    fs::rename(it->path(), fs::path(out) / it->path().filename(), mv);
+    if (mv) throw engine::SystemError("cannot move "" + it->path().string() + "" into "" + out + "": " + mv.message());
+  }
+  fs::remove_all(staging, ec);
+}
+
+// The staging folder goes when the render fails (a cancelled or failed render keeps the old set).
+struct StagingGuard {
+  std::string dir;
+  ~StagingGuard() {
+    std::error_code ec;
+    if (!dir.empty()) std::filesystem::remove_all(dir, ec);
+  }
+};
+
+}  // namespace
+
+int render_trace(TraceFile& file, const RenderOptions& o) {
+  namespace fs = std::filesystem;
+  const Trace& trace = file.trace();
   const Layout layout = layout_by_name_or_file(o.layout);
   const int d = trace.scene.decision_dim();
   if (d > 1 && (o.dim_x >= d || o.dim_y >= d || o.dim_x == o.dim_y))
     throw UsageError("--dims", "expects two different coordinates of u_h in [0, " + std::to_string(d - 1) + "], got " +
                                    std::to_string(o.dim_x) + "," + std::to_string(o.dim_y));
-  const std::vector<FrameSpec> frames = plan_frames(trace, o);
+  const std::vector<FrameSpec> frames = plan_frames(file, o);
   std::unique_ptr<VideoWriter> video;
   if (!o.video.empty()) video = std::make_unique<VideoWriter>(o.video, o.width, o.height, o.fps);  // checks ffmpeg first
-  if (o.video.empty() || o.export_grids) prepare_output_folder(o.out, "--out");
+  if (frames_dir_needed(o)) prepare_output_folder(o.out, "--out");
   const std::unique_ptr<GlContext> ctx = offscreen_context_for_flag(o.gl);
   Renderer renderer(*ctx);
+  // Frames and grids are written into a staging folder inside --out and moved into place at the
+  // end, replacing the previous set whole: a killed render leaves the old set (and a staging
+  // folder that the next render removes), a shorter run leaves no stale frames of a longer one.
+  std::string staging;
+  if (frames_dir_needed(o)) {
+    engine::remove_stale_temp_files(o.out);
+    staging = engine::temp_name_for((fs::path(o.out) / "frames").string());
+    std::error_code ec;
+    fs::remove_all(staging, ec);
+    fs::create_directory(staging, ec);
+    if (ec) throw engine::SystemError("cannot create the staging folder \"" + staging + "\": " + ec.message());
+  }
+  StagingGuard guard{staging};
   ProgressLine progress;
   int written = 0;
   for (std::size_t i = 0; i < frames.size(); ++i) {
     std::vector<SliceGrids> grids;
+    file.focus(frames[i].step);  // this step's solver history, read from the file
     const Image img = render_frame(renderer, layout, trace, frames[i], o.width, o.height, o.export_grids ? &grids : nullptr);
     if (video) {
       video->add(img);
     } else {
       char name[64];
       std::snprintf(name, sizeof name, "frame_%05d.png", static_cast<int>(i));
-      write_png(img, (fs::path(o.out) / name).string());
+      write_png(img, (fs::path(staging) / name).string());
       ++written;
     }
     for (const auto& g : grids) {
       char name[96];
       std::snprintf(name, sizeof name, "grid_step%03d_iter%02d.csv", g.step, g.iteration);
-      write_file_atomically((fs::path(o.out) / name).string(), slice_csv(g));
+      write_file_atomically((fs::path(staging) / name).string(), slice_csv(g));
     }
     progress.update("egompc render: frame " + std::to_string(i + 1) + "/" + std::to_string(frames.size()));
   }
+  if (!staging.empty()) replace_frame_set(staging, o.out);
   progress.done();
   if (video) {
     video->finish();
@@ -159,7 +216,7 @@ RenderOptions render_options_from(const Args& a) {
 }
 
 int render_command(int argc, char** argv, int first) {
-  Args args("egompc render TRACE.json [flags]",
+  Args args("egompc render TRACE [flags]",
             "Draws a saved run: the map (trajectory, zones, predicted horizon), the controls, slices of\n"
             "the Kriging mean, standard deviation, true cost and EI over two coordinates of u_h (the\n"
             "others at u_h*), and EGO's convergence, offscreen to PNG frames, MP4 or GIF. Nothing is\n"
@@ -167,8 +224,8 @@ int render_command(int argc, char** argv, int first) {
             render_flags(), 1, 1);
   if (!args.parse(argc, argv, first)) return 0;
   RenderOptions o = render_options_from(args);
-  const Trace trace = load_trace(args.positional()[0]);
-  return render_trace(trace, o);
+  TraceFile file(args.positional()[0]);
+  return render_trace(file, o);
 }
 
 }  // namespace egompc::app

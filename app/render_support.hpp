@@ -36,7 +36,8 @@ std::vector<FlagSpec> render_flags();
 RenderOptions render_options_from(const Args&);
 std::pair<int, int> parse_size(const std::string& s, const std::string& flag);
 std::vector<render::FrameSpec> plan_frames(const engine::Trace&, const RenderOptions&);
-int render_trace(const engine::Trace&, const RenderOptions&);
+// Draws the frames of `o` from the trace, loading each step's solver history as it goes.
+int render_trace(engine::TraceFile&, const RenderOptions&);
 // The offscreen context named by --gl; a failure is bad input (exit 2) naming the flag.
 std::unique_ptr<render::GlContext> offscreen_context_for_flag(const std::string& gl);
 

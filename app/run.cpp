@@ -1,5 +1,5 @@
-// `egompc run SCENE.json`: simulate the closed loop, write DIR/trace.json and DIR/steps.csv,
-// print a summary.
+// `egompc run SCENE.json`: simulate the closed loop, stream DIR/trace.jsonl and DIR/steps.csv
+// a step at a time, print a summary.
 #include <unistd.h>
 
 #include <cctype>
@@ -7,7 +7,9 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <memory>
 #include <sstream>
+#include <vector>
 
 #include "app/cli.hpp"
 #include "app/commands.hpp"
@@ -22,22 +24,51 @@ using namespace egompc::engine;
 namespace {
 
 
-std::string steps_csv(const Trace& t) {
+std::string steps_csv_header(const TraceInfo& info) {
   std::ostringstream c;
   c << "step,t";
-  for (const auto& v : t.info.states) c << "," << v.name;
-  for (const auto& v : t.info.controls) c << "," << v.name;
+  for (const auto& v : info.states) c << "," << v.name;
+  for (const auto& v : info.controls) c << "," << v.name;
   c << ",cost,step_ms,jitter,evaluations,solver_status\n";
-  for (const auto& s : t.steps) {
-    c << s.index << "," << format_number(s.time);
-    for (Eigen::Index i = 0; i < s.state.size(); ++i) c << "," << format_number(s.state[i]);
-    for (Eigen::Index i = 0; i < s.control.size(); ++i) c << "," << format_number(s.control[i]);
-    c << "," << format_number(s.cost) << "," << format_number(s.step_ms) << ",";
-    if (!s.solve.iterations.empty()) c << format_number(s.solve.iterations.back().jitter);
-    c << "," << s.solve.evaluations << "," << to_string(s.solve.status) << "\n";
-  }
   return c.str();
 }
+
+std::string steps_csv_row(const TraceStep& s) {
+  std::ostringstream c;
+  c << s.index << "," << format_number(s.time);
+  for (Eigen::Index i = 0; i < s.state.size(); ++i) c << "," << format_number(s.state[i]);
+  for (Eigen::Index i = 0; i < s.control.size(); ++i) c << "," << format_number(s.control[i]);
+  c << "," << format_number(s.cost) << "," << format_number(s.step_ms) << ",";
+  if (!s.solve.iterations.empty()) c << format_number(s.solve.iterations.back().jitter);
+  c << "," << s.solve.evaluations << "," << to_string(s.solve.status) << "\n";
+  return c.str();
+}
+
+// The folders that creating `dir` makes (none when it exists), outermost first.
+std::vector<std::filesystem::path> missing_folders(const std::string& dir) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  std::vector<fs::path> out;
+  for (fs::path p = fs::absolute(fs::path(dir), ec); !p.empty() && !fs::exists(p, ec); p = p.parent_path()) {
+    out.insert(out.begin(), p);
+    if (p == p.parent_path()) break;
+  }
+  return out;
+}
+
+// Removes the folders a failed run created, innermost first, each only if it is empty (the
+// writers have removed their temporary files by then): bad input leaves nothing behind.
+struct CreatedFolders {
+  std::vector<std::filesystem::path> folders;
+  bool keep = false;
+  ~CreatedFolders() {
+    if (keep) return;
+    for (auto it = folders.rbegin(); it != folders.rend(); ++it) {
+      std::error_code ec;
+      if (std::filesystem::is_empty(*it, ec) && !ec) std::filesystem::remove(*it, ec);
+    }
+  }
+};
 
 }  // namespace
 
@@ -142,7 +173,7 @@ int run_command(int argc, char** argv, int first) {
             "Simulates the closed loop of the scene: at each step the solver minimizes the cost\n"
             "predicted over the horizon, the first control is applied for delta, and so on until\n"
             "the goal is within reach, the step budget is spent or a zone is entered. Writes\n"
-            "DIR/trace.json (everything, to render later) and DIR/steps.csv (a row per step),\n"
+            "DIR/trace.jsonl (everything, to render later) and DIR/steps.csv (a row per step),\n"
             "and prints a summary. Exit 0 when the run completed, 2 on bad input, 1 on failure.",
             {{"--seed", "N", "override the scene's seed"},
              {"--solver", "NAME", "ego, ego-paper, ego-ml, random, grid, multistart or reference"},
@@ -161,34 +192,49 @@ int run_command(int argc, char** argv, int first) {
   {
     namespace fs = std::filesystem;
     std::error_code ec;
-    if (fs::equivalent(fs::path(out) / "trace.json", args.positional()[0], ec) ||
+    if (fs::equivalent(fs::path(out) / "trace.jsonl", args.positional()[0], ec) ||
         fs::equivalent(fs::path(out) / "steps.csv", args.positional()[0], ec))
       throw InputError("--out", "\"" + out + "\" would overwrite the scene file itself; choose another folder");
   }
 
+  namespace fs = std::filesystem;
+  const std::string trace_file = (fs::path(out) / "trace.jsonl").string();
+  CreatedFolders created{missing_folders(out)};
+  prepare_output_folder(out, "--out");  // the trace streams into it; removed again if the run fails
   Rng rng(scene.seed);
   ProgressLine progress;
   SimulateHooks hooks;
-  hooks.on_step = [&](const Trace& t) {
-    const auto& s = t.steps.back();
-    const double d = (Eigen::Vector2d(s.state[0], s.state[1]) - t.scene.goal).norm();
-    char buf[160];
-    std::snprintf(buf, sizeof buf, "egompc run: step %d/%d, %.1f m from the goal", static_cast<int>(t.steps.size()),
-                  t.scene.stop.max_steps, d);
-    progress.update(buf);
+  std::unique_ptr<TraceWriter> writer;
+  AtomicFile csv((fs::path(out) / "steps.csv").string());
+  hooks.keep_steps = false;  // a step at a time to disk: memory stays that of one step
+  hooks.on_start = [&](const Trace& header) {
+    writer = std::make_unique<TraceWriter>(trace_file, header);
+    csv.write(steps_csv_header(header.info));
+  };
+  hooks.on_step_done = [&](const TraceStep& s, const std::vector<Eigen::VectorXd>& flown) {
+    writer->step(s, flown);
+    csv.write(steps_csv_row(s));
+    std::string where;
+    if (scene.has_goal) {
+      const double d = (Eigen::Vector2d(s.state[0], s.state[1]) - scene.goal).norm();
+      char buf[64];
+      std::snprintf(buf, sizeof buf, ", %.1f m from the goal", d);
+      where = buf;
+    }
+    progress.update("egompc run: step " + std::to_string(s.index + 1) + "/" + std::to_string(scene.stop.max_steps) + where);
   };
   const Trace trace = simulate(scene, rng, hooks);
   progress.done();
-  prepare_output_folder(out, "--out");
-  namespace fs = std::filesystem;
-  save_trace(trace, (fs::path(out) / "trace.json").string());
-  write_file_atomically((fs::path(out) / "steps.csv").string(), steps_csv(trace));
+  writer->finish(trace.summary, trace.final_state);
+  csv.commit();
+  created.keep = true;
   if (args.has("--render")) {
     RenderOptions ro;
     ro.all = true;
     ro.out = (fs::path(out) / "frames").string();
     ro.quiet = args.has("--json");
-    render_trace(trace, ro);
+    TraceFile file(trace_file);
+    render_trace(file, ro);
   }
   if (args.has("--json")) {
     Json j = summary_json(trace);
@@ -196,7 +242,7 @@ int run_command(int argc, char** argv, int first) {
     std::printf("%s\n", j.dump().c_str());
   } else {
     print_summary(trace, stdout);
-    std::printf("wrote            %s/trace.json, %s/steps.csv\n", out.c_str(), out.c_str());
+    std::printf("wrote            %s/trace.jsonl, %s/steps.csv\n", out.c_str(), out.c_str());
   }
   return 0;
 }

@@ -1,10 +1,16 @@
 #include "render/video.hpp"
 
+#include <fcntl.h>
+#include <sys/prctl.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
+#include <cerrno>
+#include <csignal>
 #include <cstdlib>
 #include <filesystem>
 #include <sstream>
+#include <vector>
 
 #include "engine/io/error.hpp"
 #include "engine/io/json_io.hpp"
@@ -25,13 +31,6 @@ std::string find_ffmpeg() {
   return "";
 }
 
-namespace {
-std::string quote(const std::string& s) {
-  std::string q = "'";
-  for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return q + "'";
-}
-}  // namespace
 
 VideoWriter::VideoWriter(const std::string& filename, int width, int height, int fps)
     : filename_(filename), width_(width), height_(height) {
@@ -52,26 +51,67 @@ VideoWriter::VideoWriter(const std::string& filename, int width, int height, int
   if (::access(dir.c_str(), W_OK) != 0) throw InputError("--video", "folder \"" + dir.string() + "\" is not writable");
   engine::remove_stale_temp_files(dir.string());
   tmp_ = engine::temp_name_for((dir / target.filename()).string());  // unique per process
-  std::ostringstream cmd;
-  cmd << quote(ffmpeg) << " -y -loglevel error -f rawvideo -pix_fmt rgba -s " << width << "x" << height << " -r " << fps
-      << " -i - ";
-  if (ext == ".mp4") cmd << "-c:v libx264 -pix_fmt yuv420p -preset veryfast -crf 20 -movflags +faststart -f mp4 ";
-  else cmd << "-vf \"split[a][b];[a]palettegen=stats_mode=diff[p];[b][p]paletteuse=dither=bayer\" -f gif ";
-  cmd << quote(tmp_);
-  pipe_ = ::popen(cmd.str().c_str(), "w");
-  if (!pipe_) throw InputError("--video", "cannot start ffmpeg");
+  std::vector<std::string> args{ffmpeg, "-y", "-loglevel", "error", "-f", "rawvideo", "-pix_fmt", "rgba", "-s",
+                                 std::to_string(width) + "x" + std::to_string(height), "-r", std::to_string(fps), "-i", "-"};
+  if (ext == ".mp4") {
+    for (const char* a : {"-c:v", "libx264", "-pix_fmt", "yuv420p", "-preset", "veryfast", "-crf", "20", "-movflags",
+                          "+faststart", "-f", "mp4"})
+      args.emplace_back(a);
+  } else {
+    for (const char* a : {"-vf", "split[a][b];[a]palettegen=stats_mode=diff[p];[b][p]paletteuse=dither=bayer", "-f", "gif"})
+      args.emplace_back(a);
+  }
+  args.push_back(tmp_);
+  std::vector<char*> argv;
+  for (auto& a : args) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  int fds[2];
+  if (::pipe2(fds, O_CLOEXEC) != 0) throw engine::SystemError("--video: cannot create a pipe to ffmpeg");
+  const pid_t parent = ::getpid();
+  const pid_t pid = ::fork();
+  if (pid < 0) {
+    ::close(fds[0]);
+    ::close(fds[1]);
+    throw engine::SystemError("--video: cannot start ffmpeg (fork failed)");
+  }
+  if (pid == 0) {  // ffmpeg: killed if egompc dies first
+    ::prctl(PR_SET_PDEATHSIG, SIGKILL);
+    if (::getppid() != parent) ::_exit(127);
+    ::dup2(fds[0], 0);
+    ::execv(argv[0], argv.data());
+    ::_exit(127);
+  }
+  ::close(fds[0]);
+  fd_ = fds[1];
+  pid_ = pid;
+}
+
+int VideoWriter::wait_ffmpeg() {
+  int status = 0;
+  while (::waitpid(pid_, &status, 0) < 0 && errno == EINTR) {
+  }
+  pid_ = -1;
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
 }
 
 void VideoWriter::add(const Image& f) {
   if (f.width != width_ || f.height != height_) throw InputError("--video", "frames must all have the same size");
-  if (std::fwrite(f.rgba.data(), 1, f.rgba.size(), pipe_) != f.rgba.size())
-    throw engine::SystemError("--video: ffmpeg stopped reading frames (see its message above)");
+  const unsigned char* p = f.rgba.data();
+  std::size_t left = f.rgba.size();
+  while (left > 0) {  // SIGPIPE is ignored by egompc: an early ffmpeg exit shows as EPIPE here
+    const ssize_t n = ::write(fd_, p, left);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) throw engine::SystemError("--video: ffmpeg stopped reading frames (see its message above)");
+    p += n;
+    left -= static_cast<std::size_t>(n);
+  }
   ++frames_;
 }
 
 void VideoWriter::finish() {
-  const int status = ::pclose(pipe_);
-  pipe_ = nullptr;
+  ::close(fd_);
+  fd_ = -1;
+  const int status = wait_ffmpeg();
   std::error_code ec;
   if (status != 0) {
     std::filesystem::remove(tmp_, ec);
@@ -79,11 +119,16 @@ void VideoWriter::finish() {
   }
   std::filesystem::rename(tmp_, filename_, ec);
   if (ec) throw InputError("--video", "cannot rename the video into place: " + ec.message());
+  finished_ = true;
 }
 
 VideoWriter::~VideoWriter() {
-  if (pipe_) {
-    ::pclose(pipe_);
+  if (fd_ >= 0) ::close(fd_);
+  if (pid_ > 0) {
+    ::kill(pid_, SIGKILL);
+    wait_ffmpeg();
+  }
+  if (!finished_) {
     std::error_code ec;
     std::filesystem::remove(tmp_, ec);
   }

@@ -1,9 +1,9 @@
 // MP4 (H.264, yuv420p) and GIF by piping raw RGBA frames to an ffmpeg process. The video is
 // written under a temporary name and renamed when ffmpeg has finished, so an interrupted
-// render leaves no half-written file.
+// render leaves no half-written file; ffmpeg is started without a shell and dies with egompc
+// (PR_SET_PDEATHSIG), so a killed render leaves no ffmpeg behind finishing a partial video.
 #pragma once
 
-#include <cstdio>
 #include <string>
 
 #include "render/image.hpp"
@@ -27,7 +27,10 @@ public:
 private:
   std::string filename_, tmp_;
   int width_, height_, frames_ = 0;
-  std::FILE* pipe_ = nullptr;
+  int fd_ = -1;       // ffmpeg's standard input
+  int pid_ = -1;      // ffmpeg
+  bool finished_ = false;
+  int wait_ffmpeg();  // its exit status (-1 when it did not exit normally)
 };
 
 }  // namespace egompc::render

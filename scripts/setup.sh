@@ -55,7 +55,7 @@ else
   export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"
   ./build/asan/tests/egompc_engine_tests --gtest_brief=1
   ./build/asan/tests/egompc_fuzz --iterations 5000 --seed "${EGOMPC_FUZZ_SEED:-1}" --save build/asan \
-    scenes/*.json tests/data/traces/*.json tests/fuzz/corpus/*.json
+    scenes/*.json tests/data/traces/*.json tests/data/traces/*.jsonl tests/fuzz/corpus/*.json
   unset LSAN_OPTIONS UBSAN_OPTIONS
   ctest --preset release -j "$jobs"
 fi

@@ -17,15 +17,15 @@ cmake --build "$work/build" -j "$(nproc)" > "$work/build.log" || { cat "$work/bu
 cd "$work"
 ./build/hello | tee hello.txt
 grep -q '^goal_reached after' hello.txt
-test -s hello_trace.json
+test -s hello_trace.jsonl
 ./build/bicycle_disks "$work/bicycle.mp4" | tee bicycle.txt
 grep -q '^goal_reached after' bicycle.txt
-test -s "$work/bicycle.mp4" && test -s bicycle_disks_trace.json
+test -s "$work/bicycle.mp4" && test -s bicycle_disks_trace.jsonl
 ./build/smooth_barrier "$src/scenes/fig8.json" "$work/barrier.png" | tee barrier.txt
 test "$(grep -c 'goal_reached after' barrier.txt)" = 2
 test -s "$work/barrier.png"
 # The installed egompc renders a user's trace it has no model for, from the trace alone.
-"$work/prefix/bin/egompc" render bicycle_disks_trace.json --step 2 --out "$work/frames" > /dev/null
+"$work/prefix/bin/egompc" render bicycle_disks_trace.jsonl --step 2 --out "$work/frames" > /dev/null
 test -s "$work/frames/frame_00000.png"
 # The engine by pkg-config, with the compiler's defaults.
 PKG_CONFIG_PATH="$work/prefix/lib/pkgconfig" g++ "$src/examples/hello/main.cpp" -o hello_pc \

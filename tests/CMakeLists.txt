@@ -35,6 +35,7 @@ add_executable(egompc_cli_tests app/cli_test.cpp)
 target_link_libraries(egompc_cli_tests PRIVATE egompc_flags nlohmann_json::nlohmann_json GTest::gtest_main)
 target_compile_definitions(egompc_cli_tests PRIVATE EGOMPC_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                                                     EGOMPC_BINARY="$<TARGET_FILE:egompc>")
+target_include_directories(egompc_cli_tests PRIVATE ${PROJECT_SOURCE_DIR})
 add_dependencies(egompc_cli_tests egompc)
 gtest_discover_tests(egompc_cli_tests DISCOVERY_TIMEOUT 60)
 
@@ -45,6 +46,7 @@ add_executable(egompc_gui_tests app/gui_test.cpp)
 target_link_libraries(egompc_gui_tests PRIVATE egompc_flags nlohmann_json::nlohmann_json PkgConfig::STB GTest::gtest_main)
 target_compile_definitions(egompc_gui_tests PRIVATE EGOMPC_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                                                     EGOMPC_BINARY="$<TARGET_FILE:egompc>")
+target_include_directories(egompc_gui_tests PRIVATE ${PROJECT_SOURCE_DIR})
 add_dependencies(egompc_gui_tests egompc)
 gtest_discover_tests(egompc_gui_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 400)
 
@@ -74,6 +76,7 @@ add_executable(egompc_fuzz fuzz/fuzz_readers.cpp ${PROJECT_SOURCE_DIR}/app/gui_s
 target_include_directories(egompc_fuzz PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(egompc_fuzz PRIVATE egompc_render egompc_flags)
 file(GLOB EGOMPC_FUZZ_CORPUS ${PROJECT_SOURCE_DIR}/scenes/*.json ${PROJECT_SOURCE_DIR}/tests/data/traces/*.json
+     ${PROJECT_SOURCE_DIR}/tests/data/traces/*.jsonl
      ${PROJECT_SOURCE_DIR}/tests/fuzz/corpus/*.json)
 add_test(NAME Fuzz.ReadersRejectMutatedInputsOnlyAsBadInput
          COMMAND egompc_fuzz --iterations 20000 --seed 1 --save ${PROJECT_BINARY_DIR} ${EGOMPC_FUZZ_CORPUS})

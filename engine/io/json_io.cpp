@@ -143,9 +143,9 @@ int remove_stale_temp_files(const std::string& folder) {
   return removed;
 }
 
-void write_file_atomically(const std::string& filename, const std::string& text) {
+AtomicFile::AtomicFile(std::string filename) : filename_(std::move(filename)) {
   namespace fs = std::filesystem;
-  const fs::path target(filename);
+  const fs::path target(filename_);
   {  // once per folder and process: temp files of writers killed earlier go
     static std::mutex m;
     static std::set<std::string> cleaned;
@@ -154,26 +154,54 @@ void write_file_atomically(const std::string& filename, const std::string& text)
     if (cleaned.insert(folder).second) remove_stale_temp_files(folder);
   }
   std::error_code dir_ec;
-  if (fs::is_directory(target, dir_ec)) throw InputError(filename, "is a folder, expected a file name");
-  const fs::path tmp = temp_name_for(filename);
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) throw InputError(filename, "cannot be written (is the folder writable?)");
-    out << text;
-    out.flush();
-    if (!out) {
-      out.close();
-      std::error_code ec;
-      fs::remove(tmp, ec);
-      throw SystemError(filename + ": writing failed (disk full?)");
-    }
+  if (fs::is_directory(target, dir_ec)) throw InputError(filename_, "is a folder, expected a file name");
+  tmp_ = temp_name_for(filename_);
+  f_ = std::fopen(tmp_.c_str(), "wb");
+  if (!f_) throw InputError(filename_, "cannot be written (is the folder writable?)");
+}
+
+AtomicFile::~AtomicFile() {
+  if (f_) {
+    std::fclose(f_);
+    std::error_code ec;
+    std::filesystem::remove(tmp_, ec);
   }
+}
+
+void AtomicFile::fail_writing() {
+  std::fclose(f_);
+  f_ = nullptr;
   std::error_code ec;
-  fs::rename(tmp, target, ec);
-  if (ec) {
-    fs::remove(tmp, ec);
-    throw InputError(filename, "cannot be renamed into place: " + ec.message());
+  std::filesystem::remove(tmp_, ec);
+  throw SystemError(filename_ + ": writing failed (disk full?)");
+}
+
+void AtomicFile::write(const std::string& text) {
+  if (!f_) throw SystemError(filename_ + ": written after it was committed");
+  if (std::fwrite(text.data(), 1, text.size(), f_) != text.size()) fail_writing();
+}
+
+void AtomicFile::commit() {
+  if (!f_) throw SystemError(filename_ + ": committed twice");
+  if (std::fflush(f_) != 0) fail_writing();
+  const bool closed = std::fclose(f_) == 0;
+  f_ = nullptr;
+  std::error_code ec;
+  if (!closed) {
+    std::filesystem::remove(tmp_, ec);
+    throw SystemError(filename_ + ": writing failed (disk full?)");
   }
+  std::filesystem::rename(tmp_, filename_, ec);
+  if (ec) {
+    std::filesystem::remove(tmp_, ec);
+    throw InputError(filename_, "cannot be renamed into place: " + ec.message());
+  }
+}
+
+void write_file_atomically(const std::string& filename, const std::string& text) {
+  AtomicFile f(filename);
+  f.write(text);
+  f.commit();
 }
 
 ObjectReader::ObjectReader(const Json& j, std::string path) : j_(j), path_(std::move(path)) {

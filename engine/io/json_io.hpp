@@ -5,6 +5,7 @@
 #pragma once
 
 #include <Eigen/Dense>
+#include <cstdio>
 #include <nlohmann/json.hpp>
 #include <set>
 #include <string>
@@ -36,6 +37,25 @@ InputError in_file(const std::string& filename, const InputError& e);
 // writers that are no longer alive (remove_stale_temp_files), so a killed run leaves nothing
 // behind after the next one.
 void write_file_atomically(const std::string& filename, const std::string& text);
+// A file written piece by piece under a temporary name (temp_name_for) and renamed into place by
+// commit(): a reader never sees it half-written, and a writer destroyed before commit() (an
+// exception, a cancelled run) removes its temporary file. Same errors as write_file_atomically.
+class AtomicFile {
+public:
+  explicit AtomicFile(std::string filename);
+  ~AtomicFile();
+  AtomicFile(const AtomicFile&) = delete;
+  AtomicFile& operator=(const AtomicFile&) = delete;
+  void write(const std::string& text);
+  void commit();
+  const std::string& filename() const { return filename_; }
+
+private:
+  std::string filename_, tmp_;
+  std::FILE* f_ = nullptr;
+  void fail_writing();
+};
+
 // ".tmp.NAME.PID" beside `filename`.
 std::string temp_name_for(const std::string& filename);
 // Removes ".tmp.*.PID" files and folders in `folder` whose process PID is gone; returns how many.

@@ -57,12 +57,15 @@ Trace run_loop(const Problem& problem, Rng& rng, const SimulateHooks& hooks, Sce
   const auto& zones = problem.zones;
   const auto& stop = problem.stop;
 
+  if (hooks.on_start) hooks.on_start(tr);
   StateVector x = problem.start;
-  tr.path.push_back(problem.start);
+  if (hooks.keep_steps) tr.path.push_back(problem.start);
+  std::vector<double> step_ms;
   RunSummary& sum = tr.summary;
   sum.min_clearance = clearance(zones, position(x));
   WarmStart warm;
   std::vector<StateVector> sub;
+  std::vector<Eigen::VectorXd> flown;
   for (int k = 0;; ++k) {
     const double t = k * delta;
     if ((stop.goal && (position(x) - *stop.goal).norm() < stop.goal_tolerance) || (stop.reached && stop.reached(x, t))) {
@@ -87,7 +90,11 @@ Trace run_loop(const Problem& problem, Rng& rng, const SimulateHooks& hooks, Sce
     // Solve the horizon problem from the measured state.
     const auto t0 = Clock::now();
     const HorizonCost y(model, cost, x, t, problem.horizon);
-    st.solve = problem.solver->minimize(step_objective(y, problem, k), box, rng, warm);
+    try {
+      st.solve = problem.solver->minimize(step_objective(y, problem, k), box, rng, warm);
+    } catch (const InputError& e) {  // say when: a value the checks could not catch before the run
+      throw InputError(e.path(), e.message() + " (at step " + std::to_string(k) + ", t = " + format_number(t) + " s)");
+    }
     st.step_ms = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
     st.u_h = st.solve.x_best;
     st.cost = st.solve.y_best;
@@ -106,7 +113,7 @@ Trace run_loop(const Problem& problem, Rng& rng, const SimulateHooks& hooks, Sce
     bool entered = false;
     Eigen::Vector2d a = position(x);
     for (const auto& s : sub) {
-      tr.path.emplace_back(s);
+      if (hooks.keep_steps) tr.path.emplace_back(s);
       if (!zones.empty()) {
         const Eigen::Vector2d b = position(s);
         const int n = std::max(1, static_cast<int>(std::ceil((b - a).norm() / 0.01)));
@@ -124,8 +131,13 @@ Trace run_loop(const Problem& problem, Rng& rng, const SimulateHooks& hooks, Sce
     sum.evaluations += st.solve.evaluations;
     if (problem.warm_start) warm = shifted_warm_start(st.solve, m);
     x = next;
-    tr.steps.push_back(std::move(st));
-    sum.steps = static_cast<int>(tr.steps.size());
+    step_ms.push_back(st.step_ms);
+    sum.steps = k + 1;
+    if (hooks.on_step_done) {
+      flown.assign(sub.begin(), sub.end());
+      hooks.on_step_done(st, flown);
+    }
+    if (hooks.keep_steps) tr.steps.push_back(std::move(st));
     if (hooks.on_step) hooks.on_step(tr);
     if (entered && stop.stop_on_zone) {
       sum.status = RunStatus::ZoneEntered;
@@ -133,9 +145,9 @@ Trace run_loop(const Problem& problem, Rng& rng, const SimulateHooks& hooks, Sce
     }
   }
   tr.final_state = x;
-  sum.steps = static_cast<int>(tr.steps.size());
+  sum.steps = static_cast<int>(step_ms.size());
   sum.final_distance = stop.goal ? (position(x) - *stop.goal).norm() : 0.0;
-  fill_step_timing(sum, tr.steps);
+  fill_step_timing(sum, step_ms);
   return tr;
 }
 
@@ -149,7 +161,15 @@ Trace simulate(const Problem& problem, Rng& rng, const SimulateHooks& hooks, std
 Trace simulate(const Scene& scene, Rng& rng, const SimulateHooks& hooks) {
   const Problem problem = make_problem(scene);
   problem.validate();
-  return run_loop(problem, rng, hooks, scene, trace_info(*problem.model, *problem.cost, true));
+  try {
+    return run_loop(problem, rng, hooks, scene, trace_info(*problem.model, *problem.cost, true));
+  } catch (const InputError& e) {
+    // The solver's parts name their own options ("kriging", "ars"): say where they sit in the scene.
+    const std::string& p = e.path();
+    for (const char* part : {"kriging", "ars", "latin_hypercube"})
+      if (p.rfind(part, 0) == 0) throw InputError("solver." + scene.solver.type + "." + p, e.message());
+    throw;
+  }
 }
 
 }  // namespace egompc::engine

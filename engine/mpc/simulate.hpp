@@ -14,7 +14,13 @@
 namespace egompc::engine {
 
 struct SimulateHooks {
-  std::function<void(const Trace&)> on_step;   // after each step (progress, live views)
+  std::function<void(const Trace&)> on_start;  // once, before the first step: the trace's scene, info, software
+  std::function<void(const Trace&)> on_step;   // after each step (live views): the trace so far
+  // After each step: the step and the states it flew at each sub-step (a TraceWriter's input).
+  std::function<void(const TraceStep&, const std::vector<Eigen::VectorXd>& flown)> on_step_done;
+  // false: the returned trace keeps no steps and no path (they went to on_step_done), so a
+  // run's memory is one step's, however long it runs; its summary and final state are kept.
+  bool keep_steps = true;
   const std::atomic<bool>* cancel = nullptr;   // set to stop after the current step (status Cancelled)
 };
 

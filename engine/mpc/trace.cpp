@@ -1,6 +1,8 @@
 #include "engine/mpc/trace.hpp"
 
 #include <cmath>
+#include <filesystem>
+#include <fstream>
 #include <limits>
 
 #include "engine/gp/kernels.hpp"
@@ -140,6 +142,10 @@ std::string version_string() {
 void fill_step_timing(RunSummary& s, const std::vector<TraceStep>& steps) {
   std::vector<double> ms;
   for (const auto& st : steps) ms.push_back(st.step_ms);
+  fill_step_timing(s, ms);
+}
+
+void fill_step_timing(RunSummary& s, const std::vector<double>& ms) {
   s.step_ms_mean = ms.empty() ? 0.0 : mean(ms);
   s.step_ms_std = stddev(ms);
   s.step_ms_median = ms.empty() ? 0.0 : median(ms);
@@ -155,49 +161,56 @@ Json terms_to_json(const TraceInfo& info, const CostTerms& c) {
 }
 }  // namespace
 
+namespace {
+
+Json step_to_json(const TraceInfo& info, const TraceStep& s) {
+  return Json{{"index", s.index},
+              {"time", s.time},
+              {"state", vector_to_json(s.state)},
+              {"control", vector_to_json(s.control)},
+              {"u_h", vector_to_json(s.u_h)},
+              {"cost", s.cost},
+              {"cost_terms", terms_to_json(info, s.cost_terms)},
+              {"predicted", states_to_json(s.predicted)},
+              {"clearance", finite_or_null(s.clearance)},
+              {"solve", to_json(s.solve, /*with_timing=*/false)}};
+}
+
+Json summary_to_json(const RunSummary& m) {
+  return Json{{"status", to_string(m.status)},
+              {"steps", m.steps},
+              {"time_to_goal", m.time_to_goal >= 0.0 ? Json(m.time_to_goal) : Json(nullptr)},
+              {"closed_loop_cost", m.closed_loop_cost},
+              {"control_energy", m.control_energy},
+              {"min_clearance", finite_or_null(m.min_clearance)},
+              {"final_distance", m.final_distance},
+              {"evaluations", m.evaluations}};
+}
+
+Json software_to_json(const SoftwareInfo& s) {
+  return Json{{"version", s.version}, {"commit", s.commit}, {"kernels", s.kernels}};
+}
+
+}  // namespace
+
 Json to_json(const Trace& t) {
   Json steps = Json::array();
-  for (const auto& s : t.steps) {
-    steps.push_back(Json{{"index", s.index},
-                         {"time", s.time},
-                         {"state", vector_to_json(s.state)},
-                         {"control", vector_to_json(s.control)},
-                         {"u_h", vector_to_json(s.u_h)},
-                         {"cost", s.cost},
-                         {"cost_terms", terms_to_json(t.info, s.cost_terms)},
-                         {"predicted", states_to_json(s.predicted)},
-                         {"clearance", finite_or_null(s.clearance)},
-                         {"solve", to_json(s.solve, /*with_timing=*/false)}});
-  }
-  const RunSummary& m = t.summary;
+  for (const auto& s : t.steps) steps.push_back(step_to_json(t.info, s));
   return Json{{"format", "egompc-trace"},
               {"version", 2},
-              {"software", {{"version", t.software.version}, {"commit", t.software.commit}, {"kernels", t.software.kernels}}},
+              {"software", software_to_json(t.software)},
               {"problem", info_to_json(t.info)},
               {"scene", to_json(t.scene)},
-              {"summary",
-               {{"status", to_string(m.status)},
-                {"steps", m.steps},
-                {"time_to_goal", m.time_to_goal >= 0.0 ? Json(m.time_to_goal) : Json(nullptr)},
-                {"closed_loop_cost", m.closed_loop_cost},
-                {"control_energy", m.control_energy},
-                {"min_clearance", finite_or_null(m.min_clearance)},
-                {"final_distance", m.final_distance},
-                {"evaluations", m.evaluations}}},
+              {"summary", summary_to_json(t.summary)},
               {"final_state", vector_to_json(t.final_state)},
               {"path", states_to_json(t.path)},
               {"steps", steps}};
 }
 
-Trace trace_from_json(const Json& j) {
-  Trace t;
-  ObjectReader r(j, "");
-  std::string format;
-  r.required("format", format);
-  if (format != "egompc-trace") throw InputError("format", "expected \"egompc-trace\", got \"" + format + "\"");
-  int version = 0;
-  r.required("version", version);
-  if (version != 1 && version != 2) throw InputError("version", "expected 1 or 2, got " + std::to_string(version));
+namespace {
+
+// The header's fields (format and version checked by the caller): software, scene, problem.
+void read_header(ObjectReader& r, Trace& t) {
   if (const Json* sw = r.child("software")) {
     ObjectReader wr(*sw, "software");
     wr.read("version", t.software.version);
@@ -219,86 +232,297 @@ Trace trace_from_json(const Json& j) {
     const auto model = t.scene.make_model();
     t.info = trace_info(*model, GoalCost({0, 0}, {}, {}, model->control_dim(), false), true);
   }
+  if (static_cast<int>(t.info.states.size()) != static_cast<int>(t.scene.start.size()))
+    throw InputError("problem.states", "expected " + std::to_string(t.scene.start.size()) + " states (scene.start), got " +
+                                           std::to_string(t.info.states.size()));
+  if (static_cast<int>(t.info.controls.size()) != t.scene.controls.dim())
+    throw InputError("problem.controls", "expected " + std::to_string(t.scene.controls.dim()) +
+                                             " controls (scene.controls), got " + std::to_string(t.info.controls.size()));
+}
+
+RunSummary summary_from_json(const Json& s, const std::string& path) {
+  RunSummary m;
+  ObjectReader sr(s, path);
+  std::string status;
+  sr.read_choice("status", status, {"goal_reached", "max_steps", "zone_entered", "cancelled"});
+  m.status = status_from_string(status);
+  sr.read("steps", m.steps);
+  if (const Json* g = sr.child("time_to_goal")) m.time_to_goal = g->is_null() ? -1.0 : json_number(*g, path + ".time_to_goal");
+  sr.read("closed_loop_cost", m.closed_loop_cost);
+  sr.read("control_energy", m.control_energy);
+  if (const Json* c = sr.child("min_clearance")) m.min_clearance = from_finite_or_null(*c, path + ".min_clearance");
+  sr.read("final_distance", m.final_distance);
+  sr.read("evaluations", m.evaluations);
+  sr.finish();
+  return m;
+}
+
+Eigen::VectorXd final_state_from_json(const Json& j, const std::string& path, int state_dim) {
+  const Eigen::VectorXd x = json_vector(j, path);
+  if (x.size() != 0 && x.size() != state_dim)
+    throw InputError(path, "expected " + std::to_string(state_dim) + " values, got " + std::to_string(x.size()));
+  return x;
+}
+
+void check_states(const std::vector<Eigen::VectorXd>& xs, int state_dim, const std::string& path) {
+  for (std::size_t k = 0; k < xs.size(); ++k)
+    if (xs[k].size() != state_dim)
+      throw InputError(path + "[" + std::to_string(k) + "]", "expected " + std::to_string(state_dim) + " values, got " +
+                                                               std::to_string(xs[k].size()));
+}
+
+// One step at `p` ("steps[3]", or "step" in a version-3 line); `extra` names a key the caller
+// reads itself ("flown"), or is null.
+TraceStep step_from_json(const Json& j, const std::string& p, const Trace& t, const char* extra = nullptr,
+                         std::vector<Eigen::VectorXd>* flown = nullptr) {
   const int state_dim = static_cast<int>(t.info.states.size());
   const int control_dim = static_cast<int>(t.info.controls.size());
-  if (state_dim != static_cast<int>(t.scene.start.size()))
-    throw InputError("problem.states", "expected " + std::to_string(t.scene.start.size()) + " states (scene.start), got " +
-                                           std::to_string(state_dim));
-  if (control_dim != t.scene.controls.dim())
-    throw InputError("problem.controls", "expected " + std::to_string(t.scene.controls.dim()) +
-                                             " controls (scene.controls), got " + std::to_string(control_dim));
-  if (const Json* s = r.child("summary")) {
-    ObjectReader sr(*s, "summary");
-    std::string status;
-    sr.read_choice("status", status, {"goal_reached", "max_steps", "zone_entered", "cancelled"});
-    t.summary.status = status_from_string(status);
-    sr.read("steps", t.summary.steps);
-    if (const Json* g = sr.child("time_to_goal")) t.summary.time_to_goal = g->is_null() ? -1.0 : json_number(*g, "summary.time_to_goal");
-    sr.read("closed_loop_cost", t.summary.closed_loop_cost);
-    sr.read("control_energy", t.summary.control_energy);
-    if (const Json* c = sr.child("min_clearance")) t.summary.min_clearance = from_finite_or_null(*c, "summary.min_clearance");
-    sr.read("final_distance", t.summary.final_distance);
-    sr.read("evaluations", t.summary.evaluations);
-    sr.finish();
+  ObjectReader sr(j, p);
+  TraceStep st;
+  sr.required("index", st.index);
+  sr.required("time", st.time);
+  sr.required("state", st.state);
+  sr.required("control", st.control);
+  sr.required("u_h", st.u_h);
+  sr.required("cost", st.cost);
+  st.cost_terms.values.assign(t.info.cost_terms.size(), 0.0);
+  if (const Json* ct = sr.child("cost_terms")) {
+    ObjectReader cr(*ct, p + ".cost_terms");
+    for (std::size_t k = 0; k < t.info.cost_terms.size(); ++k) cr.read(t.info.cost_terms[k], st.cost_terms.values[k]);
+    cr.read("zone_steps", st.cost_terms.zone_steps);
+    cr.finish();
   }
-  r.read("final_state", t.final_state);
-  if (t.final_state.size() != 0 && t.final_state.size() != state_dim)
-    throw InputError("final_state", "expected " + std::to_string(state_dim) + " values, got " +
-                                        std::to_string(t.final_state.size()));
+  if (const Json* pr = sr.child("predicted")) st.predicted = states_from_json(*pr, p + ".predicted");
+  if (const Json* c = sr.child("clearance")) st.clearance = from_finite_or_null(*c, p + ".clearance");
+  const Json* so = sr.child("solve");
+  if (!so) throw InputError(p + ".solve", "is required");
+  st.solve = solve_result_from_json(*so, p + ".solve");
+  if (extra && flown) {
+    if (const Json* f = sr.child(extra)) *flown = states_from_json(*f, p + "." + extra);
+    check_states(*flown, state_dim, p + "." + extra);
+  }
+  sr.finish();
+  auto need = [&](const Eigen::VectorXd& v, int n, const std::string& key) {
+    if (v.size() != n)
+      throw InputError(p + "." + key, "expected " + std::to_string(n) + " values, got " + std::to_string(v.size()));
+  };
+  need(st.state, state_dim, "state");
+  need(st.control, control_dim, "control");
+  need(st.u_h, t.scene.decision_dim(), "u_h");
+  if (st.solve.X.rows() > 0 && st.solve.X.cols() != t.scene.decision_dim())
+    throw InputError(p + ".solve.X", "expected points of " + std::to_string(t.scene.decision_dim()) +
+                                         " coordinates (m*h), got " + std::to_string(st.solve.X.cols()));
+  need(st.solve.x_best, t.scene.decision_dim(), "solve.x_best");
+  if (!st.predicted.empty() && static_cast<int>(st.predicted.size()) != t.scene.horizon.h + 1)
+    throw InputError(p + ".predicted", "expected " + std::to_string(t.scene.horizon.h + 1) + " states, got " +
+                                           std::to_string(st.predicted.size()));
+  check_states(st.predicted, state_dim, p + ".predicted");
+  return st;
+}
+
+}  // namespace
+
+Trace trace_from_json(const Json& j) {
+  Trace t;
+  ObjectReader r(j, "");
+  std::string format;
+  r.required("format", format);
+  if (format != "egompc-trace") throw InputError("format", "expected \"egompc-trace\", got \"" + format + "\"");
+  int version = 0;
+  r.required("version", version);
+  if (version != 1 && version != 2)
+    throw InputError("version", "expected 1 or 2 in a trace that is one JSON document (version 3 is JSON Lines), got " +
+                                    std::to_string(version));
+  read_header(r, t);
+  const int state_dim = static_cast<int>(t.info.states.size());
+  if (const Json* s = r.child("summary")) t.summary = summary_from_json(*s, "summary");
+  if (const Json* f = r.child("final_state")) t.final_state = final_state_from_json(*f, "final_state", state_dim);
   if (const Json* p = r.child("path")) t.path = states_from_json(*p, "path");
-  for (std::size_t k = 0; k < t.path.size(); ++k)
-    if (t.path[k].size() != state_dim)
-      throw InputError("path[" + std::to_string(k) + "]", "expected " + std::to_string(state_dim) + " values, got " +
-                                                             std::to_string(t.path[k].size()));
+  check_states(t.path, state_dim, "path");
   if (const Json* ss = r.child("steps")) {
     if (!ss->is_array()) throw InputError("steps", "expected an array, got " + describe_json(*ss));
-    for (std::size_t i = 0; i < ss->size(); ++i) {
-      const std::string p = "steps[" + std::to_string(i) + "]";
-      ObjectReader sr((*ss)[i], p);
-      TraceStep st;
-      sr.required("index", st.index);
-      sr.required("time", st.time);
-      sr.required("state", st.state);
-      sr.required("control", st.control);
-      sr.required("u_h", st.u_h);
-      sr.required("cost", st.cost);
-      st.cost_terms.values.assign(t.info.cost_terms.size(), 0.0);
-      if (const Json* ct = sr.child("cost_terms")) {
-        ObjectReader cr(*ct, p + ".cost_terms");
-        for (std::size_t k = 0; k < t.info.cost_terms.size(); ++k) cr.read(t.info.cost_terms[k], st.cost_terms.values[k]);
-        cr.read("zone_steps", st.cost_terms.zone_steps);
-        cr.finish();
-      }
-      if (const Json* pr = sr.child("predicted")) st.predicted = states_from_json(*pr, p + ".predicted");
-      if (const Json* c = sr.child("clearance")) st.clearance = from_finite_or_null(*c, p + ".clearance");
-      const Json* so = sr.child("solve");
-      if (!so) throw InputError(p + ".solve", "is required");
-      st.solve = solve_result_from_json(*so, p + ".solve");
-      sr.finish();
-      auto need = [&](const Eigen::VectorXd& v, int n, const std::string& key) {
-        if (v.size() != n)
-          throw InputError(p + "." + key, "expected " + std::to_string(n) + " values, got " + std::to_string(v.size()));
-      };
-      need(st.state, state_dim, "state");
-      need(st.control, control_dim, "control");
-      need(st.u_h, t.scene.decision_dim(), "u_h");
-      if (st.solve.X.rows() > 0 && st.solve.X.cols() != t.scene.decision_dim())
-        throw InputError(p + ".solve.X", "expected points of " + std::to_string(t.scene.decision_dim()) +
-                                             " coordinates (m*h), got " + std::to_string(st.solve.X.cols()));
-      need(st.solve.x_best, t.scene.decision_dim(), "solve.x_best");
-      if (!st.predicted.empty() && static_cast<int>(st.predicted.size()) != t.scene.horizon.h + 1)
-        throw InputError(p + ".predicted", "expected " + std::to_string(t.scene.horizon.h + 1) + " states, got " +
-                                               std::to_string(st.predicted.size()));
-      for (std::size_t k = 0; k < st.predicted.size(); ++k)
-        need(st.predicted[k], state_dim, "predicted[" + std::to_string(k) + "]");
-      t.steps.push_back(std::move(st));
-    }
+    for (std::size_t i = 0; i < ss->size(); ++i)
+      t.steps.push_back(step_from_json((*ss)[i], "steps[" + std::to_string(i) + "]", t));
   }
   r.finish();
   return t;
 }
 
+// ---------------------------------------------------------------- version 3: JSON Lines
+
+TraceWriter::TraceWriter(const std::string& filename, const Trace& header) : file_(filename), info_(header.info) {
+  file_.write(Json{{"format", "egompc-trace"},
+                   {"version", 3},
+                   {"software", software_to_json(header.software)},
+                   {"problem", info_to_json(header.info)},
+                   {"scene", to_json(header.scene)}}
+                  .dump() +
+              "\n");
+}
+
+void TraceWriter::step(const TraceStep& s, const std::vector<Eigen::VectorXd>& flown) {
+  Json j = step_to_json(info_, s);
+  j["flown"] = states_to_json(flown);
+  file_.write(Json{{"step", std::move(j)}}.dump() + "\n");
+  ++steps_;
+}
+
+void TraceWriter::finish(const RunSummary& summary, const Eigen::VectorXd& final_state) {
+  file_.write(Json{{"end", {{"summary", summary_to_json(summary)}, {"final_state", vector_to_json(final_state)}}}}.dump() +
+              "\n");
+  file_.commit();
+}
+
+namespace {
+
+// The first line of a file, up to kMaxTraceLineBytes; false at the end of the file.
+bool read_line(std::istream& in, std::string& line, const std::string& filename, long line_number) {
+  if (!std::getline(in, line)) return false;
+  if (line.size() > kMaxTraceLineBytes)
+    throw InputError(filename, "line " + std::to_string(line_number) + " is longer than " +
+                                   std::to_string(kMaxTraceLineBytes >> 20) + " MiB");
+  return true;
+}
+
+// Version 3 header, if the first line is one: true and `t` filled; false for an older trace.
+bool read_v3_header(const std::string& line, Trace& t) {
+  Json j = Json::parse(line, nullptr, /*allow_exceptions=*/false);
+  if (!j.is_object() || !j.contains("version") || j["version"] != 3) return false;
+  ObjectReader r(j, "");
+  std::string format;
+  r.required("format", format);
+  if (format != "egompc-trace") throw InputError("format", "expected \"egompc-trace\", got \"" + format + "\"");
+  int version = 0;
+  r.required("version", version);
+  read_header(r, t);
+  r.finish();
+  return true;
+}
+
+}  // namespace
+
+TraceFile::TraceFile(Trace trace) : trace_(std::move(trace)) {
+  for (const auto& s : trace_.steps) iterations_.push_back(static_cast<int>(s.solve.iterations.size()));
+}
+
+TraceFile::TraceFile(const std::string& filename, bool keep_histories) : filename_(filename) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(filename, ec)) throw InputError(filename, "is a folder, expected a trace file");
+  in_.open(filename, std::ios::binary);
+  if (!in_) throw InputError(filename, "cannot be opened for reading (does it exist?)");
+  std::string line;
+  bool v3 = false;
+  try {
+    v3 = read_line(in_, line, filename, 1) && read_v3_header(line, trace_);
+  } catch (const InputError& e) {
+    throw in_file(filename, e);
+  }
+  if (!v3) {  // one JSON document (versions 1 and 2): read whole
+    in_.close();
+    trace_ = load_trace(filename);
+    for (const auto& s : trace_.steps) iterations_.push_back(static_cast<int>(s.solve.iterations.size()));
+    return;
+  }
+  streamed_ = true;
+  const int state_dim = static_cast<int>(trace_.info.states.size());
+  bool ended = false;
+  long number = 1;
+  std::vector<Eigen::VectorXd> flown;
+  try {
+    for (;;) {
+      const std::streampos at = in_.tellg();
+      ++number;
+      if (!read_line(in_, line, filename, number)) break;
+      if (line.empty()) continue;
+      if (ended) throw InputError("line " + std::to_string(number), "expected nothing after the closing \"end\" line");
+      const Json j = parse_json_text(line, "line " + std::to_string(number));
+      if (!j.is_object() || j.size() != 1 || !(j.contains("step") || j.contains("end")))
+        throw InputError("line " + std::to_string(number), "expected {\"step\": ...} or {\"end\": ...}, got " +
+                                                               describe_json(j));
+      if (const auto e = j.find("end"); e != j.end()) {
+        ObjectReader er(*e, "end");
+        if (const Json* s = er.child("summary")) trace_.summary = summary_from_json(*s, "end.summary");
+        if (const Json* f = er.child("final_state")) trace_.final_state = final_state_from_json(*f, "end.final_state", state_dim);
+        er.finish();
+        ended = true;
+        continue;
+      }
+      const std::string p = "step (line " + std::to_string(number) + ")";
+      flown.clear();
+      TraceStep st = step_from_json(j.at("step"), p, trace_, "flown", &flown);
+      if (st.index != static_cast<int>(trace_.steps.size()))
+        throw InputError(p + ".index", "expected " + std::to_string(trace_.steps.size()) + " (steps in order), got " +
+                                           std::to_string(st.index));
+      if (!flown.empty() && trace_.path.empty()) trace_.path.push_back(trace_.scene.start);
+      for (auto& x : flown) trace_.path.push_back(std::move(x));
+      iterations_.push_back(static_cast<int>(st.solve.iterations.size()));
+      offsets_.push_back(at);
+      if (!keep_histories) lighten(st);
+      trace_.steps.push_back(std::move(st));
+    }
+  } catch (const InputError& e) {
+    throw in_file(filename, e);
+  }
+  if (!ended)
+    throw InputError(filename, "ends after " + std::to_string(trace_.steps.size()) +
+                                   " steps without its closing {\"end\": ...} line (a run that did not finish?)");
+  if (keep_histories) {
+    streamed_ = false;
+    in_.close();
+  } else {
+    in_.clear();
+  }
+}
+
+void TraceFile::lighten(TraceStep& s) {
+  SolveResult l;
+  l.solver = s.solve.solver;
+  l.y_best = s.solve.y_best;
+  l.evaluations = s.solve.evaluations;
+  s.solve = std::move(l);
+  s.predicted = {};
+}
+
+void TraceFile::focus(int step) {
+  if (!streamed_ || step == focused_) return;
+  if (step < 0 || step >= static_cast<int>(offsets_.size()))
+    throw InputError("step", "must be in [0, " + std::to_string(offsets_.size()) + "), got " + std::to_string(step));
+  if (focused_ >= 0) lighten(trace_.steps[static_cast<std::size_t>(focused_)]);
+  in_.clear();
+  in_.seekg(offsets_[static_cast<std::size_t>(step)]);
+  std::string line;
+  try {
+    if (!read_line(in_, line, filename_, 0)) throw InputError("step " + std::to_string(step), "cannot be read again");
+    const Json j = parse_json_text(line, "step " + std::to_string(step));
+    std::vector<Eigen::VectorXd> flown;
+    trace_.steps[static_cast<std::size_t>(step)] = step_from_json(j.at("step"), "step", trace_, "flown", &flown);
+  } catch (const InputError& e) {
+    throw in_file(filename_, e);
+  } catch (const Json::exception& e) {
+    throw SystemError(filename_ + ": step " + std::to_string(step) + " changed while it was read: " + e.what());
+  }
+  focused_ = step;
+}
+
 Trace load_trace(const std::string& filename) {
+  {  // version 3 (JSON Lines), with every step's history
+    std::ifstream in(filename, std::ios::binary);
+    std::string first;
+    Trace header;
+    if (in && !std::filesystem::is_directory(filename) && std::getline(in, first) && first.size() <= kMaxTraceLineBytes) {
+      bool v3 = false;
+      try {
+        v3 = read_v3_header(first, header);
+      } catch (const InputError& e) {
+        throw in_file(filename, e);
+      }
+      if (v3) {
+        in.close();
+        TraceFile f(filename, /*keep_histories=*/true);
+        return f.trace();
+      }
+    }
+  }
   const Json j = read_json_file(filename);
   try {
     return trace_from_json(j);
@@ -307,6 +531,20 @@ Trace load_trace(const std::string& filename) {
   }
 }
 
-void save_trace(const Trace& t, const std::string& filename) { write_file_atomically(filename, to_json(t).dump(1) + "\n"); }
+void save_trace(const Trace& t, const std::string& filename) {
+  TraceWriter w(filename, t);
+  // The flown path is split evenly among the steps (each step flies the same number of sub-steps).
+  const std::size_t n = t.steps.size();
+  const std::size_t flown_total = t.path.empty() ? 0 : t.path.size() - 1;
+  const std::size_t per = n > 0 ? flown_total / n : 0;
+  std::vector<Eigen::VectorXd> flown;
+  for (std::size_t k = 0; k < n; ++k) {
+    const std::size_t from = 1 + k * per, to = k + 1 == n ? 1 + flown_total : from + per;
+    flown.assign(t.path.begin() + static_cast<std::ptrdiff_t>(std::min(from, t.path.size())),
+                 t.path.begin() + static_cast<std::ptrdiff_t>(std::min(to, t.path.size())));
+    w.step(t.steps[k], flown);
+  }
+  w.finish(t.summary, t.final_state);
+}
 
 }  // namespace egompc::engine

@@ -1,11 +1,21 @@
 // What a closed-loop run produced: per step the time, measured state, applied control, the
 // chosen u_h* and its predicted cost, the predicted horizon trajectory, and the solver's whole
 // history, enough to rebuild that step's Kriging model exactly (ego_model_at). A trace holds its
-// scene, so a saved trace.json is all the renderer needs. Wall-clock times are kept in memory
-// but never serialized: the same scene and seed give the same trace.json, byte for byte.
+// scene, so a saved trace is all the renderer needs. Wall-clock times are kept in memory but
+// never serialized: the same scene and seed give the same trace file, byte for byte.
+//
+// On disk (format version 3) a trace is JSON Lines, written and read a step at a time, so
+// neither a run nor a render holds more than a step's solver history:
+//   {"format": "egompc-trace", "version": 3, "software": ..., "problem": ..., "scene": ...}
+//   {"step": {"index": 0, "time", "state", "control", "u_h", "cost", "cost_terms", "predicted",
+//             "clearance", "solve", "flown": [the states at each RK4 sub-step of the step]}}
+//   ... one line per step ...
+//   {"end": {"summary": ..., "final_state": ...}}
+// Versions 1 and 2 (one JSON document, the layout of to_json) still read.
 #pragma once
 
 #include <Eigen/Dense>
+#include <fstream>
 #include <string>
 #include <vector>
 
@@ -79,13 +89,63 @@ struct Trace {
   RunSummary summary;
 };
 
+// The whole trace as one JSON document (version 2), and back (versions 1 and 2).
 Json to_json(const Trace&);
 Trace trace_from_json(const Json&);
+// Any version, every step's history in memory.
 Trace load_trace(const std::string& filename);
-// Atomic: a temporary file in the same folder, then a rename.
+// As version 3 through a TraceWriter.
 void save_trace(const Trace&, const std::string& filename);
+
+// The longest line a version-3 trace may have (one step; a step at d = 20 takes about 0.2 MB).
+constexpr std::size_t kMaxTraceLineBytes = std::size_t{256} << 20;
+
+// Writes a version-3 trace a step at a time, under a temporary name renamed into place by
+// finish(): a run killed or failed before finish() leaves no trace file (and its temporary
+// one is removed by the next write into the folder).
+class TraceWriter {
+public:
+  TraceWriter(const std::string& filename, const Trace& header);  // its scene, info and software
+  void step(const TraceStep&, const std::vector<Eigen::VectorXd>& flown);
+  void finish(const RunSummary&, const Eigen::VectorXd& final_state);
+  int steps() const { return steps_; }
+
+private:
+  AtomicFile file_;
+  TraceInfo info_;
+  int steps_ = 0;
+};
+
+// A trace for drawing. From a version-3 file, every step's time, state, control, plan, cost
+// and flown path are held (the timeline the views draw), but a step's solver history
+// (TraceStep::solve: its design, values and iterations, the bulk of a trace) and predicted
+// states only once focus() asks for them, read again from the file; the previous focus is
+// dropped. Memory: the scene, about 1 KB per step, and one step's history. Older traces are
+// read whole. Errors name the file and the line or field (InputError).
+class TraceFile {
+public:
+  explicit TraceFile(const std::string& filename, bool keep_histories = false);
+  explicit TraceFile(Trace trace);                 // in memory, every history present
+  const Trace& trace() const { return trace_; }
+  int steps() const { return static_cast<int>(trace_.steps.size()); }
+  // Loads step k's solver history into trace().steps[k].solve.
+  void focus(int step);
+  // EGO iterations of step k (known without loading its history).
+  int iterations(int step) const { return iterations_[static_cast<std::size_t>(step)]; }
+
+private:
+  static void lighten(TraceStep&);  // drops the history and the predicted states
+  std::string filename_;
+  std::ifstream in_;
+  Trace trace_;
+  std::vector<int> iterations_;
+  std::vector<std::streampos> offsets_;
+  bool streamed_ = false;
+  int focused_ = -1;
+};
 
 // The summary's timing figures, from the steps' wall times.
 void fill_step_timing(RunSummary&, const std::vector<TraceStep>&);
+void fill_step_timing(RunSummary&, const std::vector<double>& step_ms);
 
 }  // namespace egompc::engine

@@ -62,7 +62,7 @@ int main(int argc, char** argv) {
   p.stop.max_steps = 80;
   Rng rng(1);
   const Trace trace = simulate(p, rng, {}, 1);
-  save_trace(trace, "bicycle_disks_trace.json");
+  save_trace(trace, "bicycle_disks_trace.jsonl");
   egompc::render::write_video(trace, video);
   std::printf("%s after %d steps, closest approach to a disk %.3f m; wrote %s\n", to_string(trace.summary.status).c_str(),
               trace.summary.steps, trace.summary.min_clearance, video.c_str());

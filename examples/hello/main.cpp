@@ -34,7 +34,7 @@ int main() {
   p.stop.max_steps = 40;
   Rng rng(1);
   const Trace trace = simulate(p, rng);
-  save_trace(trace, "hello_trace.json");  // `egompc render hello_trace.json` draws it
+  save_trace(trace, "hello_trace.jsonl");  // `egompc render hello_trace.jsonl` draws it
   std::printf("%s after %d steps, final distance %.3f m\n", to_string(trace.summary.status).c_str(),
               trace.summary.steps, trace.summary.final_distance);
   return trace.summary.status == RunStatus::GoalReached ? 0 : 1;

@@ -418,7 +418,7 @@ PYBIND11_MODULE(_egompc, m) {
       .def_readonly("solve", &TraceStep::solve)
       .def_readonly("step_ms", &TraceStep::step_ms);
 
-  py::class_<Trace>(m, "Trace", "What a closed-loop run produced (egompc run's trace.json)")
+  py::class_<Trace>(m, "Trace", "What a closed-loop run produced (egompc run's trace.jsonl)")
       .def_readonly("steps", &Trace::steps)
       .def_property_readonly("path", [](const Trace& t) { return rows_of(t.path); })
       .def_property_readonly("states", [](const Trace& t) {

@@ -1,5 +1,6 @@
 """Scenes, traces, slices and frames from Python: the same numbers and pixels as the command."""
 import csv
+import json
 import os
 import subprocess
 import sys
@@ -17,7 +18,9 @@ def test_a_scene_run_from_python_is_the_trace_egompc_run_writes(scenes, tmp_path
     t = egompc.run(scene)
     r = egompc_cli("run", os.path.join(scenes, "fig2_500ms.json"), "--out", str(tmp_path))
     assert r.returncode == 0, r.stderr
-    assert (tmp_path / "trace.json").read_text() == t.to_json()
+    t.save(str(tmp_path / "again.jsonl"))
+    assert (tmp_path / "trace.jsonl").read_bytes() == (tmp_path / "again.jsonl").read_bytes()
+    assert json.loads(t.to_json())["summary"] == t.summary  # the whole trace as one JSON document
     assert t.summary["status"] == "goal_reached"
     assert t.path.shape[1] == 3 and t.states.shape == (len(t.steps), 3)
     assert t.problem["controls"][0]["name"] == "omega"
@@ -37,7 +40,7 @@ def test_scene_from_dict_solver_override_and_errors(scenes):
 def test_slices_are_the_numbers_export_grids_writes(scenes, tmp_path):
     r = egompc_cli("run", os.path.join(scenes, "fig8.json"), "--out", str(tmp_path))
     assert r.returncode == 0, r.stderr
-    trace_file = str(tmp_path / "trace.json")
+    trace_file = str(tmp_path / "trace.jsonl")
     r = egompc_cli("render", trace_file, "--step", "4", "--resolution", "16", "--export-grids", "--out",
                    str(tmp_path / "render"))
     assert r.returncode == 0, r.stderr

@@ -14,6 +14,8 @@
 #include <sstream>
 #include <string>
 
+#include "tests/support/trace_lines.hpp"
+
 namespace fs = std::filesystem;
 
 namespace {
@@ -94,7 +96,7 @@ TEST(Cli, RunWritesTraceAndStepsAndIsByteIdenticalForTheSameSeed) {
   const Result rb = egompc("run " + kScenes + "fig8.json --seed 5 --json --out " + b.string());
   ASSERT_EQ(ra.code, 0) << ra.out;
   ASSERT_EQ(rb.code, 0) << rb.out;
-  EXPECT_EQ(slurp(a / "trace.json"), slurp(b / "trace.json"));
+  EXPECT_EQ(slurp(a / "trace.jsonl"), slurp(b / "trace.jsonl"));
   const auto summary = nlohmann::json::parse(ra.stdout_);
   for (const char* key : {"status", "steps", "closed_loop_cost", "min_clearance", "step_ms_mean", "step_ms_median"})
     EXPECT_TRUE(summary.contains(key)) << key;
@@ -142,7 +144,7 @@ const fs::path& small_trace() {
     EXPECT_EQ(r.code, 0) << r.out;
     return d;
   }();
-  static const fs::path file = dir / "trace.json";
+  static const fs::path file = dir / "trace.jsonl";
   return file;
 }
 bool have(const char* tool) { return std::system((std::string("command -v ") + tool + " > /dev/null 2>&1").c_str()) == 0; }
@@ -154,7 +156,7 @@ TEST(Cli, RenderWritesAnMp4WithOneFramePerStep) {
   fs::create_directories(out);
   const Result r = egompc("render " + small_trace().string() + " --all --size 640x360 --video " + (out / "run.mp4").string());
   ASSERT_EQ(r.code, 0) << r.out;
-  const auto trace = nlohmann::json::parse(slurp(small_trace()));
+  const auto trace = read_trace_lines(small_trace().string());
   const Result probe{0, [&] {
                        const std::string cmd = "ffprobe -v error -count_frames -select_streams v:0 -show_entries "
                                                "stream=nb_read_frames,codec_name,pix_fmt -of csv=p=0 " +
@@ -224,7 +226,7 @@ TEST(Cli, VersionNamesTheReleaseAndTheKernelsAndTracesRecordIt) {
   EXPECT_NE(v.out.find("Kriging kernels "), std::string::npos) << v.out;
   const fs::path d = fresh_dir("version");
   ASSERT_EQ(egompc("run " + kScenes + "fig2_500ms.json --out " + d.string()).code, 0);
-  const auto t = nlohmann::json::parse(slurp(d / "trace.json"));
+  const auto t = read_trace_lines((d / "trace.jsonl").string());
   const std::string version = t["software"]["version"];
   EXPECT_NE(v.out.find("egompc " + version), std::string::npos) << v.out;
   EXPECT_EQ(t["problem"]["model"], "unicycle");
@@ -281,10 +283,10 @@ TEST(Cli, TempFilesOfKilledRunsGoNamesStayInsideOutAndTheInputIsNeverOverwritten
   // A temp file left by a writer that no longer exists (PID 4194303 is above Linux's default
   // pid_max of 4194304 - 1 only when nothing runs there; checked), and one of a live process (us).
   ASSERT_NE(::kill(4194303, 0), 0);
-  std::ofstream(d / "run" / ".tmp.trace.json.4194303") << "partial";
+  std::ofstream(d / "run" / ".tmp.trace.jsonl.4194303") << "partial";
   std::ofstream(d / "run" / (".tmp.steps.csv." + std::to_string(::getpid()))) << "in progress";
   ASSERT_EQ(egompc("run " + kScenes + "fig2_500ms.json --out " + (d / "run").string()).code, 0);
-  EXPECT_FALSE(fs::exists(d / "run" / ".tmp.trace.json.4194303")) << "a dead writer's temp file is removed";
+  EXPECT_FALSE(fs::exists(d / "run" / ".tmp.trace.jsonl.4194303")) << "a dead writer's temp file is removed";
   EXPECT_TRUE(fs::exists(d / "run" / (".tmp.steps.csv." + std::to_string(::getpid())))) << "a live one is kept";
   // A scene named "../../x" writes its default folder inside out/.
   auto s = nlohmann::json::parse(slurp(kScenes + "fig2_500ms.json"));
@@ -292,22 +294,22 @@ TEST(Cli, TempFilesOfKilledRunsGoNamesStayInsideOutAndTheInputIsNeverOverwritten
   std::ofstream(d / "evil.json") << s.dump();
   const std::string cmd = "cd " + d.string() + " && " + std::string(EGOMPC_BINARY) + " run evil.json > /dev/null 2>&1";
   ASSERT_EQ(std::system(cmd.c_str()), 0);
-  EXPECT_TRUE(fs::exists(d / "out" / "_._.._x" / "trace.json"));
+  EXPECT_TRUE(fs::exists(d / "out" / "_._.._x" / "trace.jsonl"));
   EXPECT_FALSE(fs::exists(d.parent_path() / "x"));
-  // --out the scene's own folder, with the scene named trace.json: refused, the scene kept.
+  // --out the scene's own folder, with the scene named trace.jsonl: refused, the scene kept.
   fs::create_directories(d / "same");
-  fs::copy_file(kScenes + "fig2_500ms.json", d / "same" / "trace.json");
-  const std::string before = slurp(d / "same" / "trace.json");
-  const Result r = egompc("run " + (d / "same" / "trace.json").string() + " --out " + (d / "same").string());
+  fs::copy_file(kScenes + "fig2_500ms.json", d / "same" / "trace.jsonl");
+  const std::string before = slurp(d / "same" / "trace.jsonl");
+  const Result r = egompc("run " + (d / "same" / "trace.jsonl").string() + " --out " + (d / "same").string());
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.out.find("would overwrite the scene file itself"), std::string::npos) << r.out;
-  EXPECT_EQ(slurp(d / "same" / "trace.json"), before);
+  EXPECT_EQ(slurp(d / "same" / "trace.jsonl"), before);
   // --video onto a folder: refused, no temp file.
-  const Result v = egompc("render " + (d / "run" / "trace.json").string() + " --video " + (d / "run").string());
+  const Result v = egompc("render " + (d / "run" / "trace.jsonl").string() + " --video " + (d / "run").string());
   EXPECT_EQ(v.code, 2) << v.out;
   // Bad render flags that used to pass.
   for (const std::string flag : {"--dims 0x,1y", "--dims 0,1,", "--size +300x200", "--size 8192x8192", "--resolution 2048"}) {
-    const Result f = egompc("render " + (d / "run" / "trace.json").string() + " --step 1 " + flag + " --out " +
+    const Result f = egompc("render " + (d / "run" / "trace.jsonl").string() + " --step 1 " + flag + " --out " +
                             (d / "frames").string());
     EXPECT_EQ(f.code, 2) << flag << ": " << f.out;
   }
@@ -319,5 +321,77 @@ TEST(Cli, TempFilesOfKilledRunsGoNamesStayInsideOutAndTheInputIsNeverOverwritten
   EXPECT_EQ(e.code, 2);
   EXPECT_EQ(e.out.find('\x1b'), std::string::npos) << e.out;
   EXPECT_NE(e.out.find("a\\x1b[31mb\\nc: unknown key"), std::string::npos) << e.out;
+  fs::remove_all(d);
+}
+
+namespace {
+// Starts `egompc ARGS` in the background and kills it with SIGKILL after `seconds`.
+void kill_after(const std::string& args, double seconds) {
+  const pid_t pid = ::fork();
+  ASSERT_GE(pid, 0);
+  if (pid == 0) {
+    const std::string cmd = "exec " + std::string(EGOMPC_BINARY) + " " + args + " > /dev/null 2>&1";
+    ::execl("/bin/sh", "sh", "-c", cmd.c_str(), static_cast<char*>(nullptr));
+    ::_exit(127);
+  }
+  ::usleep(static_cast<useconds_t>(seconds * 1e6));
+  ::kill(pid, SIGKILL);
+  int status = 0;
+  ::waitpid(pid, &status, 0);
+}
+int frames_in(const fs::path& dir) {
+  int n = 0;
+  for (const auto& e : fs::directory_iterator(dir))
+    n += e.path().filename().string().rfind("frame_", 0) == 0;
+  return n;
+}
+}  // namespace
+
+TEST(Cli, FrameSetsAreReplacedWholeAndAKilledRenderLeavesNoFfmpegAndNoPartialFiles) {
+  const fs::path d = fresh_dir("frame_sets");
+  const std::string trace = small_trace().string();
+  // A longer set, then a shorter one into the same folder: only the shorter one remains.
+  ASSERT_EQ(egompc("render " + trace + " --all --size 320x200 --resolution 8 --out " + (d / "f").string()).code, 0);
+  const int all = frames_in(d / "f");
+  ASSERT_GT(all, 3);
+  ASSERT_EQ(egompc("render " + trace + " --step 1 --size 320x200 --resolution 8 --out " + (d / "f").string()).code, 0);
+  EXPECT_EQ(frames_in(d / "f"), 1) << "the stale frames of the longer set are gone";
+  // Killed mid-way: the previous set stays as it was, nothing partial appears beside it.
+  kill_after("render " + trace + " --all --iterations --size 320x200 --resolution 8 --out " + (d / "f").string(), 1.5);
+  EXPECT_EQ(frames_in(d / "f"), 1);
+  bool staging_left = false;
+  for (const auto& e : fs::directory_iterator(d / "f")) staging_left |= e.path().filename().string().rfind(".tmp.", 0) == 0;
+  EXPECT_TRUE(staging_left) << "the killed render's staging folder (removed by the next render)";
+  ASSERT_EQ(egompc("render " + trace + " --step 0 --size 320x200 --resolution 8 --out " + (d / "f").string()).code, 0);
+  for (const auto& e : fs::directory_iterator(d / "f"))
+    EXPECT_NE(e.path().filename().string().rfind(".tmp.", 0), 0u) << e.path();
+  // A video render killed mid-way takes its ffmpeg with it; the next render removes its temp file.
+  if (have("ffmpeg")) {
+    kill_after("render " + trace + " --all --iterations --size 320x200 --resolution 8 --video " + (d / "v.mp4").string(),
+               1.5);
+    ::usleep(300000);
+    // ("[.]" so that the pattern does not match the shell that runs pgrep)
+    EXPECT_NE(std::system(("pgrep -f '" + d.string() + "/[.]tmp[.]v[.]mp4' > /dev/null").c_str()), 0)
+        << "an ffmpeg outlived egompc";
+    EXPECT_FALSE(fs::exists(d / "v.mp4"));
+    ASSERT_EQ(egompc("render " + trace + " --step 0 --size 320x200 --video " + (d / "v.mp4").string()).code, 0);
+    for (const auto& e : fs::directory_iterator(d))
+      EXPECT_NE(e.path().filename().string().rfind(".tmp.", 0), 0u) << e.path();
+  }
+  fs::remove_all(d);
+}
+
+TEST(Cli, AValueRejectedOnlyDuringTheRunNamesItsSceneFieldAndStepAndLeavesNothing) {
+  const fs::path d = fresh_dir("run_time");
+  fs::create_directories(d);
+  // Paper mode at d = 1 makes R nearly singular within a step; no jitter is allowed to fix it.
+  auto s = nlohmann::json::parse(slurp(kScenes + "table1_1x500.json"));
+  s["solver"]["ego"]["kriging"] = {{"initial_jitter", 1e-16}, {"max_jitter", 1e-16}};
+  std::ofstream(d / "scene.json") << s.dump();
+  const Result r = egompc("run " + (d / "scene.json").string() + " --out " + (d / "out" / "run").string());
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_NE(r.out.find("solver.ego.kriging: correlation matrix not positive definite"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("(at step 0, t = 0 s)"), std::string::npos) << r.out;
+  EXPECT_FALSE(fs::exists(d / "out")) << "the folders the run created are removed again";
   fs::remove_all(d);
 }

@@ -12,6 +12,8 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "tests/support/trace_lines.hpp"
+
 namespace fs = std::filesystem;
 
 namespace {
@@ -53,7 +55,7 @@ TEST(Gui, AScriptedSessionUnderXvfbRunsScrubsMovesTheGoalAndExports) {
     {"action": "run"}, {"action": "wait"},
     {"action": "export_png", "file": ")" + d + R"(/frame.png"},
     {"action": "save_scene", "file": ")" + d + R"(/scene.json"},
-    {"action": "save_trace", "file": ")" + d + R"(/trace.json"},
+    {"action": "save_trace", "file": ")" + d + R"(/trace.jsonl"},
     {"action": "export_video", "file": ")" + d + R"(/run.gif"},
     {"action": "screenshot", "file": ")" + d + R"(/during_export.png"},
     {"action": "export_video", "file": ")" + d + R"(/cancelled.mp4"}, {"action": "cancel_export"},
@@ -69,7 +71,7 @@ TEST(Gui, AScriptedSessionUnderXvfbRunsScrubsMovesTheGoalAndExports) {
   EXPECT_EQ(scene["goal"], nlohmann::json({20.0, 21.0}));
   EXPECT_EQ(scene["horizon"]["delta"], 0.5);
   // The trace of the re-run, toward the new goal.
-  const auto trace = nlohmann::json::parse(std::ifstream(dir / "trace.json"));
+  const auto trace = read_trace_lines((dir / "trace.jsonl").string());
   EXPECT_EQ(trace["scene"]["goal"], nlohmann::json({20.0, 21.0}));
   EXPECT_EQ(trace["summary"]["status"], "goal_reached");
   EXPECT_TRUE(fs::exists(dir / "out" / "frame.png")) << "Ctrl+E exports into --out";
@@ -190,7 +192,7 @@ TEST(Gui, AUsersTraceIsShownAndExportedButNotReRun) {
   std::ofstream(dir / "script.json") << R"([
     {"action": "run"}, {"action": "wait"}, {"action": "step", "value": 2},
     {"action": "export_png", "file": ")" + d + R"(/frame.png"},
-    {"action": "save_trace", "file": ")" + d + R"(/trace.json"}
+    {"action": "save_trace", "file": ")" + d + R"(/trace.jsonl"}
   ])";
   std::string out;
   const int code = run_shell("timeout 120 xvfb-run -a " + std::string(EGOMPC_BINARY) + " gui " + EGOMPC_SOURCE_DIR +
@@ -198,7 +200,7 @@ TEST(Gui, AUsersTraceIsShownAndExportedButNotReRun) {
                              &out);
   ASSERT_EQ(code, 0) << out;
   // The run was refused (the model lives in the program that made the trace): the trace is the one loaded.
-  const auto trace = nlohmann::json::parse(std::ifstream(dir / "trace.json"));
+  const auto trace = read_trace_lines((dir / "trace.jsonl").string());
   EXPECT_EQ(trace["problem"]["model"], "double_integrator");
   EXPECT_EQ(trace["steps"].size(), 3u);
   int w = 0, h = 0, n = 0;

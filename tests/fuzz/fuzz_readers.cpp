@@ -1,12 +1,16 @@
-// A seeded mutation fuzzer for everything egompc parses: scenes, traces, layouts and gui scripts.
+// A seeded mutation fuzzer for everything egompc parses: scenes, traces (one JSON document, and
+// JSON Lines read from a file a step at a time), layouts and gui scripts.
 // Each input is a mutated copy of a corpus file (bytes flipped, inserted or cut; or, on the
 // parsed JSON, values replaced by other types, huge numbers, control characters, arrays grown
 // or emptied, keys dropped). A reader may accept it or reject it with InputError; anything else
 // (another exception, a crash, an ASan report) is a failure, and the input is saved.
 //
 //   egompc_fuzz [--iterations N] [--seconds S] [--seed K] [--save DIR] FILE...
-//   (files whose path says trace, layout or script go to that reader; the rest are scenes)
+//   (files whose path says trace, layout or script go to that reader, .jsonl traces to the
+//   streaming one; the rest are scenes)
 //   The CTest smoke run: tests/CMakeLists.txt; a longer run: README, "Fuzzing".
+#include <unistd.h>
+
 #include <chrono>
 #include <cstdio>
 #include <cstring>
@@ -30,7 +34,7 @@ using engine::Json;
 
 namespace {
 
-enum class Kind { Scene, Trace, Layout, Script };
+enum class Kind { Scene, Trace, TraceLines, Layout, Script };
 
 struct Seed {
   Kind kind;
@@ -96,10 +100,36 @@ void mutate_json(Json& j, engine::Rng& r, int depth = 0) {
   }
 }
 
+// What the views read of a step.
+void draw_step(const engine::Trace& t, int k) {
+  render::SliceSpec spec;
+  spec.step = k;
+  spec.resolution = 4;
+  spec.dim_y = t.scene.decision_dim() > 1 ? 1 : 0;
+  (void)render::compute_slice(t, spec);
+  double x0, x1, y0, y1;
+  render::map_range(t, x0, x1, y0, y1);
+}
+
+// A JSON Lines trace: one line mutated as JSON, or lines dropped or repeated.
+std::string mutate_lines(const std::string& text, engine::Rng& r);
+
+std::string g_lines_file;  // where a .jsonl input is written for the streaming reader
+
 // Feed one input to its reader; false on a failure (the reader threw something else).
 bool feed(Kind kind, const std::string& text, std::string& why, bool& accepted) {
   accepted = false;
   try {
+    if (kind == Kind::TraceLines) {
+      std::ofstream(g_lines_file, std::ios::binary | std::ios::trunc) << text;
+      engine::TraceFile f(g_lines_file);
+      for (int k = 0; k < f.steps(); ++k) {
+        f.focus(k);
+        draw_step(f.trace(), k);
+      }
+      accepted = true;
+      return true;
+    }
     const Json j = engine::parse_json_text(text, "input");
     switch (kind) {
       case Kind::Scene: {
@@ -109,16 +139,10 @@ bool feed(Kind kind, const std::string& text, std::string& why, bool& accepted) 
       }
       case Kind::Trace: {
         const engine::Trace t = engine::trace_from_json(j);
-        if (!t.steps.empty()) {  // what the views read of a step
-          render::SliceSpec spec;
-          spec.resolution = 4;
-          spec.dim_y = t.scene.decision_dim() > 1 ? 1 : 0;
-          (void)render::compute_slice(t, spec);
-          double x0, x1, y0, y1;
-          render::map_range(t, x0, x1, y0, y1);
-        }
+        if (!t.steps.empty()) draw_step(t, 0);
         break;
       }
+      case Kind::TraceLines: break;
       case Kind::Layout: (void)render::layout_from_json(j); break;
       case Kind::Script: app::validate_script(j, "input"); break;
     }
@@ -129,6 +153,28 @@ bool feed(Kind kind, const std::string& text, std::string& why, bool& accepted) 
     return false;
   }
   return true;
+}
+
+std::string mutate_lines(const std::string& text, engine::Rng& r) {
+  std::vector<std::string> lines;
+  std::istringstream in(text);
+  for (std::string l; std::getline(in, l);) lines.push_back(l);
+  if (lines.empty()) return text;
+  const std::size_t at = pick(r, lines.size());
+  switch (pick(r, 4)) {
+    case 0: lines.erase(lines.begin() + static_cast<std::ptrdiff_t>(at)); break;
+    case 1: lines.insert(lines.begin() + static_cast<std::ptrdiff_t>(at), lines[pick(r, lines.size())]); break;
+    default: {
+      Json j = Json::parse(lines[at], nullptr, false);
+      if (j.is_discarded()) break;
+      const int edits = 1 + static_cast<int>(pick(r, 3));
+      for (int e = 0; e < edits; ++e) mutate_json(j, r);
+      lines[at] = j.dump();
+    }
+  }
+  std::string out;
+  for (const auto& l : lines) out += l + "\n";
+  return out;
 }
 
 std::string slurp(const std::string& f) {
@@ -154,7 +200,8 @@ int main(int argc, char** argv) {
     else if (a == "--save" && i + 1 < argc) save = argv[++i];
     else {
       const std::string name = std::filesystem::path(a).filename().string();
-      const Kind k = a.find("trace") != std::string::npos    ? Kind::Trace
+      const bool lines = name.size() > 6 && name.compare(name.size() - 6, 6, ".jsonl") == 0;
+      const Kind k = a.find("trace") != std::string::npos    ? (lines ? Kind::TraceLines : Kind::Trace)
                      : a.find("layout") != std::string::npos ? Kind::Layout
                      : a.find("script") != std::string::npos ? Kind::Script
                                                               : Kind::Scene;
@@ -165,6 +212,7 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "usage: egompc_fuzz [--iterations N] [--seconds S] [--seed K] [--save DIR] FILE...\n");
     return 2;
   }
+  g_lines_file = save + "/.fuzz_input." + std::to_string(::getpid()) + ".jsonl";
   engine::Rng rng(seed);
   const auto t0 = std::chrono::steady_clock::now();
   long n = 0, accepted = 0;
@@ -174,6 +222,8 @@ int main(int argc, char** argv) {
     std::string input;
     if (pick(rng, 3) == 0) {
       input = mutate_bytes(s.text, rng);
+    } else if (s.kind == Kind::TraceLines) {
+      input = mutate_lines(s.text, rng);
     } else {
       Json j = Json::parse(s.text, nullptr, false);
       if (j.is_discarded()) continue;
@@ -192,6 +242,7 @@ int main(int argc, char** argv) {
     }
     accepted += ok;
   }
+  std::remove(g_lines_file.c_str());
   std::printf("fuzz: %ld inputs from %zu seeds, %ld accepted, %ld rejected as bad input, 0 failures\n", n,
               corpus.size(), accepted, n - accepted);
   return 0;

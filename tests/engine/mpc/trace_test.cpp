@@ -1,14 +1,20 @@
-// Reading traces: a trace of an earlier release still reads, and every size the views rely on
-// is checked at load time, with the JSON path of the first wrong one (render then never reads
-// out of bounds).
+// Reading traces: a trace of an earlier release still reads, every size the views rely on is
+// checked at load time, with the JSON path of the first wrong one (render then never reads out
+// of bounds), and a version-3 trace streams a step at a time.
 #include "engine/mpc/trace.hpp"
 
 #include <gtest/gtest.h>
 
+#include <unistd.h>
+
 #include <filesystem>
+#include <fstream>
 #include <functional>
+#include <memory>
 
 #include "engine/io/error.hpp"
+#include "engine/io/rng.hpp"
+#include "engine/mpc/simulate.hpp"
 
 using namespace egompc::engine;
 
@@ -53,7 +59,7 @@ TEST(Trace, EverySizeTheViewsUseIsCheckedWithItsPath) {
        },
        "steps[0].solve.origin[0]: expected an integer >= -1"},
       {[](Json& t) { t["steps"][0]["solve"]["y"].erase(0); }, "steps[0].solve: X, y and origin must have the same length"},
-      {[](Json& t) { t["version"] = 7; }, "version: expected 1 or 2, got 7"},
+      {[](Json& t) { t["version"] = 7; }, "version: expected 1 or 2 in a trace that is one JSON document (version 3 is JSON Lines), got 7"},
       {[](Json& t) { t["final_state"] = {1.0}; }, "final_state: expected 3 values, got 1"},
       {[](Json& t) {
          t["scene"]["start"] = {2.0, 3.0};
@@ -72,4 +78,134 @@ TEST(Trace, EverySizeTheViewsUseIsCheckedWithItsPath) {
       EXPECT_NE(std::string(e.what()).find(message), std::string::npos) << e.what();
     }
   }
+}
+
+// ---------------------------------------------------------------- version 3: JSON Lines
+
+namespace {
+
+Scene short_scene(int steps) {
+  Scene s = load_scene((std::filesystem::path(EGOMPC_SOURCE_DIR) / "scenes" / "fig8.json").string());
+  s.stop.max_steps = steps;
+  return s;
+}
+
+std::string temp_file(const std::string& name) {
+  const auto dir = std::filesystem::temp_directory_path() / ("egompc_trace_test_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  return (dir / name).string();
+}
+
+std::vector<std::string> lines_of(const std::string& file) {
+  std::ifstream in(file);
+  std::vector<std::string> out;
+  for (std::string l; std::getline(in, l);) out.push_back(l);
+  return out;
+}
+
+void write_lines(const std::string& file, const std::vector<std::string>& lines) {
+  std::ofstream out(file, std::ios::trunc);
+  for (const auto& l : lines) out << l << "\n";
+}
+
+}  // namespace
+
+TEST(Trace, AVersionThreeTraceIsOneLinePerStepAndReadsBackToTheSameTrace) {
+  Rng rng(3);
+  const Trace t = simulate(short_scene(4), rng);
+  const std::string file = temp_file("round_trip.jsonl");
+  save_trace(t, file);
+  const auto lines = lines_of(file);
+  ASSERT_EQ(lines.size(), t.steps.size() + 2);  // header, a line per step, the closing line
+  EXPECT_EQ(Json::parse(lines.front())["version"], 3);
+  EXPECT_TRUE(Json::parse(lines[1]).contains("step"));
+  EXPECT_TRUE(Json::parse(lines.back()).contains("end"));
+  const Trace back = load_trace(file);
+  EXPECT_EQ(to_json(back).dump(), to_json(t).dump());
+  EXPECT_EQ(back.path.size(), t.path.size());
+}
+
+TEST(Trace, AStreamedRunWritesTheSameFileAsOneKeptInMemory) {
+  const Scene scene = short_scene(5);
+  Rng a(9), b(9);
+  const Trace kept = simulate(scene, a);
+  const std::string kept_file = temp_file("kept.jsonl"), streamed_file = temp_file("streamed.jsonl");
+  save_trace(kept, kept_file);
+  std::unique_ptr<TraceWriter> writer;
+  SimulateHooks hooks;
+  hooks.keep_steps = false;
+  hooks.on_start = [&](const Trace& header) { writer = std::make_unique<TraceWriter>(streamed_file, header); };
+  hooks.on_step_done = [&](const TraceStep& s, const std::vector<Eigen::VectorXd>& flown) { writer->step(s, flown); };
+  const Trace streamed = simulate(scene, b, hooks);
+  EXPECT_TRUE(streamed.steps.empty());
+  EXPECT_TRUE(streamed.path.empty());
+  EXPECT_EQ(streamed.summary.steps, kept.summary.steps);
+  EXPECT_EQ(streamed.summary.closed_loop_cost, kept.summary.closed_loop_cost);
+  writer->finish(streamed.summary, streamed.final_state);
+  EXPECT_EQ(lines_of(streamed_file), lines_of(kept_file));
+}
+
+TEST(Trace, ATraceFileHoldsOneStepsHistoryAtATime) {
+  Rng rng(4);
+  const Trace t = simulate(short_scene(4), rng);
+  const std::string file = temp_file("focus.jsonl");
+  save_trace(t, file);
+  TraceFile f(file);
+  ASSERT_EQ(f.steps(), 4);
+  for (int k = 0; k < 4; ++k) {
+    EXPECT_EQ(f.trace().steps[k].solve.X.rows(), 0) << "not loaded before focus";
+    EXPECT_EQ(f.iterations(k), static_cast<int>(t.steps[k].solve.iterations.size()));
+    EXPECT_EQ(f.trace().steps[k].control, t.steps[k].control);  // the light part is always there
+  }
+  f.focus(2);
+  EXPECT_EQ(to_json(f.trace().steps[2].solve, false).dump(), to_json(t.steps[2].solve, false).dump());
+  f.focus(1);
+  EXPECT_EQ(f.trace().steps[2].solve.X.rows(), 0) << "the previous focus is dropped";
+  EXPECT_EQ(f.trace().steps[1].solve.X, t.steps[1].solve.X);
+  EXPECT_EQ(f.trace().path.size(), t.path.size());
+  EXPECT_THROW(f.focus(4), InputError);
+  // An older trace is read whole.
+  TraceFile old((std::filesystem::path(EGOMPC_SOURCE_DIR) / "tests" / "data" / "traces" / "fig8_two_steps_v1.json").string());
+  EXPECT_EQ(old.steps(), 2);
+  EXPECT_GT(old.trace().steps[1].solve.X.rows(), 0);
+}
+
+TEST(Trace, ABrokenVersionThreeTraceNamesTheFileAndTheLine) {
+  Rng rng(5);
+  const std::string file = temp_file("broken.jsonl");
+  save_trace(simulate(short_scene(3), rng), file);
+  const auto good = lines_of(file);
+  auto expect_refused = [&](std::vector<std::string> lines, const std::string& message) {
+    write_lines(file, lines);
+    for (int streamed = 0; streamed < 2; ++streamed) {
+      try {
+        if (streamed) (void)TraceFile(file);
+        else (void)load_trace(file);
+        ADD_FAILURE() << "accepted: " << message;
+      } catch (const InputError& e) {
+        EXPECT_NE(std::string(e.what()).find(message), std::string::npos) << e.what();
+        EXPECT_NE(std::string(e.what()).find(file), std::string::npos) << e.what();
+      }
+    }
+  };
+  auto cut = good;
+  cut.pop_back();  // a run killed before its end: no closing line
+  expect_refused(cut, "ends after 3 steps without its closing");
+  auto swapped = good;
+  std::swap(swapped[1], swapped[2]);
+  expect_refused(swapped, "step (line 2).index: expected 0 (steps in order), got 1");
+  auto extra = good;
+  extra.push_back(good[1]);
+  expect_refused(extra, "line 6: expected nothing after the closing \"end\" line");
+  auto bad_json = good;
+  bad_json[2] = bad_json[2].substr(0, bad_json[2].size() / 2);
+  expect_refused(bad_json, "line 3");
+  auto wrong_size = good;
+  Json s = Json::parse(good[2]);
+  s["step"]["u_h"] = {1.0};
+  wrong_size[2] = s.dump();
+  expect_refused(wrong_size, "step (line 3).u_h: expected 3 values, got 1");
+  auto not_a_step = good;
+  not_a_step[1] = "[1, 2]";
+  expect_refused(not_a_step, "line 2: expected {\"step\": ...} or {\"end\": ...}");
 }
