@@ -24,7 +24,7 @@ old_cpu=(env EGOMPC_KERNELS=baseline GLIBC_TUNABLES=glibc.cpu.hwcaps=-AVX512F,-A
 without_time() { awk -F, 'NR == 1 { for (i = 1; i <= NF; ++i) if ($i == "step_ms") c = i } { $c = ""; print }' OFS=, "$1"; }
 compare() {  # compare DIR_A DIR_B
   cmp <(without_time "$1/steps.csv") <(without_time "$2/steps.csv")
-  /usr/bin/python3 - "$1/trace.json" "$2/trace.json" <<'PY'
+  /usr/bin/python3 - "$1/trace.jsonl" "$2/trace.jsonl" <<'PY'
 import json, sys
 def load(path):
     text = open(path).read()
