@@ -97,7 +97,7 @@ Trace load_trace(const std::string& filename);
 // As version 3 through a TraceWriter.
 void save_trace(const Trace&, const std::string& filename);
 
-// The longest line a version-3 trace may have (one step; a step at d = 20 takes about 0.2 MB).
+// The longest line a version-3 trace may have (one step; a step at d = 20 takes about 0.1 MB).
 constexpr std::size_t kMaxTraceLineBytes = std::size_t{256} << 20;
 
 // Writes a version-3 trace a step at a time, under a temporary name renamed into place by
