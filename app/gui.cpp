@@ -536,9 +536,9 @@ public:
       if (ImGui::InputInt("h (steps)", &h)) set_field("h", h);
       double delta = edit_.horizon.delta;
       if (ImGui::InputDouble("delta (s)", &delta, 0.05, 0.25, "%.3f")) set_field("delta", delta);
-      const char* types[] = {"ego", "random", "grid", "multistart", "reference"};
+      const char* types[] = {"ego", "random", "mppi", "cem", "gradient", "subplex", "grid", "multistart", "reference"};
       int ti = static_cast<int>(std::find(std::begin(types), std::end(types), edit_.solver.type) - std::begin(types));
-      if (ImGui::Combo("solver", &ti, types, 5)) set_field("solver", types[ti]);
+      if (ImGui::Combo("solver", &ti, types, static_cast<int>(std::size(types)))) set_field("solver", types[ti]);
       int mode = edit_.solver.mode == "ml" ? 1 : 0;
       if (ImGui::Combo("EGO mode", &mode, "paper\0ml\0")) set_field("mode", mode ? "ml" : "paper");
       int iters = edit_.solver.ego.iterations;

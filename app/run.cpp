@@ -2,6 +2,7 @@
 // a step at a time, print a summary.
 #include <unistd.h>
 
+#include <algorithm>
 #include <cctype>
 #include <chrono>
 #include <cmath>
@@ -115,11 +116,13 @@ void apply_solver_flag(Scene& scene, const std::string& name) {
     scene.solver.type = "ego";
     scene.solver.mode = name.substr(4);
     scene.solver.ego = ego_preset(scene.solver.mode);
-  } else if (name == "random" || name == "grid" || name == "multistart" || name == "reference") {
+  } else if (std::find(solver_types().begin(), solver_types().end(), name) != solver_types().end()) {
     scene.solver.type = name;
   } else {
-    throw UsageError("--solver", "expected one of ego, ego-paper, ego-ml, random, grid, multistart, reference; got \"" +
-                                     name + "\"");
+    std::string all = "ego, ego-paper, ego-ml";
+    for (const auto& t : solver_types())
+      if (t != "ego") all += ", " + t;
+    throw UsageError("--solver", "expected one of " + all + "; got \"" + name + "\"");
   }
 }
 
@@ -176,7 +179,7 @@ int run_command(int argc, char** argv, int first) {
             "DIR/trace.jsonl (everything, to render later) and DIR/steps.csv (a row per step),\n"
             "and prints a summary. Exit 0 when the run completed, 2 on bad input, 1 on failure.",
             {{"--seed", "N", "override the scene's seed"},
-             {"--solver", "NAME", "ego, ego-paper, ego-ml, random, grid, multistart or reference"},
+             {"--solver", "NAME", "ego, ego-paper, ego-ml, random, mppi, cem, gradient, subplex, grid, multistart or reference"},
              {"--out", "DIR", "output folder (default out/SCENE-NAME)"},
              {"--json", "", "print the summary as one JSON object"},
              {"--render", "", "also draw the dashboard of every step to DIR/frames/ (see egompc render)"}},

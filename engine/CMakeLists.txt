@@ -20,6 +20,7 @@ add_library(egompc_engine STATIC
   opt/bounded_bfgs.cpp
   opt/box.cpp
   opt/ego.cpp
+  opt/baseline_solvers.cpp
   opt/reference_solvers.cpp
   opt/test_problems.cpp
 )

@@ -8,6 +8,7 @@
 //   engine/mpc/trace.hpp     Trace, save_trace, load_trace
 //   engine/mpc/scene.hpp     Scene, load_scene, make_problem            (the JSON scenes)
 //   engine/opt/ego.hpp       ego_minimize, EgoOptions, EgoSolver, Solver
+//   engine/opt/baseline_solvers.hpp  MPPI, CEM, gradient NMPC, Subplex on the same budget
 //   engine/gp/kriging.hpp    fit_kriging, predict                        (Kriging on its own)
 //   engine/io/rng.hpp        Rng
 // The other headers are the engine's own and may change between releases.
@@ -24,4 +25,5 @@
 #include "engine/mpc/simulate.hpp"
 #include "engine/mpc/trace.hpp"
 #include "engine/mpc/zones.hpp"
+#include "engine/opt/baseline_solvers.hpp"
 #include "engine/opt/ego.hpp"

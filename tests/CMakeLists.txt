@@ -19,6 +19,7 @@ add_executable(egompc_engine_tests
   engine/mpc/trace_test.cpp
   engine/mpc/zones_test.cpp
   engine/opt/adaptive_random_search_test.cpp
+  engine/opt/baseline_solvers_test.cpp
   engine/opt/ego_test.cpp
 )
 target_link_libraries(egompc_engine_tests PRIVATE egompc_engine egompc_flags GTest::gtest_main)

@@ -88,9 +88,19 @@ double Scene::goal_tolerance() const {
 
 std::unique_ptr<Solver> Scene::make_solver() const { return engine::make_solver(solver); }
 
+const std::vector<std::string>& solver_types() {
+  static const std::vector<std::string> types{"ego", "random", "mppi", "cem", "gradient", "subplex", "grid",
+                                              "multistart", "reference"};
+  return types;
+}
+
 std::unique_ptr<Solver> make_solver(const SolverSpec& solver) {
   if (solver.type == "ego") return std::make_unique<EgoSolver>(solver.ego);
   if (solver.type == "random") return std::make_unique<RandomSearchSolver>(solver.ego);
+  if (solver.type == "mppi") return std::make_unique<MppiSolver>(solver.mppi, solver.ego);
+  if (solver.type == "cem") return std::make_unique<CemSolver>(solver.cem, solver.ego);
+  if (solver.type == "gradient") return std::make_unique<GradientSolver>(solver.gradient, solver.ego);
+  if (solver.type == "subplex") return std::make_unique<SubplexSolver>(solver.subplex, solver.ego);
   if (solver.type == "grid") return std::make_unique<ReferenceSolver>(solver.reference, ReferenceSolver::Kind::Grid);
   if (solver.type == "multistart")
     return std::make_unique<ReferenceSolver>(solver.reference, ReferenceSolver::Kind::Multistart);
@@ -143,14 +153,20 @@ void Scene::validate() const {
     if (zones[i].contains(goal))
       throw InputError(p, "contains the goal [" + format_number(goal.x()) + ", " + format_number(goal.y()) + "]");
   }
-  const std::vector<std::string> types{"ego", "random", "grid", "multistart", "reference"};
-  if (std::find(types.begin(), types.end(), solver.type) == types.end())
-    throw InputError("solver.type", "expected one of \"ego\", \"random\", \"grid\", \"multistart\", \"reference\", got \"" +
-                                        solver.type + "\"");
+  const auto& types = solver_types();
+  if (std::find(types.begin(), types.end(), solver.type) == types.end()) {
+    std::string all;
+    for (const auto& t : types) all += (all.empty() ? "\"" : ", \"") + t + "\"";
+    throw InputError("solver.type", "expected one of " + all + ", got \"" + solver.type + "\"");
+  }
   if (solver.mode != "paper" && solver.mode != "ml")
     throw InputError("solver.mode", "expected \"paper\" or \"ml\", got \"" + solver.mode + "\"");
   solver.ego.validate("solver.ego");
   solver.reference.validate("solver.reference");
+  solver.mppi.validate("solver.mppi");
+  solver.cem.validate("solver.cem");
+  solver.gradient.validate("solver.gradient");
+  solver.subplex.validate("solver.subplex");
   if (solver.type == "grid" && decision_dim() > 3)
     throw InputError("solver.type", "a dense grid is for m*h <= 3, this scene has m*h = " + std::to_string(decision_dim()));
   require_nonnegative(stop.goal_tolerance, "stop.goal_tolerance");
@@ -219,6 +235,10 @@ Json to_json(const Scene& s) {
                 {"mode", s.solver.mode},
                 {"warm_start", s.solver.warm_start},
                 {"ego", to_json(s.solver.ego)},
+                {"mppi", to_json(s.solver.mppi)},
+                {"cem", to_json(s.solver.cem)},
+                {"gradient", to_json(s.solver.gradient)},
+                {"subplex", to_json(s.solver.subplex)},
                 {"reference",
                  {{"grid_points", s.solver.reference.grid_points},
                   {"starts", s.solver.reference.starts},
@@ -245,11 +265,15 @@ SolverSpec solver_spec_from_json(const Json& j, const std::string& path, bool al
   SolverSpec spec;
   ObjectReader sr(j, path);
   if (allow_custom_type) sr.read("type", spec.type);
-  else sr.read_choice("type", spec.type, {"ego", "random", "grid", "multistart", "reference"});
+  else sr.read_choice("type", spec.type, solver_types());
   sr.read_choice("mode", spec.mode, {"paper", "ml"});
   sr.read("warm_start", spec.warm_start);
   spec.ego = ego_preset(spec.mode);
   if (const Json* e = sr.child("ego")) spec.ego = ego_options_from_json(*e, path + ".ego", spec.ego);
+  if (const Json* m = sr.child("mppi")) spec.mppi = mppi_options_from_json(*m, path + ".mppi");
+  if (const Json* c = sr.child("cem")) spec.cem = cem_options_from_json(*c, path + ".cem");
+  if (const Json* g = sr.child("gradient")) spec.gradient = gradient_options_from_json(*g, path + ".gradient");
+  if (const Json* x = sr.child("subplex")) spec.subplex = subplex_options_from_json(*x, path + ".subplex");
   if (const Json* rf = sr.child("reference")) {
     ObjectReader rr(*rf, path + ".reference");
     rr.read("grid_points", spec.reference.grid_points);

@@ -16,6 +16,7 @@
 #include "engine/mpc/cost.hpp"
 #include "engine/mpc/problem.hpp"
 #include "engine/io/json_io.hpp"
+#include "engine/opt/baseline_solvers.hpp"
 #include "engine/opt/reference_solvers.hpp"
 #include "engine/mpc/zones.hpp"
 
@@ -28,13 +29,20 @@ struct ModelSpec {
 };
 
 struct SolverSpec {
-  std::string type = "ego";        // "ego", "random" (EGO's budget), "grid", "multistart", "reference"
+  std::string type = "ego";        // "ego", "random" (EGO's budget), "mppi", "cem", "gradient", "subplex",
+                                   // "grid", "multistart", "reference"
   std::string mode = "paper";      // the EGO preset that `ego` overrides: "paper" or "ml"
   EgoOptions ego;                  // the full EGO options (the preset plus the scene's overrides)
   ReferenceOptions reference;      // for grid / multistart / reference
+  MppiOptions mppi;                // the baselines (engine/opt/baseline_solvers.hpp), each on EGO's
+  CemOptions cem;                  // budget unless its `evaluations` says otherwise
+  GradientOptions gradient;
+  SubplexOptions subplex;
   bool warm_start = false;         // ours: previous u_h* shifted joins the design; previous hyper-parameters seed ML
 };
 
+// Every solver type a scene may name, in the order --help and the window list them.
+const std::vector<std::string>& solver_types();
 // The solver a spec names (its options validated); InputError for an unknown type.
 std::unique_ptr<Solver> make_solver(const SolverSpec&);
 // A scene's "solver" block: {"type", "mode", "warm_start", "ego": {...}, "reference": {...}}, strict.

@@ -136,6 +136,7 @@ Json to_json(const SolveResult& r, bool with_timing) {
               {"evaluations", r.evaluations},
               {"status", to_string(r.status)},
               {"hit_time_budget", r.hit_time_budget}};
+  if (r.weight.size() > 0) j["weight"] = vector_to_json(r.weight);
   if (with_timing) {
     j["elapsed_ms"] = r.elapsed_ms;
     j["fit_ms"] = r.fit_ms;
@@ -216,6 +217,12 @@ SolveResult solve_result_from_json(const Json& j, const std::string& path) {
     }
   }
   rd.read("evaluations", r.evaluations);
+  if (const Json* w = rd.child("weight")) {
+    r.weight = json_vector(*w, rd.path_of("weight"));
+    if (r.weight.size() != r.X.rows())
+      throw InputError(rd.path_of("weight"), "expected " + std::to_string(r.X.rows()) + " values (one a point), got " +
+                                                 std::to_string(r.weight.size()));
+  }
   std::string status = to_string(r.status);
   rd.read_choice("status", status, {"completed", "time_budget"});
   r.status = status == "time_budget" ? SolveStatus::TimeBudget : SolveStatus::Completed;

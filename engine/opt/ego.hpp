@@ -90,6 +90,7 @@ struct SolveResult {
   Eigen::VectorXd y;
   std::vector<int> origin;
   std::vector<EgoIteration> iterations;  // EGO only
+  Eigen::VectorXd weight;          // MPPI: each evaluated point's weight in its round's mean (empty for others)
   int evaluations = 0;             // objective evaluations
   SolveStatus status = SolveStatus::Completed;
   bool hit_time_budget = false;

@@ -1,0 +1,442 @@
+#include "engine/opt/baseline_solvers.hpp"
+
+#include <nlopt.h>
+
+#include <algorithm>
+#include <chrono>
+#include <exception>
+#include <cmath>
+#include <limits>
+#include <numeric>
+#include <vector>
+
+#include "engine/gp/latin_hypercube.hpp"
+#include "engine/io/error.hpp"
+
+namespace egompc::engine {
+
+// ---------------------------------------------------------------- options
+
+void MppiOptions::validate(const std::string& path) const {
+  if (evaluations != 0) require_in_range(evaluations, 2, 10000000, path + ".evaluations");
+  require_in_range(rounds, 1, 10000, path + ".rounds");
+  require_positive(temperature, path + ".temperature");
+  require_finite(temperature, path + ".temperature");
+  require_positive(noise, path + ".noise");
+  require_at_most(noise, 10.0, path + ".noise");
+  require_nonnegative(time_budget_ms, path + ".time_budget_ms");
+  require_at_most(time_budget_ms, 3600000.0, path + ".time_budget_ms");
+}
+
+void CemOptions::validate(const std::string& path) const {
+  if (evaluations != 0) require_in_range(evaluations, 2, 10000000, path + ".evaluations");
+  require_in_range(rounds, 1, 10000, path + ".rounds");
+  require_positive(elite_fraction, path + ".elite_fraction");
+  require_at_most(elite_fraction, 1.0, path + ".elite_fraction");
+  require_positive(initial_std, path + ".initial_std");
+  require_at_most(initial_std, 10.0, path + ".initial_std");
+  require_positive(min_std, path + ".min_std");
+  require_at_most(min_std, initial_std, path + ".min_std");
+  require_nonnegative(smoothing, path + ".smoothing");
+  if (!(smoothing < 1.0)) throw InputError(path + ".smoothing", "must be < 1, got " + format_number(smoothing));
+  require_nonnegative(time_budget_ms, path + ".time_budget_ms");
+  require_at_most(time_budget_ms, 3600000.0, path + ".time_budget_ms");
+}
+
+void GradientOptions::validate(const std::string& path) const {
+  if (evaluations != 0) require_in_range(evaluations, 2, 10000000, path + ".evaluations");
+  if (algorithm != "slsqp" && algorithm != "lbfgs")
+    throw InputError(path + ".algorithm", "expected \"slsqp\" or \"lbfgs\", got \"" + algorithm + "\"");
+  require_positive(step, path + ".step");
+  require_at_most(step, 0.1, path + ".step");
+  require_positive(xtol_rel, path + ".xtol_rel");
+  require_nonnegative(time_budget_ms, path + ".time_budget_ms");
+  require_at_most(time_budget_ms, 3600000.0, path + ".time_budget_ms");
+}
+
+void SubplexOptions::validate(const std::string& path) const {
+  if (evaluations != 0) require_in_range(evaluations, 2, 10000000, path + ".evaluations");
+  require_in_range(starts, 1, 10000, path + ".starts");
+  require_positive(xtol_rel, path + ".xtol_rel");
+  require_nonnegative(time_budget_ms, path + ".time_budget_ms");
+  require_at_most(time_budget_ms, 3600000.0, path + ".time_budget_ms");
+}
+
+Json to_json(const MppiOptions& o) {
+  return Json{{"evaluations", o.evaluations}, {"rounds", o.rounds}, {"temperature", o.temperature},
+              {"noise", o.noise}, {"time_budget_ms", o.time_budget_ms}};
+}
+Json to_json(const CemOptions& o) {
+  return Json{{"evaluations", o.evaluations}, {"rounds", o.rounds},       {"elite_fraction", o.elite_fraction},
+              {"initial_std", o.initial_std}, {"min_std", o.min_std},     {"smoothing", o.smoothing},
+              {"time_budget_ms", o.time_budget_ms}};
+}
+Json to_json(const GradientOptions& o) {
+  return Json{{"evaluations", o.evaluations}, {"algorithm", o.algorithm}, {"step", o.step},
+              {"xtol_rel", o.xtol_rel}, {"time_budget_ms", o.time_budget_ms}};
+}
+Json to_json(const SubplexOptions& o) {
+  return Json{{"evaluations", o.evaluations}, {"starts", o.starts}, {"xtol_rel", o.xtol_rel},
+              {"time_budget_ms", o.time_budget_ms}};
+}
+
+MppiOptions mppi_options_from_json(const Json& j, const std::string& path, const MppiOptions& base) {
+  MppiOptions o = base;
+  ObjectReader r(j, path);
+  r.read("evaluations", o.evaluations);
+  r.read("rounds", o.rounds);
+  r.read("temperature", o.temperature);
+  r.read("noise", o.noise);
+  r.read("time_budget_ms", o.time_budget_ms);
+  r.finish();
+  o.validate(path);
+  return o;
+}
+CemOptions cem_options_from_json(const Json& j, const std::string& path, const CemOptions& base) {
+  CemOptions o = base;
+  ObjectReader r(j, path);
+  r.read("evaluations", o.evaluations);
+  r.read("rounds", o.rounds);
+  r.read("elite_fraction", o.elite_fraction);
+  r.read("initial_std", o.initial_std);
+  r.read("min_std", o.min_std);
+  r.read("smoothing", o.smoothing);
+  r.read("time_budget_ms", o.time_budget_ms);
+  r.finish();
+  o.validate(path);
+  return o;
+}
+GradientOptions gradient_options_from_json(const Json& j, const std::string& path, const GradientOptions& base) {
+  GradientOptions o = base;
+  ObjectReader r(j, path);
+  r.read("evaluations", o.evaluations);
+  r.read_choice("algorithm", o.algorithm, {"slsqp", "lbfgs"});
+  r.read("step", o.step);
+  r.read("xtol_rel", o.xtol_rel);
+  r.read("time_budget_ms", o.time_budget_ms);
+  r.finish();
+  o.validate(path);
+  return o;
+}
+SubplexOptions subplex_options_from_json(const Json& j, const std::string& path, const SubplexOptions& base) {
+  SubplexOptions o = base;
+  ObjectReader r(j, path);
+  r.read("evaluations", o.evaluations);
+  r.read("starts", o.starts);
+  r.read("xtol_rel", o.xtol_rel);
+  r.read("time_budget_ms", o.time_budget_ms);
+  r.finish();
+  o.validate(path);
+  return o;
+}
+
+// ---------------------------------------------------------------- the budget and the record
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+// Every evaluation of a solve: counted against the budget, recorded with its origin, and
+// refused (returns false from can()) once the budget or the time budget is spent.
+class Budget {
+public:
+  Budget(const Objective& f, const Box& box, int budget, double time_budget_ms, std::string solver)
+      : f_(f), budget_(budget), time_ms_(time_budget_ms), t0_(Clock::now()) {
+    if (budget < 2) throw InputError(solver + ".evaluations", "must be >= 2, got " + std::to_string(budget));
+    check_box(box);
+    r_.solver = std::move(solver);
+    X_.resize(budget, box.dim());
+    y_.resize(budget);
+  }
+  int used() const { return n_; }
+  int left() const { return budget_ - n_; }
+  bool out_of_time() const {
+    return time_ms_ > 0.0 && std::chrono::duration<double, std::milli>(Clock::now() - t0_).count() >= time_ms_;
+  }
+  // Room for k more evaluations (and time for them)?
+  bool can(int k = 1) {
+    if (n_ + k > budget_) return false;
+    if (out_of_time()) {
+      r_.hit_time_budget = true;
+      r_.status = SolveStatus::TimeBudget;
+      return false;
+    }
+    return true;
+  }
+  double operator()(const Eigen::VectorXd& x, int origin) {
+    if (n_ >= budget_) throw SystemError(r_.solver + ": an evaluation beyond the budget was asked for (a bug)");
+    const double v = f_(x);
+    if (!std::isfinite(v))
+      throw InputError("objective", "returned " + format_number(v) + " in " + r_.solver +
+                                        "; the objective must be finite everywhere in the box");
+    X_.row(n_) = x.transpose();
+    y_[n_] = v;
+    r_.origin.push_back(origin);
+    ++n_;
+    return v;
+  }
+  // The best evaluated point, or `chosen` (an evaluated row) when the method returns another.
+  SolveResult finish(int chosen = -1) {
+    r_.X = X_.topRows(n_);
+    r_.y = y_.head(n_);
+    r_.evaluations = n_;
+    Eigen::Index best = chosen;
+    if (chosen < 0) r_.y.minCoeff(&best);
+    r_.x_best = r_.X.row(best).transpose();
+    r_.y_best = r_.y[best];
+    r_.elapsed_ms = std::chrono::duration<double, std::milli>(Clock::now() - t0_).count();
+    return std::move(r_);
+  }
+  double value(int i) const { return y_[i]; }
+  Eigen::VectorXd point(int i) const { return X_.row(i).transpose(); }
+
+private:
+  static void check_box(const Box& b) { b.validate("box"); }
+  const Objective& f_;
+  int budget_;
+  double time_ms_;
+  Clock::time_point t0_;
+  SolveResult r_;
+  Eigen::MatrixXd X_;
+  Eigen::VectorXd y_;
+  int n_ = 0;
+};
+
+Eigen::VectorXd nominal_plan(const Box& box, const WarmStart& warm) {
+  if (warm.points.rows() > 0) {
+    if (warm.points.cols() != box.dim())
+      throw InputError("warm_start.points", "have dimension " + std::to_string(warm.points.cols()) + ", the box has " +
+                                                std::to_string(box.dim()));
+    return box.clamp(warm.points.row(0).transpose());
+  }
+  return box.center();
+}
+
+// n samples in `rounds` rounds: round r gets n / rounds, the first n % rounds one more.
+int round_size(int n, int rounds, int r) { return n / rounds + (r < n % rounds ? 1 : 0); }
+
+}  // namespace
+
+// ---------------------------------------------------------------- MPPI
+
+SolveResult mppi_minimize(const Objective& f, const Box& box, const MppiOptions& o, int budget, Rng& rng,
+                          const WarmStart& warm) {
+  o.validate();
+  Budget b(f, box, budget, o.time_budget_ms, "mppi");
+  const int d = box.dim();
+  const Eigen::VectorXd sigma = o.noise * 0.5 * box.width();
+  Eigen::VectorXd u = nominal_plan(box, warm);
+  const int samples = budget - 1;  // the last evaluation is the weighted mean's
+  const int rounds = std::min(o.rounds, samples);
+  std::vector<double> weight;
+  Eigen::VectorXd eps(d);
+  for (int r = 0; r < rounds; ++r) {
+    const int k_round = round_size(samples, rounds, r);
+    const int first = b.used();
+    for (int k = 0; k < k_round && b.can(2); ++k) {  // keep one evaluation for the mean
+      rng.fill_normal(eps.data(), static_cast<std::size_t>(d));
+      b(box.clamp(u + sigma.cwiseProduct(eps)), r);
+    }
+    const int n = b.used() - first;
+    if (n == 0) break;
+    // Weights exp(-(S - S_min) / lambda), lambda = temperature x (mean S - S_min): scale-free.
+    double smin = std::numeric_limits<double>::infinity(), smean = 0.0;
+    for (int k = 0; k < n; ++k) {
+      smin = std::min(smin, b.value(first + k));
+      smean += b.value(first + k);
+    }
+    smean /= n;
+    const double lambda = o.temperature * std::max(smean - smin, 1e-300);
+    std::vector<double> w(static_cast<std::size_t>(n));
+    double wsum = 0.0;
+    for (int k = 0; k < n; ++k) wsum += (w[static_cast<std::size_t>(k)] = std::exp(-(b.value(first + k) - smin) / lambda));
+    Eigen::VectorXd mean = Eigen::VectorXd::Zero(d);
+    for (int k = 0; k < n; ++k) {
+      const double wk = w[static_cast<std::size_t>(k)] / wsum;
+      mean += wk * b.point(first + k);
+      weight.push_back(wk);
+    }
+    u = box.clamp(mean);
+  }
+  // The plan MPPI applies is the weighted mean: its cost is the last evaluation.
+  b(u, rounds);
+  weight.push_back(0.0);  // the mean itself carries no sample weight
+  SolveResult res = b.finish(b.used() - 1);
+  res.weight = Eigen::Map<const Eigen::VectorXd>(weight.data(), static_cast<Eigen::Index>(weight.size()));
+  return res;
+}
+
+// ---------------------------------------------------------------- CEM
+
+SolveResult cem_minimize(const Objective& f, const Box& box, const CemOptions& o, int budget, Rng& rng,
+                         const WarmStart& warm) {
+  o.validate();
+  Budget b(f, box, budget, o.time_budget_ms, "cem");
+  const int d = box.dim();
+  const Eigen::VectorXd half = 0.5 * box.width();
+  Eigen::VectorXd mu = nominal_plan(box, warm);
+  Eigen::VectorXd sd = o.initial_std * half;
+  const int rounds = std::min(o.rounds, budget);
+  Eigen::VectorXd z(d);
+  for (int r = 0; r < rounds; ++r) {
+    const int first = b.used();
+    const int n_round = round_size(budget, rounds, r);
+    for (int k = 0; k < n_round && b.can(); ++k) {
+      rng.fill_normal(z.data(), static_cast<std::size_t>(d));
+      b(box.clamp(mu + sd.cwiseProduct(z)), r);
+    }
+    const int n = b.used() - first;
+    if (n == 0) break;
+    // Refit to this round's elites (ties by order of evaluation, so the result is deterministic).
+    std::vector<int> idx(static_cast<std::size_t>(n));
+    std::iota(idx.begin(), idx.end(), first);
+    std::stable_sort(idx.begin(), idx.end(), [&](int a, int c) { return b.value(a) < b.value(c); });
+    const int elites = std::max(1, static_cast<int>(std::ceil(o.elite_fraction * n)));
+    Eigen::VectorXd m = Eigen::VectorXd::Zero(d), v = Eigen::VectorXd::Zero(d);
+    for (int e = 0; e < elites; ++e) m += b.point(idx[static_cast<std::size_t>(e)]);
+    m /= elites;
+    for (int e = 0; e < elites; ++e) v += (b.point(idx[static_cast<std::size_t>(e)]) - m).array().square().matrix();
+    v /= elites;
+    const Eigen::VectorXd s_new = v.cwiseSqrt().cwiseMax(o.min_std * half);
+    mu = (1.0 - o.smoothing) * m + o.smoothing * mu;
+    sd = (1.0 - o.smoothing) * s_new + o.smoothing * sd;
+  }
+  return b.finish();
+}
+
+// ---------------------------------------------------------------- NLopt-driven local searches
+
+namespace {
+
+struct NloptData {
+  Budget* budget = nullptr;
+  const Box* box = nullptr;
+  double step = 0.0;  // forward-difference step, fraction of each range
+  int origin = 0;
+  bool stopped = false;
+  nlopt_opt opt = nullptr;
+  std::exception_ptr error;  // an exception must not unwind through NLopt's C frames
+};
+
+// f and, when NLopt asks for it, the forward-difference gradient: 1 + d evaluations, all in
+// the budget; when they do not fit, NLopt is stopped and the best point so far stands.
+double nlopt_f(unsigned n, const double* x, double* grad, void* data) {
+  auto* nd = static_cast<NloptData*>(data);
+  Budget& b = *nd->budget;
+  const int need = grad ? 1 + static_cast<int>(n) : 1;
+  if (!b.can(need)) {
+    nd->stopped = true;
+    nlopt_force_stop(nd->opt);
+    return std::numeric_limits<double>::infinity();
+  }
+  try {
+    const Eigen::Map<const Eigen::VectorXd> xv(x, n);
+    const double f0 = b(xv, nd->origin);
+    if (grad) {
+      Eigen::VectorXd xp = xv;
+      for (unsigned i = 0; i < n; ++i) {
+        const double range = nd->box->hi[i] - nd->box->lo[i];
+        double h = nd->step * range;
+        if (xv[i] + h > nd->box->hi[i]) h = -h;  // stay inside the box at the upper bound
+        xp[i] = xv[i] + h;
+        grad[i] = (b(xp, nd->origin) - f0) / h;
+        xp[i] = xv[i];
+      }
+    }
+    return f0;
+  } catch (...) {
+    nd->error = std::current_exception();
+    nlopt_force_stop(nd->opt);
+    return std::numeric_limits<double>::infinity();
+  }
+}
+
+void nlopt_run(nlopt_algorithm alg, Budget& b, const Box& box, const Eigen::VectorXd& x0, int maxeval, double xtol,
+               double step, int origin) {
+  const unsigned d = static_cast<unsigned>(box.dim());
+  NloptData nd;
+  nd.budget = &b;
+  nd.box = &box;
+  nd.step = step;
+  nd.origin = origin;
+  nd.opt = nlopt_create(alg, d);
+  nlopt_set_lower_bounds(nd.opt, box.lo.data());
+  nlopt_set_upper_bounds(nd.opt, box.hi.data());
+  nlopt_set_min_objective(nd.opt, nlopt_f, &nd);
+  nlopt_set_maxeval(nd.opt, std::max(1, maxeval));
+  nlopt_set_xtol_rel(nd.opt, xtol);
+  if (alg == NLOPT_LN_SBPLX) {
+    std::vector<double> steps(d);
+    for (unsigned i = 0; i < d; ++i) steps[i] = 0.05 * (box.hi[i] - box.lo[i]);
+    nlopt_set_initial_step(nd.opt, steps.data());
+  }
+  std::vector<double> x(x0.data(), x0.data() + d);
+  double fx = 0.0;
+  nlopt_optimize(nd.opt, x.data(), &fx);  // its status is not needed: the budget keeps every point
+  nlopt_destroy(nd.opt);
+  if (nd.error) std::rethrow_exception(nd.error);
+}
+
+}  // namespace
+
+SolveResult gradient_minimize(const Objective& f, const Box& box, const GradientOptions& o, int budget,
+                              const WarmStart& warm) {
+  o.validate();
+  Budget b(f, box, budget, o.time_budget_ms, "gradient");
+  const nlopt_algorithm alg = o.algorithm == "lbfgs" ? NLOPT_LD_LBFGS : NLOPT_LD_SLSQP;
+  nlopt_run(alg, b, box, nominal_plan(box, warm), budget, o.xtol_rel, o.step, 0);
+  if (b.used() == 0) b(nominal_plan(box, warm), 0);
+  return b.finish();
+}
+
+SolveResult subplex_minimize(const Objective& f, const Box& box, const SubplexOptions& o, int budget, Rng& rng,
+                             const WarmStart& warm) {
+  o.validate();
+  Budget b(f, box, budget, o.time_budget_ms, "subplex");
+  const int starts = std::min(o.starts, budget);
+  const Eigen::MatrixXd lhs = starts > 1 ? latin_hypercube(starts - 1, box, rng) : Eigen::MatrixXd(0, box.dim());
+  for (int s = 0; s < starts && b.can(); ++s) {
+    const Eigen::VectorXd x0 = s == 0 ? nominal_plan(box, warm) : Eigen::VectorXd(lhs.row(s - 1).transpose());
+    // The budget left is shared among the starts left.
+    nlopt_run(NLOPT_LN_SBPLX, b, box, x0, b.left() / (starts - s), o.xtol_rel, 0.0, s);
+  }
+  return b.finish();
+}
+
+// ---------------------------------------------------------------- as Solvers
+
+namespace {
+int default_budget(int evaluations, const EgoOptions& ego, int d) {
+  return evaluations > 0 ? evaluations : ego.initial_points_for(d) + ego.iterations;
+}
+}  // namespace
+
+MppiSolver::MppiSolver(MppiOptions o, EgoOptions budget_of) : o_(o), budget_(std::move(budget_of)) { o_.validate(); }
+int MppiSolver::evaluations_for(int d) const { return std::max(2, default_budget(o_.evaluations, budget_, d)); }
+SolveResult MppiSolver::minimize(const Objective& f, const Box& box, Rng& rng, const WarmStart& warm) const {
+  return mppi_minimize(f, box, o_, evaluations_for(box.dim()), rng, warm);
+}
+
+CemSolver::CemSolver(CemOptions o, EgoOptions budget_of) : o_(o), budget_(std::move(budget_of)) { o_.validate(); }
+int CemSolver::evaluations_for(int d) const { return std::max(2, default_budget(o_.evaluations, budget_, d)); }
+SolveResult CemSolver::minimize(const Objective& f, const Box& box, Rng& rng, const WarmStart& warm) const {
+  return cem_minimize(f, box, o_, evaluations_for(box.dim()), rng, warm);
+}
+
+GradientSolver::GradientSolver(GradientOptions o, EgoOptions budget_of) : o_(o), budget_(std::move(budget_of)) {
+  o_.validate();
+}
+int GradientSolver::evaluations_for(int d) const { return std::max(2, default_budget(o_.evaluations, budget_, d)); }
+SolveResult GradientSolver::minimize(const Objective& f, const Box& box, Rng&, const WarmStart& warm) const {
+  return gradient_minimize(f, box, o_, evaluations_for(box.dim()), warm);
+}
+
+SubplexSolver::SubplexSolver(SubplexOptions o, EgoOptions budget_of) : o_(o), budget_(std::move(budget_of)) {
+  o_.validate();
+}
+int SubplexSolver::evaluations_for(int d) const { return std::max(2, default_budget(o_.evaluations, budget_, d)); }
+SolveResult SubplexSolver::minimize(const Objective& f, const Box& box, Rng& rng, const WarmStart& warm) const {
+  return subplex_minimize(f, box, o_, evaluations_for(box.dim()), rng, warm);
+}
+
+}  // namespace egompc::engine

@@ -1,0 +1,129 @@
+// The methods a reviewer will compare EGO with, behind the same Solver interface and on the same
+// per-step budget of objective evaluations (by default EGO's: n0 + n_max at the step's d):
+//
+//   mppi      Model predictive path integral control (Williams et al. 2017): Gaussian
+//             perturbations of a nominal plan, clamped to the bounds, averaged with weights
+//             exp(-(S_k - S_min) / lambda); the weighted mean is the plan returned (and its cost
+//             the last evaluation), even where a sample was better.
+//   cem       The cross-entropy method (Rubinstein 1999): Gaussian samples around a mean, refitted
+//             to the best elite_fraction of each round; the best sample is returned.
+//   gradient  Gradient NMPC: NLopt's SLSQP (or L-BFGS) from the nominal plan, with forward-
+//             difference gradients whose d evaluations count against the budget.
+//   subplex   Derivative-free local search (NLopt's Subplex) from the nominal plan and Latin-
+//             hypercube starts, the budget split among them.
+//
+// The nominal plan is the warm start's first point (the previous u_h* shifted, when the scene
+// asks for warm starts), else the centre of the box. Every evaluation is recorded in the result
+// (X, y, origin = the round, or the start), the warm point included, and none beyond the budget
+// is ever made; a time budget (> 0 ms) stops a solver early with the best plan so far.
+#pragma once
+
+#include <string>
+
+#include "engine/opt/ego.hpp"
+
+namespace egompc::engine {
+
+struct MppiOptions {
+  int evaluations = 0;             // per step; 0: EGO's budget at this d
+  int rounds = 1;                  // sampling rounds per step (the nominal is updated after each)
+  double temperature = 0.1;        // lambda, as a fraction of the round's mean cost above its minimum
+  double noise = 0.3;              // sampling standard deviation, as a fraction of each half-range
+  double time_budget_ms = 0.0;
+  void validate(const std::string& path = "mppi") const;
+};
+
+struct CemOptions {
+  int evaluations = 0;
+  int rounds = 4;
+  double elite_fraction = 0.2;     // of each round's samples
+  double initial_std = 0.5;        // as a fraction of each half-range
+  double min_std = 1e-3;           // floor of the refitted standard deviation, same units
+  double smoothing = 0.0;          // new mean/std = (1 - smoothing) fit + smoothing old
+  double time_budget_ms = 0.0;
+  void validate(const std::string& path = "cem") const;
+};
+
+struct GradientOptions {
+  int evaluations = 0;
+  std::string algorithm = "slsqp";  // "slsqp" or "lbfgs" (NLopt LD_SLSQP, LD_LBFGS)
+  double step = 1e-4;              // forward-difference step, as a fraction of each range
+  double xtol_rel = 1e-8;
+  double time_budget_ms = 0.0;
+  void validate(const std::string& path = "gradient") const;
+};
+
+struct SubplexOptions {
+  int evaluations = 0;
+  int starts = 4;                  // the nominal plan, then Latin-hypercube points
+  double xtol_rel = 1e-8;
+  double time_budget_ms = 0.0;
+  void validate(const std::string& path = "subplex") const;
+};
+
+Json to_json(const MppiOptions&);
+Json to_json(const CemOptions&);
+Json to_json(const GradientOptions&);
+Json to_json(const SubplexOptions&);
+MppiOptions mppi_options_from_json(const Json&, const std::string& path, const MppiOptions& base = {});
+CemOptions cem_options_from_json(const Json&, const std::string& path, const CemOptions& base = {});
+GradientOptions gradient_options_from_json(const Json&, const std::string& path, const GradientOptions& base = {});
+SubplexOptions subplex_options_from_json(const Json&, const std::string& path, const SubplexOptions& base = {});
+
+// Each with an explicit budget (>= 2 evaluations; MPPI needs one sample and its mean).
+SolveResult mppi_minimize(const Objective&, const Box&, const MppiOptions&, int budget, Rng&, const WarmStart& = {});
+SolveResult cem_minimize(const Objective&, const Box&, const CemOptions&, int budget, Rng&, const WarmStart& = {});
+SolveResult gradient_minimize(const Objective&, const Box&, const GradientOptions&, int budget, const WarmStart& = {});
+SolveResult subplex_minimize(const Objective&, const Box&, const SubplexOptions&, int budget, Rng&,
+                             const WarmStart& = {});
+
+// The four as Solvers; `budget_of` gives the default budget (EGO's n0 + n_max).
+class MppiSolver : public Solver {
+public:
+  MppiSolver(MppiOptions o, EgoOptions budget_of);
+  std::string name() const override { return "mppi"; }
+  int evaluations_for(int d) const override;
+  SolveResult minimize(const Objective&, const Box&, Rng&, const WarmStart&) const override;
+
+private:
+  MppiOptions o_;
+  EgoOptions budget_;
+};
+
+class CemSolver : public Solver {
+public:
+  CemSolver(CemOptions o, EgoOptions budget_of);
+  std::string name() const override { return "cem"; }
+  int evaluations_for(int d) const override;
+  SolveResult minimize(const Objective&, const Box&, Rng&, const WarmStart&) const override;
+
+private:
+  CemOptions o_;
+  EgoOptions budget_;
+};
+
+class GradientSolver : public Solver {
+public:
+  GradientSolver(GradientOptions o, EgoOptions budget_of);
+  std::string name() const override { return "gradient"; }
+  int evaluations_for(int d) const override;
+  SolveResult minimize(const Objective&, const Box&, Rng&, const WarmStart&) const override;
+
+private:
+  GradientOptions o_;
+  EgoOptions budget_;
+};
+
+class SubplexSolver : public Solver {
+public:
+  SubplexSolver(SubplexOptions o, EgoOptions budget_of);
+  std::string name() const override { return "subplex"; }
+  int evaluations_for(int d) const override;
+  SolveResult minimize(const Objective&, const Box&, Rng&, const WarmStart&) const override;
+
+private:
+  SubplexOptions o_;
+  EgoOptions budget_;
+};
+
+}  // namespace egompc::engine

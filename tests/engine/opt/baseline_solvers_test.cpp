@@ -1,0 +1,190 @@
+// MPPI, CEM, gradient NMPC and Subplex (engine/opt/baseline_solvers.hpp): each keeps to its
+// budget exactly and records every evaluation, repeats bit for bit for a seed, starts from the
+// warm plan, and finds the minimum of a smooth bowl; MPPI returns its weighted mean.
+#include "engine/opt/baseline_solvers.hpp"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <functional>
+
+#include "engine/io/error.hpp"
+#include "engine/mpc/scene.hpp"
+#include "engine/mpc/simulate.hpp"
+
+using namespace egompc::engine;
+
+namespace {
+
+const Box kBox{Eigen::VectorXd::Constant(5, -1.0), Eigen::VectorXd::Constant(5, 1.0)};
+const Eigen::VectorXd kCentre = (Eigen::VectorXd(5) << 0.3, -0.2, 0.5, 0.1, -0.4).finished();
+
+// A bowl with its minimum 0 at kCentre, counting its calls.
+struct Bowl {
+  mutable int calls = 0;
+  double operator()(const Eigen::VectorXd& x) const {
+    ++calls;
+    return (x - kCentre).squaredNorm();
+  }
+};
+
+using Run = std::function<SolveResult(const Objective&, int budget, Rng&, const WarmStart&)>;
+
+std::vector<std::pair<std::string, Run>> solvers() {
+  return {
+      {"mppi", [](const Objective& f, int b, Rng& r, const WarmStart& w) { return mppi_minimize(f, kBox, {}, b, r, w); }},
+      {"cem", [](const Objective& f, int b, Rng& r, const WarmStart& w) { return cem_minimize(f, kBox, {}, b, r, w); }},
+      {"gradient", [](const Objective& f, int b, Rng&, const WarmStart& w) { return gradient_minimize(f, kBox, {}, b, w); }},
+      {"subplex", [](const Objective& f, int b, Rng& r, const WarmStart& w) { return subplex_minimize(f, kBox, {}, b, r, w); }},
+  };
+}
+
+}  // namespace
+
+TEST(BaselineSolvers, EachKeepsToItsBudgetAndRecordsEveryEvaluation) {
+  for (const auto& [name, run] : solvers()) {
+    for (int budget : {2, 7, 60, 600}) {
+      Bowl bowl;
+      Rng rng(1);
+      const SolveResult r = run(std::cref(bowl), budget, rng, {});
+      EXPECT_EQ(r.solver, name);
+      EXPECT_EQ(r.evaluations, bowl.calls) << name << " counted every call";
+      EXPECT_LE(r.evaluations, budget) << name;
+      if (name == "mppi" || name == "cem") {
+        EXPECT_EQ(r.evaluations, budget) << name << " spends it all";
+      }
+      ASSERT_EQ(r.X.rows(), r.evaluations) << name;
+      ASSERT_EQ(r.y.size(), r.evaluations) << name;
+      ASSERT_EQ(static_cast<int>(r.origin.size()), r.evaluations) << name;
+      for (Eigen::Index i = 0; i < r.X.rows(); ++i) {
+        EXPECT_TRUE(kBox.contains(r.X.row(i).transpose())) << name << " point " << i;
+        EXPECT_DOUBLE_EQ(r.y[i], (Eigen::VectorXd(r.X.row(i).transpose()) - kCentre).squaredNorm()) << name;
+      }
+      EXPECT_EQ(r.y_best, (r.x_best - kCentre).squaredNorm()) << name << ": y_best is the cost of x_best";
+    }
+  }
+}
+
+TEST(BaselineSolvers, EachRepeatsBitForBitForASeedAndFindsTheBowlsMinimum) {
+  for (const auto& [name, run] : solvers()) {
+    Bowl a, b;
+    Rng ra(7), rb(7);
+    const SolveResult x = run(std::cref(a), 300, ra, {}), y = run(std::cref(b), 300, rb, {});
+    EXPECT_EQ(x.X, y.X) << name;
+    EXPECT_EQ(x.y_best, y.y_best) << name;
+    // One round of MPPI is one weighted mean (the closed loop iterates it through the warm
+    // start); four rounds of CEM refit twice as often as they sample; the local searches converge.
+    const double tolerance = name == "mppi" ? 0.1 : name == "cem" ? 0.05 : 1e-6;
+    EXPECT_LT(x.y_best, tolerance) << name;
+    EXPECT_LT(x.y_best, 0.25 * kCentre.squaredNorm()) << name << " moved well past the centre";
+  }
+}
+
+TEST(BaselineSolvers, TheWarmPlanIsWhereTheyStart) {
+  WarmStart warm;
+  warm.points = kCentre.transpose();
+  for (const auto& [name, run] : solvers()) {
+    Bowl bowl;
+    Rng rng(3);
+    const SolveResult r = run(std::cref(bowl), 40, rng, warm);
+    if (name == "gradient" || name == "subplex") {
+      EXPECT_EQ(r.X.row(0), kCentre.transpose()) << name;
+    }
+    EXPECT_LT(r.y_best, 0.05) << name;
+  }
+}
+
+TEST(BaselineSolvers, MppiReturnsTheWeightedMeanOfItsSamples) {
+  Bowl bowl;
+  Rng rng(5);
+  MppiOptions o;
+  o.temperature = 0.5;
+  const int budget = 41;
+  const SolveResult r = mppi_minimize(std::cref(bowl), kBox, o, budget, rng, {});
+  ASSERT_EQ(r.weight.size(), budget);
+  // The last evaluation is the mean: the weighted average of the samples (clamped, inside the box).
+  Eigen::VectorXd mean = Eigen::VectorXd::Zero(5);
+  for (int k = 0; k < budget - 1; ++k) mean += r.weight[k] * r.X.row(k).transpose();
+  EXPECT_LT((mean - r.x_best).norm(), 1e-12);
+  EXPECT_EQ(r.X.row(budget - 1).transpose(), r.x_best);
+  EXPECT_NEAR(r.weight.head(budget - 1).sum(), 1.0, 1e-12);
+  EXPECT_EQ(r.weight[budget - 1], 0.0);
+  // Weights fall with cost: the best sample weighs the most.
+  Eigen::Index best_sample, heaviest;
+  r.y.head(budget - 1).minCoeff(&best_sample);
+  r.weight.head(budget - 1).maxCoeff(&heaviest);
+  EXPECT_EQ(best_sample, heaviest);
+}
+
+TEST(BaselineSolvers, ATimeBudgetStopsThemEarlyWithTheBestSoFar) {
+  for (const auto& [name, run] : solvers()) {
+    (void)run;
+    const auto slow = [](const Eigen::VectorXd& x) {
+      volatile double s = 0;
+      for (int i = 0; i < 200000; ++i) s = s + 1e-9;
+      return (x - kCentre).squaredNorm() + s * 0.0;
+    };
+    Rng rng(2);
+    SolveResult r;
+    if (name == "mppi") {
+      MppiOptions o;
+      o.time_budget_ms = 5;
+      r = mppi_minimize(slow, kBox, o, 100000, rng, {});
+    } else if (name == "cem") {
+      CemOptions o;
+      o.time_budget_ms = 5;
+      r = cem_minimize(slow, kBox, o, 100000, rng, {});
+    } else if (name == "gradient") {
+      GradientOptions o;
+      o.time_budget_ms = 5;
+      o.xtol_rel = 1e-300;
+      r = gradient_minimize(slow, kBox, o, 100000, {});
+    } else {
+      SubplexOptions o;
+      o.time_budget_ms = 5;
+      o.xtol_rel = 1e-300;
+      r = subplex_minimize(slow, kBox, o, 100000, rng, {});
+    }
+    EXPECT_LT(r.evaluations, 100000) << name;
+    if (r.evaluations < 100000 && name != "gradient") {
+      EXPECT_TRUE(r.hit_time_budget) << name;
+    }
+    EXPECT_GE(r.evaluations, 1) << name;
+  }
+}
+
+TEST(BaselineSolvers, SceneOptionsAreValidatedWithTheirPathAndEachRunsAClosedLoop) {
+  Scene s = load_scene((std::filesystem::path(EGOMPC_SOURCE_DIR) / "scenes" / "fig2_500ms.json").string());
+  for (const std::string type : {"mppi", "cem", "gradient", "subplex"}) {
+    s.solver.type = type;
+    s.solver.warm_start = true;
+    Rng rng(1);
+    const Trace t = simulate(s, rng);
+    EXPECT_EQ(t.summary.status, RunStatus::GoalReached) << type;
+    const int budget = s.make_solver()->evaluations_for(s.decision_dim());
+    EXPECT_EQ(budget, 10 * s.decision_dim() + 10) << "EGO's budget by default";
+    for (const auto& st : t.steps) {
+      EXPECT_LE(st.solve.evaluations, budget) << type;
+      EXPECT_EQ(st.solve.solver, type);
+    }
+    // Through the trace and back.
+    const Trace back = trace_from_json(to_json(t));
+    EXPECT_EQ(to_json(back).dump(), to_json(t).dump()) << type;
+  }
+  const auto bad = [](const std::string& solver_json, const std::string& message) {
+    Json j = read_json_file((std::filesystem::path(EGOMPC_SOURCE_DIR) / "scenes" / "fig2_500ms.json").string());
+    j["solver"] = Json::parse(solver_json);
+    try {
+      (void)scene_from_json(j);
+      ADD_FAILURE() << "accepted " << solver_json;
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find(message), std::string::npos) << e.what();
+    }
+  };
+  bad(R"({"type": "mppi", "mppi": {"temperature": 0}})", "solver.mppi.temperature: must be > 0");
+  bad(R"({"type": "cem", "cem": {"elite_fraction": 1.5}})", "solver.cem.elite_fraction");
+  bad(R"({"type": "gradient", "gradient": {"algorithm": "newton"}})", "solver.gradient.algorithm");
+  bad(R"({"type": "subplex", "subplex": {"starts": 0}})", "solver.subplex.starts");
+  bad(R"({"type": "cem", "cem": {"evaluations": 1}})", "solver.cem.evaluations");
+  bad(R"({"type": "mppi", "mppi": {"noize": 0.2}})", "solver.mppi.noize: unknown key");
+}
