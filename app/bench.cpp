@@ -1,6 +1,9 @@
 // `egompc bench ...`: benchmarks, printed as tables (or JSON), each figure a median over
 // seeds or repetitions, never a single timing.
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <map>
 #include <string>
 #include <vector>
@@ -232,14 +235,52 @@ int bench_table1(int argc, char** argv, int first) {
   return 0;
 }
 
+namespace {
+
+// The scene's solver at k times its default budget B (EGO's n0 + n_max at the scene's d): EGO
+// and random search keep n0 : n_max in proportion (n0 >= 2), the baselines get round(k B).
+void scale_budget(Scene& s, double k) {
+  const int d = s.decision_dim();
+  EgoOptions& e = s.solver.ego;
+  const int n0 = e.initial_points_for(d), B = n0 + e.iterations;
+  const int target = std::max(3, static_cast<int>(std::lround(k * B)));
+  const int n0_new = std::clamp(static_cast<int>(std::lround(static_cast<double>(target) * n0 / B)), 2, target - 1);
+  e.initial_points = n0_new;
+  e.iterations = target - n0_new;
+  e.exploit_last = std::min(e.exploit_last, e.iterations);
+  s.solver.mppi.evaluations = s.solver.cem.evaluations = s.solver.gradient.evaluations = s.solver.subplex.evaluations =
+      target;
+}
+
+std::vector<double> number_list(const std::string& flag, const std::string& text, double lo, double hi) {
+  std::vector<double> out;
+  for (const auto& item : split_list(text)) {
+    char* end = nullptr;
+    const double v = std::strtod(item.c_str(), &end);
+    if (item.empty() || *end != '\0' || !(v >= lo && v <= hi))
+      throw UsageError(flag, "expects numbers in [" + format_number(lo) + ", " + format_number(hi) + "], got \"" + item + "\"");
+    out.push_back(v);
+  }
+  if (out.empty()) throw UsageError(flag, "expects at least one number");
+  return out;
+}
+
+}  // namespace
+
 int bench_quality(int argc, char** argv, int first) {
   Args args("egompc bench quality [flags]",
-            "Closed-loop quality on the Fig. 2 scenes: for EGO (paper and ml modes) and random search\n"
-            "with EGO's budget, each with and without warm start, over --seeds seeds: the median\n"
-            "closed-loop cost as a ratio to the reference-solver MPC, time to goal, and ms per step.",
+            "Closed-loop quality, per scene, solver and budget, over --seeds seeds: success (the goal\n"
+            "reached without entering a zone), the median closed-loop cost as a ratio to the\n"
+            "reference-solver MPC, time to goal, and the time per step as the solver's own overhead\n"
+            "plus evaluations x a modelled cost per evaluation (--evaluation-ms: what a real plant\n"
+            "model would cost), the crossover where EGO's fewer evaluations beat cheaper steps.",
             {{"--seeds", "N", "seeds per solver (default 20)"},
-             {"--scenes", "DIR", "folder of the fig2_*.json scenes (default scenes)"},
+             {"--scenes", "DIR", "folder of the scenes (default scenes)"},
              {"--only", "LIST", "comma-separated scene names (default the four fig2_* scenes)"},
+             {"--solvers", "LIST", "default ego-paper,ego-ml,random; also mppi, cem, gradient, subplex"},
+             {"--budgets", "LIST", "multiples of EGO's budget B = n0 + n_max (default 1; e.g. 0.25,1,10)"},
+             {"--evaluation-ms", "LIST", "modelled ms per evaluation for the time columns (default 0)"},
+             {"--warm", "no|yes|both", "warm start (default both)"},
              {"--json", "", "print the rows as a JSON array instead of a table"}},
             0, 0);
   if (!args.parse(argc, argv, first)) return 0;
@@ -248,41 +289,77 @@ int bench_quality(int argc, char** argv, int first) {
   const std::vector<std::string> names =
       args.has("--only") ? split_list(args.value("--only"))
                          : std::vector<std::string>{"fig2_200ms", "fig2_250ms", "fig2_335ms", "fig2_500ms"};
+  const std::vector<std::string> solvers = split_list(args.value("--solvers", "ego-paper,ego-ml,random"));
+  const std::vector<double> budgets = number_list("--budgets", args.value("--budgets", "1"), 0.01, 100.0);
+  const std::vector<double> eval_ms = number_list("--evaluation-ms", args.value("--evaluation-ms", "0"), 0.0, 60000.0);
+  const std::string warm_flag = args.value("--warm", "both");
+  if (warm_flag != "no" && warm_flag != "yes" && warm_flag != "both")
+    throw UsageError("--warm", "expected no, yes or both, got \"" + warm_flag + "\"");
+  std::vector<bool> warms;
+  if (warm_flag != "yes") warms.push_back(false);
+  if (warm_flag != "no") warms.push_back(true);
   std::vector<Scene> scenes;
   for (const auto& n : names) scenes.push_back(scene_from_folder(dir, n));
+  for (const auto& solver : solvers) {  // every name checked before anything runs
+    Scene probe = scenes.front();
+    apply_solver_flag(probe, solver);
+  }
   Json rows = Json::array();
-  Table table({"scene", "d", "solver", "warm", "seeds", "cost_ratio_median", "cost_ratio_p90", "time_to_goal_s",
-               "step_ms_median"});
+  Table table({"scene", "d", "solver", "warm", "budget", "eval_ms", "success", "cost_ratio_median", "cost_ratio_p90",
+               "evals_step", "step_ms_median"});
   ProgressLine progress;
   for (const Scene& base : scenes) {
     const double ref = run_reference(base).summary.closed_loop_cost;
-    for (const std::string solver : {"ego-paper", "ego-ml", "random"}) {
-      for (const bool warm : {false, true}) {
-        Scene s = base;
-        apply_solver_flag(s, solver);
-        s.solver.warm_start = warm;
-        std::vector<double> ratio, ttg, ms;
-        for (int k = 1; k <= seeds; ++k) {
-          const Trace t = run_once(s, static_cast<std::uint64_t>(k));
-          ratio.push_back(t.summary.closed_loop_cost / ref);
-          if (t.summary.time_to_goal >= 0) ttg.push_back(t.summary.time_to_goal);
-          for (const auto& st : t.steps) ms.push_back(st.step_ms);
-          progress.update("egompc bench quality: " + base.name + ", " + solver + (warm ? " warm" : "") + ", seed " +
-                          std::to_string(k) + "/" + std::to_string(seeds));
+    for (const std::string& solver : solvers) {
+      for (const double k : budgets) {
+        for (const bool warm : warms) {
+          Scene s = base;
+          apply_solver_flag(s, solver);
+          scale_budget(s, k);
+          s.solver.warm_start = warm;
+          s.validate();
+          std::vector<double> ratio, ttg, overhead, evals;
+          std::vector<std::vector<double>> modelled(eval_ms.size());
+          int success = 0;
+          for (int seed = 1; seed <= seeds; ++seed) {
+            const Trace t = run_once(s, static_cast<std::uint64_t>(seed));
+            ratio.push_back(t.summary.closed_loop_cost / ref);
+            if (t.summary.status == RunStatus::GoalReached) {
+              ++success;
+              ttg.push_back(t.summary.time_to_goal);
+            }
+            for (const auto& st : t.steps) {
+              overhead.push_back(st.step_ms);
+              evals.push_back(st.solve.evaluations);
+              for (std::size_t c = 0; c < eval_ms.size(); ++c) modelled[c].push_back(st.step_ms + st.solve.evaluations * eval_ms[c]);
+            }
+            progress.update("egompc bench quality: " + base.name + ", " + solver + " x" + format_number(k) +
+                            (warm ? " warm" : "") + ", seed " + std::to_string(seed) + "/" + std::to_string(seeds));
+          }
+          for (std::size_t c = 0; c < eval_ms.size(); ++c) {
+            rows.push_back(Json{{"scene", base.name},
+                                {"d", base.decision_dim()},
+                                {"solver", solver},
+                                {"warm_start", warm},
+                                {"budget_factor", k},
+                                {"budget", s.make_solver()->evaluations_for(s.decision_dim())},
+                                {"evaluation_ms", eval_ms[c]},
+                                {"seeds", seeds},
+                                {"success_rate", static_cast<double>(success) / seeds},
+                                {"cost_ratio_median", median(ratio)},
+                                {"cost_ratio_p90", quantile(ratio, 0.9)},
+                                {"reached", success},
+                                {"time_to_goal_median_s", ttg.empty() ? Json(nullptr) : Json(median(ttg))},
+                                {"evaluations_per_step_median", median(evals)},
+                                {"overhead_ms_median", median(overhead)},
+                                {"step_ms_median", median(modelled[c])},
+                                {"step_ms_p90", quantile(modelled[c], 0.9)}});
+            table.add({base.name, std::to_string(base.decision_dim()), solver, warm ? "yes" : "no", format_number(k),
+                       format_number(eval_ms[c]), std::to_string(success) + "/" + std::to_string(seeds),
+                       fixed(median(ratio), 5), fixed(quantile(ratio, 0.9), 5), fixed(median(evals), 0),
+                       fixed(median(modelled[c]), 3)});
+          }
         }
-        rows.push_back(Json{{"scene", base.name},
-                            {"d", base.decision_dim()},
-                            {"solver", solver},
-                            {"warm_start", warm},
-                            {"seeds", seeds},
-                            {"cost_ratio_median", median(ratio)},
-                            {"cost_ratio_p90", quantile(ratio, 0.9)},
-                            {"reached", static_cast<int>(ttg.size())},
-                            {"time_to_goal_median_s", ttg.empty() ? Json(nullptr) : Json(median(ttg))},
-                            {"step_ms_median", median(ms)}});
-        table.add({base.name, std::to_string(base.decision_dim()), solver, warm ? "yes" : "no", std::to_string(seeds),
-                   fixed(median(ratio), 5), fixed(quantile(ratio, 0.9), 5), ttg.empty() ? "-" : fixed(median(ttg), 2),
-                   fixed(median(ms), 3)});
       }
     }
   }
@@ -291,8 +368,9 @@ int bench_quality(int argc, char** argv, int first) {
     std::printf("%s\n", rows.dump(2).c_str());
   } else {
     table.print(stdout);
-    std::printf("\ncost_ratio: closed-loop cost / that of the reference-solver MPC (1 = as good as the exact optimum\n"
-                "of every step); warm: the previous u_h* shifted joins the design, previous hyper-parameters seed ML.\n");
+    std::printf("\nsuccess: runs that reached the goal without entering a zone; cost_ratio: closed-loop cost / that of\n"
+                "the reference-solver MPC; budget: multiple of EGO's n0 + n_max; step_ms: the solver's wall time per step\n"
+                "plus evaluations x eval_ms; warm: the previous u_h* shifted starts the next step.\n");
   }
   return 0;
 }

@@ -49,7 +49,15 @@ target_compile_definitions(egompc_gui_tests PRIVATE EGOMPC_SOURCE_DIR="${PROJECT
                                                     EGOMPC_BINARY="$<TARGET_FILE:egompc>")
 target_include_directories(egompc_gui_tests PRIVATE ${PROJECT_SOURCE_DIR})
 add_dependencies(egompc_gui_tests egompc)
-gtest_discover_tests(egompc_gui_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 400)
+# Under the sanitizers the window is checked for memory errors but not for leaks: Mesa's GLX
+# driver, unloaded at exit, leaves allocations whose stacks can no longer name it (so
+# tests/lsan.supp cannot match them).
+if(EGOMPC_SANITIZE)
+  gtest_discover_tests(egompc_gui_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 400
+                       ENVIRONMENT "LSAN_OPTIONS=detect_leaks=0")
+else()
+  gtest_discover_tests(egompc_gui_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 400)
+endif()
 
 # Google Benchmark timings of the hot kernels (not a test: run build/release/tests/egompc_kernels_bench).
 find_package(benchmark REQUIRED)

@@ -341,7 +341,9 @@ SolveResult ego_run(const Objective& objective, const BatchedObjective* batched,
   options.validate();
   check_box_and_warm(box, warm);
   const int d = box.dim();
-  const int n0 = options.initial_points_for(d);
+  // The warm-start points are part of the initial design of n0 points, so a solve never makes
+  // more than n0 + n_max evaluations (the budget every solver is compared on).
+  const int n0 = std::max(1, options.initial_points_for(d) - static_cast<int>(warm.points.rows()));
   const bool time_limited = options.time_budget_ms > 0.0;
   auto out_of_time = [&] { return time_limited && ms_since(t0) >= options.time_budget_ms; };
 
@@ -349,7 +351,7 @@ SolveResult ego_run(const Objective& objective, const BatchedObjective* batched,
   res.solver = "ego";
   History hist(objective, d, n0 + static_cast<int>(warm.points.rows()) + options.iterations);
 
-  // Steps 1-2: initial design (Latin hypercube), plus any warm-start points.
+  // Steps 1-2: initial design (Latin hypercube), with any warm-start points in it.
   auto t_obj = Clock::now();
   const Eigen::MatrixXd U0 = maximin_latin_hypercube(n0, box, options.maximin_candidates, rng);
   if (batched) {
@@ -485,10 +487,12 @@ SolveResult random_search_minimize(const Objective& objective, const Box& box, i
   const int d = box.dim();
   SolveResult res;
   res.solver = "random";
-  History hist(objective, d, evaluations + static_cast<int>(warm.points.rows()));
+  // The warm-start points count in the budget.
+  const int draws = std::max(1, evaluations - static_cast<int>(warm.points.rows()));
+  History hist(objective, d, draws + static_cast<int>(warm.points.rows()));
   for (Eigen::Index i = 0; i < warm.points.rows(); ++i) hist.evaluate(box.clamp(warm.points.row(i).transpose()), -1);
   Eigen::VectorXd x(d);
-  for (int k = 0; k < evaluations; ++k) {
+  for (int k = 0; k < draws; ++k) {
     for (int j = 0; j < d; ++j) x[j] = rng.uniform(box.lo[j], box.hi[j]);
     hist.evaluate(x, 0);
   }

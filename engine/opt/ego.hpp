@@ -105,7 +105,7 @@ SolveResult solve_result_from_json(const Json&, const std::string& path = "resul
 
 // Beyond the paper: what the previous NMPC step knew.
 struct WarmStart {
-  Eigen::MatrixXd points;          // extra initial points (e.g. the previous u_h* shifted), one a row
+  Eigen::MatrixXd points;          // initial points (e.g. the previous u_h* shifted), one a row: part of the design and the budget
   KrigingHyper hyper;              // seeds the first ML fit (empty length-scales: cold)
 };
 
@@ -121,7 +121,7 @@ SolveResult ego_minimize_batched(const BatchedObjective& objective, const Box& b
 // of it within trust_region half-ranges of `best`, the best design point so far.
 Box ego_search_box(const Box& box, const Eigen::VectorXd& best, double trust_region);
 
-// Uniform random sampling of `evaluations` points (plus the warm-start points), best kept.
+// Uniform random sampling, `evaluations` points in all with the warm-start points among them; best kept.
 SolveResult random_search_minimize(const Objective& objective, const Box& box, int evaluations, Rng& rng,
                                    const WarmStart& warm = {});
 

@@ -135,6 +135,26 @@ TEST(Cli, BenchEgoPrintsJsonRowsWithTheDocumentedKeys) {
   EXPECT_EQ(rows[3]["mode"], "ml");
 }
 
+TEST(Cli, BenchQualityComparesSolversAtBudgetsAndModelledEvaluationCosts) {
+  const Result r = egompc("bench quality --seeds 1 --scenes " + kScenes + " --only fig2_500ms --solvers mppi,cem "
+                          "--budgets 0.5,1 --evaluation-ms 0,5 --warm yes --json");
+  ASSERT_EQ(r.code, 0) << r.out;
+  const auto rows = nlohmann::json::parse(r.stdout_);
+  ASSERT_EQ(rows.size(), 8u);  // 2 solvers x 2 budgets x 2 evaluation costs
+  for (const auto& row : rows)
+    for (const char* key : {"scene", "solver", "budget", "budget_factor", "evaluation_ms", "success_rate",
+                            "cost_ratio_median", "evaluations_per_step_median", "overhead_ms_median", "step_ms_median"})
+      EXPECT_TRUE(row.contains(key)) << key;
+  EXPECT_EQ(rows[0]["budget"], 15) << "half of EGO's 10 d + 10 at d = 2";
+  EXPECT_EQ(rows[2]["budget"], 30);
+  // The modelled time is the overhead plus the evaluations at 5 ms each.
+  EXPECT_NEAR(rows[1]["step_ms_median"].get<double>(),
+              rows[1]["overhead_ms_median"].get<double>() + 5.0 * rows[1]["evaluations_per_step_median"].get<double>(), 0.5);
+  EXPECT_EQ(egompc("bench quality --solvers bfgs").code, 2);
+  EXPECT_EQ(egompc("bench quality --budgets 0").code, 2);
+  EXPECT_EQ(egompc("bench quality --warm sometimes").code, 2);
+}
+
 namespace {
 // A small trace to render, made once.
 const fs::path& small_trace() {

@@ -129,3 +129,18 @@ TEST(Simulate, EverySolverRunsTheSameSceneToTheGoal) {
     EXPECT_EQ(t.summary.status, RunStatus::GoalReached) << solver;
   }
 }
+
+TEST(Simulate, TheZoneScenesSeparateSolvers) {
+  // The wall with a gap off the straight line: EGO finds the gap, gradient NMPC flies into the wall.
+  Scene wall = scene_named("zone_wall_gap");
+  EXPECT_EQ(run(wall, 1).summary.status, RunStatus::GoalReached);
+  wall.solver.type = "gradient";
+  EXPECT_EQ(run(wall, 1).summary.status, RunStatus::ZoneEntered);
+  // The disk on the straight line: ml mode goes around it.
+  Scene disk = scene_named("zone_disk_on_line");
+  disk.solver.mode = "ml";
+  disk.solver.ego = ml_ego_options();
+  const Trace t = run(disk, 1);
+  EXPECT_EQ(t.summary.status, RunStatus::GoalReached);
+  EXPECT_GT(t.summary.min_clearance, 0.0);
+}

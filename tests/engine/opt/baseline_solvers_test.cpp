@@ -188,3 +188,25 @@ TEST(BaselineSolvers, SceneOptionsAreValidatedWithTheirPathAndEachRunsAClosedLoo
   bad(R"({"type": "cem", "cem": {"evaluations": 1}})", "solver.cem.evaluations");
   bad(R"({"type": "mppi", "mppi": {"noize": 0.2}})", "solver.mppi.noize: unknown key");
 }
+
+TEST(BaselineSolvers, EgoAndRandomSearchCountTheWarmPlanInTheirBudgetToo) {
+  WarmStart warm;
+  warm.points = kCentre.transpose();
+  EgoOptions o = paper_ego_options();
+  const int budget = o.initial_points_for(5) + o.iterations;
+  for (const bool use_warm : {false, true}) {
+    Bowl a, b;
+    Rng ra(4), rb(4);
+    const SolveResult e = EgoSolver(o).minimize(std::cref(a), kBox, ra, use_warm ? warm : WarmStart{});
+    const SolveResult r = RandomSearchSolver(o).minimize(std::cref(b), kBox, rb, use_warm ? warm : WarmStart{});
+    EXPECT_EQ(e.evaluations, budget) << use_warm;
+    EXPECT_EQ(a.calls, budget) << use_warm;
+    EXPECT_EQ(r.evaluations, budget) << use_warm;
+    EXPECT_EQ(b.calls, budget) << use_warm;
+    if (use_warm) {
+      EXPECT_EQ(e.origin[0], -1);
+      EXPECT_EQ(e.X.row(0), kCentre.transpose());
+      EXPECT_EQ(e.y_best, 0.0) << "the warm plan is the minimum here";
+    }
+  }
+}

@@ -73,10 +73,10 @@ TEST(Ego, HistoryRecordsTheBudgetAndWhereEachPointCameFrom) {
   const SolveResult r = ego_minimize(p.f, p.box, o, rng, warm);
   ASSERT_EQ(r.iterations.size(), 10u);
   EXPECT_EQ(std::count(r.origin.begin(), r.origin.end(), -1), 1);
-  EXPECT_EQ(std::count(r.origin.begin(), r.origin.end(), 0), 30);
+  EXPECT_EQ(std::count(r.origin.begin(), r.origin.end(), 0), 29) << "the warm point is one of the n0 = 30";
   int skipped = 0;
   for (const auto& it : r.iterations) skipped += it.skipped;
-  EXPECT_EQ(r.evaluations, 31 + 10 - skipped);
+  EXPECT_EQ(r.evaluations, 30 + 10 - skipped);
   EXPECT_EQ(r.X.rows(), r.evaluations);
   for (int k = 1; k <= 10; ++k) {
     const auto& it = r.iterations[static_cast<std::size_t>(k - 1)];
