@@ -90,3 +90,15 @@ def test_the_gil_is_released_during_a_built_in_closed_loop(scenes):
         done.wait(0.001)
     th.join()
     assert ticks[0] > 20, "the main thread ran while the loop ran in C++"
+
+
+def test_the_baselines_run_from_python_on_egos_budget(scenes):
+    scene = egompc.load_scene(os.path.join(scenes, "zone_wall_gap.json"))
+    for solver in ("mppi", "cem", "gradient", "subplex"):
+        t = egompc.run(scene, solver={"type": solver, "warm_start": True})
+        assert t.scene["solver"]["type"] == solver
+        budget = 10 * 3 + 10
+        assert t.summary["evaluations"] <= budget * len(t.steps)
+        assert t.summary["status"] in ("goal_reached", "zone_entered")
+    with pytest.raises(egompc.InputError, match="solver.mppi.temperature"):
+        egompc.run(scene, solver={"type": "mppi", "mppi": {"temperature": -1}})
