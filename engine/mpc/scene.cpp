@@ -97,10 +97,10 @@ const std::vector<std::string>& solver_types() {
 std::unique_ptr<Solver> make_solver(const SolverSpec& solver) {
   if (solver.type == "ego") return std::make_unique<EgoSolver>(solver.ego);
   if (solver.type == "random") return std::make_unique<RandomSearchSolver>(solver.ego);
-  if (solver.type == "mppi") return std::make_unique<MppiSolver>(solver.mppi, solver.ego);
-  if (solver.type == "cem") return std::make_unique<CemSolver>(solver.cem, solver.ego);
-  if (solver.type == "gradient") return std::make_unique<GradientSolver>(solver.gradient, solver.ego);
-  if (solver.type == "subplex") return std::make_unique<SubplexSolver>(solver.subplex, solver.ego);
+  if (solver.type == "mppi") return make_mppi_solver(solver.mppi, solver.ego);
+  if (solver.type == "cem") return make_cem_solver(solver.cem, solver.ego);
+  if (solver.type == "gradient") return make_gradient_solver(solver.gradient, solver.ego);
+  if (solver.type == "subplex") return make_subplex_solver(solver.subplex, solver.ego);
   if (solver.type == "grid") return std::make_unique<ReferenceSolver>(solver.reference, ReferenceSolver::Kind::Grid);
   if (solver.type == "multistart")
     return std::make_unique<ReferenceSolver>(solver.reference, ReferenceSolver::Kind::Multistart);

@@ -320,16 +320,22 @@ TraceStep step_from_json(const Json& j, const std::string& p, const Trace& t, co
   return st;
 }
 
-}  // namespace
-
-Trace trace_from_json(const Json& j) {
-  Trace t;
-  ObjectReader r(j, "");
+// "format" checked; the version returned.
+int read_format_and_version(ObjectReader& r) {
   std::string format;
   r.required("format", format);
   if (format != "egompc-trace") throw InputError("format", "expected \"egompc-trace\", got \"" + format + "\"");
   int version = 0;
   r.required("version", version);
+  return version;
+}
+
+}  // namespace
+
+Trace trace_from_json(const Json& j) {
+  Trace t;
+  ObjectReader r(j, "");
+  const int version = read_format_and_version(r);
   if (version != 1 && version != 2)
     throw InputError("version", "expected 1 or 2 in a trace that is one JSON document (version 3 is JSON Lines), got " +
                                     std::to_string(version));
@@ -389,11 +395,7 @@ bool read_v3_header(const std::string& line, Trace& t) {
   Json j = Json::parse(line, nullptr, /*allow_exceptions=*/false);
   if (!j.is_object() || !j.contains("version") || j["version"] != 3) return false;
   ObjectReader r(j, "");
-  std::string format;
-  r.required("format", format);
-  if (format != "egompc-trace") throw InputError("format", "expected \"egompc-trace\", got \"" + format + "\"");
-  int version = 0;
-  r.required("version", version);
+  (void)read_format_and_version(r);
   read_header(r, t);
   r.finish();
   return true;

@@ -405,38 +405,21 @@ SolveResult subplex_minimize(const Objective& f, const Box& box, const SubplexOp
 
 // ---------------------------------------------------------------- as Solvers
 
-namespace {
-int default_budget(int evaluations, const EgoOptions& ego, int d) {
-  return evaluations > 0 ? evaluations : ego.initial_points_for(d) + ego.iterations;
+std::unique_ptr<Solver> make_mppi_solver(const MppiOptions& o, const EgoOptions& budget_of) {
+  return std::make_unique<BaselineSolver<MppiOptions>>("mppi", o, budget_of, &mppi_minimize);
 }
-}  // namespace
-
-MppiSolver::MppiSolver(MppiOptions o, EgoOptions budget_of) : o_(o), budget_(std::move(budget_of)) { o_.validate(); }
-int MppiSolver::evaluations_for(int d) const { return std::max(2, default_budget(o_.evaluations, budget_, d)); }
-SolveResult MppiSolver::minimize(const Objective& f, const Box& box, Rng& rng, const WarmStart& warm) const {
-  return mppi_minimize(f, box, o_, evaluations_for(box.dim()), rng, warm);
+std::unique_ptr<Solver> make_cem_solver(const CemOptions& o, const EgoOptions& budget_of) {
+  return std::make_unique<BaselineSolver<CemOptions>>("cem", o, budget_of, &cem_minimize);
 }
-
-CemSolver::CemSolver(CemOptions o, EgoOptions budget_of) : o_(o), budget_(std::move(budget_of)) { o_.validate(); }
-int CemSolver::evaluations_for(int d) const { return std::max(2, default_budget(o_.evaluations, budget_, d)); }
-SolveResult CemSolver::minimize(const Objective& f, const Box& box, Rng& rng, const WarmStart& warm) const {
-  return cem_minimize(f, box, o_, evaluations_for(box.dim()), rng, warm);
+std::unique_ptr<Solver> make_gradient_solver(const GradientOptions& o, const EgoOptions& budget_of) {
+  return std::make_unique<BaselineSolver<GradientOptions>>(
+      "gradient", o, budget_of,
+      [](const Objective& f, const Box& box, const GradientOptions& g, int budget, Rng&, const WarmStart& warm) {
+        return gradient_minimize(f, box, g, budget, warm);
+      });
 }
-
-GradientSolver::GradientSolver(GradientOptions o, EgoOptions budget_of) : o_(o), budget_(std::move(budget_of)) {
-  o_.validate();
-}
-int GradientSolver::evaluations_for(int d) const { return std::max(2, default_budget(o_.evaluations, budget_, d)); }
-SolveResult GradientSolver::minimize(const Objective& f, const Box& box, Rng&, const WarmStart& warm) const {
-  return gradient_minimize(f, box, o_, evaluations_for(box.dim()), warm);
-}
-
-SubplexSolver::SubplexSolver(SubplexOptions o, EgoOptions budget_of) : o_(o), budget_(std::move(budget_of)) {
-  o_.validate();
-}
-int SubplexSolver::evaluations_for(int d) const { return std::max(2, default_budget(o_.evaluations, budget_, d)); }
-SolveResult SubplexSolver::minimize(const Objective& f, const Box& box, Rng& rng, const WarmStart& warm) const {
-  return subplex_minimize(f, box, o_, evaluations_for(box.dim()), rng, warm);
+std::unique_ptr<Solver> make_subplex_solver(const SubplexOptions& o, const EgoOptions& budget_of) {
+  return std::make_unique<BaselineSolver<SubplexOptions>>("subplex", o, budget_of, &subplex_minimize);
 }
 
 }  // namespace egompc::engine

@@ -18,6 +18,8 @@
 // is ever made; a time budget (> 0 ms) stops a solver early with the best plan so far.
 #pragma once
 
+#include <algorithm>
+#include <memory>
 #include <string>
 
 #include "engine/opt/ego.hpp"
@@ -77,53 +79,36 @@ SolveResult gradient_minimize(const Objective&, const Box&, const GradientOption
 SolveResult subplex_minimize(const Objective&, const Box&, const SubplexOptions&, int budget, Rng&,
                              const WarmStart& = {});
 
-// The four as Solvers; `budget_of` gives the default budget (EGO's n0 + n_max).
-class MppiSolver : public Solver {
+// A baseline as a Solver: `minimize` with the options' budget, or by default `budget_of`'s
+// (EGO's n0 + n_max at the step's d).
+template <class Options>
+class BaselineSolver : public Solver {
 public:
-  MppiSolver(MppiOptions o, EgoOptions budget_of);
-  std::string name() const override { return "mppi"; }
-  int evaluations_for(int d) const override;
-  SolveResult minimize(const Objective&, const Box&, Rng&, const WarmStart&) const override;
+  using Minimize = SolveResult (*)(const Objective&, const Box&, const Options&, int budget, Rng&, const WarmStart&);
+  BaselineSolver(std::string name, Options o, EgoOptions budget_of, Minimize minimize)
+      : name_(std::move(name)), o_(std::move(o)), budget_(std::move(budget_of)), minimize_(minimize) {
+    o_.validate(name_);
+    budget_.validate();
+  }
+  std::string name() const override { return name_; }
+  int evaluations_for(int d) const override {
+    return std::max(2, o_.evaluations > 0 ? o_.evaluations : budget_.initial_points_for(d) + budget_.iterations);
+  }
+  SolveResult minimize(const Objective& f, const Box& box, Rng& rng, const WarmStart& warm) const override {
+    return minimize_(f, box, o_, evaluations_for(box.dim()), rng, warm);
+  }
 
 private:
-  MppiOptions o_;
+  std::string name_;
+  Options o_;
   EgoOptions budget_;
+  Minimize minimize_;
 };
 
-class CemSolver : public Solver {
-public:
-  CemSolver(CemOptions o, EgoOptions budget_of);
-  std::string name() const override { return "cem"; }
-  int evaluations_for(int d) const override;
-  SolveResult minimize(const Objective&, const Box&, Rng&, const WarmStart&) const override;
-
-private:
-  CemOptions o_;
-  EgoOptions budget_;
-};
-
-class GradientSolver : public Solver {
-public:
-  GradientSolver(GradientOptions o, EgoOptions budget_of);
-  std::string name() const override { return "gradient"; }
-  int evaluations_for(int d) const override;
-  SolveResult minimize(const Objective&, const Box&, Rng&, const WarmStart&) const override;
-
-private:
-  GradientOptions o_;
-  EgoOptions budget_;
-};
-
-class SubplexSolver : public Solver {
-public:
-  SubplexSolver(SubplexOptions o, EgoOptions budget_of);
-  std::string name() const override { return "subplex"; }
-  int evaluations_for(int d) const override;
-  SolveResult minimize(const Objective&, const Box&, Rng&, const WarmStart&) const override;
-
-private:
-  SubplexOptions o_;
-  EgoOptions budget_;
-};
+// The four, by name ("mppi", "cem", "gradient", "subplex").
+std::unique_ptr<Solver> make_mppi_solver(const MppiOptions&, const EgoOptions& budget_of);
+std::unique_ptr<Solver> make_cem_solver(const CemOptions&, const EgoOptions& budget_of);
+std::unique_ptr<Solver> make_gradient_solver(const GradientOptions&, const EgoOptions& budget_of);
+std::unique_ptr<Solver> make_subplex_solver(const SubplexOptions&, const EgoOptions& budget_of);
 
 }  // namespace egompc::engine
