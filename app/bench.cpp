@@ -160,7 +160,7 @@ std::vector<Table1Row> compute_table1(const std::string& dir, int want, bool wit
     row.delta_ms = p.delta_ms;
     row.paper_mean_ms = p.mean_ms;
     row.paper_std_ms = p.std_ms;
-    std::vector<double> costs, ttg;
+    std::vector<double> costs, ttg, closest;
     std::uint64_t seed = 0;
     while (static_cast<int>(row.step_ms.size()) < want) {
       const Trace t = run_once(scene, ++seed);
@@ -168,6 +168,7 @@ std::vector<Table1Row> compute_table1(const std::string& dir, int want, bool wit
         if (static_cast<int>(row.step_ms.size()) < want) row.step_ms.push_back(st.step_ms);
       costs.push_back(t.summary.closed_loop_cost);
       if (t.summary.time_to_goal >= 0) ttg.push_back(t.summary.time_to_goal);
+      closest.push_back(t.summary.closest_approach);
       progress.update("table 1: " + std::to_string(p.h) + " x " + std::to_string(p.delta_ms) + " ms, " +
                       std::to_string(row.step_ms.size()) + "/" + std::to_string(want) + " steps");
     }
@@ -178,6 +179,8 @@ std::vector<Table1Row> compute_table1(const std::string& dir, int want, bool wit
     row.speedup = p.mean_ms / row.mean_ms;
     row.cost_ratio = with_reference ? median(costs) / run_reference(scene).summary.closed_loop_cost : std::nan("");
     row.time_to_goal_median_s = ttg.empty() ? std::nan("") : median(ttg);
+    row.reached = static_cast<int>(ttg.size());
+    row.closest_approach_median_m = median(closest);
     rows.push_back(std::move(row));
   }
   progress.done();
@@ -196,7 +199,9 @@ Json to_json(const Table1Row& r) {
               {"paper_std_ms", r.paper_std_ms},
               {"speedup", r.speedup},
               {"cost_ratio", std::isfinite(r.cost_ratio) ? Json(r.cost_ratio) : Json(nullptr)},
-              {"time_to_goal_median_s", std::isfinite(r.time_to_goal_median_s) ? Json(r.time_to_goal_median_s) : Json(nullptr)}};
+              {"time_to_goal_median_s", std::isfinite(r.time_to_goal_median_s) ? Json(r.time_to_goal_median_s) : Json(nullptr)},
+              {"reached", r.reached},
+              {"closest_approach_median_m", r.closest_approach_median_m}};
 }
 
 namespace {
@@ -223,15 +228,17 @@ int bench_table1(int argc, char** argv, int first) {
     return 0;
   }
   Table table({"h x delta", "d", "steps", "runs", "mean_ms", "std_ms", "paper_mean", "paper_std", "speedup",
-               "cost_ratio", "time_to_goal_s"});
+               "cost_ratio", "time_to_goal_s", "reached", "closest_m"});
   for (const auto& r : rows)
     table.add({std::to_string(r.h) + " x " + std::to_string(r.delta_ms), std::to_string(r.h), std::to_string(r.step_ms.size()),
                std::to_string(r.runs), fixed(r.mean_ms, 3), fixed(r.std_ms, 3), fixed(r.paper_mean_ms, 0),
                fixed(r.paper_std_ms, 0), fixed(r.speedup, 1), fixed(r.cost_ratio, 5),
-               std::isfinite(r.time_to_goal_median_s) ? fixed(r.time_to_goal_median_s, 2) : "-"});
+               std::isfinite(r.time_to_goal_median_s) ? fixed(r.time_to_goal_median_s, 2) : "-",
+               std::to_string(r.reached) + "/" + std::to_string(r.runs), fixed(r.closest_approach_median_m, 3)});
   table.print(stdout);
   std::printf("\nms per NMPC step (EGO, paper mode) on this machine; paper: C++ on a 2.2 GHz Intel CPU (2012).\n"
-              "cost_ratio: median closed-loop cost of these runs / that of the reference-solver MPC.\n");
+              "cost_ratio: median closed-loop cost of these runs / that of the reference-solver MPC; reached: runs\n"
+              "that came within the stop radius; closest_m: median least distance to the goal over the flown path.\n");
   return 0;
 }
 
@@ -318,12 +325,13 @@ int bench_quality(int argc, char** argv, int first) {
           scale_budget(s, k);
           s.solver.warm_start = warm;
           s.validate();
-          std::vector<double> ratio, ttg, overhead, evals;
+          std::vector<double> ratio, ttg, overhead, evals, closest;
           std::vector<std::vector<double>> modelled(eval_ms.size());
           int success = 0;
           for (int seed = 1; seed <= seeds; ++seed) {
             const Trace t = run_once(s, static_cast<std::uint64_t>(seed));
             ratio.push_back(t.summary.closed_loop_cost / ref);
+            closest.push_back(t.summary.closest_approach);
             if (t.summary.status == RunStatus::GoalReached) {
               ++success;
               ttg.push_back(t.summary.time_to_goal);
@@ -350,6 +358,7 @@ int bench_quality(int argc, char** argv, int first) {
                                 {"cost_ratio_p90", quantile(ratio, 0.9)},
                                 {"reached", success},
                                 {"time_to_goal_median_s", ttg.empty() ? Json(nullptr) : Json(median(ttg))},
+                                {"closest_approach_median_m", median(closest)},
                                 {"evaluations_per_step_median", median(evals)},
                                 {"overhead_ms_median", median(overhead)},
                                 {"step_ms_median", median(modelled[c])},

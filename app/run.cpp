@@ -85,6 +85,7 @@ Json summary_json(const Trace& t) {
               {"control_energy", s.control_energy},
               {"min_clearance", std::isfinite(s.min_clearance) ? Json(s.min_clearance) : Json(nullptr)},
               {"final_distance", s.final_distance},
+              {"closest_approach", s.closest_approach},
               {"evaluations", s.evaluations},
               {"step_ms_mean", s.step_ms_mean},
               {"step_ms_std", s.step_ms_std},
@@ -99,7 +100,9 @@ void print_summary(const Trace& t, std::FILE* out) {
                (t.scene.solver.type == "ego" ? "ego-" + t.scene.solver.mode : t.scene.solver.type).c_str());
   std::fprintf(out, "status           %s after %d steps\n", to_string(s.status).c_str(), s.steps);
   if (s.time_to_goal >= 0) std::fprintf(out, "time to goal     %.3f s\n", s.time_to_goal);
-  else std::fprintf(out, "time to goal     not reached (%.3f m from the goal)\n", s.final_distance);
+  else
+    std::fprintf(out, "time to goal     not reached (%.3f m from the goal, %.3f m at the closest)\n", s.final_distance,
+                 s.closest_approach);
   std::fprintf(out, "closed-loop cost %.4f\n", s.closed_loop_cost);
   std::fprintf(out, "control energy   %.6f (sum of ||u||^2 delta)\n", s.control_energy);
   char clearance[48];

@@ -30,6 +30,8 @@ struct Table1Row {
   std::vector<double> step_ms;
   double mean_ms = 0, std_ms = 0, median_ms = 0, paper_mean_ms = 0, paper_std_ms = 0, speedup = 0;
   double cost_ratio = 0, time_to_goal_median_s = 0;
+  int reached = 0;                      // runs that reached the goal
+  double closest_approach_median_m = 0; // least distance to the goal over each run's flown path
 };
 // Runs the ten table1_* scenes of `dir` until `steps` steps each; with_reference adds cost_ratio.
 std::vector<Table1Row> compute_table1(const std::string& dir, int steps, bool with_reference);

@@ -63,6 +63,7 @@ Trace run_loop(const Problem& problem, Rng& rng, const SimulateHooks& hooks, Sce
   std::vector<double> step_ms;
   RunSummary& sum = tr.summary;
   sum.min_clearance = clearance(zones, position(x));
+  sum.closest_approach = stop.goal ? (position(x) - *stop.goal).norm() : 0.0;
   WarmStart warm;
   std::vector<StateVector> sub;
   std::vector<Eigen::VectorXd> flown;
@@ -114,6 +115,7 @@ Trace run_loop(const Problem& problem, Rng& rng, const SimulateHooks& hooks, Sce
     Eigen::Vector2d a = position(x);
     for (const auto& s : sub) {
       if (hooks.keep_steps) tr.path.emplace_back(s);
+      if (stop.goal) sum.closest_approach = std::min(sum.closest_approach, (position(s) - *stop.goal).norm());
       if (!zones.empty()) {
         const Eigen::Vector2d b = position(s);
         const int n = std::max(1, static_cast<int>(std::ceil((b - a).norm() / 0.01)));

@@ -184,6 +184,7 @@ Json summary_to_json(const RunSummary& m) {
               {"control_energy", m.control_energy},
               {"min_clearance", finite_or_null(m.min_clearance)},
               {"final_distance", m.final_distance},
+              {"closest_approach", m.closest_approach},
               {"evaluations", m.evaluations}};
 }
 
@@ -252,6 +253,8 @@ RunSummary summary_from_json(const Json& s, const std::string& path) {
   sr.read("control_energy", m.control_energy);
   if (const Json* c = sr.child("min_clearance")) m.min_clearance = from_finite_or_null(*c, path + ".min_clearance");
   sr.read("final_distance", m.final_distance);
+  m.closest_approach = m.final_distance;  // traces before 0.3 did not record it
+  sr.read("closest_approach", m.closest_approach);
   sr.read("evaluations", m.evaluations);
   sr.finish();
   return m;

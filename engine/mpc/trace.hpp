@@ -75,6 +75,8 @@ struct RunSummary {
   double control_energy = 0.0;          // sum of ||u||^2 delta
   double min_clearance = 0.0;           // m, over the flown path (sub-steps included); +inf without zones
   double final_distance = 0.0;          // m, to the goal
+  double closest_approach = 0.0;        // m, the least distance to the goal over the flown path (sub-steps
+                                        // included): a run that circles the goal shows it, one that reaches it too
   int evaluations = 0;                  // objective evaluations, all steps
   double step_ms_mean = 0.0, step_ms_std = 0.0, step_ms_median = 0.0, step_ms_max = 0.0;  // not serialized
 };

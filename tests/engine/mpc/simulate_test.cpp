@@ -144,3 +144,18 @@ TEST(Simulate, TheZoneScenesSeparateSolvers) {
   EXPECT_EQ(t.summary.status, RunStatus::GoalReached);
   EXPECT_GT(t.summary.min_clearance, 0.0);
 }
+
+TEST(Simulate, TheClosestApproachTellsALoiteringRunFromOneThatArrives) {
+  const Trace reached = run(scene_named("fig2_500ms"), 1);
+  ASSERT_EQ(reached.summary.status, RunStatus::GoalReached);
+  EXPECT_LE(reached.summary.closest_approach, reached.summary.final_distance);
+  Scene s = scene_named("table1_7x500");
+  s.stop.max_steps = 120;
+  const Trace t = run(s, 1);
+  EXPECT_EQ(t.summary.status, RunStatus::MaxSteps) << "paper mode circles the goal outside the 1.25 m stop radius";
+  EXPECT_GT(t.summary.closest_approach, s.goal_tolerance());
+  EXPECT_LT(t.summary.closest_approach, 3.0) << "but comes close: circling, not lost";
+  double least = 1e300;
+  for (const auto& x : t.path) least = std::min(least, (Eigen::Vector2d(x[0], x[1]) - s.goal).norm());
+  EXPECT_DOUBLE_EQ(t.summary.closest_approach, least);
+}
