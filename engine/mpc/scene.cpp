@@ -243,6 +243,7 @@ Json to_json(const Scene& s) {
                  {{"grid_points", s.solver.reference.grid_points},
                   {"starts", s.solver.reference.starts},
                   {"evaluations_per_start", s.solver.reference.evaluations_per_start},
+                  {"screen_points", s.solver.reference.screen_points},
                   {"xtol_rel", s.solver.reference.xtol_rel}}}}},
               {"seed", s.seed},
               {"stop",
@@ -279,6 +280,7 @@ SolverSpec solver_spec_from_json(const Json& j, const std::string& path, bool al
     rr.read("grid_points", spec.reference.grid_points);
     rr.read("starts", spec.reference.starts);
     rr.read("evaluations_per_start", spec.reference.evaluations_per_start);
+    rr.read("screen_points", spec.reference.screen_points);
     rr.read("xtol_rel", spec.reference.xtol_rel);
     rr.finish();
   }

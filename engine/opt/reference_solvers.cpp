@@ -2,6 +2,7 @@
 
 #include <nlopt.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <limits>
@@ -16,6 +17,7 @@ void ReferenceOptions::validate(const std::string& path) const {
   if (grid_points != 0) require_in_range(grid_points, 2, 1000000, path + ".grid_points");
   require_in_range(starts, 1, 10000, path + ".starts");
   require_in_range(evaluations_per_start, 10, 10000000, path + ".evaluations_per_start");
+  require_in_range(screen_points, 0, 10000000, path + ".screen_points");
   require_positive(xtol_rel, path + ".xtol_rel");
 }
 
@@ -102,15 +104,67 @@ SolveResult grid_minimize(const Objective& f, const Box& box, const ReferenceOpt
   return finish(t, "grid", t0);
 }
 
+namespace {
+
+// The period m of a decision box built by repeating the control bounds h times (eq. 5): the
+// smallest m dividing d whose bounds repeat; d for any other box.
+int control_period(const Box& box) {
+  const int d = box.dim();
+  for (int m = 1; m < d; ++m) {
+    if (d % m) continue;
+    bool repeats = true;
+    for (int i = m; i < d && repeats; ++i) repeats = box.lo[i] == box.lo[i - m] && box.hi[i] == box.hi[i - m];
+    if (repeats) return m;
+  }
+  return d;
+}
+
+// Plans a closed loop flies well and random draws rarely hit: each control held at one of 11
+// levels over the whole horizon, or switched once from one level to another (every step of the
+// switch), per control component with the others at mid-range.
+std::vector<Eigen::VectorXd> piecewise_constant_plans(const Box& box) {
+  const int d = box.dim(), m = control_period(box), h = d / m;
+  std::vector<Eigen::VectorXd> out;
+  constexpr int kLevels = 11;
+  auto level = [&](int j, int k) { return box.lo[j] + (box.hi[j] - box.lo[j]) * k / (kLevels - 1); };
+  for (int j = 0; j < m; ++j)
+    for (int a = 0; a < kLevels; ++a)
+      for (int b = 0; b < kLevels; ++b)
+        for (int sw = (a == b ? h : 1); sw <= h; ++sw) {  // switch after `sw` steps (h: never)
+          Eigen::VectorXd x = box.center();
+          for (int k = 0; k < h; ++k) x[k * m + j] = level(j, k < sw ? a : b);
+          out.push_back(x);
+        }
+  return out;
+}
+
+}  // namespace
+
 SolveResult multistart_minimize(const Objective& f, const Box& box, const ReferenceOptions& o, Rng& rng,
                                 const WarmStart& warm) {
   const auto t0 = Clock::now();
   box.validate("bounds");
   o.validate();
   Tracker t{f};
+  // A screen before the local searches: the warm-start points, piecewise-constant plans and
+  // uniform draws, all through the objective (so plans into a zone score as such); the local
+  // searches start from the `starts` best of them. Without it, 10 Latin-hypercube starts at
+  // d = 7 settled in plans through a wall while plans of a twentieth of the cost existed.
+  std::vector<std::pair<double, Eigen::VectorXd>> screened;
+  auto screen = [&](const Eigen::VectorXd& x) { screened.emplace_back(t(x), x); };
+  for (Eigen::Index i = 0; i < warm.points.rows(); ++i) screen(box.clamp(warm.points.row(i).transpose()));
+  for (const auto& x : piecewise_constant_plans(box)) screen(x);
+  Eigen::VectorXd x(box.dim());
+  for (int k = 0; k < o.screen_points; ++k) {
+    for (int j = 0; j < box.dim(); ++j) x[j] = rng.uniform(box.lo[j], box.hi[j]);
+    screen(x);
+  }
   const Eigen::MatrixXd S = latin_hypercube(o.starts, box, rng);
-  for (Eigen::Index i = 0; i < warm.points.rows(); ++i) local_search(t, box, box.clamp(warm.points.row(i).transpose()), o);
-  for (Eigen::Index i = 0; i < S.rows(); ++i) local_search(t, box, S.row(i).transpose(), o);
+  for (Eigen::Index i = 0; i < S.rows(); ++i) screen(S.row(i).transpose());
+  std::stable_sort(screened.begin(), screened.end(),
+                   [](const auto& a, const auto& b) { return a.first < b.first; });
+  const int starts = std::min<int>(o.starts, static_cast<int>(screened.size()));
+  for (int i = 0; i < starts; ++i) local_search(t, box, screened[static_cast<std::size_t>(i)].second, o);
   return finish(t, "multistart", t0);
 }
 
@@ -124,7 +178,8 @@ int ReferenceSolver::evaluations_for(int d) const {
     const int n = options_.grid_points > 0 ? options_.grid_points : (d == 1 ? 2001 : d == 2 ? 201 : 41);
     return static_cast<int>(std::pow(n, d)) + options_.evaluations_per_start;
   }
-  return options_.starts * options_.evaluations_per_start;
+  // at most: the screen (uniform draws, Latin-hypercube points, piecewise-constant plans) and the searches
+  return options_.screen_points + options_.starts * (1 + options_.evaluations_per_start) + 121 * d;
 }
 
 SolveResult ReferenceSolver::minimize(const Objective& f, const Box& box, Rng& rng, const WarmStart& warm) const {

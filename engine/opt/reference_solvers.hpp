@@ -12,6 +12,8 @@ struct ReferenceOptions {
   int grid_points = 0;             // per dimension; 0: 2001 (d = 1), 201 (d = 2), 41 (d = 3)
   int starts = 10;                 // multi-start: Latin-hypercube starting points (plus warm starts)
   int evaluations_per_start = 2000;
+  int screen_points = 20000;       // multi-start: uniform draws screened (with piecewise-constant plans and the
+                                   // warm start) before the local searches start from the best `starts`
   double xtol_rel = 1e-10;         // local search stops when steps shrink below this (relative)
 
   void validate(const std::string& path = "reference") const;
@@ -19,7 +21,8 @@ struct ReferenceOptions {
 
 // Grid, then a local polish from the best grid point. d must be <= 3.
 SolveResult grid_minimize(const Objective& f, const Box& box, const ReferenceOptions& o, const WarmStart& warm = {});
-// Local searches from `starts` Latin-hypercube points and the warm-start points; best kept.
+// Local searches from the `starts` best of a screen (warm-start points, piecewise-constant plans,
+// `screen_points` uniform draws and `starts` Latin-hypercube points); best kept.
 SolveResult multistart_minimize(const Objective& f, const Box& box, const ReferenceOptions& o, Rng& rng,
                                 const WarmStart& warm = {});
 

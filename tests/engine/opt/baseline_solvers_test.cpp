@@ -210,3 +210,42 @@ TEST(BaselineSolvers, EgoAndRandomSearchCountTheWarmPlanInTheirBudgetToo) {
     }
   }
 }
+
+// The reference is the yardstick of every cost ratio: from the same state it must find a plan at
+// least as good as the best any solver finds. Zone scenes at h = 5 (d = 5, the multi-start
+// reference), at states along an EGO run, against every solver and two seeds each.
+TEST(BaselineSolvers, TheReferenceFindsAPlanAtLeastAsGoodAsAnySolversFromTheSameState) {
+  for (const std::string name : {"zone_wall_gap", "zone_disk_on_line"}) {
+    Scene scene = load_scene((std::filesystem::path(EGOMPC_SOURCE_DIR) / "scenes" / (name + ".json")).string());
+    scene.horizon.h = 5;
+    scene.stop.max_steps = 24;
+    Rng run_rng(1);
+    const Trace run = simulate(scene, run_rng);
+    const Problem problem = make_problem(scene);
+    const Box box = problem.decision_box();
+    for (std::size_t k = 0; k < run.steps.size(); k += 6) {
+      const TraceStep& st = run.steps[k];
+      const HorizonCost y(*problem.model, *problem.cost, st.state, st.time, problem.horizon);
+      const Objective f = [&](const Eigen::VectorXd& u) { return y(u); };
+      Scene ref_scene = scene;
+      ref_scene.solver.type = "reference";
+      Rng ref_rng(1);
+      const double ref = ref_scene.make_solver()->minimize(f, box, ref_rng, {}).y_best;
+      for (const std::string solver : {"ego-paper", "ego-ml", "random", "mppi", "cem", "gradient", "subplex"}) {
+        Scene s = scene;
+        if (solver.rfind("ego-", 0) == 0) {
+          s.solver.type = "ego";
+          s.solver.mode = solver.substr(4);
+          s.solver.ego = ego_preset(s.solver.mode);
+        } else {
+          s.solver.type = solver;
+        }
+        for (std::uint64_t seed : {1, 2}) {
+          Rng rng(seed);
+          const double other = s.make_solver()->minimize(f, box, rng, {}).y_best;
+          EXPECT_LE(ref, other * (1 + 1e-12)) << name << ", step " << k << ": " << solver << " seed " << seed;
+        }
+      }
+    }
+  }
+}
