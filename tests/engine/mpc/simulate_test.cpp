@@ -60,8 +60,9 @@ TEST(Simulate, Fig8NeverEntersTheZoneOver20SeedsAndEntersItWithThePapersWeight) 
 }
 
 TEST(Simulate, TheTwoInputTeachingSceneGoesAroundItsDiskAndSoDoesTheExactMpc) {
-  // With a 1 s horizon even the exact per-step optimum flew into the disk; at 1.5 s (the scene)
-  // EGO in ml mode and the reference MPC both go around it.
+  // At 1.5 s (the scene) EGO in ml mode and the reference MPC both go around the disk; with a
+  // 1 s horizon EGO flies into it, and the per-step optimum only just passes (egompc 0.2's weaker
+  // reference, ten Latin-hypercube starts of Subplex, flew into it too).
   for (std::uint64_t seed = 1; seed <= 4; ++seed) {
     const Trace t = run(scene_named("teach_variable_speed"), seed);
     EXPECT_EQ(t.summary.status, RunStatus::GoalReached) << "seed " << seed;
@@ -71,7 +72,10 @@ TEST(Simulate, TheTwoInputTeachingSceneGoesAroundItsDiskAndSoDoesTheExactMpc) {
   reference.solver.type = "reference";
   EXPECT_EQ(run(reference, 1).summary.status, RunStatus::GoalReached);
   reference.horizon.h = 2;
-  EXPECT_EQ(run(reference, 1).summary.status, RunStatus::ZoneEntered);
+  EXPECT_EQ(run(reference, 1).summary.status, RunStatus::GoalReached);
+  Scene short_horizon = scene_named("teach_variable_speed");
+  short_horizon.horizon.h = 2;
+  EXPECT_EQ(run(short_horizon, 1).summary.status, RunStatus::ZoneEntered);
 }
 
 TEST(Simulate, SameSceneAndSeedGiveByteIdenticalTraces) {
