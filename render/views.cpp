@@ -145,12 +145,52 @@ std::optional<MapTransform> map_transform(Renderer& r, const Layout& L, const Tr
   return std::nullopt;
 }
 
-void draw_map(Renderer& r, ImDrawList& dl, Rect rect, const Trace& t, int step) {
+std::vector<PlanPath> plan_paths(const Trace& t, int step) {
+  std::vector<PlanPath> out;
+  if (!t.info.builtin || step < 0 || step >= static_cast<int>(t.steps.size())) return out;
+  const TraceStep& st = t.steps[static_cast<std::size_t>(step)];
+  const SolveResult& r = st.solve;
+  if (r.X.rows() == 0 || r.X.cols() != t.scene.decision_dim()) return out;
+  const auto model = t.scene.make_model();
+  const int m = t.scene.controls.dim(), h = t.scene.horizon.h;
+  const double wmax = r.weight.size() == r.X.rows() && r.weight.size() > 0 ? r.weight.maxCoeff() : 0.0;
+  for (Eigen::Index i = 0; i < r.X.rows(); ++i) {
+    PlanPath p;
+    StateVector x = st.state;
+    p.points.push_back(planar(t, x));
+    for (int k = 0; k < h; ++k) {
+      const ControlVector u = r.X.row(i).segment(k * m, m).transpose();
+      x = model->advance(x, u, t.scene.horizon.delta, t.scene.horizon.substeps, nullptr);
+      p.points.push_back(planar(t, x));
+    }
+    p.cost = r.y[i];
+    p.kind = r.solver == "ego" && r.origin[static_cast<std::size_t>(i)] >= 1 ? 1 : 0;
+    if (wmax > 0.0) p.weight = r.weight[i] / wmax;
+    if (r.X.row(i).transpose() == st.u_h) p.kind = 2;
+    out.push_back(std::move(p));
+  }
+  return out;
+}
+
+void draw_map(Renderer& r, ImDrawList& dl, Rect rect, const Trace& t, int step, bool with_plans) {
   Plot p(r, dl, rect);
-  p.set_title("Trajectory and zones");
+  p.set_title(with_plans ? "Plans evaluated at this step" : "Trajectory and zones");
   const Scene& s = t.scene;
   double x0, x1, y0, y1;
   map_range(t, x0, x1, y0, y1);
+  if (with_plans) {  // around the step's plans, at least 8 m across
+    const auto paths = plan_paths(t, std::clamp(step, 0, std::max(0, static_cast<int>(t.steps.size()) - 1)));
+    if (!paths.empty()) {
+      x0 = y0 = 1e300;
+      x1 = y1 = -1e300;
+      for (const auto& pp : paths)
+        for (const auto& q : pp.points) {
+          x0 = std::min(x0, q.x()), x1 = std::max(x1, q.x()), y0 = std::min(y0, q.y()), y1 = std::max(y1, q.y());
+        }
+      const double cx = 0.5 * (x0 + x1), cy = 0.5 * (y0 + y1), half = std::max({4.0, 0.65 * (x1 - x0), 0.65 * (y1 - y0)});
+      x0 = cx - half, x1 = cx + half, y0 = cy - half, y1 = cy + half;
+    }
+  }
   p.set_range(x0, x1, y0, y1, true);
   p.axes(state_label(t, t.info.planar.x, "x (m)"), state_label(t, t.info.planar.y, "y (m)"));
   draw_zones(p, s.zones);
@@ -175,6 +215,21 @@ void draw_map(Renderer& r, ImDrawList& dl, Rect rect, const Trace& t, int step) 
   p.line(flown, kFlown, 2.5f);
   p.marker(planar(t, s.start).x(), planar(t, s.start).y(), Marker::Square, rgba(120, 120, 120), 5.0f);
   if (s.has_goal) p.marker(s.goal.x(), s.goal.y(), Marker::Star, kGoal, 8.0f);
+  std::size_t plans_drawn = 0;
+  bool weighted = false;
+  if (with_plans) {  // every plan the solver evaluated at this step, under the applied one
+    const auto paths = plan_paths(t, k);
+    plans_drawn = paths.size();
+    weighted = k < nsteps && t.steps[static_cast<std::size_t>(k)].solve.weight.size() > 0;
+    for (int pass = 0; pass < 2; ++pass)  // the design first, then the EI points over it
+      for (const auto& pp : paths) {
+        if ((pp.kind == 1) != (pass == 1) || pp.kind == 2) continue;
+        const int alpha = weighted ? static_cast<int>(25 + 230 * pp.weight) : pp.kind == 1 ? 235 : 90;
+        p.line(pp.points, pp.kind == 1 ? rgba(204, 121, 167, alpha) : weighted ? rgba(0, 114, 178, alpha)
+                                                                          : rgba(86, 180, 233, alpha),
+               pp.kind == 1 ? 1.8f : 1.1f);
+      }
+  }
   if (k < nsteps) {
     const TraceStep& st = t.steps[static_cast<std::size_t>(k)];
     std::vector<Eigen::Vector2d> pred;
@@ -188,6 +243,15 @@ void draw_map(Renderer& r, ImDrawList& dl, Rect rect, const Trace& t, int step) 
   std::vector<Plot::LegendEntry> legend{{"flown", kFlown, Marker::FilledCircle, true},
                                         {"predicted (h = " + std::to_string(s.horizon.h) + ")", kPredicted, Marker::FilledCircle, true},
                                         };
+  if (plans_drawn > 0) {
+    if (weighted) {
+      legend.push_back({"samples, shaded by weight (" + std::to_string(plans_drawn - 1) + ")", rgba(0, 114, 178), Marker::FilledCircle, true});
+    } else {
+      legend.push_back({"evaluated plans (" + std::to_string(plans_drawn) + ")", rgba(86, 180, 233), Marker::FilledCircle, true});
+      if (k < nsteps && t.steps[static_cast<std::size_t>(k)].solve.solver == "ego")
+        legend.push_back({"EI points", rgba(204, 121, 167), Marker::FilledCircle, true});
+    }
+  }
   if (s.has_goal) legend.push_back({"goal", kGoal});
   if (!s.zones.empty()) legend.push_back({"forbidden zone", rgba(60, 170, 80)});
   p.legend(legend, false);
@@ -330,7 +394,11 @@ void draw_slice(Renderer& r, ImDrawList& dl, Rect rect, const Trace& t, const Sl
 
 void draw_convergence(Renderer& r, ImDrawList& dl, Rect rect, const Trace& t, int step, int iteration) {
   Plot p(r, dl, rect);
-  p.set_title("EGO convergence, step " + std::to_string(step));
+  const bool ego = step >= 0 && step < static_cast<int>(t.steps.size()) &&
+                   t.steps[static_cast<std::size_t>(step)].solve.solver == "ego";
+  const std::string solver = step >= 0 && step < static_cast<int>(t.steps.size())
+                                 ? t.steps[static_cast<std::size_t>(step)].solve.solver : std::string("EGO");
+  p.set_title((ego ? std::string("EGO") : solver) + " convergence, step " + std::to_string(step));
   if (step < 0 || step >= static_cast<int>(t.steps.size())) {
     p.set_range(0, 1, 0, 1);
     p.axes("evaluations", "best cost");
@@ -368,6 +436,10 @@ void draw_convergence(Renderer& r, ImDrawList& dl, Rect rect, const Trace& t, in
   p.axes("evaluations", ylabel);
   if (n0 > 0) p.line({{n0 + 0.5, low - offset - pad}, {n0 + 0.5, top - offset + pad}}, rgba(120, 120, 120), 1.0f, true);
   p.line(best, kFlown, 2.0f);
+  if (!ego) {  // origin is a round or a start there, not an EI iteration
+    p.legend({{"best so far", kFlown, Marker::FilledCircle, true}}, true);
+    return;
+  }
   for (Eigen::Index i = 0; i < n; ++i) {
     const int o = s.origin[static_cast<std::size_t>(i)];
     if (o > 0) p.marker(static_cast<double>(i + 1), s.y[i] - offset, Marker::FilledCircle, o - 1 == iteration || iteration < 0 ? kNext : kEiPoint, 4.0f);
@@ -457,7 +529,7 @@ bool Layout::needs_truth() const {
   return std::any_of(panels.begin(), panels.end(), [](const Panel& p) { return p.view == "slice" && p.layer == SliceLayer::Truth; });
 }
 
-std::vector<std::string> layout_names() { return {"dashboard", "surrogate", "map"}; }
+std::vector<std::string> layout_names() { return {"dashboard", "surrogate", "map", "plans"}; }
 
 namespace {
 Panel panel(const char* view, float x, float y, float w, float h, SliceLayer l = SliceLayer::Mean) {
@@ -482,7 +554,7 @@ Layout layout_from_json(const Json& j, const std::string& path) {
     const std::string pp = r.path_of("panels") + "[" + std::to_string(i) + "]";
     ObjectReader pr((*ps)[i], pp);
     Panel p;
-    pr.read_choice("view", p.view, {"map", "controls", "slice", "convergence"});
+    pr.read_choice("view", p.view, {"map", "plans", "controls", "slice", "convergence"});
     if (p.view.empty()) throw InputError(pp + ".view", "is required");
     std::string layer = "mean";
     pr.read_choice("layer", layer, {"mean", "std", "truth", "ei"});
@@ -515,6 +587,9 @@ Layout layout_by_name_or_file(const std::string& name) {
                 panel("slice", 0.0f, 0.5f, 0.5f, 0.5f, SliceLayer::Sd), panel("slice", 0.5f, 0.5f, 0.5f, 0.5f, SliceLayer::Ei)};
   } else if (name == "map") {
     L.panels = {panel("map", 0.0f, 0.0f, 1.0f, 1.0f)};
+  } else if (name == "plans") {
+    L.panels = {panel("plans", 0.0f, 0.0f, 0.62f, 1.0f), panel("controls", 0.62f, 0.0f, 0.38f, 0.5f),
+                panel("convergence", 0.62f, 0.5f, 0.38f, 0.5f)};
   } else {
     if (name.size() < 5 || name.substr(name.size() - 5) != ".json") {
       std::string names;
@@ -559,6 +634,7 @@ Image render_frame(Renderer& r, const Layout& L, const Trace& t, const FrameSpec
     for (const Panel& p : L.panels) {
       const Rect rect = panel_rect(p, width, height);
       if (p.view == "map") draw_map(r, dl, rect, t, step);
+      if (p.view == "plans") draw_map(r, dl, rect, t, step, /*with_plans=*/true);
       else if (p.view == "controls") draw_controls(r, dl, rect, t, step);
       else if (p.view == "convergence") draw_convergence(r, dl, rect, t, step, grids.iteration);
       else if (p.view == "slice" && slices) draw_slice(r, dl, rect, t, grids, p.layer, f.colormap);

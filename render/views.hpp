@@ -25,7 +25,19 @@ struct FrameSpec {
   std::string colormap;  // "" = viridis for mean, std and truth, magma for EI; or "viridis", "magma", "diverging"
 };
 
-void draw_map(Renderer&, ImDrawList&, Rect, const engine::Trace&, int step);
+void draw_map(Renderer&, ImDrawList&, Rect, const engine::Trace&, int step, bool with_plans = false);
+
+// Every plan a step's solver evaluated, as the planar path it predicts from the step's state (the
+// built-in model rolled out over the horizon, h + 1 points), with how to draw it: `weight` in
+// [0, 1] (MPPI: its sample's weight over the largest; 1 for the others), `kind` 0 for an
+// initial-design or sampled plan, 1 for an EI point (EGO), 2 for the plan applied. Empty for
+// a user's model (not rebuildable from the trace) or a step whose history is not loaded.
+struct PlanPath {
+  std::vector<Eigen::Vector2d> points;
+  double cost = 0.0, weight = 1.0;
+  int kind = 0;
+};
+std::vector<PlanPath> plan_paths(const engine::Trace&, int step);
 void draw_controls(Renderer&, ImDrawList&, Rect, const engine::Trace&, int step,
                    const std::string& title = "Applied controls");
 void draw_slice(Renderer&, ImDrawList&, Rect, const engine::Trace&, const SliceGrids&, SliceLayer,

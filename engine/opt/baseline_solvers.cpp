@@ -153,10 +153,11 @@ public:
   bool out_of_time() const {
     return time_ms_ > 0.0 && std::chrono::duration<double, std::milli>(Clock::now() - t0_).count() >= time_ms_;
   }
-  // Room for k more evaluations (and time for them)?
+  // Room for k more evaluations (and time for them)? The time budget never stops the first
+  // evaluations: a solve always has a plan to return.
   bool can(int k = 1) {
     if (n_ + k > budget_) return false;
-    if (out_of_time()) {
+    if (n_ > 0 && out_of_time()) {
       r_.hit_time_budget = true;
       r_.status = SolveStatus::TimeBudget;
       return false;
@@ -177,6 +178,7 @@ public:
   }
   // The best evaluated point, or `chosen` (an evaluated row) when the method returns another.
   SolveResult finish(int chosen = -1) {
+    if (n_ == 0) throw SystemError(r_.solver + ": finished without an evaluation (a bug)");
     r_.X = X_.topRows(n_);
     r_.y = y_.head(n_);
     r_.evaluations = n_;

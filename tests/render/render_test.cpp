@@ -270,3 +270,51 @@ TEST(Render, PngFilesSayWhichVersionMadeThemInATextChunkWithAValidCrc) {
                                static_cast<unsigned char>(bytes[at_crc + 3]);
   EXPECT_EQ(stored, c);
 }
+
+TEST(Views, ThePlansViewRollsOutEveryEvaluatedPlanAndShadesMppiSamplesByWeight) {
+  const Trace& t = fig8_trace();
+  const int k = 3;
+  const auto paths = plan_paths(t, k);
+  const TraceStep& st = t.steps[k];
+  ASSERT_EQ(static_cast<Eigen::Index>(paths.size()), st.solve.X.rows());
+  int ei = 0, applied = 0, applied_ei = 0;
+  for (std::size_t i = 0; i < paths.size(); ++i) {
+    ASSERT_EQ(static_cast<int>(paths[i].points.size()), t.scene.horizon.h + 1);
+    EXPECT_EQ(paths[i].cost, st.solve.y[static_cast<Eigen::Index>(i)]);
+    ei += paths[i].kind == 1;
+    if (paths[i].kind == 2) {  // the applied plan's path is the step's predicted states
+      ++applied;
+      applied_ei += st.solve.origin[i] >= 1;
+      for (std::size_t j = 0; j < paths[i].points.size(); ++j) {
+        EXPECT_NEAR(paths[i].points[j].x(), st.predicted[j][0], 1e-12);
+        EXPECT_NEAR(paths[i].points[j].y(), st.predicted[j][1], 1e-12);
+      }
+    }
+  }
+  EXPECT_EQ(applied, 1);
+  EXPECT_EQ(ei + applied_ei, static_cast<int>(std::count_if(st.solve.origin.begin(), st.solve.origin.end(),
+                                                            [](int o) { return o >= 1; })))
+      << "every EI point (the applied plan may be one of them)";
+  // MPPI: weights over the largest, in [0, 1], the heaviest sample at 1.
+  Scene s = t.scene;
+  s.solver.type = "mppi";
+  s.stop.max_steps = 4;
+  Rng rng(1);
+  const Trace m = simulate(s, rng);
+  const auto mp = plan_paths(m, 2);
+  ASSERT_EQ(static_cast<Eigen::Index>(mp.size()), m.steps[2].solve.X.rows());
+  double heaviest = 0;
+  for (const auto& p : mp) {
+    EXPECT_GE(p.weight, 0.0);
+    EXPECT_LE(p.weight, 1.0);
+    heaviest = std::max(heaviest, p.weight);
+  }
+  EXPECT_EQ(heaviest, 1.0);
+  // A user's model cannot be rolled out from the trace: no plans, and the view still draws.
+  Trace user = t;
+  user.info.builtin = false;
+  EXPECT_TRUE(plan_paths(user, k).empty());
+  Renderer r(context());
+  const Image img = render_frame(r, layout_by_name_or_file("plans"), t, FrameSpec{k}, 640, 400);
+  EXPECT_EQ(img.width, 640);
+}
