@@ -286,7 +286,7 @@ int bench_quality(int argc, char** argv, int first) {
              {"--only", "LIST", "comma-separated scene names (default the four fig2_* scenes)"},
              {"--solvers", "LIST", "default ego-paper,ego-ml,random; also mppi, cem, gradient, subplex"},
              {"--budgets", "LIST", "multiples of EGO's budget B = n0 + n_max (default 1; e.g. 0.25,1,10)"},
-             {"--evaluation-ms", "LIST", "modelled ms per evaluation for the time columns (default 0)"},
+             {"--evaluation-ms", "LIST", "modelled ms per evaluation for the time columns (default: the scene's evaluation_ms)"},
              {"--warm", "no|yes|both", "warm start (default both)"},
              {"--json", "", "print the rows as a JSON array instead of a table"}},
             0, 0);
@@ -298,7 +298,9 @@ int bench_quality(int argc, char** argv, int first) {
                          : std::vector<std::string>{"fig2_200ms", "fig2_250ms", "fig2_335ms", "fig2_500ms"};
   const std::vector<std::string> solvers = split_list(args.value("--solvers", "ego-paper,ego-ml,random"));
   const std::vector<double> budgets = number_list("--budgets", args.value("--budgets", "1"), 0.01, 100.0);
-  const std::vector<double> eval_ms = number_list("--evaluation-ms", args.value("--evaluation-ms", "0"), 0.0, 60000.0);
+  const std::vector<double> eval_ms_flag =
+      args.has("--evaluation-ms") ? number_list("--evaluation-ms", args.value("--evaluation-ms"), 0.0, 60000.0)
+                                  : std::vector<double>{};
   const std::string warm_flag = args.value("--warm", "both");
   if (warm_flag != "no" && warm_flag != "yes" && warm_flag != "both")
     throw UsageError("--warm", "expected no, yes or both, got \"" + warm_flag + "\"");
@@ -317,6 +319,8 @@ int bench_quality(int argc, char** argv, int first) {
   ProgressLine progress;
   for (const Scene& base : scenes) {
     const double ref = run_reference(base).summary.closed_loop_cost;
+    // The flag's evaluation costs, or the one the scene declares.
+    const std::vector<double> eval_ms = eval_ms_flag.empty() ? std::vector<double>{base.evaluation_ms} : eval_ms_flag;
     for (const std::string& solver : solvers) {
       for (const double k : budgets) {
         for (const bool warm : warms) {

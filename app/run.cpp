@@ -90,7 +90,9 @@ Json summary_json(const Trace& t) {
               {"step_ms_mean", s.step_ms_mean},
               {"step_ms_std", s.step_ms_std},
               {"step_ms_median", s.step_ms_median},
-              {"step_ms_max", s.step_ms_max}};
+              {"step_ms_max", s.step_ms_max},
+              {"evaluation_ms", t.scene.evaluation_ms},
+              {"modelled_step_ms_median", s.modelled_step_ms_median}};
 }
 
 void print_summary(const Trace& t, std::FILE* out) {
@@ -110,6 +112,9 @@ void print_summary(const Trace& t, std::FILE* out) {
   std::fprintf(out, "min clearance    %s\n", std::isfinite(s.min_clearance) ? clearance : "no zones");
   std::fprintf(out, "step time        mean %.3f ms, std %.3f, median %.3f, max %.3f (%d evaluations in all)\n",
                s.step_ms_mean, s.step_ms_std, s.step_ms_median, s.step_ms_max, s.evaluations);
+  if (t.scene.evaluation_ms > 0)
+    std::fprintf(out, "modelled step    median %.3f ms (the solver's time + evaluations x %g ms)\n",
+                 s.modelled_step_ms_median, t.scene.evaluation_ms);
 }
 
 void apply_solver_flag(Scene& scene, const std::string& name) {

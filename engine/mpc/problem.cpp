@@ -23,6 +23,8 @@ void Problem::validate() const {
   if (!model) throw InputError("model", "is required (a Model of your own, or Unicycle)");
   if (!cost) throw InputError("cost", "is required (a Cost of your own, or GoalCost)");
   if (!solver) throw InputError("solver", "is required (for example EgoSolver(ml_ego_options()))");
+  require_nonnegative(evaluation_ms, "evaluation_ms");
+  require_at_most(evaluation_ms, 60000.0, "evaluation_ms");
   controls.validate("controls");
   if (controls.dim() != model->control_dim())
     throw InputError("controls", "the model \"" + model->name() + "\" has " + std::to_string(model->control_dim()) +

@@ -48,6 +48,8 @@ struct Problem {
   std::vector<Zone> zones;                     // forbidden zones: flown-path checks, clearance, the map
   StopRule stop;
   bool warm_start = false;                     // previous u_h* shifted joins the next design (ours)
+  double evaluation_ms = 0.0;                  // a modelled cost of one evaluation of the objective, for
+                                               // reporting only (RunSummary::modelled_step_ms_median); 0 to 60000
 
   int decision_dim() const { return horizon.h * controls.dim(); }
   Box decision_box() const;                    // the control bounds repeated h times (eq. 5)

@@ -49,6 +49,7 @@ Problem make_problem(const Scene& s) {
   p.stop.goal_tolerance = s.goal_tolerance();
   p.stop.stop_on_zone = s.stop.stop_on_zone;
   p.warm_start = s.solver.warm_start;
+  p.evaluation_ms = s.evaluation_ms;
   return p;
 }
 
@@ -64,6 +65,7 @@ Scene describe_problem(const Problem& p, std::uint64_t seed) {
   s.horizon = p.horizon;
   s.zones = p.zones;
   s.solver.warm_start = p.warm_start;
+  s.evaluation_ms = p.evaluation_ms;
   if (const auto* ego = dynamic_cast<const EgoSolver*>(p.solver.get())) {
     s.solver.type = "ego";
     s.solver.ego = ego->options();
@@ -172,6 +174,8 @@ void Scene::validate() const {
   require_nonnegative(stop.goal_tolerance, "stop.goal_tolerance");
   require_finite(stop.goal_tolerance, "stop.goal_tolerance");
   require_in_range(stop.max_steps, 1, kMaxSteps, "stop.max_steps");
+  require_nonnegative(evaluation_ms, "evaluation_ms");
+  require_at_most(evaluation_ms, 60000.0, "evaluation_ms");
   if (solver.type == "grid" || solver.type == "reference") {
     const int d = decision_dim();
     const double per_axis = solver.reference.grid_points > 0 ? solver.reference.grid_points
@@ -246,6 +250,7 @@ Json to_json(const Scene& s) {
                   {"screen_points", s.solver.reference.screen_points},
                   {"xtol_rel", s.solver.reference.xtol_rel}}}}},
               {"seed", s.seed},
+              {"evaluation_ms", s.evaluation_ms},
               {"stop",
                {{"goal_tolerance", s.stop.goal_tolerance},
                 {"max_steps", s.stop.max_steps},
@@ -340,6 +345,7 @@ Scene scene_from_json(const Json& j, bool allow_custom_model) {
   if (const Json* so = r.child("solver")) s.solver = solver_spec_from_json(*so, "solver", allow_custom_model);
   else s.solver.ego = ego_preset(s.solver.mode);
   r.read("seed", s.seed);
+  r.read("evaluation_ms", s.evaluation_ms);
   if (const Json* st = r.child("stop")) {
     ObjectReader sr(*st, "stop");
     sr.read("goal_tolerance", s.stop.goal_tolerance);

@@ -68,6 +68,8 @@ struct Scene {
   SolverSpec solver;
   std::uint64_t seed = 1;
   StopSpec stop;
+  double evaluation_ms = 0.0;      // a modelled cost of one evaluation (what a real plant model would take),
+                                   // for reporting: the run's modelled time per step; 0 to 60000
 
   // Throws InputError naming the first problem found.
   void validate() const;

@@ -6,6 +6,7 @@
 
 #include "engine/io/error.hpp"
 #include "engine/io/json_io.hpp"
+#include "engine/io/statistics.hpp"
 
 namespace egompc::engine {
 
@@ -60,7 +61,7 @@ Trace run_loop(const Problem& problem, Rng& rng, const SimulateHooks& hooks, Sce
   if (hooks.on_start) hooks.on_start(tr);
   StateVector x = problem.start;
   if (hooks.keep_steps) tr.path.push_back(problem.start);
-  std::vector<double> step_ms;
+  std::vector<double> step_ms, modelled_ms;
   RunSummary& sum = tr.summary;
   sum.min_clearance = clearance(zones, position(x));
   sum.closest_approach = stop.goal ? (position(x) - *stop.goal).norm() : 0.0;
@@ -134,6 +135,7 @@ Trace run_loop(const Problem& problem, Rng& rng, const SimulateHooks& hooks, Sce
     if (problem.warm_start) warm = shifted_warm_start(st.solve, m);
     x = next;
     step_ms.push_back(st.step_ms);
+    modelled_ms.push_back(st.step_ms + st.solve.evaluations * problem.evaluation_ms);
     sum.steps = k + 1;
     if (hooks.on_step_done) {
       flown.assign(sub.begin(), sub.end());
@@ -150,6 +152,7 @@ Trace run_loop(const Problem& problem, Rng& rng, const SimulateHooks& hooks, Sce
   sum.steps = static_cast<int>(step_ms.size());
   sum.final_distance = stop.goal ? (position(x) - *stop.goal).norm() : 0.0;
   fill_step_timing(sum, step_ms);
+  sum.modelled_step_ms_median = modelled_ms.empty() ? 0.0 : median(modelled_ms);
   return tr;
 }
 

@@ -79,6 +79,7 @@ struct RunSummary {
                                         // included): a run that circles the goal shows it, one that reaches it too
   int evaluations = 0;                  // objective evaluations, all steps
   double step_ms_mean = 0.0, step_ms_std = 0.0, step_ms_median = 0.0, step_ms_max = 0.0;  // not serialized
+  double modelled_step_ms_median = 0.0;  // of step_ms + evaluations x the problem's evaluation_ms; not serialized
 };
 
 struct Trace {

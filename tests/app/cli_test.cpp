@@ -415,3 +415,25 @@ TEST(Cli, AValueRejectedOnlyDuringTheRunNamesItsSceneFieldAndStepAndLeavesNothin
   EXPECT_FALSE(fs::exists(d / "out")) << "the folders the run created are removed again";
   fs::remove_all(d);
 }
+
+TEST(Cli, ASceneMayDeclareAModelledEvaluationCostAndTheSummaryReportsTheModelledStepTime) {
+  const fs::path d = fresh_dir("evaluation_ms");
+  fs::create_directories(d);
+  auto s = nlohmann::json::parse(slurp(kScenes + "fig2_500ms.json"));
+  s["evaluation_ms"] = 5;
+  std::ofstream(d / "scene.json") << s.dump();
+  const Result r = egompc("run " + (d / "scene.json").string() + " --json --out " + (d / "run").string());
+  ASSERT_EQ(r.code, 0) << r.out;
+  const auto j = nlohmann::json::parse(r.stdout_);
+  EXPECT_EQ(j["evaluation_ms"], 5.0);
+  // 20 design points and up to 10 EI points a step at d = 2 (a duplicate EI point is skipped),
+  // 5 ms each, plus the solver's own (sub-millisecond) time.
+  EXPECT_GT(j["modelled_step_ms_median"].get<double>(), 100.0);
+  EXPECT_LT(j["modelled_step_ms_median"].get<double>(), 150.0 + 10 * j["step_ms_median"].get<double>() + 1.0);
+  s["evaluation_ms"] = -1;
+  std::ofstream(d / "bad.json") << s.dump();
+  const Result bad = egompc("run " + (d / "bad.json").string());
+  EXPECT_EQ(bad.code, 2);
+  EXPECT_NE(bad.out.find("evaluation_ms: must be >= 0"), std::string::npos) << bad.out;
+  fs::remove_all(d);
+}
