@@ -199,7 +199,7 @@ int run_command(int argc, char** argv, int first) {
   scene.validate();
   // The default folder is named after the scene, made safe (a name "../../x" stays inside out/).
   const std::string out = args.value("--out", "out/" + folder_name(scene.name));
-  check_output_folder(out, "--out");  // refused before running; created only when there is something to write
+  check_output_folder(out, "--out");  // refused before running
   {
     namespace fs = std::filesystem;
     std::error_code ec;
