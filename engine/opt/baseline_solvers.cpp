@@ -315,7 +315,6 @@ struct NloptData {
   const Box* box = nullptr;
   double step = 0.0;  // forward-difference step, fraction of each range
   int origin = 0;
-  bool stopped = false;
   nlopt_opt opt = nullptr;
   std::exception_ptr error;  // an exception must not unwind through NLopt's C frames
 };
@@ -327,7 +326,6 @@ double nlopt_f(unsigned n, const double* x, double* grad, void* data) {
   Budget& b = *nd->budget;
   const int need = grad ? 1 + static_cast<int>(n) : 1;
   if (!b.can(need)) {
-    nd->stopped = true;
     nlopt_force_stop(nd->opt);
     return std::numeric_limits<double>::infinity();
   }
