@@ -358,7 +358,9 @@ void Plot::legend(const std::vector<LegendEntry>& entries, bool top_right) {
   for (std::size_t i = 0; i < entries.size(); ++i) {
     const auto& e = entries[i];
     const float cy = y + 4 + row * i + row / 2;
-    if (e.is_line) {
+    if (e.is_line && e.dashed) {
+      for (float a = x + 6; a < x + 26; a += 7) dl_.AddLine({a, cy}, {std::min(a + 4, x + 26), cy}, e.color, 2.0f);
+    } else if (e.is_line) {
       dl_.AddLine({x + 6, cy}, {x + 26, cy}, e.color, 2.5f);
     } else {
       const ImVec2 c{x + 16, cy};

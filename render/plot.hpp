@@ -76,6 +76,7 @@ public:
     ImU32 color;
     Marker marker = Marker::FilledCircle;
     bool is_line = false;
+    bool dashed = false;  // a line drawn dashed in the plot is dashed here too
   };
   void legend(const std::vector<LegendEntry>& entries, bool top_right = true);
   void note(const std::string& text, ImU32 color = rgba(90, 90, 90));  // centred in the area

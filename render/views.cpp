@@ -283,7 +283,7 @@ void draw_controls(Renderer& r, ImDrawList& dl, Rect rect, const Trace& t, int s
     const std::string name = j < static_cast<int>(t.info.controls.size()) ? t.info.controls[static_cast<std::size_t>(j)].name : "u";
     legend.push_back({with_unit(control_symbol(name), control_unit(t, j)), colors[j % 3], Marker::FilledCircle, true});
   }
-  legend.push_back({"bounds", kBound, Marker::FilledCircle, true});
+  legend.push_back({"bounds", kBound, Marker::FilledCircle, true, /*dashed=*/true});
   if (step >= 0 && step < static_cast<int>(t.steps.size())) {
     const double tk = t.steps[static_cast<std::size_t>(step)].time;
     p.line({{tk, lo - pad}, {tk, hi + pad}}, rgba(90, 90, 90), 1.0f);
@@ -425,10 +425,9 @@ void draw_convergence(Renderer& r, ImDrawList& dl, Rect rect, const Trace& t, in
   const double range = flat ? 0.01 * (1.0 + std::abs(low)) : top - low;
   double offset = 0.0;
   std::string ylabel = "best cost";
-  if (range < 1e-3 * std::abs(low)) {
-    const double unit = std::pow(10.0, std::floor(std::log10(range)) + 1);
-    offset = std::floor(low / unit) * unit;
-    ylabel = "best cost \u2212 " + tick_label(offset, unit);
+  if (range < 1e-3 * std::abs(low)) {  // the excess over the step's final best, which ends at 0
+    offset = low;
+    ylabel = "best so far \u2212 final best";
   }
   for (auto& q : best) q.y() -= offset;
   const double pad = flat ? 0.5 * range : 0.08 * range;
