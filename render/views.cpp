@@ -178,18 +178,19 @@ void draw_map(Renderer& r, ImDrawList& dl, Rect rect, const Trace& t, int step, 
   const Scene& s = t.scene;
   double x0, x1, y0, y1;
   map_range(t, x0, x1, y0, y1);
-  if (with_plans) {  // around the step's plans, at least 8 m across
-    const auto paths = plan_paths(t, std::clamp(step, 0, std::max(0, static_cast<int>(t.steps.size()) - 1)));
-    if (!paths.empty()) {
-      x0 = y0 = 1e300;
-      x1 = y1 = -1e300;
-      for (const auto& pp : paths)
-        for (const auto& q : pp.points) {
-          x0 = std::min(x0, q.x()), x1 = std::max(x1, q.x()), y0 = std::min(y0, q.y()), y1 = std::max(y1, q.y());
-        }
-      const double cx = 0.5 * (x0 + x1), cy = 0.5 * (y0 + y1), half = std::max({4.0, 0.65 * (x1 - x0), 0.65 * (y1 - y0)});
-      x0 = cx - half, x1 = cx + half, y0 = cy - half, y1 = cy + half;
-    }
+  // The step's plans, rolled out once: the view is centred on them, at least 8 m across.
+  const std::vector<PlanPath> paths =
+      with_plans ? plan_paths(t, std::clamp(step, 0, std::max(0, static_cast<int>(t.steps.size()) - 1)))
+                 : std::vector<PlanPath>{};
+  if (!paths.empty()) {
+    x0 = y0 = 1e300;
+    x1 = y1 = -1e300;
+    for (const auto& pp : paths)
+      for (const auto& q : pp.points) {
+        x0 = std::min(x0, q.x()), x1 = std::max(x1, q.x()), y0 = std::min(y0, q.y()), y1 = std::max(y1, q.y());
+      }
+    const double cx = 0.5 * (x0 + x1), cy = 0.5 * (y0 + y1), half = std::max({4.0, 0.65 * (x1 - x0), 0.65 * (y1 - y0)});
+    x0 = cx - half, x1 = cx + half, y0 = cy - half, y1 = cy + half;
   }
   p.set_range(x0, x1, y0, y1, true);
   p.axes(state_label(t, t.info.planar.x, "x (m)"), state_label(t, t.info.planar.y, "y (m)"));
@@ -217,10 +218,9 @@ void draw_map(Renderer& r, ImDrawList& dl, Rect rect, const Trace& t, int step, 
   if (s.has_goal) p.marker(s.goal.x(), s.goal.y(), Marker::Star, kGoal, 8.0f);
   std::size_t plans_drawn = 0;
   bool weighted = false;
-  if (with_plans) {  // every plan the solver evaluated at this step, under the applied one
-    const auto paths = plan_paths(t, k);
+  if (k < nsteps && !paths.empty()) {  // every plan the solver evaluated at this step, under the applied one
     plans_drawn = paths.size();
-    weighted = k < nsteps && t.steps[static_cast<std::size_t>(k)].solve.weight.size() > 0;
+    weighted = t.steps[static_cast<std::size_t>(k)].solve.weight.size() > 0;
     for (int pass = 0; pass < 2; ++pass)  // the design first, then the EI points over it
       for (const auto& pp : paths) {
         if ((pp.kind == 1) != (pass == 1) || pp.kind == 2) continue;

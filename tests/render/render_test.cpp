@@ -315,6 +315,8 @@ TEST(Views, ThePlansViewRollsOutEveryEvaluatedPlanAndShadesMppiSamplesByWeight) 
   user.info.builtin = false;
   EXPECT_TRUE(plan_paths(user, k).empty());
   Renderer r(context());
-  const Image img = render_frame(r, layout_by_name_or_file("plans"), t, FrameSpec{k}, 640, 400);
+  FrameSpec f;
+  f.step = k;
+  const Image img = render_frame(r, layout_by_name_or_file("plans"), t, f, 640, 400);
   EXPECT_EQ(img.width, 640);
 }
