@@ -404,6 +404,16 @@ bool read_v3_header(const std::string& line, Trace& t) {
   return true;
 }
 
+// A trace of version 1 or 2: one JSON document.
+Trace read_document(const std::string& filename) {
+  const Json j = read_json_file(filename);
+  try {
+    return trace_from_json(j);
+  } catch (const InputError& e) {
+    throw in_file(filename, e);
+  }
+}
+
 }  // namespace
 
 TraceFile::TraceFile(Trace trace) : trace_(std::move(trace)) {
@@ -415,16 +425,18 @@ TraceFile::TraceFile(const std::string& filename, bool keep_histories) : filenam
   if (std::filesystem::is_directory(filename, ec)) throw InputError(filename, "is a folder, expected a trace file");
   in_.open(filename, std::ios::binary);
   if (!in_) throw InputError(filename, "cannot be opened for reading (does it exist?)");
+  // A version-3 header is a short first line; anything else (a pretty-printed document, or a
+  // compact one on one long line) is a trace of version 1 or 2, read whole.
   std::string line;
   bool v3 = false;
   try {
-    v3 = read_line(in_, line, filename, 1) && read_v3_header(line, trace_);
+    v3 = std::getline(in_, line) && line.size() <= kMaxTraceLineBytes && read_v3_header(line, trace_);
   } catch (const InputError& e) {
     throw in_file(filename, e);
   }
-  if (!v3) {  // one JSON document (versions 1 and 2): read whole
+  if (!v3) {
     in_.close();
-    trace_ = load_trace(filename);
+    trace_ = read_document(filename);
     for (const auto& s : trace_.steps) iterations_.push_back(static_cast<int>(s.solve.iterations.size()));
     return;
   }
@@ -509,32 +521,7 @@ void TraceFile::focus(int step) {
   focused_ = step;
 }
 
-Trace load_trace(const std::string& filename) {
-  {  // version 3 (JSON Lines), with every step's history
-    std::ifstream in(filename, std::ios::binary);
-    std::string first;
-    Trace header;
-    if (in && !std::filesystem::is_directory(filename) && std::getline(in, first) && first.size() <= kMaxTraceLineBytes) {
-      bool v3 = false;
-      try {
-        v3 = read_v3_header(first, header);
-      } catch (const InputError& e) {
-        throw in_file(filename, e);
-      }
-      if (v3) {
-        in.close();
-        TraceFile f(filename, /*keep_histories=*/true);
-        return f.trace();
-      }
-    }
-  }
-  const Json j = read_json_file(filename);
-  try {
-    return trace_from_json(j);
-  } catch (const InputError& e) {
-    throw in_file(filename, e);
-  }
-}
+Trace load_trace(const std::string& filename) { return TraceFile(filename, /*keep_histories=*/true).take(); }
 
 void save_trace(const Trace& t, const std::string& filename) {
   TraceWriter w(filename, t);

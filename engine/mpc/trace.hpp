@@ -130,6 +130,7 @@ public:
   explicit TraceFile(const std::string& filename, bool keep_histories = false);
   explicit TraceFile(Trace trace);                 // in memory, every history present
   const Trace& trace() const { return trace_; }
+  Trace take() { return std::move(trace_); }  // the trace moved out (this TraceFile is then empty)
   int steps() const { return static_cast<int>(trace_.steps.size()); }
   // Loads step k's solver history into trace().steps[k].solve.
   void focus(int step);
