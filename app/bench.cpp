@@ -259,18 +259,6 @@ void scale_budget(Scene& s, double k) {
       target;
 }
 
-std::vector<double> number_list(const std::string& flag, const std::string& text, double lo, double hi) {
-  std::vector<double> out;
-  for (const auto& item : split_list(text)) {
-    char* end = nullptr;
-    const double v = std::strtod(item.c_str(), &end);
-    if (item.empty() || *end != '\0' || !(v >= lo && v <= hi))
-      throw UsageError(flag, "expects numbers in [" + format_number(lo) + ", " + format_number(hi) + "], got \"" + item + "\"");
-    out.push_back(v);
-  }
-  if (out.empty()) throw UsageError(flag, "expects at least one number");
-  return out;
-}
 
 }  // namespace
 
@@ -297,9 +285,9 @@ int bench_quality(int argc, char** argv, int first) {
       args.has("--only") ? split_list(args.value("--only"))
                          : std::vector<std::string>{"fig2_200ms", "fig2_250ms", "fig2_335ms", "fig2_500ms"};
   const std::vector<std::string> solvers = split_list(args.value("--solvers", "ego-paper,ego-ml,random"));
-  const std::vector<double> budgets = number_list("--budgets", args.value("--budgets", "1"), 0.01, 100.0);
+  const std::vector<double> budgets = parse_number_list("--budgets", args.value("--budgets", "1"), 0.01, 100.0);
   const std::vector<double> eval_ms_flag =
-      args.has("--evaluation-ms") ? number_list("--evaluation-ms", args.value("--evaluation-ms"), 0.0, 60000.0)
+      args.has("--evaluation-ms") ? parse_number_list("--evaluation-ms", args.value("--evaluation-ms"), 0.0, 60000.0)
                                   : std::vector<double>{};
   const std::string warm_flag = args.value("--warm", "both");
   if (warm_flag != "no" && warm_flag != "yes" && warm_flag != "both")

@@ -85,8 +85,10 @@ long long Args::integer(const std::string& flag, long long fallback, long long m
 }
 
 double Args::number(const std::string& flag, double fallback, double min, double max) const {
-  if (!has(flag)) return fallback;
-  const std::string s = value(flag);
+  return has(flag) ? parse_number(flag, value(flag), min, max) : fallback;
+}
+
+double parse_number(const std::string& flag, const std::string& s, double min, double max) {
   double v = 0;
   const auto res = std::from_chars(s.data(), s.data() + s.size(), v);
   if (res.ec != std::errc() || res.ptr != s.data() + s.size() || !std::isfinite(v))
@@ -111,6 +113,13 @@ std::string Args::help() const {
   }
   h << "  --help                  show this help\n";
   return h.str();
+}
+
+std::vector<double> parse_number_list(const std::string& flag, const std::string& text, double min, double max) {
+  std::vector<double> out;
+  for (const auto& item : split_list(text)) out.push_back(parse_number(flag, item, min, max));
+  if (out.empty()) throw UsageError(flag, "expects at least one number");
+  return out;
 }
 
 std::vector<std::string> split_list(const std::string& s) {

@@ -47,5 +47,9 @@ private:
 
 // Splits "a,b,c" into its non-empty parts.
 std::vector<std::string> split_list(const std::string& s);
+// A finite number within [min, max] given to `flag` (UsageError naming it otherwise); and a
+// comma-separated list of them, at least one.
+double parse_number(const std::string& flag, const std::string& text, double min, double max);
+std::vector<double> parse_number_list(const std::string& flag, const std::string& text, double min, double max);
 
 }  // namespace egompc::app
