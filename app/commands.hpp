@@ -9,5 +9,6 @@ int run_command(int argc, char** argv, int first);
 int render_command(int argc, char** argv, int first);
 int figures_command(int argc, char** argv, int first);
 int gui_command(int argc, char** argv, int first);
+int sweep_command(int argc, char** argv, int first);
 
 }  // namespace egompc::app

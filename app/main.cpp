@@ -25,6 +25,7 @@ const char* kHelp =
     "  render    draw a saved trace: 'egompc render out/fig8/trace.jsonl --all --video fig8.mp4'\n"
     "  figures   the paper's Figures 2 to 8 and Table 1: 'egompc figures --out out/figures'\n"
     "  gui       the interactive window: 'egompc gui scenes/fig8.json'\n"
+    "  sweep     an experiment's runs to tables and figures: 'egompc sweep sweeps/horizon.json'\n"
     "  bench     benchmarks: 'egompc bench ego' (also table1, quality, render)\n\n"
     "Run 'egompc COMMAND --help' for a command's flags; 'egompc --version' for the version.\n";
 
@@ -74,6 +75,7 @@ int main(int argc, char** argv) {
     if (cmd == "figures") return app::figures_command(argc, argv, 2);
     if (cmd == "gui") return app::gui_command(argc, argv, 2);
     if (cmd == "bench") return app::bench_command(argc, argv, 2);
+    if (cmd == "sweep") return app::sweep_command(argc, argv, 2);
     throw app::UsageError("", "unknown command '" + cmd + "'; see 'egompc --help'");
   } catch (const engine::InputError& e) {
     std::fprintf(stderr, "egompc: error: %s\n", printable(e.what()).c_str());

@@ -77,7 +77,7 @@ Json summary_json(const Trace& t) {
   const RunSummary& s = t.summary;
   return Json{{"scene", t.scene.name},
               {"seed", t.scene.seed},
-              {"solver", t.scene.solver.type == "ego" ? "ego-" + t.scene.solver.mode : t.scene.solver.type},
+              {"solver", solver_label(t.scene.solver)},
               {"status", to_string(s.status)},
               {"steps", s.steps},
               {"time_to_goal", s.time_to_goal >= 0 ? Json(s.time_to_goal) : Json(nullptr)},
@@ -99,7 +99,7 @@ void print_summary(const Trace& t, std::FILE* out) {
   const RunSummary& s = t.summary;
   std::fprintf(out, "scene            %s (seed %llu, solver %s)\n", t.scene.name.c_str(),
                static_cast<unsigned long long>(t.scene.seed),
-               (t.scene.solver.type == "ego" ? "ego-" + t.scene.solver.mode : t.scene.solver.type).c_str());
+               solver_label(t.scene.solver).c_str());
   std::fprintf(out, "status           %s after %d steps\n", to_string(s.status).c_str(), s.steps);
   if (s.time_to_goal >= 0) std::fprintf(out, "time to goal     %.3f s\n", s.time_to_goal);
   else
@@ -118,19 +118,10 @@ void print_summary(const Trace& t, std::FILE* out) {
 }
 
 void apply_solver_flag(Scene& scene, const std::string& name) {
-  if (name == "ego") {
-    scene.solver.type = "ego";
-  } else if (name == "ego-paper" || name == "ego-ml") {
-    scene.solver.type = "ego";
-    scene.solver.mode = name.substr(4);
-    scene.solver.ego = ego_preset(scene.solver.mode);
-  } else if (std::find(solver_types().begin(), solver_types().end(), name) != solver_types().end()) {
-    scene.solver.type = name;
-  } else {
-    std::string all = "ego, ego-paper, ego-ml";
-    for (const auto& t : solver_types())
-      if (t != "ego") all += ", " + t;
-    throw UsageError("--solver", "expected one of " + all + "; got \"" + name + "\"");
+  try {
+    set_solver_by_name(scene, name, "--solver");
+  } catch (const InputError& e) {
+    throw UsageError("--solver", e.message());
   }
 }
 

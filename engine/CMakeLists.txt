@@ -2,7 +2,9 @@
 #   gp/   Kriging, expected improvement, designs        opt/  ARS, EGO, the other solvers, boxes
 #   mpc/  models, costs, zones, problems, the loop, traces and scenes
 #   io/   JSON, errors, the random generator, statistics
+#   experiment/  sweep specs: the runs of an experiment, their ids and shards
 add_library(egompc_engine STATIC
+  experiment/sweep.cpp
   gp/expected_improvement.cpp
   gp/kernels.cpp
   gp/kernels_baseline.cpp

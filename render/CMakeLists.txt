@@ -18,6 +18,7 @@ target_link_libraries(egompc_imgui_opengl3 PUBLIC PkgConfig::IMGUI)
 set_target_properties(egompc_imgui_opengl3 PROPERTIES EXPORT_NAME imgui_opengl3 POSITION_INDEPENDENT_CODE ON)
 
 add_library(egompc_render STATIC
+  charts.cpp
   gl_api.cpp
   export.cpp
   gl_context.cpp

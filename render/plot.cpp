@@ -110,7 +110,16 @@ ImVec2 Plot::px(double x, double y) const {
           static_cast<float>(area_.y + (y1_ - y) / (y1_ - y0_) * area_.h)};
 }
 
-void Plot::axes(const std::string& xlabel, const std::string& ylabel, bool grid) {
+void Plot::category_labels(const std::vector<std::string>& labels) {
+  ImFont* small = r_.font(FontRole::Small);
+  for (std::size_t i = 0; i < labels.size(); ++i) {
+    const ImVec2 p = px(static_cast<double>(i), y0_);
+    const ImVec2 ts = small->CalcTextSizeA(small->FontSize, FLT_MAX, 0, labels[i].c_str());
+    dl_.AddText(small, small->FontSize, {p.x - ts.x / 2, area_.bottom() + 7}, rgba(40, 40, 40), labels[i].c_str());
+  }
+}
+
+void Plot::axes(const std::string& xlabel, const std::string& ylabel, bool grid, bool x_ticks) {
   ImFont* small = r_.font(FontRole::Small);
   ImFont* normal = r_.font(FontRole::Normal);
   ImFont* title = r_.font(FontRole::Title);
@@ -118,7 +127,7 @@ void Plot::axes(const std::string& xlabel, const std::string& ylabel, bool grid)
   double sx = 1, sy = 1;
   const auto xt = nice_ticks(x0_, x1_, std::max(2, static_cast<int>(area_.w / 90)), &sx);
   const auto yt = nice_ticks(y0_, y1_, std::max(2, static_cast<int>(area_.h / 55)), &sy);
-  for (double v : xt) {
+  for (double v : x_ticks ? xt : std::vector<double>{}) {
     const ImVec2 p = px(v, y0_);
     if (grid) dl_.AddLine({p.x, area_.y}, {p.x, area_.bottom()}, grey);
     dl_.AddLine({p.x, area_.bottom()}, {p.x, area_.bottom() + 5}, ink, 1.2f);

@@ -58,7 +58,10 @@ public:
   }
   const Rect& area() const { return area_; }
 
-  void axes(const std::string& xlabel, const std::string& ylabel, bool grid = true);
+  // x_ticks = false: no numeric ticks on x (a chart of categories labels them itself, category_labels).
+  void axes(const std::string& xlabel, const std::string& ylabel, bool grid = true, bool x_ticks = true);
+  // Labels centred under the area at data x = 0, 1, 2, ...
+  void category_labels(const std::vector<std::string>& labels);
   void line(const std::vector<Eigen::Vector2d>& pts, ImU32 color, float width = 2.0f, bool dashed = false);
   void marker(double x, double y, Marker m, ImU32 color, float size = 5.0f);
   void arrow(double x, double y, double angle, float length_px, ImU32 color, float width = 2.0f);

@@ -7,6 +7,7 @@
 #include <limits>
 
 #include "engine/io/error.hpp"
+#include "render/charts.hpp"
 
 namespace egompc::render {
 
@@ -447,7 +448,7 @@ void draw_convergence(Renderer& r, ImDrawList& dl, Rect rect, const Trace& t, in
 }
 
 void draw_trajectories(Renderer& r, ImDrawList& dl, Rect rect, const std::vector<const Trace*>& traces,
-                       const std::vector<std::string>& labels, const std::string& title) {
+                       const std::vector<std::string>& labels, const std::string& title, const std::vector<int>& series) {
   Plot p(r, dl, rect);
   p.set_title(title);
   if (traces.empty()) return;
@@ -462,18 +463,21 @@ void draw_trajectories(Renderer& r, ImDrawList& dl, Rect rect, const std::vector
          state_label(*traces.front(), traces.front()->info.planar.y, "y (m)"));
   const Scene& s0 = traces.front()->scene;
   draw_zones(p, s0.zones);
-  static const ImU32 palette[] = {rgba(31, 94, 191), rgba(220, 90, 20), rgba(40, 150, 60), rgba(180, 40, 140),
-                                  rgba(120, 90, 40), rgba(20, 150, 170), rgba(200, 30, 50), rgba(90, 90, 90)};
-  const bool many = traces.size() > 8;
+  const bool grouped = series.size() == traces.size();
+  const bool many = !grouped && traces.size() > 8;
   std::vector<Plot::LegendEntry> legend;
   for (std::size_t i = 0; i < traces.size(); ++i) {
     std::vector<Eigen::Vector2d> path;
     for (const auto& q : traces[i]->path) path.push_back(planar(*traces[i], q));
-    const ImU32 c = many ? rgba(31, 94, 191, 110) : palette[i % 8];
-    p.line(path, c, many ? 1.5f : 2.2f);
-    if (!many && i < labels.size()) legend.push_back({labels[i], c, Marker::FilledCircle, true});
+    const ImU32 c = grouped ? okabe_ito(static_cast<std::size_t>(series[i]), traces.size() > 8 ? 150 : 255)
+                    : many  ? okabe_ito(0, 110)
+                            : okabe_ito(i);
+    p.line(path, c, many || (grouped && traces.size() > 8) ? 1.5f : 2.2f);
+    if (!many && !grouped && i < labels.size()) legend.push_back({labels[i], c, Marker::FilledCircle, true});
   }
-  if (many && !labels.empty()) legend.push_back({labels.front(), rgba(31, 94, 191), Marker::FilledCircle, true});
+  if (grouped)
+    for (std::size_t k = 0; k < labels.size(); ++k) legend.push_back({labels[k], okabe_ito(k), Marker::FilledCircle, true});
+  if (many && !labels.empty()) legend.push_back({labels.front(), okabe_ito(0), Marker::FilledCircle, true});
   std::vector<Eigen::Vector2d> goals;
   for (const Trace* t : traces) {
     if (!t->scene.has_goal) continue;

@@ -45,9 +45,12 @@ void draw_slice(Renderer&, ImDrawList&, Rect, const engine::Trace&, const SliceG
 void draw_convergence(Renderer&, ImDrawList&, Rect, const engine::Trace&, int step, int iteration);
 
 // Several runs on one map (Fig. 2, 4, 6, 7): each trace's flown path with its label, every
-// distinct goal, the shared start and the zones of the first trace.
+// distinct goal, the shared start and the zones of the first trace. Colours from the Okabe-Ito
+// palette. With `series` (one entry per trace), trace i takes the colour of series[i] and
+// `labels` name the series (a sweep's runs grouped by solver, say).
 void draw_trajectories(Renderer&, ImDrawList&, Rect, const std::vector<const engine::Trace*>&,
-                       const std::vector<std::string>& labels, const std::string& title);
+                       const std::vector<std::string>& labels, const std::string& title,
+                       const std::vector<int>& series = {});
 // Mean +- std against x for one or more series (Fig. 5).
 struct ErrorBarSeries {
   std::string label;

@@ -3,6 +3,7 @@ include(GoogleTest)
 
 # One test file beside each unit of engine/ (tests/engine/gp/X_test.cpp for engine/gp/X.hpp).
 add_executable(egompc_engine_tests
+  engine/experiment/sweep_test.cpp
   engine/gp/expected_improvement_test.cpp
   engine/gp/fixed_order_test.cpp
   engine/gp/kernels_test.cpp

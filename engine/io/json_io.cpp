@@ -240,7 +240,9 @@ void ObjectReader::read(const std::string& key, int& out) {
 void ObjectReader::read(const std::string& key, std::uint64_t& out) {
   const Json* c = child(key);
   if (!c) return;
-  if (!c->is_number_unsigned()) throw InputError(path_of(key), "expected a non-negative integer, got " + describe_json(*c));
+  // A whole number >= 0, held signed or unsigned (a document built in code may hold either).
+  if (!c->is_number_unsigned() && !(c->is_number_integer() && c->get<std::int64_t>() >= 0))
+    throw InputError(path_of(key), "expected a non-negative integer, got " + describe_json(*c));
   out = c->get<std::uint64_t>();
 }
 

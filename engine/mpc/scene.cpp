@@ -96,6 +96,34 @@ const std::vector<std::string>& solver_types() {
   return types;
 }
 
+std::vector<std::string> solver_names() {
+  std::vector<std::string> out{"ego", "ego-paper", "ego-ml"};
+  for (const auto& t : solver_types())
+    if (t != "ego") out.push_back(t);
+  return out;
+}
+
+void set_solver_by_name(Scene& scene, const std::string& name, const std::string& field) {
+  if (name == "ego-paper" || name == "ego-ml") {
+    scene.solver.type = "ego";
+    scene.solver.mode = name.substr(4);
+    scene.solver.ego = ego_preset(scene.solver.mode);
+    return;
+  }
+  const auto& types = solver_types();
+  if (std::find(types.begin(), types.end(), name) != types.end()) {
+    scene.solver.type = name;
+    return;
+  }
+  std::string all;
+  for (const auto& n : solver_names()) all += (all.empty() ? "" : ", ") + n;
+  throw InputError(field, "expected one of " + all + "; got \"" + name + "\"");
+}
+
+std::string solver_label(const SolverSpec& s) {
+  return s.type == "ego" ? "ego-" + s.mode : s.type;
+}
+
 std::unique_ptr<Solver> make_solver(const SolverSpec& solver) {
   if (solver.type == "ego") return std::make_unique<EgoSolver>(solver.ego);
   if (solver.type == "random") return std::make_unique<RandomSearchSolver>(solver.ego);

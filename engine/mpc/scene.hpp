@@ -43,6 +43,14 @@ struct SolverSpec {
 
 // Every solver type a scene may name, in the order --help and the window list them.
 const std::vector<std::string>& solver_types();
+// The names `--solver` and sweep specs take: "ego" (the scene's own mode), "ego-paper" and
+// "ego-ml" (that preset), or any other solver type.
+std::vector<std::string> solver_names();
+// Sets the scene's solver by one of solver_names(); a preset replaces the EGO options. InputError
+// naming `field` for another name.
+void set_solver_by_name(struct Scene&, const std::string& name, const std::string& field);
+// The name a run's solver is reported by: "ego-paper", "ego-ml" or the type.
+std::string solver_label(const SolverSpec&);
 // The solver a spec names (its options validated); InputError for an unknown type.
 std::unique_ptr<Solver> make_solver(const SolverSpec&);
 // A scene's "solver" block: {"type", "mode", "warm_start", "ego": {...}, "reference": {...}}, strict.
