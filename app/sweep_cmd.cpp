@@ -109,6 +109,9 @@ Json read_run_file(const fs::path& runs, const std::string& id) {
 Json run_one(const SweepSpec& spec, const SweepRun& run, const fs::path& runs) {
   const auto t0 = std::chrono::steady_clock::now();
   Json line{{"id", run.id}, {"index", run.index}, {"scene", run.scene}, {"solver", run.solver}, {"params", run.params}};
+  // The seed, known even when the run's scene turns out invalid.
+  const auto base = std::find(spec.scene_names.begin(), spec.scene_names.end(), run.scene) - spec.scene_names.begin();
+  line["seed"] = run.params.contains("seed") ? run.params["seed"] : spec.scenes[static_cast<std::size_t>(base)].value("seed", Json(nullptr));
   try {
     const Scene scene = sweep_scene(spec, run);
     line["solver"] = solver_label(scene.solver);

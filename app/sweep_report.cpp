@@ -104,7 +104,8 @@ std::string label_of(const std::string& key) {
 
 int seed_count(const std::vector<Json>& results) {
   std::set<std::string> seeds;
-  for (const auto& r : results) seeds.insert(r.value("seed", Json(nullptr)).dump());
+  for (const auto& r : results)
+    if (r.contains("seed") && !r.at("seed").is_null()) seeds.insert(r.at("seed").dump());
   return static_cast<int>(seeds.size());
 }
 

@@ -20,8 +20,9 @@ packages=(g++ cmake ninja-build pkg-config
           libimgui-dev libstb-dev libgl-dev libosmesa6-dev libegl-dev libgl1-mesa-dri libglfw3-dev fonts-dejavu-core ffmpeg
           pybind11-dev python3-dev python3-numpy python3-matplotlib)
 
-# The tests also open the interactive window under a virtual X server.
-[ "$mode" = test ] && packages+=(xvfb xauth xdotool python3-pytest)
+# The tests also open the interactive window under a virtual X server, and shard sweeps under GNU
+# parallel and on a single-node Slurm cluster they start by hand.
+[ "$mode" = test ] && packages+=(xvfb xauth xdotool python3-pytest parallel slurmctld slurmd slurm-client munge)
 
 missing=()
 for p in "${packages[@]}"; do
@@ -55,7 +56,7 @@ else
   export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"
   ./build/asan/tests/egompc_engine_tests --gtest_brief=1
   ./build/asan/tests/egompc_fuzz --iterations 5000 --seed "${EGOMPC_FUZZ_SEED:-1}" --save build/asan \
-    scenes/*.json tests/data/traces/*.json tests/data/traces/*.jsonl tests/fuzz/corpus/*.json
+    scenes/*.json scenes/sweeps/*.json tests/data/traces/*.json tests/data/traces/*.jsonl tests/fuzz/corpus/*.json
   unset LSAN_OPTIONS UBSAN_OPTIONS
   ctest --preset release -j "$jobs"
 fi

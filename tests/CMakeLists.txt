@@ -80,13 +80,22 @@ add_test(NAME Examples.BuildAgainstTheInstalledPackageAndRun
          COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/test_examples.sh ${PROJECT_BINARY_DIR})
 set_tests_properties(Examples.BuildAgainstTheInstalledPackageAndRun PROPERTIES TIMEOUT 900)
 
+# Sweeps sharded over existing engines, each checked against the unsharded results: GNU parallel
+# on this machine, and a single-node Slurm cluster the test starts by hand (needs root).
+add_test(NAME Sweep.GnuParallelShardsMergeToTheUnshardedResults
+         COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/test_sweep_parallel.sh ${PROJECT_BINARY_DIR})
+add_test(NAME Sweep.SlurmJobArrayAndMergeJobGiveTheUnshardedResults
+         COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/test_sweep_slurm.sh ${PROJECT_BINARY_DIR})
+set_tests_properties(Sweep.GnuParallelShardsMergeToTheUnshardedResults Sweep.SlurmJobArrayAndMergeJobGiveTheUnshardedResults
+                     PROPERTIES TIMEOUT 600)
+
 # The readers under mutation (tests/fuzz/fuzz_readers.cpp): a short smoke run here; the asan preset
 # runs it under AddressSanitizer and UBSan, and the README gives the longer command.
 add_executable(egompc_fuzz fuzz/fuzz_readers.cpp ${PROJECT_SOURCE_DIR}/app/gui_script.cpp)
 target_include_directories(egompc_fuzz PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(egompc_fuzz PRIVATE egompc_render egompc_flags)
 file(GLOB EGOMPC_FUZZ_CORPUS ${PROJECT_SOURCE_DIR}/scenes/*.json ${PROJECT_SOURCE_DIR}/tests/data/traces/*.json
-     ${PROJECT_SOURCE_DIR}/tests/data/traces/*.jsonl
+     ${PROJECT_SOURCE_DIR}/tests/data/traces/*.jsonl ${PROJECT_SOURCE_DIR}/scenes/sweeps/*.json
      ${PROJECT_SOURCE_DIR}/tests/fuzz/corpus/*.json)
 add_test(NAME Fuzz.ReadersRejectMutatedInputsOnlyAsBadInput
          COMMAND egompc_fuzz --iterations 20000 --seed 1 --save ${PROJECT_BINARY_DIR} ${EGOMPC_FUZZ_CORPUS})

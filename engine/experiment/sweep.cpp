@@ -225,7 +225,8 @@ SweepSpec sweep_spec_from_json(const Json& j, const std::string& base_dir) {
   r.read("description", s.description);
   r.read("reference", s.reference);
   r.read("traces", s.traces);
-  r.accept("fingerprint");  // written into a results folder's copy; recomputed, not read
+  r.accept("fingerprint");  // written into a results folder's copy with the run count; recomputed, not read
+  r.accept("runs");
 
   // Scenes: files (relative to the spec) or inline objects, each loaded and validated in full.
   const Json* scenes = r.child("scenes");

@@ -437,3 +437,196 @@ TEST(Cli, ASceneMayDeclareAModelledEvaluationCostAndTheSummaryReportsTheModelled
   EXPECT_NE(bad.out.find("evaluation_ms: must be >= 0"), std::string::npos) << bad.out;
   fs::remove_all(d);
 }
+
+// ---- egompc sweep ----
+
+namespace {
+
+const std::string kSweeps = std::string(EGOMPC_SOURCE_DIR) + "/tests/data/sweeps/";
+
+// results.csv as rows of cells, the wall-clock columns (times) dropped: what two runs of one
+// sweep must agree on exactly.
+std::vector<std::vector<std::string>> results_without_times(const fs::path& csv) {
+  std::istringstream in(slurp(csv));
+  std::vector<std::vector<std::string>> rows;
+  std::vector<bool> keep;
+  for (std::string line; std::getline(in, line);) {
+    std::vector<std::string> cells;
+    std::string c;
+    bool quoted = false;
+    for (char ch : line) {
+      if (ch == '"') quoted = !quoted;
+      else if (ch == ',' && !quoted) cells.push_back(c), c.clear();
+      else c += ch;
+    }
+    cells.push_back(c);
+    if (keep.empty())
+      for (const auto& h : cells)
+        keep.push_back(h != "step_ms_median" && h != "step_ms_max" && h != "modelled_step_ms_median" && h != "wall_s");
+    std::vector<std::string> kept;
+    for (std::size_t i = 0; i < cells.size() && i < keep.size(); ++i)
+      if (keep[i]) kept.push_back(cells[i]);
+    rows.push_back(kept);
+  }
+  return rows;
+}
+
+int count_files(const fs::path& dir, const std::string& prefix, const std::string& suffix) {
+  int n = 0;
+  std::error_code ec;
+  for (const auto& e : fs::directory_iterator(dir, ec)) {
+    const std::string f = e.path().filename().string();
+    if (f.rfind(prefix, 0) == 0 && f.size() >= suffix.size() && f.compare(f.size() - suffix.size(), suffix.size(), suffix) == 0) ++n;
+  }
+  return n;
+}
+
+}  // namespace
+
+TEST(Cli, SweepBadInputExitsWith2InOneLineAndRunsNothing) {
+  const fs::path d = fresh_dir("sweep_bad");
+  fs::create_directories(d);
+  auto spec = nlohmann::json::parse(slurp(kSweeps + "small.json"));
+  spec["scenes"] = {kScenes + "fig8.json"};
+  auto write = [&](const std::string& name, const nlohmann::json& j) {
+    std::ofstream(d / name) << j.dump();
+    return (d / name).string();
+  };
+  const std::string good = write("good.json", spec);
+  auto bad_path = spec;
+  bad_path["vary"][1] = {{"horizon.hh", {2, 3}}};
+  auto zero = spec;
+  zero["vary"][2] = {{"seed", nlohmann::json::array()}};
+  std::ofstream(d / "a_file") << "x";
+  const std::pair<std::string, std::string> cases[] = {
+      {"sweep " + (d / "missing.json").string(), "missing.json"},
+      {"sweep " + write("bad_path.json", bad_path) + " --out " + (d / "o").string(),
+       "vary[1].horizon.hh: scene \"fig8\" has no \"horizon.hh\"; did you mean \"h\"?"},
+      {"sweep " + write("zero.json", zero) + " --out " + (d / "o").string(), "vary[2].seed: expected at least one value, got an empty array"},
+      {"sweep " + good + " --shard 5/4 --out " + (d / "o").string(), "--shard: expected K/N with 1 <= K <= N <= 100000, got \"5/4\""},
+      {"sweep " + good + " --shard 1 --out " + (d / "o").string(), "--shard: expected K/N"},
+      {"sweep " + good + " --jobs 0 --out " + (d / "o").string(), "--jobs"},
+      {"sweep " + good + " --out " + (d / "a_file").string(), "--out: \"" + (d / "a_file").string() + "\" exists and is not a folder"},
+      {"sweep merge " + (d / "nothing").string(), "not a folder"},
+      {"sweep merge " + d.string(), "expected a sweep's results folder with sweep.json"},
+  };
+  for (const auto& [args, expect] : cases) {
+    const Result r = egompc(args);
+    EXPECT_EQ(r.code, 2) << args << "\n" << r.out;
+    EXPECT_EQ(std::count(r.out.begin(), r.out.end(), '\n'), 1) << args << "\n" << r.out;
+    EXPECT_NE(r.out.find(expect), std::string::npos) << args << "\n" << r.out;
+  }
+  EXPECT_FALSE(fs::exists(d / "o")) << "nothing was run or written";
+  fs::remove_all(d);
+}
+
+TEST(Cli, ASweepRecordsARunThatFailsAndGoesOnAndTheMergeReportsIt) {
+  const fs::path d = fresh_dir("sweep_failed");
+  fs::create_directories(d);
+  auto spec = nlohmann::json::parse(slurp(kSweeps + "small.json"));
+  spec["scenes"] = {kScenes + "fig8.json"};
+  spec["solvers"] = {"mppi"};
+  spec["vary"] = nlohmann::json::parse(R"([{"stop.max_steps": [4]}, {"horizon.delta": [0.5, -0.5]}, {"seed": [1, 2]}])");
+  spec["figures"] = nlohmann::json::array();
+  spec["tables"][0]["group_by"] = {"solver"};
+  std::ofstream(d / "spec.json") << spec.dump();
+  const Result r = egompc("sweep " + (d / "spec.json").string() + " --out " + (d / "out").string());
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("4 run now (2 failed)"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("failed runs      2:"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("horizon.delta: must be > 0, got -0.5 (with horizon.delta = -0.5"), std::string::npos) << r.out;
+  const auto rows = results_without_times(d / "out" / "results.csv");
+  ASSERT_EQ(rows.size(), 5u);
+  int failed = 0;
+  for (const auto& row : rows) failed += std::count(row.begin(), row.end(), "failed");
+  EXPECT_EQ(failed, 2);
+  const std::string table = slurp(d / "out" / "tables" / "by_solver.md");
+  EXPECT_NE(table.find("| mppi | 4 (2 failed) | 0 |"), std::string::npos) << table;
+  EXPECT_NE(table.find("4 runs of sweep \"small\", 2 seeds."), std::string::npos) << table;
+  fs::remove_all(d);
+}
+
+TEST(Cli, AKilledSweepRerunGivesTheResultsOfAnUninterruptedOneAndLeavesNoTemporaryFile) {
+  const fs::path d = fresh_dir("sweep_kill");
+  fs::create_directories(d);
+  auto spec = nlohmann::json::parse(slurp(kSweeps + "slow.json"));
+  spec["scenes"] = {kScenes + "fig8.json"};
+  std::ofstream(d / "spec.json") << spec.dump();
+  const std::string spec_file = (d / "spec.json").string();
+  const fs::path killed = d / "killed", runs = killed / "runs";
+  const pid_t pid = fork();
+  ASSERT_GE(pid, 0);
+  if (pid == 0) {
+    const std::string out = killed.string();
+    std::freopen("/dev/null", "w", stderr);
+    std::freopen("/dev/null", "w", stdout);
+    execl(EGOMPC_BINARY, EGOMPC_BINARY, "sweep", spec_file.c_str(), "--out", out.c_str(), "--no-figures", static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  // Killed once two of the six runs have their record, with the third in flight.
+  for (int i = 0; i < 600 && count_files(runs, "", ".json") < 2; ++i) ::usleep(50000);
+  ::kill(pid, SIGKILL);
+  int status = 0;
+  ::waitpid(pid, &status, 0);
+  const int done_before = count_files(runs, "", ".json");
+  ASSERT_GE(done_before, 2);
+  ASSERT_LT(done_before, 6) << "the sweep finished before it could be killed; the test's runs are too short";
+  EXPECT_FALSE(fs::exists(killed / "results.csv"));
+  // A leftover of the killed writer, as if it had died mid-write: the next run removes it.
+  char host[256] = {0};
+  ::gethostname(host, sizeof host - 1);
+  std::ofstream(runs / (".tmp.0123456789abcdef.json." + std::string(host) + "." + std::to_string(pid))) << "{\"id\": \"half";
+  const Result again = egompc("sweep " + spec_file + " --out " + killed.string() + " --no-figures");
+  ASSERT_EQ(again.code, 0) << again.out;
+  EXPECT_NE(again.out.find(std::to_string(6 - done_before) + " run now (0 failed)"), std::string::npos) << again.out;
+  EXPECT_NE(again.out.find(std::to_string(done_before) + " were done"), std::string::npos) << again.out;
+  EXPECT_EQ(count_files(runs, ".tmp.", ""), 0);
+  const Result whole = egompc("sweep " + spec_file + " --out " + (d / "whole").string() + " --no-figures");
+  ASSERT_EQ(whole.code, 0) << whole.out;
+  const auto a = results_without_times(killed / "results.csv"), b = results_without_times(d / "whole" / "results.csv");
+  ASSERT_EQ(a.size(), 7u);
+  EXPECT_EQ(a, b);
+  // A third run has nothing left to do.
+  const Result third = egompc("sweep " + spec_file + " --out " + killed.string() + " --no-figures");
+  EXPECT_NE(third.out.find("0 run now (0 failed)"), std::string::npos) << third.out;
+  fs::remove_all(d);
+}
+
+TEST(Cli, SweepShardsAndThreadsGiveTheResultsOfOneProcessAndTheMergeRefusesAnotherSpec) {
+  const fs::path d = fresh_dir("sweep_shards");
+  fs::create_directories(d);
+  auto spec = nlohmann::json::parse(slurp(kSweeps + "small.json"));
+  spec["scenes"] = {kScenes + "fig8.json"};
+  std::ofstream(d / "spec.json") << spec.dump();
+  const std::string s = (d / "spec.json").string();
+  ASSERT_EQ(egompc("sweep " + s + " --out " + (d / "one").string() + " --no-figures --quiet").code, 0);
+  ASSERT_EQ(egompc("sweep " + s + " --out " + (d / "threads").string() + " --jobs 2 --no-figures --quiet").code, 0);
+  EXPECT_EQ(results_without_times(d / "one" / "results.csv"), results_without_times(d / "threads" / "results.csv"));
+  // Two shards in two folders: neither merges alone, the merge of both gives the same results.
+  const Result first = egompc("sweep " + s + " --out " + (d / "a").string() + " --shard 1/2 --no-figures");
+  ASSERT_EQ(first.code, 0) << first.out;
+  EXPECT_NE(first.out.find("not merged"), std::string::npos) << first.out;
+  ASSERT_EQ(egompc("sweep " + s + " --out " + (d / "b").string() + " --shard 2/2 --no-figures --quiet").code, 0);
+  EXPECT_FALSE(fs::exists(d / "a" / "results.csv"));
+  const Result lone = egompc("sweep merge " + (d / "a").string() + " --no-figures");
+  EXPECT_EQ(lone.code, 2) << lone.out;
+  EXPECT_NE(lone.out.find("20 of 40 runs have no results yet"), std::string::npos) << lone.out;
+  const Result partial = egompc("sweep merge " + (d / "a").string() + " --partial --no-figures --out " + (d / "p").string());
+  EXPECT_EQ(partial.code, 0) << partial.out;
+  EXPECT_NE(partial.out.find("merged           20 of 40 runs"), std::string::npos) << partial.out;
+  const Result both = egompc("sweep merge " + (d / "a").string() + " " + (d / "b").string() + " --out " + (d / "ab").string());
+  ASSERT_EQ(both.code, 0) << both.out;
+  EXPECT_EQ(results_without_times(d / "one" / "results.csv"), results_without_times(d / "ab" / "results.csv"));
+  EXPECT_TRUE(fs::exists(d / "ab" / "figures" / "cost.png"));
+  // Another spec: refused by the merge and by a folder that holds this one's runs.
+  spec["vary"][2] = nlohmann::json::parse(R"({"seed": {"from": 1, "to": 3}})");
+  std::ofstream(d / "other.json") << spec.dump();
+  ASSERT_EQ(egompc("sweep " + (d / "other.json").string() + " --out " + (d / "c").string() + " --no-figures --quiet").code, 0);
+  const Result mixed = egompc("sweep merge " + (d / "a").string() + " " + (d / "c").string());
+  EXPECT_EQ(mixed.code, 2);
+  EXPECT_NE(mixed.out.find("holds shards of another sweep spec"), std::string::npos) << mixed.out;
+  const Result reuse = egompc("sweep " + (d / "other.json").string() + " --out " + (d / "one").string());
+  EXPECT_EQ(reuse.code, 2);
+  EXPECT_NE(reuse.out.find("holds the runs of another sweep spec"), std::string::npos) << reuse.out;
+  fs::remove_all(d);
+}

@@ -21,6 +21,7 @@
 #include <vector>
 
 #include "app/gui_script.hpp"
+#include "engine/experiment/sweep.hpp"
 #include "engine/io/error.hpp"
 #include "engine/io/json_io.hpp"
 #include "engine/io/rng.hpp"
@@ -34,11 +35,12 @@ using engine::Json;
 
 namespace {
 
-enum class Kind { Scene, Trace, TraceLines, Layout, Script };
+enum class Kind { Scene, Trace, TraceLines, Layout, Script, Sweep };
 
 struct Seed {
   Kind kind;
   std::string name, text;
+  std::string dir;  // the seed file's folder (a sweep spec names its scenes relative to it)
 };
 
 std::size_t pick(engine::Rng& r, std::size_t n) { return n == 0 ? 0 : static_cast<std::size_t>(r.next_u64() % n); }
@@ -117,7 +119,7 @@ std::string mutate_lines(const std::string& text, engine::Rng& r);
 std::string g_lines_file;  // where a .jsonl input is written for the streaming reader
 
 // Feed one input to its reader; false on a failure (the reader threw something else).
-bool feed(Kind kind, const std::string& text, std::string& why, bool& accepted) {
+bool feed(Kind kind, const std::string& text, std::string& why, bool& accepted, const std::string& dir = "") {
   accepted = false;
   try {
     if (kind == Kind::TraceLines) {
@@ -145,6 +147,19 @@ bool feed(Kind kind, const std::string& text, std::string& why, bool& accepted) 
       case Kind::TraceLines: break;
       case Kind::Layout: (void)render::layout_from_json(j); break;
       case Kind::Script: app::validate_script(j, "input"); break;
+      case Kind::Sweep: {
+        // The spec, its normal form read back, and the scenes of its first and last runs.
+        const engine::SweepSpec spec = engine::sweep_spec_from_json(j, dir);
+        const engine::SweepSpec again = engine::sweep_spec_from_json(engine::to_json(spec), "");
+        if (engine::sweep_fingerprint(again) != engine::sweep_fingerprint(spec)) throw std::logic_error("the normal form changed the fingerprint");
+        for (std::size_t i : {std::size_t{0}, spec.run_count() - 1}) {
+          try {
+            (void)engine::sweep_scene(spec, engine::sweep_run(spec, i));
+          } catch (const engine::InputError&) {  // a run of its own may be invalid: it fails alone
+          }
+        }
+        break;
+      }
     }
     accepted = true;
   } catch (const engine::InputError&) {
@@ -201,11 +216,12 @@ int main(int argc, char** argv) {
     else {
       const std::string name = std::filesystem::path(a).filename().string();
       const bool lines = name.size() > 6 && name.compare(name.size() - 6, 6, ".jsonl") == 0;
-      const Kind k = a.find("trace") != std::string::npos    ? (lines ? Kind::TraceLines : Kind::Trace)
+      const Kind k = a.find("sweeps/") != std::string::npos  ? Kind::Sweep
+                     : a.find("trace") != std::string::npos    ? (lines ? Kind::TraceLines : Kind::Trace)
                      : a.find("layout") != std::string::npos ? Kind::Layout
                      : a.find("script") != std::string::npos ? Kind::Script
                                                               : Kind::Scene;
-      corpus.push_back({k, name, slurp(a)});
+      corpus.push_back({k, name, slurp(a), std::filesystem::path(a).parent_path().string()});
     }
   }
   if (corpus.empty()) {
@@ -233,7 +249,7 @@ int main(int argc, char** argv) {
     }
     std::string why;
     bool ok = false;
-    if (!feed(s.kind, input, why, ok)) {
+    if (!feed(s.kind, input, why, ok, s.dir)) {
       const std::string file = save + "/fuzz_failure_" + std::to_string(n) + "_" + s.name;
       std::ofstream(file, std::ios::binary) << input;
       std::fprintf(stderr, "fuzz: input %ld (from %s) failed: %s; saved as %s\n", n, s.name.c_str(), why.c_str(),
