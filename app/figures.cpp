@@ -1,5 +1,6 @@
-// `egompc figures`: runs the paper's scenes and writes Figures 2 to 8 as PNG, Table 1 as CSV
-// and Markdown, and Fig. 5 (time per step against the horizon, with error bars).
+// `egompc figures`: runs the paper's scenes and writes Figures 2 to 8 as PNG, PDF and SVG, and
+// Table 1 as CSV and Markdown; Fig. 5 shows the time per step against the horizon as medians
+// with 5-95 % whiskers (the paper's mean +- std bars reach below 0 ms).
 #include <cstdio>
 #include <filesystem>
 #include <map>
@@ -10,6 +11,9 @@
 #include "app/render_support.hpp"
 #include "app/run_support.hpp"
 #include "app/table.hpp"
+#include "engine/io/statistics.hpp"
+#include "render/canvas.hpp"
+#include "render/charts.hpp"
 #include "render/views.hpp"
 
 namespace egompc::app {
@@ -56,6 +60,7 @@ int figures_command(int argc, char** argv, int first) {
              {"--scenes", "DIR", "folder of the paper's scenes (default scenes)"},
              {"--size", "WxH", "figure size in pixels (default 1000x800)"},
              {"--steps", "N", "NMPC steps per Table 1 configuration (default 200)"},
+             {"--formats", "LIST", "any of png, pdf, svg, comma-separated (default png,pdf,svg)"},
              {"--gl", "osmesa|egl|auto", "offscreen OpenGL backend (default auto)"}},
             0, 16);
   if (!args.parse(argc, argv, first)) return 0;
@@ -73,6 +78,10 @@ int figures_command(int argc, char** argv, int first) {
   const std::string dir = args.value("--scenes", "scenes");
   const std::string out = args.value("--out", "out/figures");
   const std::string gl = args.value("--gl", "auto");
+  const std::vector<std::string> formats = split_list(args.value("--formats", "png,pdf,svg"));
+  if (formats.empty()) throw UsageError("--formats", "expected some of png, pdf, svg; got none");
+  for (const auto& f : formats)
+    if (f != "png" && f != "pdf" && f != "svg") throw UsageError("--formats", "expected some of png, pdf, svg; got \"" + f + "\"");
   // Check every scene exists before any work.
   const std::map<std::string, std::vector<std::string>> scenes = {
       {"fig2", {"fig2_200ms", "fig2_250ms", "fig2_335ms", "fig2_500ms"}},
@@ -88,10 +97,17 @@ int figures_command(int argc, char** argv, int first) {
   const std::unique_ptr<GlContext> ctx = offscreen_context_for_flag(gl);
   Renderer r(*ctx);
   namespace fs = std::filesystem;
-  auto save = [&](const std::string& name, const std::function<void(ImDrawList&)>& draw) {
-    const std::string file = (fs::path(out) / (name + ".png")).string();
-    write_png(r.render(w, h, draw), file);
-    std::printf("wrote %s\n", file.c_str());
+  // Each figure drawn once per format by the same code: a raster frame, or a vector page.
+  auto save = [&](const std::string& name, const std::function<void(Canvas)>& draw) {
+    for (const auto& format : formats) {
+      const std::string file = (fs::path(out) / (name + "." + format)).string();
+      if (format == "png") write_png(r.render(w, h, [&](ImDrawList& dl) { draw(dl); }), file);
+      else write_vector(file, w, h, [&](Canvas c) {
+        c.AddRectFilled({0, 0}, {static_cast<float>(w), static_cast<float>(h)}, rgba(255, 255, 255));
+        draw(c);
+      });
+      std::printf("wrote %s\n", file.c_str());
+    }
   };
   auto run_all = [&](const std::vector<std::string>& list) {
     std::vector<Trace> ts;
@@ -112,36 +128,36 @@ int figures_command(int argc, char** argv, int first) {
   for (const auto& n : names) {
     if (n == "fig2") {
       const auto ts = run_all(scenes.at("fig2"));
-      save(n, [&](ImDrawList& dl) {
+      save(n, [&](Canvas dl) {
         draw_trajectories(r, dl, full, pointers(ts), {"T = 5 x 200 ms", "T = 4 x 250 ms", "T = 3 x 335 ms", "T = 2 x 500 ms"},
                           "Fig. 2: guidance with a 1 s horizon, omega in [\u22121, 1] rad/s");
       });
     } else if (n == "fig3") {
       const auto ts = run_all(scenes.at("fig3"));
-      save(n, [&](ImDrawList& dl) { draw_controls(r, dl, full, ts[0], -1, "Fig. 3: controls over time, T = 4 x 250 ms"); });
+      save(n, [&](Canvas dl) { draw_controls(r, dl, full, ts[0], -1, "Fig. 3: controls over time, T = 4 x 250 ms"); });
     } else if (n == "fig4") {
       const Scene sc = scene_from_folder(dir, "fig4");
       std::vector<Trace> ts;
       std::fprintf(stderr, "egompc figures: running fig4 with seeds 1 to 20\n");
       for (std::uint64_t seed = 1; seed <= 20; ++seed) ts.push_back(run_once(sc, seed));
-      save(n, [&](ImDrawList& dl) {
+      save(n, [&](Canvas dl) {
         draw_trajectories(r, dl, full, pointers(ts), {"20 runs, seeds 1 to 20"}, "Fig. 4: 20 runs with T = 2 x 500 ms");
       });
     } else if (n == "fig6") {
       const auto ts = run_all(scenes.at("fig6"));
-      save(n, [&](ImDrawList& dl) {
+      save(n, [&](Canvas dl) {
         draw_trajectories(r, dl, full, pointers(ts), {"delta = 250 ms", "delta = 500 ms", "delta = 1000 ms"},
                           "Fig. 6: omega in [\u22120.1, 0.1] rad/s, h = 2, goal [30, \u221220]");
       });
     } else if (n == "fig7") {
       const auto ts = run_all(scenes.at("fig7"));
-      save(n, [&](ImDrawList& dl) {
+      save(n, [&](Canvas dl) {
         draw_trajectories(r, dl, full, pointers(ts), {"goal [0, 45]", "goal [45, 30]", "goal [\u221230, 50]", "goal [55, \u22125]"},
                           "Fig. 7: omega in [\u22120.1, 0.1] rad/s, T = 2 x 250 ms, several goals");
       });
     } else if (n == "fig8") {
       const auto ts = run_all(scenes.at("fig8"));
-      save(n, [&](ImDrawList& dl) {
+      save(n, [&](Canvas dl) {
         draw_trajectories(r, dl, full, pointers(ts), {"EGO, zone weight 10\u2074"}, "Fig. 8: obstacle avoidance (eq. 17)");
       });
     } else if (n == "fig5" || n == "table1") {
@@ -156,16 +172,20 @@ int figures_command(int argc, char** argv, int first) {
           std::printf("wrote %s\n", file.c_str());
         }
       } else {
-        ErrorBarSeries ours{"this machine", {}, {}, {}, rgba(31, 94, 191)}, paper{"paper (2.2 GHz CPU, 2012)", {}, {}, {}, rgba(200, 80, 30)};
+        // Ours: every step's time, as median and 5-95 %. The paper's: the mean +- std it
+        // published (all it gives), clipped at 0 ms where the bar would reach below.
+        BandSeries ours{"this machine: median, 5-95 %", {}, {}, {}, {}}, paper{"paper: mean \u00b1 std, clipped at 0", {}, {}, {}, {}};
         for (const auto& row : table1)
           if (row.delta_ms == 500) {
-            ours.x.push_back(row.h), ours.mean.push_back(row.mean_ms), ours.std.push_back(row.std_ms);
-            paper.x.push_back(row.h), paper.mean.push_back(row.paper_mean_ms), paper.std.push_back(row.paper_std_ms);
+            ours.x.push_back(row.h), ours.centre.push_back(median(row.step_ms));
+            ours.lo.push_back(quantile(row.step_ms, 0.05)), ours.hi.push_back(quantile(row.step_ms, 0.95));
+            paper.x.push_back(row.h), paper.centre.push_back(row.paper_mean_ms);
+            paper.lo.push_back(std::max(0.0, row.paper_mean_ms - row.paper_std_ms)), paper.hi.push_back(row.paper_mean_ms + row.paper_std_ms);
           }
-        save(n, [&](ImDrawList& dl) {
+        save(n, [&](Canvas dl) {
           const Rect left{0, 0, w * 0.5f, static_cast<float>(h)}, right{w * 0.5f, 0, w * 0.5f, static_cast<float>(h)};
-          draw_error_bars(r, dl, left, {ours}, "Fig. 5: time per step (delta = 500 ms), here", "prediction steps h", "ms per NMPC step");
-          draw_error_bars(r, dl, right, {paper}, "the paper's Table 1", "prediction steps h", "ms per NMPC step");
+          draw_band_chart(r, dl, left, {ours}, "Fig. 5: time per step (delta = 500 ms), here", "prediction steps h", "ms per NMPC step", false, true);
+          draw_band_chart(r, dl, right, {paper}, "the paper's Table 1", "prediction steps h", "ms per NMPC step", false, true);
         });
       }
     }

@@ -27,6 +27,7 @@
 #include "app/sweep_report.hpp"
 #include "engine/experiment/sweep.hpp"
 #include "engine/mpc/simulate.hpp"
+#include "render/canvas.hpp"
 #include "render/export.hpp"
 
 namespace egompc::app {
@@ -54,7 +55,9 @@ std::string run_temp_name(const fs::path& runs, const std::string& id) {
 }
 
 int remove_dead_run_temps(const fs::path& runs) {
-  const std::string mine = "." + host_name() + ".";
+  std::string mine = ".";  // built in steps: GCC 12 warns falsely (-Wrestrict) of "." + s + "."
+  mine += host_name();
+  mine += '.';
   int removed = 0;
   std::error_code ec;
   for (const auto& e : fs::directory_iterator(runs, ec)) {
@@ -265,12 +268,13 @@ MergeReport merge_into(const std::vector<Folder>& folders, const fs::path& out, 
     const std::unique_ptr<render::GlContext> ctx = offscreen_context_for_flag("auto");
     render::Renderer r(*ctx);
     for (const auto& f : spec.figures) {
-      const bool several = spec.scenes.size() > 1 && f.series != "scene" && f.x != "scene";
-      const int panels = several ? static_cast<int>(std::min<std::size_t>(spec.scenes.size(), 3)) : 1;
-      const int rows = several ? static_cast<int>((spec.scenes.size() + 2) / 3) : 1;
-      const int w = panels == 1 ? 1000 : 620 * panels, h = 26 + (panels == 1 ? 700 : 520) * rows;
-      render::write_png(sweep_figure(r, spec, f, results, w, h), (out / "figures" / (f.name + ".png")).string());
-      wrote.push_back("figures/" + f.name + ".png");
+      const auto [w, h] = sweep_figure_size(spec, f);
+      auto draw = [&](render::Canvas c) { draw_sweep_figure(r, c, spec, f, results, w, h); };
+      const std::string base = (out / "figures" / f.name).string();
+      render::write_png(r.render(w, h, [&](ImDrawList& dl) { draw(dl); }), base + ".png");
+      render::write_vector(base + ".pdf", w, h, draw);
+      render::write_vector(base + ".svg", w, h, draw);
+      wrote.push_back("figures/" + f.name + ".png, .pdf, .svg");
     }
   }
   if (!quiet) {

@@ -239,7 +239,7 @@ std::string path_label(const std::string& p) {
 }
 
 // One panel of a figure over `members` (indices into results).
-void draw_panel(Renderer& r, ImDrawList& dl, Rect rect, const SweepSpec& spec, const SweepFigure& f, const std::vector<Json>& results,
+void draw_panel(Renderer& r, Canvas dl, Rect rect, const SweepSpec& spec, const SweepFigure& f, const std::vector<Json>& results,
                 const std::vector<std::size_t>& members, const std::string& title) {
   std::vector<Json> subset;
   for (std::size_t i : members) subset.push_back(results[i]);
@@ -363,7 +363,15 @@ void draw_panel(Renderer& r, ImDrawList& dl, Rect rect, const SweepSpec& spec, c
 
 }  // namespace
 
-Image sweep_figure(Renderer& r, const SweepSpec& spec, const SweepFigure& f, const std::vector<Json>& all_results, int width, int height) {
+std::pair<int, int> sweep_figure_size(const SweepSpec& spec, const SweepFigure& f) {
+  const bool several = spec.scenes.size() > 1 && f.series != "scene" && f.x != "scene";
+  const int panels = several ? static_cast<int>(std::min<std::size_t>(spec.scenes.size(), 3)) : 1;
+  const int rows = several ? static_cast<int>((spec.scenes.size() + 2) / 3) : 1;
+  return {panels == 1 ? 1000 : 620 * panels, 26 + (panels == 1 ? 700 : 520) * rows};
+}
+
+void draw_sweep_figure(Renderer& r, Canvas dl, const SweepSpec& spec, const SweepFigure& f, const std::vector<Json>& all_results,
+                       int width, int height) {
   std::vector<Json> results;
   for (const auto& res : all_results) {
     bool keep = true;
@@ -387,7 +395,8 @@ Image sweep_figure(Renderer& r, const SweepSpec& spec, const SweepFigure& f, con
   const int rows = static_cast<int>((panels.size() + static_cast<std::size_t>(cols) - 1) / static_cast<std::size_t>(cols));
   const float caption = 26.0f;
   const float pw = static_cast<float>(width) / cols, ph = (static_cast<float>(height) - caption) / rows;
-  return r.render(width, height, [&](ImDrawList& dl) {
+  {
+    dl.AddRectFilled({0, 0}, {static_cast<float>(width), static_cast<float>(height)}, rgba(255, 255, 255));
     for (std::size_t k = 0; k < panels.size(); ++k) {
       const Rect rect{pw * static_cast<float>(k % cols), ph * static_cast<float>(k / cols), pw, ph};
       const std::string t = panels.size() > 1 ? title + ": " + panels[k].first : title;
@@ -397,7 +406,7 @@ Image sweep_figure(Renderer& r, const SweepSpec& spec, const SweepFigure& f, con
     draw_caption(r, dl, {0, 0, static_cast<float>(width), static_cast<float>(height)},
                  "sweep \"" + spec.name + "\", " + software + ", " + std::to_string(results.size()) + " runs, " +
                      std::to_string(seed_count(results)) + " seeds");
-  });
+  }
 }
 
 }  // namespace egompc::app

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "engine/experiment/sweep.hpp"
+#include "render/canvas.hpp"
 #include "render/renderer.hpp"
 
 namespace egompc::app {
@@ -30,7 +31,10 @@ engine::SweepTable default_sweep_table(const engine::SweepSpec&);
 // A figure of the spec, width x height, a panel per scene when the sweep has several (unless
 // the figure's series or x is the scene), with a caption line: the spec's name, the version and
 // the number of seeds.
-render::Image sweep_figure(render::Renderer&, const engine::SweepSpec&, const engine::SweepFigure&,
-                           const std::vector<engine::Json>& results, int width, int height);
+// Drawn on a canvas: a raster frame (PNG) or a vector page (PDF, SVG).
+void draw_sweep_figure(render::Renderer&, render::Canvas, const engine::SweepSpec&, const engine::SweepFigure&,
+                       const std::vector<engine::Json>& results, int width, int height);
+// The figure's size in pixels: 1000 x 726 for one panel, 620 per panel up to three a row.
+std::pair<int, int> sweep_figure_size(const engine::SweepSpec&, const engine::SweepFigure&);
 
 }  // namespace egompc::app

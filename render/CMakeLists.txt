@@ -1,8 +1,10 @@
-# egompc_render: offscreen GL contexts, the GL loader, plot primitives, views, frame and video writers.
+# egompc_render: offscreen GL contexts, the GL loader, plot primitives on a canvas (ImGui draw lists,
+# or PDF through Cairo and SVG), views, frame and video writers.
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(IMGUI REQUIRED IMPORTED_TARGET imgui)   # Debian's libimgui-dev (-limgui -lstb)
 pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
 pkg_check_modules(EGL REQUIRED IMPORTED_TARGET egl)
+pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)  # Debian's libcairo2-dev: PDF figures
 
 # Dear ImGui's OpenGL3 backend, compiled from the source Debian ships, with our loader: the copy
 # inside libimgui.a uses ImGui's own loader, which binds to libGL and fails under OSMesa.
@@ -18,6 +20,7 @@ target_link_libraries(egompc_imgui_opengl3 PUBLIC PkgConfig::IMGUI)
 set_target_properties(egompc_imgui_opengl3 PROPERTIES EXPORT_NAME imgui_opengl3 POSITION_INDEPENDENT_CODE ON)
 
 add_library(egompc_render STATIC
+  canvas.cpp
   charts.cpp
   gl_api.cpp
   export.cpp
@@ -34,4 +37,4 @@ set_target_properties(egompc_render PROPERTIES EXPORT_NAME render)
 target_include_directories(egompc_render PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
                                                 $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/egompc> /usr/include/imgui)
 target_link_libraries(egompc_render PUBLIC egompc_engine egompc_imgui_opengl3 PkgConfig::IMGUI
-                      PRIVATE $<BUILD_INTERFACE:egompc_flags> PkgConfig::OSMESA PkgConfig::EGL)
+                      PRIVATE $<BUILD_INTERFACE:egompc_flags> PkgConfig::OSMESA PkgConfig::EGL PkgConfig::CAIRO)

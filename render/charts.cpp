@@ -31,7 +31,7 @@ ImU32 okabe_ito(std::size_t i, int alpha) {
   return rgba(k[0], k[1], k[2], alpha);
 }
 
-void draw_band_chart(Renderer& r, ImDrawList& dl, Rect rect, const std::vector<BandSeries>& series, const std::string& title,
+void draw_band_chart(Renderer& r, Canvas dl, Rect rect, const std::vector<BandSeries>& series, const std::string& title,
                      const std::string& xlabel, const std::string& ylabel, bool band, bool y_from_zero,
                      const std::vector<std::string>& categories) {
   Plot p(r, dl, rect);
@@ -81,7 +81,7 @@ void draw_band_chart(Renderer& r, ImDrawList& dl, Rect rect, const std::vector<B
   p.legend(legend);
 }
 
-void draw_box_strip(Renderer& r, ImDrawList& dl, Rect rect, const std::vector<Distribution>& groups, const std::string& title,
+void draw_box_strip(Renderer& r, Canvas dl, Rect rect, const std::vector<Distribution>& groups, const std::string& title,
                     const std::string& ylabel) {
   Plot p(r, dl, rect);
   p.set_title(title);
@@ -120,7 +120,7 @@ void draw_box_strip(Renderer& r, ImDrawList& dl, Rect rect, const std::vector<Di
   p.category_labels(labels);
 }
 
-void draw_grouped_bars(Renderer& r, ImDrawList& dl, Rect rect, const std::vector<std::string>& categories,
+void draw_grouped_bars(Renderer& r, Canvas dl, Rect rect, const std::vector<std::string>& categories,
                        const std::vector<BarSeries>& series, const std::string& title, const std::string& xlabel,
                        const std::string& ylabel, double ymax) {
   Plot p(r, dl, rect);
@@ -143,7 +143,7 @@ void draw_grouped_bars(Renderer& r, ImDrawList& dl, Rect rect, const std::vector
   p.legend(legend);
 }
 
-void draw_caption(Renderer& r, ImDrawList& dl, Rect rect, const std::string& text) {
+void draw_caption(Renderer& r, Canvas dl, Rect rect, const std::string& text) {
   ImFont* f = r.font(FontRole::Small);
   const ImVec2 ts = f->CalcTextSizeA(f->FontSize, FLT_MAX, 0, text.c_str());
   dl.AddText(f, f->FontSize, {rect.x + 10, rect.bottom() - ts.y - 6}, rgba(100, 100, 100), text.c_str());

@@ -24,7 +24,7 @@ struct BandSeries {
 // as whiskers at each point (band = false; series are offset a little in x so whiskers do not
 // overlap). y_from_zero: the y range starts at 0 (times, costs). With `categories`, x holds
 // their indices 0, 1, ... and the axis is labelled by them.
-void draw_band_chart(Renderer&, ImDrawList&, Rect, const std::vector<BandSeries>&, const std::string& title,
+void draw_band_chart(Renderer&, Canvas, Rect, const std::vector<BandSeries>&, const std::string& title,
                      const std::string& xlabel, const std::string& ylabel, bool band, bool y_from_zero,
                      const std::vector<std::string>& categories = {});
 
@@ -34,7 +34,7 @@ struct Distribution {
   std::string label;
   std::vector<double> values;
 };
-void draw_box_strip(Renderer&, ImDrawList&, Rect, const std::vector<Distribution>&, const std::string& title,
+void draw_box_strip(Renderer&, Canvas, Rect, const std::vector<Distribution>&, const std::string& title,
                     const std::string& ylabel);
 
 // Bars per category and series: values[s][c] for series s at category c, in [0, ymax].
@@ -42,11 +42,11 @@ struct BarSeries {
   std::string label;
   std::vector<double> values;
 };
-void draw_grouped_bars(Renderer&, ImDrawList&, Rect, const std::vector<std::string>& categories,
+void draw_grouped_bars(Renderer&, Canvas, Rect, const std::vector<std::string>& categories,
                        const std::vector<BarSeries>&, const std::string& title, const std::string& xlabel,
                        const std::string& ylabel, double ymax);
 
 // A caption line along the bottom of `rect` (the figure's), small and grey.
-void draw_caption(Renderer&, ImDrawList&, Rect, const std::string& text);
+void draw_caption(Renderer&, Canvas, Rect, const std::string& text);
 
 }  // namespace egompc::render

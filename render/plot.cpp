@@ -77,7 +77,7 @@ std::string tick_label(double v, double step) {
   return s;
 }
 
-Plot::Plot(Renderer& renderer, ImDrawList& dl, Rect panel) : r_(renderer), dl_(dl), panel_(panel) { layout(); }
+Plot::Plot(Renderer& renderer, Canvas canvas, Rect panel) : r_(renderer), dl_(canvas), panel_(panel) { layout(); }
 
 void Plot::layout() {
   const float top = 48.0f, left = 62.0f, bottom = 46.0f, right = colorbar_ ? 92.0f : 14.0f;
@@ -288,7 +288,7 @@ void Plot::heatmap(const Eigen::VectorXd& xs, const Eigen::VectorXd& ys, const E
   const double hx = nx > 1 ? 0.5 * (xs[nx - 1] - xs[0]) / (nx - 1) : 0.5;
   const double hy = ny > 1 ? 0.5 * (ys[ny - 1] - ys[0]) / (ny - 1) : 0.5;
   dl_.PushClipRect({area_.x, area_.y}, {area_.right(), area_.bottom()}, true);
-  dl_.AddImage(r_.texture(img, true), px(xs[0] - hx, ys[ny - 1] + hy), px(xs[nx - 1] + hx, ys[0] - hy));
+  dl_.AddImage(r_, img, px(xs[0] - hx, ys[ny - 1] + hy), px(xs[nx - 1] + hx, ys[0] - hy), true);
   dl_.PopClipRect();
 }
 

@@ -1,4 +1,4 @@
-// 2-D plotting on ImGui draw lists: one Plot is one panel with axes, ticks chosen by the 1-2-5
+// 2-D plotting on a Canvas (an ImGui draw list, or a PDF or SVG page): one Plot is one panel with axes, ticks chosen by the 1-2-5
 // rule, labels, a title, an optional colorbar and legend, and data drawn in its coordinates
 // (polylines, markers, arrows, shapes, heatmaps as textures, contour lines). Views build on it.
 #pragma once
@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "render/canvas.hpp"
 #include "render/renderer.hpp"
 
 namespace egompc::render {
@@ -43,7 +44,7 @@ enum class Marker { Circle, FilledCircle, Square, Diamond, Cross, Plus, Star, Tr
 
 class Plot {
 public:
-  Plot(Renderer& renderer, ImDrawList& dl, Rect panel);
+  Plot(Renderer& renderer, Canvas canvas, Rect panel);
 
   // Call before set_range: room for a colorbar at the right.
   void reserve_colorbar() { colorbar_ = true; layout(); }
@@ -88,7 +89,7 @@ public:
 private:
   void layout();
   Renderer& r_;
-  ImDrawList& dl_;
+  Canvas dl_;
   Rect panel_, area_;
   std::string title_;
   bool colorbar_ = false;

@@ -38,6 +38,9 @@ Renderer::Renderer(GlContext& context, float font_scale) : context_(context) {
       fonts_[i] = io.Fonts->AddFontDefault(&cfg);
     }
   }
+  // Built now, not at the first frame: a vector page measures its text with these fonts before
+  // (or without) any raster frame.
+  if (!io.Fonts->Build()) throw RenderError("the font atlas could not be built");
   if (!ImGui_ImplOpenGL3_Init("#version 330 core")) throw RenderError("ImGui OpenGL3 backend failed to initialize");
   if (previous) ImGui::SetCurrentContext(previous);
 }

@@ -173,7 +173,7 @@ std::vector<PlanPath> plan_paths(const Trace& t, int step) {
   return out;
 }
 
-void draw_map(Renderer& r, ImDrawList& dl, Rect rect, const Trace& t, int step, bool with_plans) {
+void draw_map(Renderer& r, Canvas dl, Rect rect, const Trace& t, int step, bool with_plans) {
   Plot p(r, dl, rect);
   p.set_title(with_plans ? "Plans evaluated at this step" : "Trajectory and zones");
   const Scene& s = t.scene;
@@ -258,7 +258,7 @@ void draw_map(Renderer& r, ImDrawList& dl, Rect rect, const Trace& t, int step, 
   p.legend(legend, false);
 }
 
-void draw_controls(Renderer& r, ImDrawList& dl, Rect rect, const Trace& t, int step, const std::string& title) {
+void draw_controls(Renderer& r, Canvas dl, Rect rect, const Trace& t, int step, const std::string& title) {
   Plot p(r, dl, rect);
   p.set_title(title);
   const Scene& s = t.scene;
@@ -292,7 +292,7 @@ void draw_controls(Renderer& r, ImDrawList& dl, Rect rect, const Trace& t, int s
   p.legend(legend);
 }
 
-void draw_slice(Renderer& r, ImDrawList& dl, Rect rect, const Trace& t, const SliceGrids& g, SliceLayer layer,
+void draw_slice(Renderer& r, Canvas dl, Rect rect, const Trace& t, const SliceGrids& g, SliceLayer layer,
                 const std::string& colormap) {
   const char* titles[] = {"Kriging mean", "Kriging std. deviation", "True cost y(u\u2095)", "Expected improvement"};
   const std::string title = titles[static_cast<int>(layer)];
@@ -393,7 +393,7 @@ void draw_slice(Renderer& r, ImDrawList& dl, Rect rect, const Trace& t, const Sl
   p.colorbar(cmap, vmin, vmax, cb);
 }
 
-void draw_convergence(Renderer& r, ImDrawList& dl, Rect rect, const Trace& t, int step, int iteration) {
+void draw_convergence(Renderer& r, Canvas dl, Rect rect, const Trace& t, int step, int iteration) {
   Plot p(r, dl, rect);
   const bool ego = step >= 0 && step < static_cast<int>(t.steps.size()) &&
                    t.steps[static_cast<std::size_t>(step)].solve.solver == "ego";
@@ -447,7 +447,7 @@ void draw_convergence(Renderer& r, ImDrawList& dl, Rect rect, const Trace& t, in
   p.legend({{"best so far", kFlown, Marker::FilledCircle, true}, {"EI points", kEiPoint}}, true);
 }
 
-void draw_trajectories(Renderer& r, ImDrawList& dl, Rect rect, const std::vector<const Trace*>& traces,
+void draw_trajectories(Renderer& r, Canvas dl, Rect rect, const std::vector<const Trace*>& traces,
                        const std::vector<std::string>& labels, const std::string& title, const std::vector<int>& series) {
   Plot p(r, dl, rect);
   p.set_title(title);
@@ -490,36 +490,6 @@ void draw_trajectories(Renderer& r, ImDrawList& dl, Rect rect, const std::vector
   draw_vehicle(p, *traces.front(), s0.start, 24.0f);
   if (!goals.empty()) legend.push_back({goals.size() > 1 ? "goals" : "goal", kGoal});
   if (!s0.zones.empty()) legend.push_back({"forbidden zone", rgba(60, 170, 80)});
-  p.legend(legend, false);
-}
-
-void draw_error_bars(Renderer& r, ImDrawList& dl, Rect rect, const std::vector<ErrorBarSeries>& series,
-                     const std::string& title, const std::string& xlabel, const std::string& ylabel) {
-  Plot p(r, dl, rect);
-  p.set_title(title);
-  double x0 = 1e300, x1 = -1e300, y1 = 0;
-  for (const auto& s : series)
-    for (std::size_t i = 0; i < s.x.size(); ++i) {
-      x0 = std::min(x0, s.x[i]);
-      x1 = std::max(x1, s.x[i]);
-      y1 = std::max(y1, s.mean[i] + s.std[i]);
-    }
-  p.set_range(x0 - 0.5, x1 + 0.5, 0.0, 1.1 * y1);
-  p.axes(xlabel, ylabel);
-  std::vector<Plot::LegendEntry> legend;
-  for (const auto& s : series) {
-    std::vector<Eigen::Vector2d> line;
-    for (std::size_t i = 0; i < s.x.size(); ++i) {
-      line.emplace_back(s.x[i], s.mean[i]);
-      p.line({{s.x[i], std::max(0.0, s.mean[i] - s.std[i])}, {s.x[i], s.mean[i] + s.std[i]}}, s.color, 1.8f);
-      const double w = 0.12;
-      p.line({{s.x[i] - w, s.mean[i] + s.std[i]}, {s.x[i] + w, s.mean[i] + s.std[i]}}, s.color, 1.8f);
-      p.line({{s.x[i] - w, std::max(0.0, s.mean[i] - s.std[i])}, {s.x[i] + w, std::max(0.0, s.mean[i] - s.std[i])}}, s.color, 1.8f);
-    }
-    p.line(line, s.color, 1.5f, true);
-    for (const auto& q : line) p.marker(q.x(), q.y(), Marker::FilledCircle, s.color, 4.5f);
-    legend.push_back({s.label, s.color});
-  }
   p.legend(legend, false);
 }
 

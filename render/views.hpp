@@ -25,7 +25,7 @@ struct FrameSpec {
   std::string colormap;  // "" = viridis for mean, std and truth, magma for EI; or "viridis", "magma", "diverging"
 };
 
-void draw_map(Renderer&, ImDrawList&, Rect, const engine::Trace&, int step, bool with_plans = false);
+void draw_map(Renderer&, Canvas, Rect, const engine::Trace&, int step, bool with_plans = false);
 
 // Every plan a step's solver evaluated, as the planar path it predicts from the step's state (the
 // built-in model rolled out over the horizon, h + 1 points), with how to draw it: `weight` in
@@ -38,28 +38,19 @@ struct PlanPath {
   int kind = 0;
 };
 std::vector<PlanPath> plan_paths(const engine::Trace&, int step);
-void draw_controls(Renderer&, ImDrawList&, Rect, const engine::Trace&, int step,
+void draw_controls(Renderer&, Canvas, Rect, const engine::Trace&, int step,
                    const std::string& title = "Applied controls");
-void draw_slice(Renderer&, ImDrawList&, Rect, const engine::Trace&, const SliceGrids&, SliceLayer,
+void draw_slice(Renderer&, Canvas, Rect, const engine::Trace&, const SliceGrids&, SliceLayer,
                 const std::string& colormap = "");
-void draw_convergence(Renderer&, ImDrawList&, Rect, const engine::Trace&, int step, int iteration);
+void draw_convergence(Renderer&, Canvas, Rect, const engine::Trace&, int step, int iteration);
 
 // Several runs on one map (Fig. 2, 4, 6, 7): each trace's flown path with its label, every
 // distinct goal, the shared start and the zones of the first trace. Colours from the Okabe-Ito
 // palette. With `series` (one entry per trace), trace i takes the colour of series[i] and
 // `labels` name the series (a sweep's runs grouped by solver, say).
-void draw_trajectories(Renderer&, ImDrawList&, Rect, const std::vector<const engine::Trace*>&,
+void draw_trajectories(Renderer&, Canvas, Rect, const std::vector<const engine::Trace*>&,
                        const std::vector<std::string>& labels, const std::string& title,
                        const std::vector<int>& series = {});
-// Mean +- std against x for one or more series (Fig. 5).
-struct ErrorBarSeries {
-  std::string label;
-  std::vector<double> x, mean, std;
-  ImU32 color;
-};
-void draw_error_bars(Renderer&, ImDrawList&, Rect, const std::vector<ErrorBarSeries>&, const std::string& title,
-                     const std::string& xlabel, const std::string& ylabel);
-
 struct Panel {
   std::string view;                 // "map", "controls", "slice", "convergence"
   SliceLayer layer = SliceLayer::Mean;

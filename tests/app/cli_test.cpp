@@ -617,7 +617,10 @@ TEST(Cli, SweepShardsAndThreadsGiveTheResultsOfOneProcessAndTheMergeRefusesAnoth
   const Result both = egompc("sweep merge " + (d / "a").string() + " " + (d / "b").string() + " --out " + (d / "ab").string());
   ASSERT_EQ(both.code, 0) << both.out;
   EXPECT_EQ(results_without_times(d / "one" / "results.csv"), results_without_times(d / "ab" / "results.csv"));
-  EXPECT_TRUE(fs::exists(d / "ab" / "figures" / "cost.png"));
+  for (const char* ext : {".png", ".pdf", ".svg"}) EXPECT_TRUE(fs::exists(d / "ab" / "figures" / (std::string("cost") + ext))) << ext;
+  const std::string svg = slurp(d / "ab" / "figures" / "cost.svg");
+  EXPECT_NE(svg.find(">prediction steps h [horizon.h]</text>"), std::string::npos) << "the axis label, as text";
+  EXPECT_NE(svg.find("sweep &quot;small&quot;"), std::string::npos) << "the caption names the spec";
   // Another spec: refused by the merge and by a folder that holds this one's runs.
   spec["vary"][2] = nlohmann::json::parse(R"({"seed": {"from": 1, "to": 3}})");
   std::ofstream(d / "other.json") << spec.dump();
@@ -628,5 +631,20 @@ TEST(Cli, SweepShardsAndThreadsGiveTheResultsOfOneProcessAndTheMergeRefusesAnoth
   const Result reuse = egompc("sweep " + (d / "other.json").string() + " --out " + (d / "one").string());
   EXPECT_EQ(reuse.code, 2);
   EXPECT_NE(reuse.out.find("holds the runs of another sweep spec"), std::string::npos) << reuse.out;
+  fs::remove_all(d);
+}
+
+TEST(Cli, FiguresAreWrittenInTheFormatsAskedForWithRealText) {
+  const fs::path d = fresh_dir("figures_formats");
+  const Result r = egompc("figures fig3 --formats svg,pdf --scenes " + kScenes + " --out " + d.string());
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_TRUE(fs::exists(d / "fig3.svg"));
+  EXPECT_TRUE(fs::exists(d / "fig3.pdf"));
+  EXPECT_FALSE(fs::exists(d / "fig3.png"));
+  EXPECT_NE(slurp(d / "fig3.svg").find(">Fig. 3: controls over time, T = 4 x 250 ms</text>"), std::string::npos);
+  EXPECT_EQ(slurp(d / "fig3.pdf").rfind("%PDF-", 0), 0u);
+  const Result bad = egompc("figures fig3 --formats png,eps --out " + d.string());
+  EXPECT_EQ(bad.code, 2);
+  EXPECT_NE(bad.out.find("--formats: expected some of png, pdf, svg; got \"eps\""), std::string::npos) << bad.out;
   fs::remove_all(d);
 }

@@ -2,8 +2,12 @@
 
 #include <cmath>
 #include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <unistd.h>
 
 #include "engine/mpc/simulate.hpp"
+#include "render/canvas.hpp"
 #include "render/image.hpp"
 #include "render/plot.hpp"
 #include "render/slices.hpp"
@@ -319,4 +323,63 @@ TEST(Views, ThePlansViewRollsOutEveryEvaluatedPlanAndShadesMppiSamplesByWeight) 
   f.step = k;
   const Image img = render_frame(r, layout_by_name_or_file("plans"), t, f, 640, 400);
   EXPECT_EQ(img.width, 640);
+}
+
+namespace {
+std::string slurp_file(const std::filesystem::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+int count_of(const std::string& s, const std::string& what) {
+  int n = 0;
+  for (std::size_t at = s.find(what); at != std::string::npos; at = s.find(what, at + 1)) ++n;
+  return n;
+}
+}  // namespace
+
+TEST(Render, FiguresWriteAsVectorPagesWithRealTextLinesAndEmbeddedHeatmaps) {
+  Renderer r(context());
+  const int n = 16;
+  const Eigen::VectorXd xs = Eigen::VectorXd::LinSpaced(n, -1.0, 1.0), ys = xs;
+  Eigen::MatrixXd v(n, n);
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < n; ++j) v(i, j) = xs[j] * xs[j] + ys[i];
+  Rect area;
+  auto draw = [&](Canvas c) {
+    Plot p(r, c, {0, 0, 640, 480});
+    p.set_title("Vector & test <1>");
+    p.set_range(-1, 1, -1, 1);
+    p.heatmap(xs, ys, v, v.minCoeff(), v.maxCoeff(), viridis());
+    p.axes("x (m)", "y (m)");
+    p.line({{-1, -1}, {0, 0.5}, {1, -0.5}}, rgba(0, 114, 178), 2.0f);
+    area = p.area();
+  };
+  const auto dir = std::filesystem::temp_directory_path() / ("egompc_vector_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  write_vector((dir / "f.svg").string(), 640, 480, draw);
+  write_vector((dir / "f.pdf").string(), 640, 480, draw);
+  const std::string svg = slurp_file(dir / "f.svg");
+  // Text as text (escaped), lines as lines, the heatmap as one embedded PNG over the plot area.
+  EXPECT_NE(svg.find(">Vector &amp; test &lt;1&gt;</text>"), std::string::npos);
+  EXPECT_NE(svg.find(">x (m)</text>"), std::string::npos);
+  EXPECT_NE(svg.find("<polyline points=\""), std::string::npos);
+  EXPECT_EQ(count_of(svg, "data:image/png;base64,"), 1);
+  // Clipped to the plot area the raster frame has (the image itself reaches half a cell beyond).
+  char where[128];
+  std::snprintf(where, sizeof where, "<clipPath id=\"c0\"><rect x=\"%g\" y=\"%g\" width=\"%g\" height=\"%g\"", area.x, area.y, area.w, area.h);
+  EXPECT_NE(svg.find(where), std::string::npos) << where;
+  EXPECT_EQ(count_of(svg, "<g "), count_of(svg, "</g>"));
+  EXPECT_NE(svg.find("width=\"480pt\" height=\"360pt\""), std::string::npos) << "a pixel is 0.75 pt";
+  // PDF: the font embedded (text stays text), and one image.
+  const std::string pdf = slurp_file(dir / "f.pdf");
+  EXPECT_EQ(pdf.rfind("%PDF-", 0), 0u);
+  EXPECT_NE(pdf.find("/FontFile2"), std::string::npos);
+  EXPECT_NE(pdf.find("DejaVuSans"), std::string::npos);
+  EXPECT_NE(pdf.find("/Subtype /Image"), std::string::npos);
+  EXPECT_NE(pdf.find("/Creator <FEFF0065006700"), std::string::npos) << "the PDF's creator names egompc (UTF-16: \"eg\"...)";
+  EXPECT_THROW(write_vector((dir / "f.eps").string(), 10, 10, draw), InputError);
+  EXPECT_FALSE(std::filesystem::exists(dir / "f.eps"));
+  if (!HasFailure()) std::filesystem::remove_all(dir);
 }
