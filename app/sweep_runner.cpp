@@ -1,0 +1,337 @@
+// The machinery of sweeps (app/sweep_runner.hpp): run records written whole, the run loop over
+// threads, results collected from folders, and the merge into tables and figures.
+#include "app/sweep_runner.hpp"
+
+#include <signal.h>
+#include <unistd.h>
+
+#include <atomic>
+#include <cerrno>
+#include <chrono>
+#include <cstdio>
+#include <cstring>
+#include <exception>
+#include <fstream>
+#include <mutex>
+#include <thread>
+
+#include "app/render_support.hpp"
+#include "app/run_support.hpp"
+#include "app/sweep_report.hpp"
+#include "engine/mpc/simulate.hpp"
+#include "render/canvas.hpp"
+#include "render/export.hpp"
+
+namespace egompc::app {
+
+using namespace egompc::engine;
+namespace fs = std::filesystem;
+
+namespace {
+
+std::string host_name() {
+  char b[256] = {0};
+  if (::gethostname(b, sizeof b - 1) != 0) return "host";
+  std::string s;
+  for (char c : std::string(b)) s += (std::isalnum(static_cast<unsigned char>(c)) || c == '-') ? c : '_';
+  return s.empty() ? "host" : s;
+}
+
+// Run files are renamed into place from ".tmp.ID.json.HOST.PID": on a shared folder each
+// machine removes only its own dead writers' leftovers.
+std::string run_temp_name(const fs::path& runs, const std::string& id) {
+  return (runs / (".tmp." + id + ".json." + host_name() + "." + std::to_string(::getpid()))).string();
+}
+
+int remove_dead_run_temps(const fs::path& runs) {
+  std::string mine = ".";  // built in steps: GCC 12 warns falsely (-Wrestrict) of "." + s + "."
+  mine += host_name();
+  mine += '.';
+  int removed = 0;
+  std::error_code ec;
+  for (const auto& e : fs::directory_iterator(runs, ec)) {
+    const std::string name = e.path().filename().string();
+    if (name.rfind(".tmp.", 0) != 0) continue;
+    const auto at = name.rfind(mine);
+    if (at == std::string::npos) continue;
+    const std::string pid = name.substr(at + mine.size());
+    if (pid.empty() || pid.find_first_not_of("0123456789") != std::string::npos) continue;
+    const long p = std::stol(pid);
+    if (p == ::getpid() || ::kill(static_cast<pid_t>(p), 0) == 0 || errno != ESRCH) continue;
+    if (fs::remove(e.path(), ec)) ++removed;
+  }
+  return removed;
+}
+
+void write_run_file(const fs::path& runs, const std::string& id, const Json& line) {
+  const std::string tmp = run_temp_name(runs, id), target = (runs / (id + ".json")).string();
+  {
+    std::ofstream f(tmp, std::ios::binary | std::ios::trunc);
+    if (!f) throw SystemError("cannot create " + tmp + ": " + std::strerror(errno));
+    f << line.dump() << "\n";
+    f.flush();
+    if (!f) {
+      std::error_code ec;
+      fs::remove(tmp, ec);
+      throw SystemError("cannot write " + tmp + " (disk full?)");
+    }
+  }
+  std::error_code ec;
+  fs::rename(tmp, target, ec);
+  if (ec) {
+    fs::remove(tmp, ec);
+    throw SystemError("cannot rename " + tmp + " to " + target + ": " + ec.message());
+  }
+}
+
+// A finished run's record, or null when absent or not whole (a run to redo).
+Json read_run_file(const fs::path& runs, const std::string& id) {
+  std::ifstream f(runs / (id + ".json"), std::ios::binary);
+  if (!f) return nullptr;
+  std::string text((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
+  Json j = Json::parse(text, nullptr, false);
+  if (j.is_discarded() || !j.is_object() || j.value("id", "") != id) return nullptr;
+  const std::string outcome = j.value("outcome", "");
+  if (outcome != "done" && outcome != "failed") return nullptr;
+  return j;
+}
+
+// One closed loop of the sweep, to its record. Bad input of the run (an override that makes the
+// scene invalid, a solver that cannot start) fails the run alone; anything else stops the sweep.
+Json run_one(const SweepSpec& spec, const SweepRun& run, const fs::path& runs) {
+  const auto t0 = std::chrono::steady_clock::now();
+  Json line{{"id", run.id}, {"index", run.index}, {"scene", run.scene}, {"solver", run.solver}, {"params", run.params}};
+  // The seed, known even when the run's scene turns out invalid.
+  const auto base = std::find(spec.scene_names.begin(), spec.scene_names.end(), run.scene) - spec.scene_names.begin();
+  line["seed"] = run.params.contains("seed") ? run.params["seed"] : spec.scenes[static_cast<std::size_t>(base)].value("seed", Json(nullptr));
+  try {
+    const Scene scene = sweep_scene(spec, run);
+    line["solver"] = solver_label(scene.solver);
+    line["seed"] = scene.seed;
+    Rng rng(scene.seed);
+    SimulateHooks hooks;
+    hooks.keep_steps = false;
+    std::vector<double> step_ms;
+    Json path = Json::array();
+    int px = 0, py = 1;
+    std::unique_ptr<TraceWriter> writer;
+    const fs::path trace_dir = runs / run.id;
+    hooks.on_start = [&](const Trace& header) {
+      px = header.info.planar.x, py = header.info.planar.y;
+      path.push_back({header.scene.start[px], header.scene.start[py]});
+      if (spec.traces) {
+        std::error_code ec;
+        fs::create_directories(trace_dir, ec);
+        if (ec) throw SystemError("cannot create " + trace_dir.string() + ": " + ec.message());
+        writer = std::make_unique<TraceWriter>((trace_dir / "trace.jsonl").string(), header);
+      }
+    };
+    hooks.on_step_done = [&](const TraceStep& s, const std::vector<Eigen::VectorXd>& flown) {
+      step_ms.push_back(s.step_ms);
+      for (const auto& q : flown) path.push_back({q[px], q[py]});
+      if (writer) writer->step(s, flown);
+    };
+    const Trace t = simulate(scene, rng, hooks);
+    if (writer) writer->finish(t.summary, t.final_state);
+    Json summary = summary_json(t);
+    for (const char* k : {"scene", "seed", "solver"}) summary.erase(k);
+    line["outcome"] = "done";
+    line["summary"] = summary;
+    line["step_ms"] = step_ms;
+    line["path"] = path;
+  } catch (const InputError& e) {
+    line["outcome"] = "failed";
+    line["error"] = e.what();
+  }
+  line["software"] = version_string();
+  line["wall_s"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return line;
+}
+
+}  // namespace
+
+// DIR/sweep.json: written when absent (or when only tables and figures changed); a folder that
+// holds another spec's runs is refused.
+void claim_sweep_folder(const SweepSpec& spec, const fs::path& out) {
+  const fs::path file = out / "sweep.json";
+  const std::string fp = sweep_fingerprint(spec);
+  Json j = to_json(spec);
+  j["fingerprint"] = fp;
+  j["runs"] = spec.run_count();
+  std::error_code ec;
+  if (fs::exists(file, ec)) {
+    const Json old = read_json_file(file.string());
+    const std::string old_fp = old.is_object() ? old.value("fingerprint", "") : "";
+    if (old_fp != fp)
+      throw InputError("--out", "\"" + out.string() + "\" holds the runs of another sweep spec (fingerprint " + old_fp + ", this spec " + fp +
+                                    "); choose another folder, or remove its sweep.json to reuse the runs whose parameters match");
+    if (old == j) return;
+  }
+  write_file_atomically(file.string(), j.dump(1) + "\n");
+}
+
+SweepFolder read_sweep_folder(const std::string& dir) {
+  const fs::path file = fs::path(dir) / "sweep.json";
+  std::error_code ec;
+  if (!fs::is_directory(dir, ec)) throw InputError(dir, "expected a sweep's results folder; it is not a folder");
+  if (!fs::exists(file, ec)) throw InputError(dir, "expected a sweep's results folder with sweep.json; there is none");
+  const Json j = read_json_file(file.string());
+  SweepFolder f;
+  f.dir = dir;
+  try {
+    f.spec = sweep_spec_from_json(j, "");
+  } catch (const InputError& e) {
+    throw in_file(file.string(), e);
+  }
+  f.fingerprint = sweep_fingerprint(f.spec);
+  if (j.value("fingerprint", "") != f.fingerprint)
+    throw InputError(file.string() + ": fingerprint", "does not match its spec (edited by hand?): expected " + f.fingerprint);
+  return f;
+}
+
+std::vector<Json> collect_sweep_results(const SweepSpec& spec, const std::vector<fs::path>& folders, std::vector<std::string>* missing) {
+  std::vector<Json> results;
+  for (std::size_t i = 0; i < spec.run_count(); ++i) {
+    const SweepRun run = sweep_run(spec, i);
+    Json found;
+    for (const auto& f : folders)
+      if (!(found = read_run_file(f / "runs", run.id)).is_null()) break;
+    if (found.is_null()) {
+      if (missing) missing->push_back(run.id);
+      continue;
+    }
+    found["index"] = i;  // a run found by its id may have had another index in an older spec
+    results.push_back(std::move(found));
+  }
+  return results;
+}
+
+bool sweep_complete(const SweepSpec& spec, const fs::path& out) {
+  for (std::size_t i = 0; i < spec.run_count(); ++i)
+    if (read_run_file(out / "runs", sweep_run(spec, i).id).is_null()) return false;
+  return true;
+}
+
+MergeReport merge_sweep(const SweepSpec& spec, const std::vector<fs::path>& folders, const fs::path& out, const MergeOptions& options) {
+  MergeReport rep;
+  rep.runs = spec.run_count();
+  std::vector<std::string> missing, failed;
+  const std::vector<Json> results = collect_sweep_results(spec, folders, &missing);
+  for (const auto& r : results)
+    if (r.value("outcome", "") == "failed") failed.push_back(r.value("id", "") + " (" + r.value("error", "") + ")");
+  const bool partial = options.partial, figures = options.figures, quiet = options.quiet;
+  rep.missing = missing.size();
+  rep.failed = failed.size();
+  if (!missing.empty() && !partial)
+    throw InputError("merge", std::to_string(missing.size()) + " of " + std::to_string(rep.runs) + " runs have no results yet (the first: " +
+                                  missing.front() + "); run the missing shards, or merge with --partial");
+  fs::create_directories(out / "tables");
+  std::string jsonl;
+  for (const auto& r : results) jsonl += sweep_results_line(r).dump() + "\n";
+  write_file_atomically((out / "results.jsonl").string(), jsonl);
+  write_file_atomically((out / "results.csv").string(), sweep_results_csv(spec, results));
+  std::vector<SweepTable> tables = spec.tables;
+  if (tables.empty()) tables.push_back(default_sweep_table(spec));
+  std::vector<std::string> wrote{"results.csv", "results.jsonl"};
+  for (const auto& t : tables) {
+    const TableText text = sweep_table(spec, t, results);
+    write_file_atomically((out / "tables" / (t.name + ".csv")).string(), text.csv);
+    write_file_atomically((out / "tables" / (t.name + ".md")).string(), text.markdown);
+    wrote.push_back("tables/" + t.name + ".csv, .md");
+  }
+  if (figures && !spec.figures.empty()) {
+    fs::create_directories(out / "figures");
+    const std::unique_ptr<render::GlContext> ctx = offscreen_context_for_flag("auto");
+    render::Renderer r(*ctx);
+    for (const auto& f : spec.figures) {
+      const auto [w, h] = sweep_figure_size(spec, f);
+      auto draw = [&](render::Canvas c) { draw_sweep_figure(r, c, spec, f, results, w, h); };
+      const std::string base = (out / "figures" / f.name).string();
+      render::write_png(r.render(w, h, [&](ImDrawList& dl) { draw(dl); }), base + ".png");
+      render::write_vector(base + ".pdf", w, h, draw);
+      render::write_vector(base + ".svg", w, h, draw);
+      wrote.push_back("figures/" + f.name + ".png, .pdf, .svg");
+    }
+  }
+  if (!quiet) {
+    std::printf("merged           %zu of %zu runs into %s%s\n", results.size(), rep.runs, out.c_str(),
+                missing.empty() ? "" : (" (" + std::to_string(missing.size()) + " missing)").c_str());
+    if (!failed.empty()) {
+      std::printf("failed runs      %zu:\n", failed.size());
+      for (std::size_t k = 0; k < failed.size() && k < 10; ++k) std::printf("  %s\n", failed[k].c_str());
+      if (failed.size() > 10) std::printf("  ... and %zu more (results.csv lists them)\n", failed.size() - 10);
+    }
+    std::string list;
+    for (const auto& w : wrote) list += (list.empty() ? "" : ", ") + w;
+    std::printf("wrote            %s\n", list.c_str());
+  }
+  return rep;
+}
+
+SweepRunReport run_sweep(const SweepSpec& spec, const fs::path& out, const SweepRunOptions& options) {
+  claim_sweep_folder(spec, out);
+  const fs::path runs = out / "runs";
+  std::error_code ec;
+  fs::create_directories(runs, ec);
+  if (ec) throw InputError("--out", "cannot create \"" + runs.string() + "\": " + ec.message());
+  remove_dead_run_temps(runs);
+  const std::size_t k = options.shard, n = options.shards;
+  const int jobs = options.jobs;
+  const bool quiet = options.quiet;
+  // This shard's runs that have no record yet.
+  std::vector<SweepRun> todo;
+  std::size_t skipped = 0;
+  const auto mine = shard_indices(spec.run_count(), k, n);
+  for (std::size_t i : mine) {
+    SweepRun run = sweep_run(spec, i);
+    if (read_run_file(runs, run.id).is_null()) todo.push_back(std::move(run));
+    else ++skipped;
+  }
+
+  std::atomic<std::size_t> next{0}, done{0}, failed{0};
+  std::atomic<bool> stop{false};
+  std::exception_ptr error;
+  std::mutex error_mutex;
+  ProgressLine progress;
+  std::mutex progress_mutex;
+  const auto t0 = std::chrono::steady_clock::now();
+  auto worker = [&] {
+    while (!stop) {
+      const std::size_t i = next++;
+      if (i >= todo.size()) return;
+      try {
+        const Json line = run_one(spec, todo[i], runs);
+        write_run_file(runs, todo[i].id, line);
+        if (line.value("outcome", "") == "failed") ++failed;
+        const std::size_t d = ++done;
+        if (!quiet) {
+          const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+          const double rate = d / std::max(s, 1e-9);
+          char buf[160];
+          std::snprintf(buf, sizeof buf, "egompc sweep: %zu/%zu runs (%zu failed), %.2f runs/s, about %.0f s left", d + skipped,
+                        mine.size(), failed.load(), rate, (todo.size() - d) / std::max(rate, 1e-9));
+          std::lock_guard<std::mutex> lock(progress_mutex);
+          progress.update(buf);
+        }
+      } catch (...) {
+        std::lock_guard<std::mutex> lock(error_mutex);
+        if (!error) error = std::current_exception();
+        stop = true;
+      }
+    }
+  };
+  std::vector<std::thread> pool;
+  for (int j = 0; j < std::min<int>(jobs, static_cast<int>(std::max<std::size_t>(todo.size(), 1))); ++j) pool.emplace_back(worker);
+  for (auto& t : pool) t.join();
+  if (!quiet) progress.done();
+  if (error) std::rethrow_exception(error);
+  SweepRunReport rep;
+  rep.in_shard = mine.size();
+  rep.ran = done.load();
+  rep.failed = failed.load();
+  rep.skipped = skipped;
+  rep.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return rep;
+}
+
+}  // namespace egompc::app
