@@ -24,7 +24,15 @@ void check_output_folder(const std::string& dir, const std::string& flag);
 // A scene name as a folder name: letters, digits, '_', '-', '.' kept, the rest '_', never ".." (at most 100).
 std::string folder_name(const std::string& name);
 
-// One row of the paper's Table 1, measured here (egompc bench table1, egompc figures).
+// The paper's Table 1 as published (C++, 2.2 GHz Intel CPU, 2012): h, delta and the mean and
+// std of the time per NMPC step, in ms.
+struct PaperTable1Row {
+  int h, delta_ms;
+  double mean_ms, std_ms;
+};
+const std::vector<PaperTable1Row>& paper_table1();
+
+// One row of the paper's Table 1, measured here (egompc bench table1).
 struct Table1Row {
   int h = 0, delta_ms = 0, runs = 0;
   std::vector<double> step_ms;
@@ -38,6 +46,8 @@ std::vector<Table1Row> compute_table1(const std::string& dir, int steps, bool wi
 engine::Json to_json(const Table1Row&);
 engine::Scene scene_from_folder(const std::string& dir, const std::string& name);
 engine::Trace run_once(engine::Scene s, std::uint64_t seed);
+// The reference-solver MPC of the same scene (seed 1, no warm start): the best plan of each step.
+engine::Trace run_reference(engine::Scene s);
 
 // A progress line on stderr, shown only once a command has run for more than a second.
 class ProgressLine {

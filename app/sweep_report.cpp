@@ -37,10 +37,16 @@ std::string cell(const Json& v) {
 }
 
 // The value of a grouping key for a result: its scene, its solver or a swept parameter.
-Json key_value(const Json& result, const std::string& key) {
+// The value of a key for a result: its scene, its solver, a swept parameter, or else the value
+// its base scene has at that path (a horizon that differs between scenes, say).
+Json key_value(const SweepSpec& spec, const Json& result, const std::string& key) {
   if (key == "scene" || key == "solver") return result.value(key, Json(""));
   const Json& params = result.at("params");
-  return params.contains(key) ? params.at(key) : Json(nullptr);
+  if (params.contains(key)) return params.at(key);
+  const auto it = std::find(spec.scene_names.begin(), spec.scene_names.end(), result.value("scene", ""));
+  if (it == spec.scene_names.end()) return nullptr;
+  const Json* v = json_at_path(spec.scenes[static_cast<std::size_t>(it - spec.scene_names.begin())], key);
+  return v ? *v : Json(nullptr);
 }
 
 double metric(const Json& result, const std::string& m) {
@@ -82,13 +88,13 @@ bool has_reference(const SweepSpec& spec) {
 }
 
 // Groups of result indices by the values of `keys`, in order of first appearance (the product's order).
-std::vector<std::pair<std::vector<Json>, std::vector<std::size_t>>> group(const std::vector<Json>& results,
+std::vector<std::pair<std::vector<Json>, std::vector<std::size_t>>> group(const SweepSpec& spec, const std::vector<Json>& results,
                                                                           const std::vector<std::string>& keys) {
   std::vector<std::pair<std::vector<Json>, std::vector<std::size_t>>> groups;
   std::map<std::string, std::size_t> where;
   for (std::size_t i = 0; i < results.size(); ++i) {
     std::vector<Json> values;
-    for (const auto& k : keys) values.push_back(key_value(results[i], k));
+    for (const auto& k : keys) values.push_back(key_value(spec, results[i], k));
     const std::string id = Json(values).dump();
     auto [it, fresh] = where.try_emplace(id, groups.size());
     if (fresh) groups.push_back({values, {}});
@@ -127,7 +133,7 @@ std::string sweep_results_csv(const SweepSpec& spec, const std::vector<Json>& re
   for (const auto& r : results) {
     c << r.at("index").get<std::size_t>() << "," << r.value("id", "") << "," << csv_cell(r.value("scene", "")) << ","
       << csv_cell(r.value("solver", "")) << "," << cell(r.value("seed", Json(nullptr)));
-    for (const auto& p : paths) c << "," << csv_cell(cell(key_value(r, p)));
+    for (const auto& p : paths) c << "," << csv_cell(cell(key_value(spec, r, p)));
     const bool done = r.value("outcome", "") == "done";
     c << "," << r.value("outcome", "") << "," << (done ? r.at("summary").value("status", "") : "");
     for (const auto& m : sweep_metrics()) c << "," << (done && r.at("summary").contains(m) ? cell(r.at("summary").at(m)) : "");
@@ -141,6 +147,7 @@ Json sweep_results_line(const Json& result) {
   Json j = result;
   j.erase("step_ms");
   j.erase("path");
+  j.erase("controls");
   return j;
 }
 
@@ -162,17 +169,19 @@ TableText sweep_table(const SweepSpec& spec, const SweepTable& table, const std:
   c << "runs,failed,reached,success_rate";
   for (const auto& x : table.metrics) c << "," << x << "_median," << x << "_p10," << x << "_p90";
   if (ratio) c << ",cost_ratio_median,cost_ratio_p10,cost_ratio_p90";
+  if (table.step_times) c << ",steps,step_ms_mean,step_ms_std,step_ms_pooled_median,step_ms_p05,step_ms_p95";
   c << "\n";
   m << "|";
   for (const auto& k : table.group_by) m << " " << label_of(k) << " |";
   m << " runs | reached |";
   for (const auto& x : table.metrics) m << " " << x << " median [10 %, 90 %] |";
   if (ratio) m << " cost / " << spec.reference << " median [10 %, 90 %] |";
+  if (table.step_times) m << " steps | ms per step, mean \u00b1 std | ms per step, median [5 %, 95 %] |";
   m << "\n|";
-  for (std::size_t i = 0; i < table.group_by.size() + 2 + table.metrics.size() + (ratio ? 1 : 0); ++i) m << "---|";
+  for (std::size_t i = 0; i < table.group_by.size() + 2 + table.metrics.size() + (ratio ? 1 : 0) + (table.step_times ? 3 : 0); ++i) m << "---|";
   m << "\n";
   auto digits = [](double x) { return std::abs(x) >= 1000 ? 1 : std::abs(x) >= 10 ? 3 : 4; };
-  for (const auto& [values, members] : group(results, table.group_by)) {
+  for (const auto& [values, members] : group(spec, results, table.group_by)) {
     int failed = 0, ok = 0;
     for (std::size_t i : members) {
       failed += results[i].value("outcome", "") != "done";
@@ -202,11 +211,22 @@ TableText sweep_table(const SweepSpec& spec, const SweepTable& table, const std:
       for (std::size_t i : members) v.push_back(ratios[i]);
       stats(v);
     }
+    if (table.step_times) {
+      std::vector<double> ms;
+      for (std::size_t i : members)
+        if (results[i].value("outcome", "") == "done" && results[i].contains("step_ms"))
+          for (const auto& t : results[i].at("step_ms")) ms.push_back(t.get<double>());
+      const double mu = mean(ms), sd = stddev(ms), q50 = median(ms), q05 = quantile(ms, 0.05), q95 = quantile(ms, 0.95);
+      c << "," << ms.size() << "," << format_number(mu) << "," << format_number(sd) << "," << format_number(q50) << ","
+        << format_number(q05) << "," << format_number(q95);
+      m << " " << ms.size() << " | " << fixed(mu, 3) << " \u00b1 " << fixed(sd, 3) << " | " << fixed(q50, 3) << " [" << fixed(q05, 3)
+        << ", " << fixed(q95, 3) << "] |";
+    }
     c << "\n";
     m << "\n";
   }
   m << "\n" << results.size() << " runs of sweep \"" << spec.name << "\", " << seed_count(results)
-    << " seeds. Medians and 10-90 % ranges over the runs that finished; time_to_goal over those that reached the goal.";
+    << (seed_count(results) == 1 ? " seed" : " seeds") << ". Medians and 10-90 % ranges over the runs that finished; time_to_goal over those that reached the goal.";
   if (ratio) m << " cost / " << spec.reference << ": closed-loop cost over that of the " << spec.reference
                << " solver's run with the same scene and parameters.";
   m << "\n";
@@ -227,6 +247,19 @@ std::string metric_label(const std::string& m) {
   return it == labels.end() ? m : it->second;
 }
 
+// A trace of a finished run to draw from its record: its scene (solver and parameters
+// applied) and what the built-in model names; steps and path are the caller's to fill.
+Trace rebuilt_trace(const SweepSpec& spec, const Json& res) {
+  Trace t;
+  SweepRun run;
+  run.scene = res.value("scene", "");
+  run.params = res.at("params");
+  t.scene = sweep_scene(spec, run);
+  const Problem p = make_problem(t.scene);
+  t.info = trace_info(*p.model, *p.cost, true);
+  return t;
+}
+
 // An axis label for a swept path: the quantity and its unit where we know them.
 std::string path_label(const std::string& p) {
   static const std::map<std::string, std::string> labels{
@@ -243,13 +276,16 @@ void draw_panel(Renderer& r, Canvas dl, Rect rect, const SweepSpec& spec, const 
                 const std::vector<std::size_t>& members, const std::string& title) {
   std::vector<Json> subset;
   for (std::size_t i : members) subset.push_back(results[i]);
-  const auto series = group(subset, {f.series});
-  auto series_label = [&](const std::vector<Json>& v) { return cell(v.front()); };
+  const auto series = group(spec, subset, {f.series});
+  auto series_label = [&](const std::vector<Json>& v) {
+    const std::string value = cell(v.front());
+    return f.labels.contains(value) ? f.labels.at(value).get<std::string>() : value;
+  };
   // x positions: numbers as they are, anything else as categories in order of appearance.
   std::vector<std::string> categories;
   bool numeric = !f.x.empty();
   for (const auto& res : subset) {
-    const Json v = f.x.empty() ? Json("all") : key_value(res, f.x);
+    const Json v = f.x.empty() ? Json("all") : key_value(spec, res, f.x);
     if (!v.is_number()) numeric = false;
     if (std::find(categories.begin(), categories.end(), cell(v)) == categories.end()) categories.push_back(cell(v));
   }
@@ -260,11 +296,11 @@ void draw_panel(Renderer& r, Canvas dl, Rect rect, const SweepSpec& spec, const 
                      std::all_of(categories.begin(), categories.end(), [](const std::string& c) { return c.find_first_of(".eE") == std::string::npos; });
   if (whole) numeric = false;
   auto category_of = [&](const Json& res) {
-    const Json v = f.x.empty() ? Json("all") : key_value(res, f.x);
+    const Json v = f.x.empty() ? Json("all") : key_value(spec, res, f.x);
     return static_cast<std::size_t>(std::find(categories.begin(), categories.end(), cell(v)) - categories.begin());
   };
   auto x_of = [&](const Json& res) {
-    const Json v = f.x.empty() ? Json("all") : key_value(res, f.x);
+    const Json v = f.x.empty() ? Json("all") : key_value(spec, res, f.x);
     return numeric ? v.get<double>() : static_cast<double>(category_of(res));
   };
   const std::string xlabel = f.x.empty() ? "" : path_label(f.x);
@@ -321,6 +357,32 @@ void draw_panel(Renderer& r, Canvas dl, Rect rect, const SweepSpec& spec, const 
       bars.push_back(b);
     }
     draw_grouped_bars(r, dl, rect, categories, bars, title, xlabel, "share of runs that reached the goal", 1.0);
+  } else if (f.kind == "controls") {
+    const Json* first = nullptr;
+    for (const auto& res : subset)
+      if (res.value("outcome", "") == "done" && res.contains("controls")) {
+        first = &res;
+        break;
+      }
+    if (!first) {
+      Plot p(r, dl, rect);
+      p.set_title(title);
+      p.set_range(0, 1, 0, 1);
+      p.axes("t (s)", "u");
+      p.note("no finished runs");
+    } else {
+      Trace t = rebuilt_trace(spec, *first);
+      int k = 0;
+      for (const auto& u : first->at("controls")) {
+        TraceStep st;
+        st.index = k;
+        st.time = k * t.scene.horizon.delta;
+        st.control = json_vector(u, "controls");
+        t.steps.push_back(std::move(st));
+        ++k;
+      }
+      draw_controls(r, dl, rect, t, -1, title);
+    }
   } else {  // trajectories
     std::vector<Trace> traces;
     std::vector<int> which;
@@ -330,13 +392,7 @@ void draw_panel(Renderer& r, Canvas dl, Rect rect, const SweepSpec& spec, const 
       for (std::size_t i : series[k].second) {
         const Json& res = subset[i];
         if (res.value("outcome", "") != "done" || !res.contains("path")) continue;
-        Trace t;
-        SweepRun run;
-        run.scene = res.value("scene", "");
-        run.params = res.at("params");
-        t.scene = sweep_scene(spec, run);
-        const Problem p = make_problem(t.scene);
-        t.info = trace_info(*p.model, *p.cost, true);
+        Trace t = rebuilt_trace(spec, res);
         for (const auto& q : res.at("path")) {
           Eigen::VectorXd s = Eigen::VectorXd::Zero(t.scene.start.size());
           s[t.info.planar.x] = q[0].get<double>();
@@ -363,8 +419,20 @@ void draw_panel(Renderer& r, Canvas dl, Rect rect, const SweepSpec& spec, const 
 
 }  // namespace
 
+namespace {
+// A panel per scene when the sweep has several and the figure compares within a scene: its
+// series and x are the solver or swept paths. A key fixed per scene (the scene itself, or a
+// horizon that differs between scenes) puts the scenes side by side in one panel.
+bool panel_per_scene(const SweepSpec& spec, const SweepFigure& f) {
+  const auto paths = spec.swept_paths();
+  auto within = [&](const std::string& k) { return k.empty() || k == "solver" || std::find(paths.begin(), paths.end(), k) != paths.end(); };
+  return spec.scenes.size() > 1 && within(f.series) && within(f.x);
+}
+std::string plural(std::size_t n, const std::string& one) { return std::to_string(n) + " " + one + (n == 1 ? "" : "s"); }
+}  // namespace
+
 std::pair<int, int> sweep_figure_size(const SweepSpec& spec, const SweepFigure& f) {
-  const bool several = spec.scenes.size() > 1 && f.series != "scene" && f.x != "scene";
+  const bool several = panel_per_scene(spec, f);
   const int panels = several ? static_cast<int>(std::min<std::size_t>(spec.scenes.size(), 3)) : 1;
   const int rows = several ? static_cast<int>((spec.scenes.size() + 2) / 3) : 1;
   return {panels == 1 ? 1000 : 620 * panels, 26 + (panels == 1 ? 700 : 520) * rows};
@@ -376,15 +444,15 @@ void draw_sweep_figure(Renderer& r, Canvas dl, const SweepSpec& spec, const Swee
   for (const auto& res : all_results) {
     bool keep = true;
     for (auto it = f.only.begin(); it != f.only.end() && keep; ++it) {
-      const Json v = key_value(res, it.key());
+      const Json v = key_value(spec, res, it.key());
       keep = std::find(it.value().begin(), it.value().end(), v) != it.value().end();
     }
     if (keep) results.push_back(res);
   }
   // A panel per scene, unless the scene is what the figure compares.
   std::vector<std::pair<std::string, std::vector<std::size_t>>> panels;
-  if (spec.scenes.size() > 1 && f.series != "scene" && f.x != "scene") {
-    for (const auto& [values, idx] : group(results, {"scene"})) panels.push_back({cell(values.front()), idx});
+  if (panel_per_scene(spec, f)) {
+    for (const auto& [values, idx] : group(spec, results, {"scene"})) panels.push_back({cell(values.front()), idx});
   } else {
     std::vector<std::size_t> all(results.size());
     for (std::size_t i = 0; i < all.size(); ++i) all[i] = i;
@@ -404,8 +472,8 @@ void draw_sweep_figure(Renderer& r, Canvas dl, const SweepSpec& spec, const Swee
     }
     std::string software = results.empty() ? version_string() : results.front().value("software", version_string());
     draw_caption(r, dl, {0, 0, static_cast<float>(width), static_cast<float>(height)},
-                 "sweep \"" + spec.name + "\", " + software + ", " + std::to_string(results.size()) + " runs, " +
-                     std::to_string(seed_count(results)) + " seeds");
+                 "sweep \"" + spec.name + "\", " + software + ", " + plural(results.size(), "run") + ", " +
+                     plural(static_cast<std::size_t>(seed_count(results)), "seed"));
   }
 }
 

@@ -1,8 +1,8 @@
 // What `egompc sweep` makes of a sweep's results: the results table (CSV), the spec's tables
 // (CSV and Markdown) and its figures. A result is one run's record as `egompc sweep` writes it
 // (DIR/runs/ID.json): id, index, scene, solver, params, outcome ("done" or "failed"), error,
-// summary, software, wall_s, and for figures step_ms (every step's time) and path (the flown
-// planar path).
+// summary, software, wall_s, and for figures step_ms (every step's time), path (the flown
+// planar path) and controls (every applied control).
 #pragma once
 
 #include <string>

@@ -112,7 +112,7 @@ Json run_one(const SweepSpec& spec, const SweepRun& run, const fs::path& runs) {
     SimulateHooks hooks;
     hooks.keep_steps = false;
     std::vector<double> step_ms;
-    Json path = Json::array();
+    Json path = Json::array(), controls = Json::array();
     int px = 0, py = 1;
     std::unique_ptr<TraceWriter> writer;
     const fs::path trace_dir = runs / run.id;
@@ -128,6 +128,7 @@ Json run_one(const SweepSpec& spec, const SweepRun& run, const fs::path& runs) {
     };
     hooks.on_step_done = [&](const TraceStep& s, const std::vector<Eigen::VectorXd>& flown) {
       step_ms.push_back(s.step_ms);
+      controls.push_back(vector_to_json(s.control));
       for (const auto& q : flown) path.push_back({q[px], q[py]});
       if (writer) writer->step(s, flown);
     };
@@ -139,6 +140,7 @@ Json run_one(const SweepSpec& spec, const SweepRun& run, const fs::path& runs) {
     line["summary"] = summary;
     line["step_ms"] = step_ms;
     line["path"] = path;
+    line["controls"] = controls;
   } catch (const InputError& e) {
     line["outcome"] = "failed";
     line["error"] = e.what();
@@ -282,9 +284,11 @@ SweepRunReport run_sweep(const SweepSpec& spec, const fs::path& out, const Sweep
   std::vector<SweepRun> todo;
   std::size_t skipped = 0;
   const auto mine = shard_indices(spec.run_count(), k, n);
+  const std::string version = version_string();
   for (std::size_t i : mine) {
     SweepRun run = sweep_run(spec, i);
-    if (read_run_file(runs, run.id).is_null()) todo.push_back(std::move(run));
+    const Json record = read_run_file(runs, run.id);
+    if (record.is_null() || (options.redo_other_versions && record.value("software", "") != version)) todo.push_back(std::move(run));
     else ++skipped;
   }
 

@@ -33,6 +33,7 @@ struct SweepRunOptions {
   int jobs = 1;                       // threads, 1 to 256
   std::size_t shard = 1, shards = 1;  // run shard `shard` of `shards`
   bool quiet = false;                 // no progress line
+  bool redo_other_versions = false;   // a record made by another version of egompc counts as missing
 };
 struct SweepRunReport {
   std::size_t in_shard = 0, ran = 0, failed = 0, skipped = 0;  // skipped: finished before

@@ -331,10 +331,19 @@ SweepSpec sweep_spec_from_json(const Json& j, const std::string& base_dir) {
   }
 
   const auto paths = s.swept_paths();
+  // A key: "scene", "solver", a swept path, or a path every base scene has.
   auto check_key = [&](const std::string& key, const std::string& field, bool allow_empty) {
     if (key.empty() && allow_empty) return;
     if (key == "scene" || key == "solver" || std::find(paths.begin(), paths.end(), key) != paths.end()) return;
-    throw InputError(field, "expected \"scene\", \"solver\" or a swept path (" + join_quoted(paths) + "), got \"" + key + "\"");
+    bool everywhere = !key.empty();
+    try {
+      for (const auto& scene : s.scenes) everywhere = everywhere && json_at_path(scene, key) != nullptr;
+    } catch (const InputError&) {
+      everywhere = false;
+    }
+    if (!everywhere)
+      throw InputError(field, "expected \"scene\", \"solver\", a swept path (" + join_quoted(paths) +
+                                  ") or a path of every scene, got \"" + key + "\"");
   };
   auto check_metric = [&](const std::string& m, const std::string& field) {
     const auto& all = sweep_metrics();
@@ -363,6 +372,7 @@ SweepSpec sweep_spec_from_json(const Json& j, const std::string& base_dir) {
       if (const Json* m = tr.child("metrics")) t.metrics = string_list(*m, tr.path_of("metrics"), kMaxSweepItems);
       else t.metrics = {"closed_loop_cost", "time_to_goal", "closest_approach", "step_ms_median"};
       for (std::size_t k = 0; k < t.metrics.size(); ++k) check_metric(t.metrics[k], tr.path_of("metrics") + "[" + std::to_string(k) + "]");
+      tr.read("step_times", t.step_times);
       tr.finish();
       for (const auto& other : s.tables)
         if (other.name == t.name) throw InputError(tr.path_of("name"), "two tables are named \"" + t.name + "\"");
@@ -378,8 +388,8 @@ SweepSpec sweep_spec_from_json(const Json& j, const std::string& base_dir) {
       ObjectReader fr((*fs)[i], field);
       fr.required("name", f.name);
       check_name(f.name, fr.path_of("name"));
-      fr.read_choice("kind", f.kind, {"line", "box", "success", "trajectories", "step_time"});
-      if (f.kind.empty()) throw InputError(fr.path_of("kind"), "is required but missing (line, box, success, trajectories or step_time)");
+      fr.read_choice("kind", f.kind, {"line", "box", "success", "trajectories", "controls", "step_time"});
+      if (f.kind.empty()) throw InputError(fr.path_of("kind"), "is required but missing (line, box, success, trajectories, controls or step_time)");
       fr.read("title", f.title);
       fr.read("x", f.x);
       fr.read("y", f.y);
@@ -392,6 +402,12 @@ SweepSpec sweep_spec_from_json(const Json& j, const std::string& base_dir) {
             throw InputError(fr.path_of("only") + "." + it.key(), "expected a non-empty array of values, got " + describe_json(it.value()));
         }
         f.only = *only;
+      }
+      if (const Json* labels = fr.child("labels")) {
+        if (!labels->is_object()) throw InputError(fr.path_of("labels"), "expected an object of value -> label, got " + describe_json(*labels));
+        for (auto it = labels->begin(); it != labels->end(); ++it)
+          if (!it.value().is_string()) throw InputError(fr.path_of("labels") + "." + it.key(), "expected a string, got " + describe_json(it.value()));
+        f.labels = *labels;
       }
       fr.finish();
       check_key(f.series, fr.path_of("series"), false);
@@ -432,9 +448,10 @@ Json to_json(const SweepSpec& s) {
     vary.push_back(ax);
   }
   Json tables = Json::array(), figures = Json::array();
-  for (const auto& t : s.tables) tables.push_back({{"name", t.name}, {"group_by", t.group_by}, {"metrics", t.metrics}});
+  for (const auto& t : s.tables)
+    tables.push_back({{"name", t.name}, {"group_by", t.group_by}, {"metrics", t.metrics}, {"step_times", t.step_times}});
   for (const auto& f : s.figures)
-    figures.push_back({{"name", f.name}, {"kind", f.kind}, {"title", f.title}, {"x", f.x}, {"y", f.y}, {"series", f.series}, {"only", f.only}});
+    figures.push_back({{"name", f.name}, {"kind", f.kind}, {"title", f.title}, {"x", f.x}, {"y", f.y}, {"series", f.series}, {"only", f.only}, {"labels", f.labels}});
   Json j{{"format", "egompc-sweep"}, {"name", s.name},       {"title", s.title},   {"description", s.description},
          {"scenes", s.scenes},       {"solvers", s.solvers}, {"vary", vary},       {"reference", s.reference},
          {"traces", s.traces},       {"tables", tables},     {"figures", figures}};

@@ -44,14 +44,19 @@ struct SweepTable {
   std::string name;
   std::vector<std::string> group_by;
   std::vector<std::string> metrics;
+  // Also the time per NMPC step pooled over every step of the group's runs: steps, mean, std,
+  // median, 5 % and 95 % (Table 1 reports mean +- std).
+  bool step_times = false;
 };
 
 // A figure drawn from the results. kind: "line" (median of y against x with a 10-90 % band, a
 // line per series), "box" (y per series: box 25-75 %, whiskers 10-90 %, every run a dot),
 // "success" (the share of runs that reached the goal per series, against x if given),
-// "trajectories" (every flown path, coloured by series) or "step_time" (time per NMPC step per
-// series, median with 5-95 % whiskers over every step of every run, against x if given).
-// A panel per scene when the sweep has several.
+// "trajectories" (every flown path, coloured by series), "controls" (the applied controls over
+// time of a panel's first run) or "step_time" (time per NMPC step per series, median with 5-95 %
+// whiskers over every step of every run, against x if given). A panel per scene when the sweep
+// has several. x, series, a table's group_by and `only` take "scene", "solver" or any scene path
+// (swept, or fixed per scene such as "horizon.h" across scenes of different horizons).
 struct SweepFigure {
   std::string name, kind, title;
   std::string x;                 // a swept path ("" for none where the kind allows)
@@ -60,6 +65,8 @@ struct SweepFigure {
   // Only the runs whose key ("scene", "solver" or a swept path) takes one of the values:
   // {"solver": ["ego-paper", "mppi"]}. Empty: every run.
   Json only = Json::object();
+  // Names for series values in the legend: {"fig2_200ms": "T = 5 x 200 ms"}.
+  Json labels = Json::object();
 };
 
 struct SweepSpec {

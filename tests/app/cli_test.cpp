@@ -641,6 +641,7 @@ TEST(Cli, FiguresAreWrittenInTheFormatsAskedForWithRealText) {
   EXPECT_TRUE(fs::exists(d / "fig3.svg"));
   EXPECT_TRUE(fs::exists(d / "fig3.pdf"));
   EXPECT_FALSE(fs::exists(d / "fig3.png"));
+  EXPECT_TRUE(fs::exists(d / "sweeps" / "fig3" / "results.csv")) << "the figure's runs, through the sweep machinery";
   EXPECT_NE(slurp(d / "fig3.svg").find(">Fig. 3: controls over time, T = 4 x 250 ms</text>"), std::string::npos);
   EXPECT_EQ(slurp(d / "fig3.pdf").rfind("%PDF-", 0), 0u);
   const Result bad = egompc("figures fig3 --formats png,eps --out " + d.string());

@@ -159,7 +159,7 @@ TEST(Sweep, BadSpecsNameTheFieldWhatWasExpectedAndWhatWasFound) {
       {R"({"figures": [{"name": "f", "kind": "pie"}]})", "figures[0].kind: expected one of"},
       {R"({"figures": [{"name": "f", "kind": "line"}]})", "figures[0].x: a line figure needs x"},
       {R"({"figures": [{"name": "f", "kind": "box", "y": "cost"}]})", "figures[0].y: expected a metric"},
-      {R"({"tables": [{"name": "t", "group_by": ["horizon.substeps"]}]})", "tables[0].group_by[0]: expected \"scene\", \"solver\" or a swept path"},
+      {R"({"tables": [{"name": "t", "group_by": ["horizon.steps"]}]})", "tables[0].group_by[0]: expected \"scene\", \"solver\", a swept path"},
       {R"({"tables": [{"name": "../x"}]})", "tables[0].name: expected a file-safe name"},
       {R"({"reps": 3})", "reps"},
   };
@@ -169,6 +169,20 @@ TEST(Sweep, BadSpecsNameTheFieldWhatWasExpectedAndWhatWasFound) {
     const std::string e = error_of(j);
     EXPECT_NE(e.find(c.expect), std::string::npos) << c.patch << "\n got: " << e;
   }
+}
+
+TEST(Sweep, KeysMayBeAnyPathEveryBaseSceneHas) {
+  // Table 1's horizon differs between its scenes without being swept: a figure's x may be it.
+  Json j = spec_json();
+  j["tables"] = Json::parse(R"([{"name": "t", "group_by": ["horizon.substeps", "model.speed"], "step_times": true}])");
+  j["figures"] = Json::parse(R"([{"name": "f", "kind": "step_time", "x": "stop.max_steps", "series": "scene",
+                                  "only": {"cost.zone_weight": [10000.0]}, "labels": {"fig8": "the box"}}])");
+  const SweepSpec s = sweep_spec_from_json(j, kScenes);
+  EXPECT_TRUE(s.tables[0].step_times);
+  EXPECT_EQ(s.figures[0].labels["fig8"], "the box");
+  EXPECT_EQ(to_json(sweep_spec_from_json(to_json(s), "")), to_json(s));
+  j["figures"][0]["labels"] = {{"fig8", 3}};
+  EXPECT_NE(error_of(j).find("figures[0].labels.fig8: expected a string"), std::string::npos) << error_of(j);
 }
 
 TEST(Sweep, JsonPathsReachObjectsAndArrays) {
