@@ -123,7 +123,9 @@ const std::vector<std::string>& sweep_wall_clock_columns() {
 }
 
 std::string sweep_results_csv(const SweepSpec& spec, const std::vector<Json>& results) {
-  const auto paths = spec.swept_paths();
+  std::vector<std::string> paths;  // the swept paths but the seed, which has its own column
+  for (const auto& p : spec.swept_paths())
+    if (p != "seed") paths.push_back(p);
   std::ostringstream c;
   c << "index,id,scene,solver,seed";
   for (const auto& p : paths) c << "," << csv_cell(p);
