@@ -29,42 +29,9 @@ namespace fs = std::filesystem;
 
 namespace {
 
-std::string host_name() {
-  char b[256] = {0};
-  if (::gethostname(b, sizeof b - 1) != 0) return "host";
-  std::string s;
-  for (char c : std::string(b)) s += (std::isalnum(static_cast<unsigned char>(c)) || c == '-') ? c : '_';
-  return s.empty() ? "host" : s;
-}
-
-// Run files are renamed into place from ".tmp.ID.json.HOST.PID": on a shared folder each
-// machine removes only its own dead writers' leftovers.
-std::string run_temp_name(const fs::path& runs, const std::string& id) {
-  return (runs / (".tmp." + id + ".json." + host_name() + "." + std::to_string(::getpid()))).string();
-}
-
-int remove_dead_run_temps(const fs::path& runs) {
-  std::string mine = ".";  // built in steps: GCC 12 warns falsely (-Wrestrict) of "." + s + "."
-  mine += host_name();
-  mine += '.';
-  int removed = 0;
-  std::error_code ec;
-  for (const auto& e : fs::directory_iterator(runs, ec)) {
-    const std::string name = e.path().filename().string();
-    if (name.rfind(".tmp.", 0) != 0) continue;
-    const auto at = name.rfind(mine);
-    if (at == std::string::npos) continue;
-    const std::string pid = name.substr(at + mine.size());
-    if (pid.empty() || pid.find_first_not_of("0123456789") != std::string::npos) continue;
-    const long p = std::stol(pid);
-    if (p == ::getpid() || ::kill(static_cast<pid_t>(p), 0) == 0 || errno != ESRCH) continue;
-    if (fs::remove(e.path(), ec)) ++removed;
-  }
-  return removed;
-}
-
 void write_run_file(const fs::path& runs, const std::string& id, const Json& line) {
-  const std::string tmp = run_temp_name(runs, id), target = (runs / (id + ".json")).string();
+  // Under a temporary name of this machine's and process's (temp_name_for), renamed into place.
+  const std::string target = (runs / (id + ".json")).string(), tmp = temp_name_for(target);
   {
     std::ofstream f(tmp, std::ios::binary | std::ios::trunc);
     if (!f) throw SystemError("cannot create " + tmp + ": " + std::strerror(errno));
@@ -276,7 +243,7 @@ SweepRunReport run_sweep(const SweepSpec& spec, const fs::path& out, const Sweep
   std::error_code ec;
   fs::create_directories(runs, ec);
   if (ec) throw InputError("--out", "cannot create \"" + runs.string() + "\": " + ec.message());
-  remove_dead_run_temps(runs);
+  remove_stale_temp_files(runs.string());
   const std::size_t k = options.shard, n = options.shards;
   const int jobs = options.jobs;
   const bool quiet = options.quiet;

@@ -13,6 +13,8 @@
 #include <sstream>
 #include <unistd.h>
 
+#include <cctype>
+
 namespace egompc::engine {
 
 std::string format_number(double x) {
@@ -118,10 +120,24 @@ InputError in_file(const std::string& filename, const InputError& e) {
   return InputError(filename + ": " + e.path(), e.message());
 }
 
+std::string this_host() {
+  char b[256] = {0};
+  std::string s;
+  if (::gethostname(b, sizeof b - 1) == 0)
+    for (char c : std::string(b)) s += (std::isalnum(static_cast<unsigned char>(c)) || c == '-') ? c : '_';
+  return s.empty() ? "host" : s.substr(0, 64);
+}
+
 std::string temp_name_for(const std::string& filename) {
   namespace fs = std::filesystem;
   const fs::path target(filename);
-  return (target.parent_path() / (".tmp." + target.filename().string() + "." + std::to_string(::getpid()))).string();
+  std::string name = ".tmp.";
+  name += target.filename().string();
+  name += '.';
+  name += this_host();
+  name += '.';
+  name += std::to_string(::getpid());
+  return (target.parent_path() / name).string();
 }
 
 int remove_stale_temp_files(const std::string& folder) {
@@ -134,6 +150,9 @@ int remove_stale_temp_files(const std::string& folder) {
     const auto dot = name.find_last_of('.');
     const std::string pid = name.substr(dot + 1);
     if (pid.empty() || pid.size() > 9 || pid.find_first_not_of("0123456789") != std::string::npos) continue;
+    // Only this machine's writers: on a folder that several machines share, another's pid says nothing here.
+    const auto host_dot = dot == 0 ? std::string::npos : name.find_last_of('.', dot - 1);
+    if (host_dot == std::string::npos || name.compare(host_dot + 1, dot - host_dot - 1, this_host()) != 0) continue;
     const pid_t p = static_cast<pid_t>(std::stol(pid));
     if (p == ::getpid() || (::kill(p, 0) == 0 || errno != ESRCH)) continue;  // its writer may still be at work
     std::error_code rm;

@@ -56,10 +56,13 @@ private:
   void fail_writing();
 };
 
-// ".tmp.NAME.PID" beside `filename`.
+// ".tmp.NAME.HOST.PID" beside `filename`: HOST this machine's name (letters, digits and '-' kept).
 std::string temp_name_for(const std::string& filename);
-// Removes ".tmp.*.PID" files and folders in `folder` whose process PID is gone; returns how many.
+// Removes ".tmp.*.HOST.PID" files and folders in `folder` that this machine's process PID left and
+// is gone; another machine's (a shared folder) are never touched. Returns how many.
 int remove_stale_temp_files(const std::string& folder);
+// This machine's name as temp_name_for writes it.
+std::string this_host();
 
 class ObjectReader {
 public:

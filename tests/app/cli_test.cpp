@@ -57,6 +57,15 @@ fs::path fresh_dir(const std::string& name) {
 
 const std::string kScenes = std::string(EGOMPC_SOURCE_DIR) + "/scenes/";
 
+// This machine's name as egompc's temporary file names carry it (".tmp.NAME.HOST.PID").
+std::string temp_host() {
+  char host[256] = {0};
+  ::gethostname(host, sizeof host - 1);
+  std::string h;
+  for (char c : std::string(host)) h += (std::isalnum(static_cast<unsigned char>(c)) || c == '-') ? c : '_';
+  return h.empty() ? "host" : h.substr(0, 64);
+}
+
 }  // namespace
 
 TEST(Cli, HelpListsTheCommandsAndUnknownInputExitsWith2) {
@@ -303,11 +312,14 @@ TEST(Cli, TempFilesOfKilledRunsGoNamesStayInsideOutAndTheInputIsNeverOverwritten
   // A temp file left by a writer that no longer exists (PID 4194303 is above Linux's default
   // pid_max of 4194304 - 1 only when nothing runs there; checked), and one of a live process (us).
   ASSERT_NE(::kill(4194303, 0), 0);
-  std::ofstream(d / "run" / ".tmp.trace.jsonl.4194303") << "partial";
-  std::ofstream(d / "run" / (".tmp.steps.csv." + std::to_string(::getpid()))) << "in progress";
+  const std::string dead = ".tmp.trace.jsonl." + temp_host() + ".4194303", live = ".tmp.steps.csv." + temp_host() + "." + std::to_string(::getpid());
+  std::ofstream(d / "run" / dead) << "partial";
+  std::ofstream(d / "run" / live) << "in progress";
+  std::ofstream(d / "run" / ".tmp.trace.jsonl.another-node.4194303") << "another machine's, on a shared folder";
   ASSERT_EQ(egompc("run " + kScenes + "fig2_500ms.json --out " + (d / "run").string()).code, 0);
-  EXPECT_FALSE(fs::exists(d / "run" / ".tmp.trace.jsonl.4194303")) << "a dead writer's temp file is removed";
-  EXPECT_TRUE(fs::exists(d / "run" / (".tmp.steps.csv." + std::to_string(::getpid())))) << "a live one is kept";
+  EXPECT_FALSE(fs::exists(d / "run" / dead)) << "a dead writer's temp file is removed";
+  EXPECT_TRUE(fs::exists(d / "run" / live)) << "a live one is kept";
+  EXPECT_TRUE(fs::exists(d / "run" / ".tmp.trace.jsonl.another-node.4194303")) << "another machine's is never touched";
   // A scene named "../../x" writes its default folder inside out/.
   auto s = nlohmann::json::parse(slurp(kScenes + "fig2_500ms.json"));
   s["name"] = "../../x";
@@ -573,14 +585,15 @@ TEST(Cli, AKilledSweepRerunGivesTheResultsOfAnUninterruptedOneAndLeavesNoTempora
   ASSERT_LT(done_before, 6) << "the sweep finished before it could be killed; the test's runs are too short";
   EXPECT_FALSE(fs::exists(killed / "results.csv"));
   // A leftover of the killed writer, as if it had died mid-write: the next run removes it.
-  char host[256] = {0};
-  ::gethostname(host, sizeof host - 1);
-  std::ofstream(runs / (".tmp.0123456789abcdef.json." + std::string(host) + "." + std::to_string(pid))) << "{\"id\": \"half";
+  std::ofstream(runs / (".tmp.0123456789abcdef.json." + temp_host() + "." + std::to_string(pid))) << "{\"id\": \"half";
+  // Another machine's, on a shared folder: never touched.
+  std::ofstream(runs / ".tmp.fedcba9876543210.json.another-node.1") << "{";
   const Result again = egompc("sweep " + spec_file + " --out " + killed.string() + " --no-figures");
   ASSERT_EQ(again.code, 0) << again.out;
   EXPECT_NE(again.out.find(std::to_string(6 - done_before) + " run now (0 failed)"), std::string::npos) << again.out;
   EXPECT_NE(again.out.find(std::to_string(done_before) + " were done"), std::string::npos) << again.out;
-  EXPECT_EQ(count_files(runs, ".tmp.", ""), 0);
+  EXPECT_EQ(count_files(runs, ".tmp.", ""), 1);
+  EXPECT_TRUE(fs::exists(runs / ".tmp.fedcba9876543210.json.another-node.1"));
   const Result whole = egompc("sweep " + spec_file + " --out " + (d / "whole").string() + " --no-figures");
   ASSERT_EQ(whole.code, 0) << whole.out;
   const auto a = results_without_times(killed / "results.csv"), b = results_without_times(d / "whole" / "results.csv");
