@@ -290,6 +290,10 @@ public:
         colormap_ = v.get<std::string>();
         dirty_ = true;
         return;
+      } else if (field == "ei_scale") {
+        ei_scale_ = v.get<std::string>();
+        dirty_ = true;
+        return;
       } else {
         message_ = "unknown field \"" + field + "\"";
         return;
@@ -343,6 +347,7 @@ public:
     f.dim_x = dim_x_;
     f.dim_y = dim_y_;
     f.colormap = colormap_;
+    f.ei_scale = ei_scale_;
     return f;
   }
 
@@ -638,6 +643,9 @@ public:
       const char* cmaps[] = {"default", "viridis", "magma", "diverging"};
       int ci = colormap_.empty() ? 0 : static_cast<int>(std::find(std::begin(cmaps), std::end(cmaps), colormap_) - std::begin(cmaps));
       if (ImGui::Combo("colormap", &ci, cmaps, 4)) colormap_ = ci == 0 ? "" : cmaps[ci], dirty_ = true;
+      const char* scales[] = {"auto", "linear", "log"};
+      int si = static_cast<int>(std::find(std::begin(scales), std::end(scales), ei_scale_) - std::begin(scales));
+      if (ImGui::Combo("EI scale", &si, scales, 3)) ei_scale_ = scales[si], dirty_ = true;
     }
     if (ImGui::CollapsingHeader("Export", ImGuiTreeNodeFlags_DefaultOpen)) {
       ImGui::TextDisabled("into %s/", out_.c_str());
@@ -870,6 +878,7 @@ private:
   int step_ = 0, iteration_ = -1, dim_x_ = 0, dim_y_ = 1;
   std::string layout_ = "dashboard";
   std::string colormap_;
+  std::string ei_scale_ = "auto";
   bool show_layer_[4] = {true, true, false, true};  // mean, std, true cost, EI
   struct Drag {
     enum Kind { None, Goal, Move, Corner, Radius, Vertex } kind = None;

@@ -32,7 +32,7 @@ void check_set(ObjectReader& r) {
   std::string field;
   r.required("field", field);
   static const std::vector<std::string> fields{"goal", "start", "h",    "delta",  "seed",   "solver",  "mode",
-                                               "lower", "upper", "dims", "layout", "layers", "colormap"};
+                                               "lower", "upper", "dims", "layout", "layers", "colormap", "ei_scale"};
   if (std::find(fields.begin(), fields.end(), field) == fields.end()) {
     const std::string near = engine::nearest_key(field, fields);
     throw InputError(r.path_of("field"), "unknown field \"" + field + "\"" +
@@ -61,6 +61,9 @@ void check_set(ObjectReader& r) {
       if (!(*v)[i].is_string() || !layers.count((*v)[i].get<std::string>()))
         throw InputError(vp + "[" + std::to_string(i) + "]", "expected one of \"mean\", \"std\", \"truth\", \"ei\", got " +
                                                                  engine::describe_json((*v)[i]));
+  } else if (field == "ei_scale") {
+    if (!v->is_string() || (*v != "auto" && *v != "linear" && *v != "log"))
+      throw InputError(vp, "expected \"auto\", \"linear\" or \"log\", got " + engine::describe_json(*v));
   } else if (!v->is_string()) {
     throw InputError(vp, "expected a string, got " + engine::describe_json(*v));
   }

@@ -56,6 +56,7 @@ std::vector<FrameSpec> plan_frames(const TraceFile& t, const RenderOptions& o) {
     f.dim_y = o.dim_y;
     f.resolution = o.resolution;
     f.colormap = o.colormap;
+    f.ei_scale = o.ei_scale;
     frames.push_back(f);
   };
   if (o.step >= n) throw UsageError("--step", "must be in [0, " + std::to_string(n - 1) + "], got " + std::to_string(o.step));
@@ -179,6 +180,7 @@ std::vector<FlagSpec> render_flags() {
           {"--dims", "I,J", "the two coordinates of u_h of the slices (default 0,1)"},
           {"--resolution", "N", "slice grid cells per axis (default 128)"},
           {"--colormap", "NAME", "viridis, magma or diverging for every slice (default: viridis, magma for EI)"},
+          {"--ei-scale", "auto|linear|log", "EI on a log scale (log EI) when it underflows or spans many decades (auto, the default), or always, or never"},
           {"--out", "DIR", "folder for PNG frames and grids (default out/render)"},
           {"--video", "FILE", "write FILE.mp4 (H.264) or FILE.gif through ffmpeg instead of PNG frames"},
           {"--fps", "N", "video frame rate (default 4)"},
@@ -203,6 +205,9 @@ RenderOptions render_options_from(const Args& a) {
   }
   o.resolution = static_cast<int>(a.integer("--resolution", 128, 2, kMaxResolution));
   o.colormap = a.value("--colormap", "");
+  o.ei_scale = a.value("--ei-scale", "auto");
+  if (o.ei_scale != "auto" && o.ei_scale != "linear" && o.ei_scale != "log")
+    throw UsageError("--ei-scale", "expected auto, linear or log, got \"" + o.ei_scale + "\"");
   if (!o.colormap.empty() && o.colormap != "viridis" && o.colormap != "magma" && o.colormap != "diverging")
     throw UsageError("--colormap", "expected viridis, magma or diverging, got \"" + o.colormap + "\"");
   o.out = a.value("--out", "out/render");

@@ -24,6 +24,7 @@ struct RenderOptions {
   int dim_x = 0, dim_y = 1;
   int resolution = 128;
   std::string colormap;
+  std::string ei_scale = "auto";  // auto, linear or log (render/views.hpp, ei_on_log_scale)
   std::string out = "out/render";
   std::string video;
   int fps = 4;

@@ -386,6 +386,18 @@ void Plot::note(const std::string& text, ImU32 color) {
   dl_.AddText(f, f->FontSize, {area_.x + area_.w / 2 - ts.x / 2, area_.y + area_.h / 2 - ts.y / 2}, color, text.c_str());
 }
 
+void Plot::annotate(const std::vector<std::string>& lines) {
+  if (lines.empty()) return;
+  ImFont* small = r_.font(FontRole::Small);
+  float w = 0;
+  for (const auto& l : lines) w = std::max(w, small->CalcTextSizeA(small->FontSize, FLT_MAX, 0, l.c_str()).x);
+  const float row = small->FontSize + 3, h = row * static_cast<float>(lines.size()) + 6;
+  const float x = area_.x + 6, y = area_.bottom() - h - 6;
+  dl_.AddRectFilled({x, y}, {x + w + 10, y + h}, rgba(255, 255, 255, 215), 3.0f);
+  for (std::size_t i = 0; i < lines.size(); ++i)
+    dl_.AddText(small, small->FontSize, {x + 5, y + 3 + row * static_cast<float>(i)}, rgba(30, 30, 30), lines[i].c_str());
+}
+
 void Plot::text(double x, double y, const std::string& s, ImU32 color, FontRole role) {
   ImFont* f = r_.font(role);
   dl_.AddText(f, f->FontSize, px(x, y), color, s.c_str());

@@ -84,6 +84,8 @@ public:
   };
   void legend(const std::vector<LegendEntry>& entries, bool top_right = true);
   void note(const std::string& text, ImU32 color = rgba(90, 90, 90));  // centred in the area
+  // Small lines at the bottom left of the area, on a translucent white box (nothing if empty).
+  void annotate(const std::vector<std::string>& lines);
   void text(double x, double y, const std::string& s, ImU32 color, FontRole role = FontRole::Small);
 
 private:

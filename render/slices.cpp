@@ -72,6 +72,10 @@ SliceGrids compute_slice(const Trace& trace, const SliceSpec& spec) {
     g.mean = to_grid(mean);
     g.sd = to_grid(var.array().sqrt().matrix());
     g.ei = to_grid(expected_improvement(mean.array(), var.array().sqrt(), model.y.minCoeff()).matrix());
+    g.log_ei = to_grid(log_expected_improvement(mean.array(), var.array().sqrt(), model.y.minCoeff()).matrix());
+    g.ei_max = it.ei_max;
+    g.log_ei_max = it.log_ei_max;
+    g.skipped = it.skipped;
     g.has_model = true;
     g.points = st.solve.X.topRows(it.design_size);
     g.point_values = st.solve.y.head(it.design_size);

@@ -28,6 +28,9 @@ struct SliceGrids {
   std::string solver;
   Eigen::VectorXd xs, ys;         // grid coordinates (ys has one entry, 0, for 1-D)
   Eigen::MatrixXd mean, sd, truth, ei;  // rows: ys, columns: xs; empty when unavailable
+  Eigen::MatrixXd log_ei;         // natural log of EI, without underflow (-inf only where EI is exactly 0)
+  double ei_max = 0.0, log_ei_max = 0.0;  // EI at the point this iteration chose, as the search found it
+  bool skipped = false;           // that point duplicated a design point and was not evaluated
   Eigen::MatrixXd points;         // the design points the model knew (rows, all d coordinates)
   std::vector<int> origin;        // their origins (0 initial, k EI iteration k, -1 warm start)
   Eigen::VectorXd point_values;

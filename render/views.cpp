@@ -292,11 +292,60 @@ void draw_controls(Renderer& r, Canvas dl, Rect rect, const Trace& t, int step, 
   p.legend(legend);
 }
 
+bool ei_on_log_scale(const SliceGrids& g, const std::string& ei_scale) {
+  if (ei_scale == "log") return g.log_ei.size() > 0;
+  if (ei_scale == "linear" || g.ei.size() == 0 || g.log_ei.size() == 0) return false;
+  const double top = g.ei.maxCoeff();
+  if (!(top > 0.0)) return true;  // EI underflowed over the whole slice
+  std::vector<double> cells(g.ei.data(), g.ei.data() + g.ei.size());
+  std::nth_element(cells.begin(), cells.begin() + static_cast<std::ptrdiff_t>(cells.size() / 2), cells.end());
+  return cells[cells.size() / 2] < 1e-6 * top;
+}
+
+namespace {
+// What the EI panel adds: the criterion's value at the chosen point, and a skipped duplicate.
+std::vector<std::string> ei_notes(const SliceGrids& g, bool log_scale) {
+  std::vector<std::string> out;
+  if (!g.has_model || g.iterations == 0) return out;
+  char b[96];
+  std::snprintf(b, sizeof b, "search max: log EI %.4g, EI %.3g", g.log_ei_max, g.ei_max);
+  out.push_back(b);
+  if (log_scale) out.push_back("shown: the slice's top 60");
+  if (g.skipped) out.push_back("chosen point skipped (a duplicate)");
+  return out;
+}
+}  // namespace
+
 void draw_slice(Renderer& r, Canvas dl, Rect rect, const Trace& t, const SliceGrids& g, SliceLayer layer,
-                const std::string& colormap) {
+                const std::string& colormap, const std::string& ei_scale) {
+  const bool log_ei = layer == SliceLayer::Ei && ei_on_log_scale(g, ei_scale);
   const char* titles[] = {"Kriging mean", "Kriging std. deviation", "True cost y(u\u2095)", "Expected improvement"};
-  const std::string title = titles[static_cast<int>(layer)];
-  const Eigen::MatrixXd& v = layer == SliceLayer::Mean ? g.mean : layer == SliceLayer::Sd ? g.sd : layer == SliceLayer::Truth ? g.truth : g.ei;
+  const std::string title = log_ei ? "Expected improvement, log scale" : titles[static_cast<int>(layer)];
+  // log EI: cells where EI is exactly 0 (log -inf) are drawn as missing, grey.
+  Eigen::MatrixXd log_cells;
+  // Far from the data log EI falls like -w^2 / 2 (to -1e11 and below); the view shows the top
+  // kLogEiSpan of it (natural log: 26 decades), where the search's choices are made.
+  constexpr double kLogEiSpan = 60.0;
+  if (log_ei) {
+    double top = -std::numeric_limits<double>::infinity();  // the slice's own top: the search's may lie between cells
+    for (Eigen::Index i = 0; i < g.log_ei.size(); ++i)
+      if (std::isfinite(g.log_ei.data()[i])) top = std::max(top, g.log_ei.data()[i]);
+    log_cells = g.log_ei.unaryExpr([&](double x) { return std::isfinite(x) ? std::max(x, top - kLogEiSpan) : std::nan(""); });
+  }
+  const Eigen::MatrixXd& v = log_ei ? log_cells
+                             : layer == SliceLayer::Mean ? g.mean : layer == SliceLayer::Sd ? g.sd : layer == SliceLayer::Truth ? g.truth : g.ei;
+  auto finite_min = [](const Eigen::MatrixXd& m) {
+    double lo = std::numeric_limits<double>::infinity();
+    for (Eigen::Index i = 0; i < m.size(); ++i)
+      if (std::isfinite(m.data()[i])) lo = std::min(lo, m.data()[i]);
+    return lo;
+  };
+  auto finite_max = [](const Eigen::MatrixXd& m) {
+    double hi = -std::numeric_limits<double>::infinity();
+    for (Eigen::Index i = 0; i < m.size(); ++i)
+      if (std::isfinite(m.data()[i])) hi = std::max(hi, m.data()[i]);
+    return hi;
+  };
   const Colormap& cmap = !colormap.empty() ? colormap_by_name(colormap) : layer == SliceLayer::Ei ? magma() : viridis();
   const std::string xl = decision_label(t.info, g.dim_x);
 
@@ -311,7 +360,8 @@ void draw_slice(Renderer& r, Canvas dl, Rect rect, const Trace& t, const SliceGr
       return;
     }
     std::vector<double> xs(g.xs.data(), g.xs.data() + g.xs.size()), lo, hi;
-    double y0 = v.minCoeff(), y1 = v.maxCoeff();
+    double y0 = finite_min(v), y1 = finite_max(v);
+    if (!std::isfinite(y0)) y0 = -1.0, y1 = 0.0;  // log EI -inf everywhere: nothing to draw but the axes
     const bool with_samples = layer == SliceLayer::Mean || layer == SliceLayer::Truth;
     if (layer == SliceLayer::Mean) {
       for (Eigen::Index i = 0; i < g.xs.size(); ++i) {
@@ -323,10 +373,10 @@ void draw_slice(Renderer& r, Canvas dl, Rect rect, const Trace& t, const SliceGr
     }
     if (with_samples)
       for (Eigen::Index i = 0; i < g.point_values.size(); ++i) y0 = std::min(y0, g.point_values[i]), y1 = std::max(y1, g.point_values[i]);
-    if (layer == SliceLayer::Ei || layer == SliceLayer::Sd) y0 = 0.0;
+    if ((layer == SliceLayer::Ei && !log_ei) || layer == SliceLayer::Sd) y0 = 0.0;
     const double pad = 0.06 * (y1 - y0) + 1e-300;
     p.set_range(g.xs[0], g.xs[g.xs.size() - 1], y0 - (y0 == 0.0 ? 0.0 : pad), y1 + pad);
-    p.axes(with_unit(xl, unit), layer == SliceLayer::Sd ? "\u03C3 (cost)" : layer == SliceLayer::Ei ? "EI (cost)" : "cost");
+    p.axes(with_unit(xl, unit), layer == SliceLayer::Sd ? "\u03C3 (cost)" : log_ei ? "log EI (natural log)" : layer == SliceLayer::Ei ? "EI (cost)" : "cost");
     std::vector<Plot::LegendEntry> legend;
     if (layer == SliceLayer::Mean) {
       p.band(xs, lo, hi, rgba(31, 94, 191, 60));
@@ -338,23 +388,32 @@ void draw_slice(Renderer& r, Canvas dl, Rect rect, const Trace& t, const SliceGr
         legend.push_back({"true cost", rgba(30, 30, 30), Marker::FilledCircle, true});
       }
     }
-    std::vector<Eigen::Vector2d> curve;
-    for (Eigen::Index i = 0; i < g.xs.size(); ++i) curve.emplace_back(g.xs[i], v(0, i));
+    // The curve, broken where log EI is -inf (EI exactly 0).
     const ImU32 color = layer == SliceLayer::Ei ? rgba(180, 50, 120) : layer == SliceLayer::Truth ? rgba(30, 30, 30) : kFlown;
-    p.line(curve, color, 2.0f);
+    std::vector<Eigen::Vector2d> curve;
+    for (Eigen::Index i = 0; i <= g.xs.size(); ++i) {
+      if (i < g.xs.size() && std::isfinite(v(0, i))) {
+        curve.emplace_back(g.xs[i], v(0, i));
+        continue;
+      }
+      p.line(curve, color, 2.0f);
+      curve.clear();
+    }
     if (with_samples) {
       for (Eigen::Index i = 0; i < g.points.rows(); ++i)
         p.marker(g.points(i, 0), g.point_values[i], g.origin[static_cast<std::size_t>(i)] > 0 ? Marker::FilledCircle : Marker::Circle,
                  g.origin[static_cast<std::size_t>(i)] > 0 ? kEiPoint : rgba(20, 20, 20), 4.0f);
       legend.push_back({"samples (initial, EI)", kEiPoint});
     }
-    if (g.x_next.size()) p.marker(g.x_next[0], layer == SliceLayer::Ei || layer == SliceLayer::Sd ? 0.0 : y0, Marker::Triangle, kNext, 6.0f);
+    if (g.x_next.size())
+      p.marker(g.x_next[0], y0, Marker::Triangle, kNext, 6.0f);  // on the axis
     if (g.search_lo.size()) {  // the trust region the criterion was searched in
       for (const double x : {g.search_lo[0], g.search_hi[0]})
         p.line({{x, y0 - pad}, {x, y1 + pad}}, rgba(90, 90, 90, 200), 1.2f, true);
       legend.push_back({"search region", rgba(90, 90, 90), Marker::FilledCircle, true});
     }
     p.legend(legend);
+    if (layer == SliceLayer::Ei) p.annotate(ei_notes(g, log_ei));
     return;
   }
 
@@ -368,7 +427,9 @@ void draw_slice(Renderer& r, Canvas dl, Rect rect, const Trace& t, const SliceGr
     p.note(g.has_model ? "true cost not computed" : "no Kriging model (solver: " + g.solver + ")");
     return;
   }
-  const double vmin = v.minCoeff(), vmax = v.maxCoeff();
+  double vmin = finite_min(v), vmax = finite_max(v);
+  if (!std::isfinite(vmin)) vmin = -1.0, vmax = 0.0;  // log EI -inf everywhere
+  if (vmax <= vmin) vmax = vmin + 1e-12 * std::max(1.0, std::abs(vmin));
   p.heatmap(g.xs, g.ys, v, vmin, vmax, cmap);
   if (layer == SliceLayer::Mean || layer == SliceLayer::Truth) {
     double step = 1;
@@ -389,8 +450,9 @@ void draw_slice(Renderer& r, Canvas dl, Rect rect, const Trace& t, const SliceGr
   }
   if (g.x_next.size()) p.marker(g.x_next[g.dim_x], g.x_next[g.dim_y], Marker::Cross, kNext, 6.0f);
   p.marker(g.u_best[g.dim_x], g.u_best[g.dim_y], Marker::Star, kGoal, 7.0f);
-  const std::string cb = layer == SliceLayer::Sd ? "\u03C3 (cost)" : layer == SliceLayer::Ei ? "EI (cost)" : "cost";
+  const std::string cb = layer == SliceLayer::Sd ? "\u03C3 (cost)" : log_ei ? "log EI" : layer == SliceLayer::Ei ? "EI (cost)" : "cost";
   p.colorbar(cmap, vmin, vmax, cb);
+  if (layer == SliceLayer::Ei) p.annotate(ei_notes(g, log_ei));
 }
 
 void draw_convergence(Renderer& r, Canvas dl, Rect rect, const Trace& t, int step, int iteration) {
@@ -610,7 +672,7 @@ Image render_frame(Renderer& r, const Layout& L, const Trace& t, const FrameSpec
       if (p.view == "plans") draw_map(r, dl, rect, t, step, /*with_plans=*/true);
       else if (p.view == "controls") draw_controls(r, dl, rect, t, step);
       else if (p.view == "convergence") draw_convergence(r, dl, rect, t, step, grids.iteration);
-      else if (p.view == "slice" && slices) draw_slice(r, dl, rect, t, grids, p.layer, f.colormap);
+      else if (p.view == "slice" && slices) draw_slice(r, dl, rect, t, grids, p.layer, f.colormap, f.ei_scale);
     }
   });
 }

@@ -17,12 +17,18 @@ namespace egompc::render {
 enum class SliceLayer { Mean, Sd, Truth, Ei };
 std::string to_string(SliceLayer);
 
+// How the EI layer is drawn: "auto" puts it on a log scale (natural log of EI, computed without
+// underflow) when EI is 0 over the whole slice or the slice's median cell is below a millionth of
+// its largest, so the panel shows what the search maximized (log EI); "linear", "log" force one.
+bool ei_on_log_scale(const SliceGrids&, const std::string& ei_scale);
+
 struct FrameSpec {
   int step = 0;
   int iteration = -1;   // EGO iteration within the step (-1: the last)
   int dim_x = 0, dim_y = 1;
   int resolution = 128;
   std::string colormap;  // "" = viridis for mean, std and truth, magma for EI; or "viridis", "magma", "diverging"
+  std::string ei_scale = "auto";  // "auto", "linear" or "log" (ei_on_log_scale)
 };
 
 void draw_map(Renderer&, Canvas, Rect, const engine::Trace&, int step, bool with_plans = false);
@@ -40,8 +46,10 @@ struct PlanPath {
 std::vector<PlanPath> plan_paths(const engine::Trace&, int step);
 void draw_controls(Renderer&, Canvas, Rect, const engine::Trace&, int step,
                    const std::string& title = "Applied controls");
+// The EI layer also says what the iteration's search found (EI or log EI at the point it chose)
+// and whether that point was skipped as a duplicate of a design point.
 void draw_slice(Renderer&, Canvas, Rect, const engine::Trace&, const SliceGrids&, SliceLayer,
-                const std::string& colormap = "");
+                const std::string& colormap = "", const std::string& ei_scale = "auto");
 void draw_convergence(Renderer&, Canvas, Rect, const engine::Trace&, int step, int iteration);
 
 // Several runs on one map (Fig. 2, 4, 6, 7): each trace's flown path with its label, every

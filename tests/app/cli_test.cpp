@@ -662,3 +662,17 @@ TEST(Cli, FiguresAreWrittenInTheFormatsAskedForWithRealText) {
   EXPECT_NE(bad.out.find("--formats: expected some of png, pdf, svg; got \"eps\""), std::string::npos) << bad.out;
   fs::remove_all(d);
 }
+
+TEST(Cli, RenderTakesTheEiScaleAndRefusesAnUnknownOne) {
+  const fs::path d = fresh_dir("ei_scale");
+  ASSERT_EQ(egompc("run " + kScenes + "table1_1x500.json --out " + (d / "run").string()).code, 0);
+  for (const char* scale : {"auto", "linear", "log"}) {
+    const Result r = egompc("render " + (d / "run" / "trace.jsonl").string() + " --step 5 --ei-scale " + scale + " --out " + (d / scale).string());
+    EXPECT_EQ(r.code, 0) << scale << r.out;
+    EXPECT_TRUE(fs::exists(d / scale / "frame_00000.png")) << scale;
+  }
+  const Result bad = egompc("render " + (d / "run" / "trace.jsonl").string() + " --ei-scale decibel --out " + (d / "bad").string());
+  EXPECT_EQ(bad.code, 2);
+  EXPECT_NE(bad.out.find("--ei-scale: expected auto, linear or log, got \"decibel\""), std::string::npos) << bad.out;
+  fs::remove_all(d);
+}

@@ -383,3 +383,39 @@ TEST(Render, FiguresWriteAsVectorPagesWithRealTextLinesAndEmbeddedHeatmaps) {
   EXPECT_FALSE(std::filesystem::exists(dir / "f.eps"));
   if (!HasFailure()) std::filesystem::remove_all(dir);
 }
+
+TEST(Views, TheEiLayerHasItsLogWithoutUnderflowAndSwitchesToItWhereEiSpansManyDecades) {
+  const Trace& t = fig8_trace();
+  SliceSpec spec;
+  spec.step = 3;
+  spec.resolution = 48;
+  const SliceGrids g = compute_slice(t, spec);
+  ASSERT_EQ(g.log_ei.rows(), g.ei.rows());
+  ASSERT_EQ(g.log_ei.cols(), g.ei.cols());
+  int underflowed = 0;
+  for (Eigen::Index i = 0; i < g.ei.size(); ++i) {
+    const double ei = g.ei.data()[i], lei = g.log_ei.data()[i];
+    if (ei > 1e-300) EXPECT_NEAR(lei, std::log(ei), 1e-6 * std::max(1.0, std::abs(std::log(ei)))) << i;
+    else if (std::isfinite(lei)) ++underflowed;  // EI is 0 in double precision, its log is not
+  }
+  EXPECT_GT(underflowed, 0) << "paper mode at step 3 has cells where EI underflows";
+  // What the panel prints is the iteration's own record.
+  const EgoIteration& it = t.steps[3].solve.iterations.back();
+  EXPECT_EQ(g.ei_max, it.ei_max);
+  EXPECT_EQ(g.log_ei_max, it.log_ei_max);
+  EXPECT_EQ(g.skipped, it.skipped);
+  // The scale: forced either way, and automatic by the median cell against the largest.
+  EXPECT_TRUE(ei_on_log_scale(g, "log"));
+  EXPECT_FALSE(ei_on_log_scale(g, "linear"));
+  std::vector<double> cells(g.ei.data(), g.ei.data() + g.ei.size());
+  std::nth_element(cells.begin(), cells.begin() + static_cast<std::ptrdiff_t>(cells.size() / 2), cells.end());
+  EXPECT_EQ(ei_on_log_scale(g, "auto"), cells[cells.size() / 2] < 1e-6 * g.ei.maxCoeff());
+  SliceGrids flat = g;
+  flat.ei.setConstant(0.5);
+  EXPECT_FALSE(ei_on_log_scale(flat, "auto")) << "EI of one order everywhere: linear";
+  flat.ei.setZero();
+  EXPECT_TRUE(ei_on_log_scale(flat, "auto")) << "EI 0 over the whole slice: log";
+  flat.ei.setConstant(1e-12);
+  flat.ei(0, 0) = 1.0;
+  EXPECT_TRUE(ei_on_log_scale(flat, "auto")) << "the median a trillionth of the top: log";
+}
