@@ -455,6 +455,110 @@ void draw_slice(Renderer& r, Canvas dl, Rect rect, const Trace& t, const SliceGr
   if (layer == SliceLayer::Ei) p.annotate(ei_notes(g, log_ei));
 }
 
+namespace {
+// Series of log10 hyper-parameters from a sequence of HyperRecord at x = xs[i].
+std::vector<HyperSeries> hyper_series(const Trace& t, const std::vector<double>& xs, const std::vector<HyperRecord>& hs) {
+  std::vector<HyperSeries> out;
+  std::size_t d = 0;
+  for (const auto& h : hs)
+    if (h.present) d = std::max<std::size_t>(d, static_cast<std::size_t>(h.length_scales.size()));
+  auto lg = [](double v) { return v > 0 && std::isfinite(v) ? std::log10(v) : std::nan(""); };
+  for (std::size_t j = 0; j < d + 3; ++j) {
+    HyperSeries s;
+    s.label = j < d ? "length-scale " + decision_label(t.info, static_cast<int>(j)) : j == d ? "\u03C3\u00B2" : j == d + 1 ? "nugget" : "jitter";
+    for (std::size_t i = 0; i < hs.size(); ++i) {
+      if (!hs[i].present) continue;
+      const HyperRecord& h = hs[i];
+      const double v = j < d ? (static_cast<Eigen::Index>(j) < h.length_scales.size() ? h.length_scales[static_cast<Eigen::Index>(j)] : 0.0)
+                       : j == d ? h.sigma2 : j == d + 1 ? h.nugget : h.jitter;
+      s.x.push_back(xs[i]);
+      s.log10_value.push_back(lg(v));
+    }
+    out.push_back(std::move(s));
+  }
+  return out;
+}
+
+void draw_hyper_plot(Renderer& r, Canvas dl, Rect rect, const std::vector<HyperSeries>& series, const std::string& title,
+                     const std::string& xlabel, double mark_x) {
+  Plot p(r, dl, rect);
+  p.set_title(title);
+  double x0 = 1e300, x1 = -1e300, y0 = 1e300, y1 = -1e300;
+  for (const auto& s : series)
+    for (std::size_t i = 0; i < s.x.size(); ++i) {
+      x0 = std::min(x0, s.x[i]), x1 = std::max(x1, s.x[i]);
+      if (std::isfinite(s.log10_value[i])) y0 = std::min(y0, s.log10_value[i]), y1 = std::max(y1, s.log10_value[i]);
+    }
+  if (x0 > x1 || y0 > y1) {
+    p.set_range(0, 1, 0, 1);
+    p.axes(xlabel, "log\u2081\u2080 value");
+    p.note("no Kriging model here");
+    return;
+  }
+  if (x1 == x0) x0 -= 0.5, x1 += 0.5;
+  const double pad = std::max(0.25, 0.08 * (y1 - y0));
+  p.set_range(x0, x1, y0 - pad, y1 + pad);
+  p.axes(xlabel, "log\u2081\u2080 value");
+  if (std::isfinite(mark_x)) p.line({{mark_x, y0 - pad}, {mark_x, y1 + pad}}, rgba(90, 90, 90), 1.0f);
+  std::vector<Plot::LegendEntry> legend;
+  std::vector<std::string> absent;
+  for (std::size_t k = 0; k < series.size(); ++k) {
+    const auto& s = series[k];
+    const ImU32 c = okabe_ito(k);
+    std::vector<Eigen::Vector2d> line;
+    bool any = false;
+    for (std::size_t i = 0; i <= s.x.size(); ++i) {
+      if (i < s.x.size() && std::isfinite(s.log10_value[i])) {
+        line.emplace_back(s.x[i], s.log10_value[i]);
+        any = true;
+        continue;
+      }
+      p.line(line, c, 1.8f, k + 2 >= series.size());  // nugget and jitter dashed
+      if (line.size() == 1) p.marker(line[0].x(), line[0].y(), Marker::FilledCircle, c, 3.0f);
+      line.clear();
+    }
+    if (any) legend.push_back({s.label, c, Marker::FilledCircle, true, k + 2 >= series.size()});
+    else absent.push_back(s.label);
+  }
+  p.legend(legend);
+  if (!absent.empty()) {
+    std::string a;
+    for (const auto& x : absent) a += (a.empty() ? "" : ", ") + x;
+    p.annotate({a + ": 0 throughout"});
+  }
+}
+}  // namespace
+
+std::vector<HyperSeries> hyper_series_of_step(const Trace& t, int step) {
+  std::vector<double> xs;
+  std::vector<HyperRecord> hs;
+  if (step >= 0 && step < static_cast<int>(t.steps.size()))
+    for (const auto& it : t.steps[static_cast<std::size_t>(step)].solve.iterations) {
+      xs.push_back(it.iteration);
+      hs.push_back(hyper_of(it));
+    }
+  return hyper_series(t, xs, hs);
+}
+
+std::vector<HyperSeries> hyper_series_of_run(const Trace& t) {
+  std::vector<double> xs;
+  std::vector<HyperRecord> hs;
+  for (const auto& st : t.steps) {
+    xs.push_back(st.index);
+    hs.push_back(step_hyper(st));
+  }
+  return hyper_series(t, xs, hs);
+}
+
+void draw_hyperparameters(Renderer& r, Canvas dl, Rect rect, const Trace& t, int step, int iteration) {
+  const Rect top{rect.x, rect.y, rect.w, rect.h * 0.5f}, bottom{rect.x, rect.y + rect.h * 0.5f, rect.w, rect.h * 0.5f};
+  const int n = step >= 0 && step < static_cast<int>(t.steps.size()) ? static_cast<int>(t.steps[static_cast<std::size_t>(step)].solve.iterations.size()) : 0;
+  const int shown = iteration < 0 ? n : iteration + 1;  // EgoIteration::iteration is 1-based
+  draw_hyper_plot(r, dl, top, hyper_series_of_step(t, step), "Kriging hyper-parameters, step " + std::to_string(step), "EGO iteration",
+                  n > 0 ? static_cast<double>(shown) : std::nan(""));
+  draw_hyper_plot(r, dl, bottom, hyper_series_of_run(t), "The same at each step's last iteration", "NMPC step", static_cast<double>(step));
+}
+
 void draw_convergence(Renderer& r, Canvas dl, Rect rect, const Trace& t, int step, int iteration) {
   Plot p(r, dl, rect);
   const bool ego = step >= 0 && step < static_cast<int>(t.steps.size()) &&
@@ -564,7 +668,7 @@ bool Layout::needs_truth() const {
   return std::any_of(panels.begin(), panels.end(), [](const Panel& p) { return p.view == "slice" && p.layer == SliceLayer::Truth; });
 }
 
-std::vector<std::string> layout_names() { return {"dashboard", "surrogate", "map", "plans"}; }
+std::vector<std::string> layout_names() { return {"dashboard", "surrogate", "map", "plans", "kriging"}; }
 
 namespace {
 Panel panel(const char* view, float x, float y, float w, float h, SliceLayer l = SliceLayer::Mean) {
@@ -589,7 +693,7 @@ Layout layout_from_json(const Json& j, const std::string& path) {
     const std::string pp = r.path_of("panels") + "[" + std::to_string(i) + "]";
     ObjectReader pr((*ps)[i], pp);
     Panel p;
-    pr.read_choice("view", p.view, {"map", "plans", "controls", "slice", "convergence"});
+    pr.read_choice("view", p.view, {"map", "plans", "controls", "slice", "convergence", "hyper"});
     if (p.view.empty()) throw InputError(pp + ".view", "is required");
     std::string layer = "mean";
     pr.read_choice("layer", layer, {"mean", "std", "truth", "ei"});
@@ -622,6 +726,9 @@ Layout layout_by_name_or_file(const std::string& name) {
                 panel("slice", 0.0f, 0.5f, 0.5f, 0.5f, SliceLayer::Sd), panel("slice", 0.5f, 0.5f, 0.5f, 0.5f, SliceLayer::Ei)};
   } else if (name == "map") {
     L.panels = {panel("map", 0.0f, 0.0f, 1.0f, 1.0f)};
+  } else if (name == "kriging") {
+    L.panels = {panel("slice", 0.0f, 0.0f, 0.34f, 0.5f, SliceLayer::Mean), panel("slice", 0.0f, 0.5f, 0.34f, 0.5f, SliceLayer::Ei),
+                panel("convergence", 0.34f, 0.0f, 0.26f, 1.0f), panel("hyper", 0.6f, 0.0f, 0.4f, 1.0f)};
   } else if (name == "plans") {
     L.panels = {panel("plans", 0.0f, 0.0f, 0.62f, 1.0f), panel("controls", 0.62f, 0.0f, 0.38f, 0.5f),
                 panel("convergence", 0.62f, 0.5f, 0.38f, 0.5f)};
@@ -672,6 +779,7 @@ Image render_frame(Renderer& r, const Layout& L, const Trace& t, const FrameSpec
       if (p.view == "plans") draw_map(r, dl, rect, t, step, /*with_plans=*/true);
       else if (p.view == "controls") draw_controls(r, dl, rect, t, step);
       else if (p.view == "convergence") draw_convergence(r, dl, rect, t, step, grids.iteration);
+      else if (p.view == "hyper") draw_hyperparameters(r, dl, rect, t, step, slices ? grids.iteration : f.iteration);
       else if (p.view == "slice" && slices) draw_slice(r, dl, rect, t, grids, p.layer, f.colormap, f.ei_scale);
     }
   });

@@ -51,6 +51,19 @@ void draw_controls(Renderer&, Canvas, Rect, const engine::Trace&, int step,
 void draw_slice(Renderer&, Canvas, Rect, const engine::Trace&, const SliceGrids&, SliceLayer,
                 const std::string& colormap = "", const std::string& ei_scale = "auto");
 void draw_convergence(Renderer&, Canvas, Rect, const engine::Trace&, int step, int iteration);
+// The Kriging hyper-parameters on a log10 scale: above, against the EGO iteration within the step
+// (the iteration shown marked); below, each step's last iteration against the step (the step
+// shown marked). Length-scales (scaled inputs, one line each), sigma^2 (of the standardized
+// output), nugget and jitter; a value of 0 (no nugget, no jitter) is not drawn, and said.
+void draw_hyperparameters(Renderer&, Canvas, Rect, const engine::Trace&, int step, int iteration);
+// The series the hyper-parameter view draws, log10 of each value (NaN where it is <= 0), from
+// the iterations of a step or the last iteration of every step: what its test checks.
+struct HyperSeries {
+  std::string label;
+  std::vector<double> x, log10_value;
+};
+std::vector<HyperSeries> hyper_series_of_step(const engine::Trace&, int step);
+std::vector<HyperSeries> hyper_series_of_run(const engine::Trace&);
 
 // Several runs on one map (Fig. 2, 4, 6, 7): each trace's flown path with its label, every
 // distinct goal, the shared start and the zones of the first trace. Colours from the Okabe-Ito
@@ -60,7 +73,7 @@ void draw_trajectories(Renderer&, Canvas, Rect, const std::vector<const engine::
                        const std::vector<std::string>& labels, const std::string& title,
                        const std::vector<int>& series = {});
 struct Panel {
-  std::string view;                 // "map", "controls", "slice", "convergence"
+  std::string view;                 // "map", "plans", "controls", "slice", "convergence", "hyper"
   SliceLayer layer = SliceLayer::Mean;
   float x = 0, y = 0, w = 1, h = 1;  // fractions of the frame below its header
 };
@@ -71,7 +84,7 @@ struct Layout {
   bool needs_truth() const;
 };
 // "dashboard" (map, controls, mean, std, EI, convergence), "surrogate" (mean, std, truth, EI),
-// "map"; or a JSON file {"name": ..., "panels": [{"view": "slice", "layer": "ei", "rect": [x, y, w, h]}]}.
+// "map", "plans", "kriging" (mean, EI, convergence and the hyper-parameters); or a JSON file {"name": ..., "panels": [{"view": "slice", "layer": "ei", "rect": [x, y, w, h]}]}.
 Layout layout_by_name_or_file(const std::string& name_or_file);
 Layout layout_from_json(const engine::Json&, const std::string& path = "layout");
 std::vector<std::string> layout_names();

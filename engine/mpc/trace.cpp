@@ -491,7 +491,22 @@ TraceFile::TraceFile(const std::string& filename, bool keep_histories) : filenam
   }
 }
 
+HyperRecord hyper_of(const EgoIteration& it) {
+  HyperRecord h;
+  h.present = true;
+  h.length_scales = it.length_scales;
+  h.sigma2 = it.sigma2;
+  h.nugget = it.nugget;
+  h.jitter = it.jitter;
+  return h;
+}
+
+HyperRecord step_hyper(const TraceStep& s) {
+  return s.solve.iterations.empty() ? s.last_hyper : hyper_of(s.solve.iterations.back());
+}
+
 void TraceFile::lighten(TraceStep& s) {
+  if (!s.solve.iterations.empty()) s.last_hyper = hyper_of(s.solve.iterations.back());
   SolveResult l;
   l.solver = s.solve.solver;
   l.y_best = s.solve.y_best;

@@ -53,6 +53,15 @@ std::string version_string();          // "egompc 0.2.0 (commit abc1234)"
 enum class RunStatus { GoalReached, MaxSteps, ZoneEntered, Cancelled };
 std::string to_string(RunStatus);
 
+// The Kriging hyper-parameters of one EGO iteration (length-scales in scaled inputs, sigma^2 of
+// the standardized output, nugget, jitter): what the views plot over iterations and steps.
+struct HyperRecord {
+  bool present = false;            // false: the step's solver built no Kriging model
+  Eigen::VectorXd length_scales;
+  double sigma2 = 0.0, nugget = 0.0, jitter = 0.0;
+};
+HyperRecord hyper_of(const EgoIteration&);
+
 struct TraceStep {
   int index = 0;                        // k, from 0
   double time = 0.0;                    // s, k * delta
@@ -65,7 +74,11 @@ struct TraceStep {
   double clearance = 0.0;               // m, signed distance from the position to the nearest zone (+inf: none)
   SolveResult solve;                    // the solver's history (design, values, origins, iterations)
   double step_ms = 0.0;                 // wall time of the step (not serialized)
+  HyperRecord last_hyper;              // of the last EGO iteration, kept when a TraceFile drops the
+                                        // history (not serialized; see step_hyper)
 };
+// A step's last EGO iteration's hyper-parameters: from its history when loaded, else as kept.
+HyperRecord step_hyper(const TraceStep&);
 
 struct RunSummary {
   RunStatus status = RunStatus::MaxSteps;

@@ -419,3 +419,35 @@ TEST(Views, TheEiLayerHasItsLogWithoutUnderflowAndSwitchesToItWhereEiSpansManyDe
   flat.ei(0, 0) = 1.0;
   EXPECT_TRUE(ei_on_log_scale(flat, "auto")) << "the median a trillionth of the top: log";
 }
+
+TEST(Views, TheHyperParameterViewPlotsEachIterationsAndEachStepsLastValues) {
+  const Trace& t = fig8_trace();
+  const int d = t.scene.decision_dim();
+  const auto within = hyper_series_of_step(t, 3);
+  ASSERT_EQ(static_cast<int>(within.size()), d + 3);  // length-scales, sigma^2, nugget, jitter
+  const auto& its = t.steps[3].solve.iterations;
+  ASSERT_EQ(within[0].x.size(), its.size());
+  for (std::size_t i = 0; i < its.size(); ++i) {
+    EXPECT_EQ(within[0].x[i], its[i].iteration);
+    EXPECT_DOUBLE_EQ(within[0].log10_value[i], std::log10(its[i].length_scales[0]));
+    EXPECT_DOUBLE_EQ(within[static_cast<std::size_t>(d)].log10_value[i], std::log10(its[i].sigma2));
+    EXPECT_TRUE(std::isnan(within[static_cast<std::size_t>(d) + 1].log10_value[i])) << "paper mode has no nugget: not drawn";
+  }
+  EXPECT_NE(within[0].label.find("length-scale"), std::string::npos);
+  const auto over = hyper_series_of_run(t);
+  ASSERT_EQ(over[0].x.size(), t.steps.size());
+  for (std::size_t k = 0; k < t.steps.size(); ++k)
+    EXPECT_DOUBLE_EQ(over[static_cast<std::size_t>(d)].log10_value[k], std::log10(t.steps[k].solve.iterations.back().sigma2));
+  // From a streamed trace, whose steps hold no history until focused, the run's series are the same.
+  const std::string file = (std::filesystem::path(EGOMPC_SOURCE_DIR) / "tests" / "data" / "traces" / "fig8_two_steps_v3.jsonl").string();
+  const TraceFile light(file);
+  const Trace whole = load_trace(file);
+  ASSERT_TRUE(light.trace().steps[1].solve.iterations.empty());
+  const auto a = hyper_series_of_run(light.trace()), b = hyper_series_of_run(whole);
+  ASSERT_EQ(a.size(), b.size());
+  for (std::size_t s = 0; s < a.size(); ++s) {
+    ASSERT_EQ(a[s].log10_value.size(), b[s].log10_value.size());
+    for (std::size_t k = 0; k < a[s].log10_value.size(); ++k)
+      if (!std::isnan(b[s].log10_value[k])) EXPECT_EQ(a[s].log10_value[k], b[s].log10_value[k]) << s << " " << k;
+  }
+}
