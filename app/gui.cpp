@@ -629,9 +629,12 @@ public:
       int dx = dim_x_, dy = dim_y_;
       if (ImGui::SliderInt("slice x (u_h)", &dx, 0, std::max(0, d - 1)) && dx != dy) dim_x_ = dx, dirty_ = true;
       if (d > 1 && ImGui::SliderInt("slice y (u_h)", &dy, 0, d - 1) && dx != dy) dim_y_ = dy, dirty_ = true;
-      const char* layouts[] = {"dashboard", "surrogate", "map"};
-      int li = static_cast<int>(std::find(std::begin(layouts), std::end(layouts), layout_) - std::begin(layouts));
-      if (ImGui::Combo("layout", &li, layouts, 3)) layout_ = layouts[li], dirty_ = true;
+      // The named layouts, from the one list render/views.hpp keeps.
+      static const std::vector<std::string> names = layout_names();
+      std::vector<const char*> layouts;
+      for (const auto& n : names) layouts.push_back(n.c_str());
+      int li = static_cast<int>(std::find(names.begin(), names.end(), layout_) - names.begin());
+      if (ImGui::Combo("layout", &li, layouts.data(), static_cast<int>(layouts.size()))) layout_ = names[static_cast<std::size_t>(li)], dirty_ = true;
       if (layout_ == "dashboard") {
         ImGui::TextUnformatted("slices:");
         const char* names[4] = {"mean", "std", "true cost", "EI"};
