@@ -155,7 +155,9 @@ int render_trace(TraceFile& file, const RenderOptions& o) {
     }
     for (const auto& g : grids) {
       char name[96];
-      std::snprintf(name, sizeof name, "grid_step%03d_iter%02d.csv", g.step, g.iteration);
+      if (grids.size() == 1) std::snprintf(name, sizeof name, "grid_step%03d_iter%02d.csv", g.step, g.iteration);
+      else if (g.dim_y < 0) std::snprintf(name, sizeof name, "grid_step%03d_iter%02d_u%d.csv", g.step, g.iteration, g.dim_x);
+      else std::snprintf(name, sizeof name, "grid_step%03d_iter%02d_u%d_u%d.csv", g.step, g.iteration, g.dim_x, g.dim_y);
       write_file_atomically((fs::path(staging) / name).string(), slice_csv(g));
     }
     progress.update("egompc render: frame " + std::to_string(i + 1) + "/" + std::to_string(frames.size()));

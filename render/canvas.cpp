@@ -323,6 +323,21 @@ void Canvas::AddConvexPolyFilled(const ImVec2* points, int n, ImU32 col) {
   if (dl_) return dl_->AddConvexPolyFilled(points, n, col);
   page_->fill_path(points, n, col);
 }
+void Canvas::AddBandFilled(const std::vector<ImVec2>& lower, const std::vector<ImVec2>& upper, ImU32 col) {
+  const std::size_t n = std::min(lower.size(), upper.size());
+  if (n < 2) return;
+  if (dl_) {
+    const ImDrawListFlags flags = dl_->Flags;
+    dl_->Flags &= ~ImDrawListFlags_AntiAliasedFill;
+    for (std::size_t i = 1; i < n; ++i) dl_->AddQuadFilled(lower[i - 1], lower[i], upper[i], upper[i - 1], col);
+    dl_->Flags = flags;
+    return;
+  }
+  std::vector<ImVec2> poly(lower.begin(), lower.begin() + static_cast<std::ptrdiff_t>(n));
+  for (std::size_t i = n; i-- > 0;) poly.push_back(upper[i]);
+  page_->fill_path(poly.data(), static_cast<int>(poly.size()), col);
+}
+
 void Canvas::AddText(ImFont* font, float size, const ImVec2& pos, ImU32 col, const char* text) {
   if (dl_) return dl_->AddText(font, size, pos, col, text);
   page_->text(pos.x, pos.y + font->Ascent * size / font->FontSize, static_cast<float>(size * kEmPerPixelHeight), col, text);

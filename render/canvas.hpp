@@ -35,6 +35,9 @@ public:
   void AddCircleFilled(const ImVec2& c, float r, ImU32 col, int segments = 0);
   void AddPolyline(const ImVec2* points, int n, ImU32 col, ImDrawFlags flags, float thickness);
   void AddConvexPolyFilled(const ImVec2* points, int n, ImU32 col);
+  // The region between two polylines of equal length (a confidence band): quads without
+  // anti-aliased edges here, so neighbours leave no seams; one polygon on a vector page.
+  void AddBandFilled(const std::vector<ImVec2>& lower, const std::vector<ImVec2>& upper, ImU32 col);
   // Text with its top-left corner at pos, in `font` at `size` pixels (the vector page sets it in
   // the same face, DejaVu Sans, at the same size, so the layout measured with `font` holds).
   void AddText(ImFont* font, float size, const ImVec2& pos, ImU32 col, const char* text);

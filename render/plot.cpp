@@ -80,7 +80,8 @@ std::string tick_label(double v, double step) {
 Plot::Plot(Renderer& renderer, Canvas canvas, Rect panel) : r_(renderer), dl_(canvas), panel_(panel) { layout(); }
 
 void Plot::layout() {
-  const float top = 48.0f, left = 62.0f, bottom = 46.0f, right = colorbar_ ? 92.0f : 14.0f;
+  float top = 48.0f, left = 62.0f, bottom = 46.0f, right = colorbar_ ? 92.0f : 14.0f;
+  if (compact_) top = 3.0f, left = y_ticks_ ? 42.0f : 3.0f, bottom = x_ticks_ ? 20.0f : 3.0f, right = 3.0f;
   area_ = {panel_.x + left, panel_.y + top, std::max(10.0f, panel_.w - left - right), std::max(10.0f, panel_.h - top - bottom)};
 }
 
@@ -127,6 +128,7 @@ void Plot::axes(const std::string& xlabel, const std::string& ylabel, bool grid,
   double sx = 1, sy = 1;
   const auto xt = nice_ticks(x0_, x1_, std::max(2, static_cast<int>(area_.w / 90)), &sx);
   const auto yt = nice_ticks(y0_, y1_, std::max(2, static_cast<int>(area_.h / 55)), &sy);
+  if (compact_) x_ticks = x_ticks && x_ticks_;
   for (double v : x_ticks ? xt : std::vector<double>{}) {
     const ImVec2 p = px(v, y0_);
     if (grid) dl_.AddLine({p.x, area_.y}, {p.x, area_.bottom()}, grey);
@@ -135,7 +137,7 @@ void Plot::axes(const std::string& xlabel, const std::string& ylabel, bool grid,
     const ImVec2 ts = small->CalcTextSizeA(small->FontSize, FLT_MAX, 0, s.c_str());
     dl_.AddText(small, small->FontSize, {p.x - ts.x / 2, area_.bottom() + 7}, ink, s.c_str());
   }
-  for (double v : yt) {
+  for (double v : !compact_ || y_ticks_ ? yt : std::vector<double>{}) {
     const ImVec2 p = px(x0_, v);
     if (grid) dl_.AddLine({area_.x, p.y}, {area_.right(), p.y}, grey);
     dl_.AddLine({area_.x - 5, p.y}, {area_.x, p.y}, ink, 1.2f);
@@ -144,6 +146,7 @@ void Plot::axes(const std::string& xlabel, const std::string& ylabel, bool grid,
     dl_.AddText(small, small->FontSize, {area_.x - 8 - ts.x, p.y - ts.y / 2}, ink, s.c_str());
   }
   dl_.AddRect({area_.x, area_.y}, {area_.right(), area_.bottom()}, ink, 0.0f, 0, 1.2f);
+  if (compact_) return;
   if (!xlabel.empty()) {
     const ImVec2 ts = normal->CalcTextSizeA(normal->FontSize, FLT_MAX, 0, xlabel.c_str());
     dl_.AddText(normal, normal->FontSize, {area_.x + area_.w / 2 - ts.x / 2, area_.bottom() + 24}, ink, xlabel.c_str());
@@ -264,8 +267,9 @@ void Plot::circle(double cx, double cy, double r, ImU32 fill, ImU32 outline, flo
 
 void Plot::band(const std::vector<double>& xs, const std::vector<double>& lo, const std::vector<double>& hi, ImU32 fill) {
   dl_.PushClipRect({area_.x, area_.y}, {area_.right(), area_.bottom()}, true);
-  for (std::size_t i = 1; i < xs.size(); ++i)
-    dl_.AddQuadFilled(px(xs[i - 1], lo[i - 1]), px(xs[i], lo[i]), px(xs[i], hi[i]), px(xs[i - 1], hi[i - 1]), fill);
+  std::vector<ImVec2> lower, upper;
+  for (std::size_t i = 0; i < xs.size(); ++i) lower.push_back(px(xs[i], lo[i])), upper.push_back(px(xs[i], hi[i]));
+  dl_.AddBandFilled(lower, upper, fill);
   dl_.PopClipRect();
 }
 

@@ -48,6 +48,10 @@ public:
 
   // Call before set_range: room for a colorbar at the right.
   void reserve_colorbar() { colorbar_ = true; layout(); }
+  // Call before set_range: a cell of a grid of plots (the slice matrix), with small margins and
+  // tick labels only where asked; axes() then draws no axis labels (the grid labels its rows
+  // and columns).
+  void compact(bool x_ticks, bool y_ticks) { compact_ = true, x_ticks_ = x_ticks, y_ticks_ = y_ticks; layout(); }
   void set_title(const std::string& t) { title_ = t; }
   // equal_aspect: widen one range so that one unit has the same length on both axes.
   void set_range(double x0, double x1, double y0, double y1, bool equal_aspect = false);
@@ -95,6 +99,7 @@ private:
   Rect panel_, area_;
   std::string title_;
   bool colorbar_ = false;
+  bool compact_ = false, x_ticks_ = true, y_ticks_ = true;
   double x0_ = 0, x1_ = 1, y0_ = 0, y1_ = 1;
 };
 

@@ -26,14 +26,15 @@ SliceGrids compute_slice(const Trace& trace, const SliceSpec& spec) {
   g.solver = st.solve.solver;
   g.u_best = st.u_h;
   g.dim_x = spec.dim_x;
-  g.dim_y = d == 1 ? -1 : spec.dim_y;
+  const bool one = d == 1 || spec.one_dim;
+  g.dim_y = one ? -1 : spec.dim_y;
   if (g.dim_x < 0 || g.dim_x >= d) throw InputError("dim_x", "must be in [0, " + std::to_string(d - 1) + "], got " + std::to_string(g.dim_x));
-  if (d > 1 && (g.dim_y < 0 || g.dim_y >= d || g.dim_y == g.dim_x))
+  if (!one && (g.dim_y < 0 || g.dim_y >= d || g.dim_y == g.dim_x))
     throw InputError("dim_y", "must be in [0, " + std::to_string(d - 1) + "] and differ from dim_x, got " + std::to_string(g.dim_y));
 
   const int n = spec.resolution;
   g.xs = Eigen::VectorXd::LinSpaced(n, box.lo[g.dim_x], box.hi[g.dim_x]);
-  if (d == 1) g.ys = Eigen::VectorXd::Zero(1);
+  if (one) g.ys = Eigen::VectorXd::Zero(1);
   else g.ys = Eigen::VectorXd::LinSpaced(n, box.lo[g.dim_y], box.hi[g.dim_y]);
   const int ny = static_cast<int>(g.ys.size());
   // The query points, row-major over (y, x), other coordinates at u_h*.
@@ -42,7 +43,7 @@ SliceGrids compute_slice(const Trace& trace, const SliceSpec& spec) {
     for (int c = 0; c < n; ++c) {
       Q.row(r * n + c) = st.u_h.transpose();
       Q(r * n + c, g.dim_x) = g.xs[c];
-      if (d > 1) Q(r * n + c, g.dim_y) = g.ys[r];
+      if (!one) Q(r * n + c, g.dim_y) = g.ys[r];
     }
   auto to_grid = [&](const Eigen::VectorXd& v) {
     Eigen::MatrixXd m(ny, n);
@@ -108,6 +109,30 @@ SliceGrids compute_slice(const Trace& trace, const SliceSpec& spec) {
     g.truth = to_grid(truth);
   }
   return g;
+}
+
+SliceMatrix compute_slice_matrix(const Trace& trace, int step, int iteration, int resolution, bool with_truth) {
+  SliceMatrix m;
+  m.d = trace.scene.decision_dim();
+  SliceSpec spec;
+  spec.step = step;
+  spec.iteration = iteration;
+  spec.with_truth = with_truth;
+  spec.one_dim = true;
+  spec.resolution = 4 * resolution;
+  for (int i = 0; i < m.d; ++i) {
+    spec.dim_x = i;
+    m.diagonal.push_back(compute_slice(trace, spec));
+  }
+  spec.one_dim = false;
+  spec.resolution = resolution;
+  for (int i = 1; i < m.d; ++i)
+    for (int j = 0; j < i; ++j) {
+      spec.dim_x = j;
+      spec.dim_y = i;
+      m.pairs.push_back(compute_slice(trace, spec));
+    }
+  return m;
 }
 
 std::string slice_csv(const SliceGrids& g) {

@@ -19,6 +19,7 @@ struct SliceSpec {
   int dim_x = 0, dim_y = 1;
   int resolution = 128;  // cells per axis, >= 2
   bool with_truth = true;  // the true cost, for traces of built-in problems (a user's cost is not in the trace)
+  bool one_dim = false;    // a 1-D slice along dim_x (the others at u_h*), whatever d: the slice matrix's diagonal
 };
 
 struct SliceGrids {
@@ -46,6 +47,18 @@ struct SliceGrids {
 
 // Throws engine::InputError for a step, iteration or dimension out of range.
 SliceGrids compute_slice(const engine::Trace& trace, const SliceSpec& spec);
+// Every pair (i, j), i > j, of u_h's coordinates as 2-D slices (x = j, y = i), and every
+// coordinate as a 1-D slice, all through the step's u_h*: the slice matrix (a lower triangle,
+// like scikit-optimize's plot_objective, but exact slices of the step's model).
+struct SliceMatrix {
+  int d = 0;
+  std::vector<SliceGrids> diagonal;  // d 1-D slices, coordinate i at i
+  std::vector<SliceGrids> pairs;     // (1, 0), (2, 0), (2, 1), (3, 0), ...: pair (i, j) at i (i - 1) / 2 + j
+  const SliceGrids& pair(int i, int j) const { return pairs[static_cast<std::size_t>(i * (i - 1) / 2 + j)]; }
+};
+// resolution: cells per axis of each 2-D slice (the 1-D ones get 4 times as many points).
+SliceMatrix compute_slice_matrix(const engine::Trace&, int step, int iteration, int resolution, bool with_truth);
+
 // CSV: x, y (absent in 1-D), mean, sd, truth, ei, one row per cell.
 std::string slice_csv(const SliceGrids& g);
 

@@ -349,10 +349,10 @@ void draw_slice(Renderer& r, Canvas dl, Rect rect, const Trace& t, const SliceGr
   const Colormap& cmap = !colormap.empty() ? colormap_by_name(colormap) : layer == SliceLayer::Ei ? magma() : viridis();
   const std::string xl = decision_label(t.info, g.dim_x);
 
-  if (g.dim_y < 0) {  // m*h = 1: each layer as a curve over u
+  if (g.dim_y < 0) {  // m*h = 1, or a 1-D slice along dim_x: each layer as a curve
     Plot p(r, dl, rect);
     p.set_title(title);
-    const std::string unit = control_unit(t, 0);
+    const std::string unit = control_unit(t, g.dim_x % t.scene.controls.dim());
     if (v.size() == 0) {
       p.set_range(g.xs[0], g.xs[g.xs.size() - 1], 0, 1);
       p.axes(with_unit(xl, unit), "");
@@ -401,14 +401,14 @@ void draw_slice(Renderer& r, Canvas dl, Rect rect, const Trace& t, const SliceGr
     }
     if (with_samples) {
       for (Eigen::Index i = 0; i < g.points.rows(); ++i)
-        p.marker(g.points(i, 0), g.point_values[i], g.origin[static_cast<std::size_t>(i)] > 0 ? Marker::FilledCircle : Marker::Circle,
+        p.marker(g.points(i, g.dim_x), g.point_values[i], g.origin[static_cast<std::size_t>(i)] > 0 ? Marker::FilledCircle : Marker::Circle,
                  g.origin[static_cast<std::size_t>(i)] > 0 ? kEiPoint : rgba(20, 20, 20), 4.0f);
       legend.push_back({"samples (initial, EI)", kEiPoint});
     }
     if (g.x_next.size())
-      p.marker(g.x_next[0], y0, Marker::Triangle, kNext, 6.0f);  // on the axis
+      p.marker(g.x_next[g.dim_x], y0, Marker::Triangle, kNext, 6.0f);  // on the axis
     if (g.search_lo.size()) {  // the trust region the criterion was searched in
-      for (const double x : {g.search_lo[0], g.search_hi[0]})
+      for (const double x : {g.search_lo[g.dim_x], g.search_hi[g.dim_x]})
         p.line({{x, y0 - pad}, {x, y1 + pad}}, rgba(90, 90, 90, 200), 1.2f, true);
       legend.push_back({"search region", rgba(90, 90, 90), Marker::FilledCircle, true});
     }
@@ -559,6 +559,104 @@ void draw_hyperparameters(Renderer& r, Canvas dl, Rect rect, const Trace& t, int
   draw_hyper_plot(r, dl, bottom, hyper_series_of_run(t), "The same at each step's last iteration", "NMPC step", static_cast<double>(step));
 }
 
+void draw_slice_matrix(Renderer& r, Canvas dl, Rect rect, const Trace& t, const SliceMatrix& m, SliceLayer layer,
+                       const std::string& colormap, const std::string& ei_scale) {
+  const int d = m.d;
+  if (d <= 0 || static_cast<int>(m.diagonal.size()) != d) return;
+  const char* names[] = {"Kriging mean", "Kriging std. deviation", "true cost", "expected improvement"};
+  const bool log_ei = layer == SliceLayer::Ei && !m.pairs.empty() &&
+                      std::all_of(m.pairs.begin(), m.pairs.end(), [&](const SliceGrids& g) { return ei_on_log_scale(g, ei_scale); });
+  auto values = [&](const SliceGrids& g) -> Eigen::MatrixXd {
+    if (log_ei) return g.log_ei.unaryExpr([](double x) { return std::isfinite(x) ? x : std::nan(""); });
+    return layer == SliceLayer::Mean ? g.mean : layer == SliceLayer::Sd ? g.sd : layer == SliceLayer::Truth ? g.truth : g.ei;
+  };
+  ImFont* title = r.font(FontRole::Title);
+  ImFont* small = r.font(FontRole::Small);
+  const std::string heading = std::string(log_ei ? "log expected improvement" : names[static_cast<int>(layer)]) +
+                              " on every pair of u\u2095's coordinates, and the mean \u00b1 2\u03c3 along each (the others at u\u2095*)";
+  dl.AddText(title, title->FontSize, {rect.x + 10, rect.y + 4}, rgba(10, 10, 10), heading.c_str());
+  // The grid: room on the left and below for the coordinates' names, and a colour bar at the right.
+  const float top = rect.y + title->FontSize + 14, left = rect.x + 30, bottom = rect.bottom() - 22, right = rect.right() - 110;
+  const float cw = (right - left) / d, ch = (bottom - top) / d;
+  // One colour scale for every pair.
+  double vmin = std::numeric_limits<double>::infinity(), vmax = -vmin;
+  for (const auto& g : m.pairs) {
+    const Eigen::MatrixXd v = values(g);
+    for (Eigen::Index i = 0; i < v.size(); ++i)
+      if (std::isfinite(v.data()[i])) vmin = std::min(vmin, v.data()[i]), vmax = std::max(vmax, v.data()[i]);
+  }
+  if (log_ei && std::isfinite(vmax)) vmin = std::max(vmin, vmax - 60.0);
+  if (!(vmax > vmin)) vmax = vmin + 1.0;
+  const Colormap& cmap = !colormap.empty() ? colormap_by_name(colormap) : layer == SliceLayer::Ei ? magma() : viridis();
+  for (int i = 0; i < d; ++i) {
+    // Row and column names.
+    const std::string name = decision_label(t.info, i);
+    const ImVec2 ts = small->CalcTextSizeA(small->FontSize, FLT_MAX, 0, name.c_str());
+    dl.AddText(small, small->FontSize, {rect.x + 4, top + ch * (i + 0.5f) - ts.y / 2}, rgba(30, 30, 30), name.c_str());
+    dl.AddText(small, small->FontSize, {left + cw * (i + 0.5f) - ts.x / 2, rect.bottom() - small->FontSize - 2}, rgba(30, 30, 30), name.c_str());
+    for (int j = 0; j <= i; ++j) {
+      const Rect cell{left + cw * j, top + ch * i, cw, ch};
+      Plot p(r, dl, cell);
+      p.compact(i == d - 1, j == 0);
+      if (i == j) {  // the 1-D slice along coordinate i
+        const SliceGrids& g = m.diagonal[static_cast<std::size_t>(i)];
+        if (g.mean.size() == 0) {
+          p.set_range(g.xs[0], g.xs[g.xs.size() - 1], 0, 1);
+          p.axes("", "");
+          continue;
+        }
+        std::vector<double> xs(g.xs.data(), g.xs.data() + g.xs.size()), lo, hi;
+        double y0 = 1e300, y1 = -1e300;
+        for (Eigen::Index k = 0; k < g.xs.size(); ++k) {
+          lo.push_back(g.mean(0, k) - 2 * g.sd(0, k));
+          hi.push_back(g.mean(0, k) + 2 * g.sd(0, k));
+          y0 = std::min(y0, lo.back()), y1 = std::max(y1, hi.back());
+          if (g.truth.size()) y0 = std::min(y0, g.truth(0, k)), y1 = std::max(y1, g.truth(0, k));
+        }
+        const double pad = 0.05 * (y1 - y0) + 1e-12;
+        p.set_range(g.xs[0], g.xs[g.xs.size() - 1], y0 - pad, y1 + pad);
+        p.axes("", "", false);
+        p.band(xs, lo, hi, rgba(31, 94, 191, 60));
+        std::vector<Eigen::Vector2d> mean, truth;
+        for (Eigen::Index k = 0; k < g.xs.size(); ++k) {
+          mean.emplace_back(g.xs[k], g.mean(0, k));
+          if (g.truth.size()) truth.emplace_back(g.xs[k], g.truth(0, k));
+        }
+        p.line(truth, rgba(30, 30, 30), 1.2f, true);
+        p.line(mean, kFlown, 1.8f);
+        p.line({{g.u_best[i], y0 - pad}, {g.u_best[i], y1 + pad}}, kGoal, 1.2f);
+        continue;
+      }
+      const SliceGrids& g = m.pair(i, j);  // x: coordinate j, y: coordinate i
+      p.set_range(g.xs[0], g.xs[g.xs.size() - 1], g.ys[0], g.ys[g.ys.size() - 1]);
+      const Eigen::MatrixXd v = values(g);
+      if (v.size()) p.heatmap(g.xs, g.ys, v.unaryExpr([&](double x) { return std::isfinite(x) ? std::max(x, vmin) : x; }), vmin, vmax, cmap);
+      p.axes("", "", false);
+      for (Eigen::Index k = 0; k < g.points.rows(); ++k) {
+        const int o = g.origin[static_cast<std::size_t>(k)];
+        p.marker(g.points(k, j), g.points(k, i), o > 0 ? Marker::FilledCircle : Marker::Circle, o > 0 ? kEiPoint : kInitial, o > 0 ? 2.8f : 2.2f);
+      }
+      if (g.x_next.size()) p.marker(g.x_next[j], g.x_next[i], Marker::Cross, kNext, 4.5f);
+      p.marker(g.u_best[j], g.u_best[i], Marker::Star, kGoal, 5.0f);
+    }
+  }
+  // The colour bar, and what the diagonal shows, in the empty upper right.
+  Plot bar(r, dl, {right - 80, top, 190, std::min(bottom - top, 3 * ch)});  // its bar lands right of `right`
+  bar.reserve_colorbar();
+  bar.set_range(0, 1, 0, 1);
+  bar.colorbar(cmap, vmin, vmax, log_ei ? "log EI" : layer == SliceLayer::Sd ? "\u03C3" : layer == SliceLayer::Ei ? "EI" : "cost");
+  if (d > 1) {
+    Plot key(r, dl, {left + cw * (d - 1) * 0.55f, top, cw * (d - 1) * 0.45f, ch});
+    key.compact(false, false);
+    key.set_range(0, 1, 0, 1);
+    key.legend({{"mean (diagonal)", kFlown, Marker::FilledCircle, true},
+                {"\u00b1 2\u03c3", rgba(31, 94, 191, 120)},
+                {"true cost", rgba(30, 30, 30), Marker::FilledCircle, true, true},
+                {"u\u2095*", kGoal},
+                {"initial design, EI points", kEiPoint}});
+  }
+}
+
 void draw_convergence(Renderer& r, Canvas dl, Rect rect, const Trace& t, int step, int iteration) {
   Plot p(r, dl, rect);
   const bool ego = step >= 0 && step < static_cast<int>(t.steps.size()) &&
@@ -664,11 +762,14 @@ void draw_trajectories(Renderer& r, Canvas dl, Rect rect, const std::vector<cons
 bool Layout::needs_slices() const {
   return std::any_of(panels.begin(), panels.end(), [](const Panel& p) { return p.view == "slice"; });
 }
+bool Layout::needs_matrix() const {
+  return std::any_of(panels.begin(), panels.end(), [](const Panel& p) { return p.view == "matrix"; });
+}
 bool Layout::needs_truth() const {
   return std::any_of(panels.begin(), panels.end(), [](const Panel& p) { return p.view == "slice" && p.layer == SliceLayer::Truth; });
 }
 
-std::vector<std::string> layout_names() { return {"dashboard", "surrogate", "map", "plans", "kriging"}; }
+std::vector<std::string> layout_names() { return {"dashboard", "surrogate", "map", "plans", "kriging", "matrix"}; }
 
 namespace {
 Panel panel(const char* view, float x, float y, float w, float h, SliceLayer l = SliceLayer::Mean) {
@@ -693,7 +794,7 @@ Layout layout_from_json(const Json& j, const std::string& path) {
     const std::string pp = r.path_of("panels") + "[" + std::to_string(i) + "]";
     ObjectReader pr((*ps)[i], pp);
     Panel p;
-    pr.read_choice("view", p.view, {"map", "plans", "controls", "slice", "convergence", "hyper"});
+    pr.read_choice("view", p.view, {"map", "plans", "controls", "slice", "matrix", "convergence", "hyper"});
     if (p.view.empty()) throw InputError(pp + ".view", "is required");
     std::string layer = "mean";
     pr.read_choice("layer", layer, {"mean", "std", "truth", "ei"});
@@ -726,6 +827,8 @@ Layout layout_by_name_or_file(const std::string& name) {
                 panel("slice", 0.0f, 0.5f, 0.5f, 0.5f, SliceLayer::Sd), panel("slice", 0.5f, 0.5f, 0.5f, 0.5f, SliceLayer::Ei)};
   } else if (name == "map") {
     L.panels = {panel("map", 0.0f, 0.0f, 1.0f, 1.0f)};
+  } else if (name == "matrix") {
+    L.panels = {panel("matrix", 0.0f, 0.0f, 1.0f, 1.0f, SliceLayer::Mean)};
   } else if (name == "kriging") {
     L.panels = {panel("slice", 0.0f, 0.0f, 0.34f, 0.5f, SliceLayer::Mean), panel("slice", 0.0f, 0.5f, 0.34f, 0.5f, SliceLayer::Ei),
                 panel("convergence", 0.34f, 0.0f, 0.26f, 1.0f), panel("hyper", 0.6f, 0.0f, 0.4f, 1.0f)};
@@ -761,12 +864,22 @@ Image render_frame(Renderer& r, const Layout& L, const Trace& t, const FrameSpec
     grids = compute_slice(t, spec);
     if (grids_out) grids_out->push_back(grids);
   }
+  // The slice matrix: a quarter of the resolution per pair (d = 7: 21 pairs of 32 x 32).
+  SliceMatrix matrix;
+  if (L.needs_matrix() && nsteps > 0) {
+    matrix = compute_slice_matrix(t, step, f.iteration, std::max(8, f.resolution / 4), t.info.builtin);
+    if (grids_out) {
+      grids_out->insert(grids_out->end(), matrix.diagonal.begin(), matrix.diagonal.end());
+      grids_out->insert(grids_out->end(), matrix.pairs.begin(), matrix.pairs.end());
+    }
+    if (!slices && !matrix.diagonal.empty()) grids = matrix.diagonal.front();  // for the header
+  }
   const float header = kHeaderHeight;
   return r.render(width, height, [&](ImDrawList& dl) {
     ImFont* title = r.font(FontRole::Title);
     std::string h = (t.scene.name.empty() ? std::string("run") : t.scene.name) + "   step " + std::to_string(step) + " of " +
                     std::to_string(nsteps) + ",  t = " + fmt("%.2f s", nsteps ? t.steps[static_cast<std::size_t>(step)].time : 0.0);
-    if (slices && grids.has_model)
+    if ((slices || !matrix.diagonal.empty()) && grids.has_model)
       h += "   EGO iteration " + std::to_string(grids.iteration + 1) + " of " + std::to_string(grids.iterations) +
            "  (n = " + std::to_string(grids.points.rows()) + ")";
     h += "   solver " + (t.scene.solver.type == "ego" ? "EGO, " + t.scene.solver.mode + " mode" : t.scene.solver.type);
@@ -781,6 +894,7 @@ Image render_frame(Renderer& r, const Layout& L, const Trace& t, const FrameSpec
       else if (p.view == "convergence") draw_convergence(r, dl, rect, t, step, grids.iteration);
       else if (p.view == "hyper") draw_hyperparameters(r, dl, rect, t, step, slices ? grids.iteration : f.iteration);
       else if (p.view == "slice" && slices) draw_slice(r, dl, rect, t, grids, p.layer, f.colormap, f.ei_scale);
+      else if (p.view == "matrix" && !matrix.diagonal.empty()) draw_slice_matrix(r, dl, rect, t, matrix, p.layer, f.colormap, f.ei_scale);
     }
   });
 }

@@ -51,6 +51,12 @@ void draw_controls(Renderer&, Canvas, Rect, const engine::Trace&, int step,
 void draw_slice(Renderer&, Canvas, Rect, const engine::Trace&, const SliceGrids&, SliceLayer,
                 const std::string& colormap = "", const std::string& ei_scale = "auto");
 void draw_convergence(Renderer&, Canvas, Rect, const engine::Trace&, int step, int iteration);
+// The slice matrix (compute_slice_matrix): below the diagonal, cell (i, j) the 2-D slice of
+// `layer` over coordinates j (x) and i (y), on one colour scale; on the diagonal, the 1-D slice
+// of coordinate i: the mean with a +-2 sigma band and the true cost; the design points, u_h* and
+// the next point marked. Readable at d = 7 in 1920 x 1080.
+void draw_slice_matrix(Renderer&, Canvas, Rect, const engine::Trace&, const SliceMatrix&, SliceLayer layer,
+                       const std::string& colormap = "", const std::string& ei_scale = "auto");
 // The Kriging hyper-parameters on a log10 scale: above, against the EGO iteration within the step
 // (the iteration shown marked); below, each step's last iteration against the step (the step
 // shown marked). Length-scales (scaled inputs, one line each), sigma^2 (of the standardized
@@ -73,7 +79,7 @@ void draw_trajectories(Renderer&, Canvas, Rect, const std::vector<const engine::
                        const std::vector<std::string>& labels, const std::string& title,
                        const std::vector<int>& series = {});
 struct Panel {
-  std::string view;                 // "map", "plans", "controls", "slice", "convergence", "hyper"
+  std::string view;                 // "map", "plans", "controls", "slice", "matrix", "convergence", "hyper"
   SliceLayer layer = SliceLayer::Mean;
   float x = 0, y = 0, w = 1, h = 1;  // fractions of the frame below its header
 };
@@ -82,9 +88,11 @@ struct Layout {
   std::vector<Panel> panels;
   bool needs_slices() const;
   bool needs_truth() const;
+  bool needs_matrix() const;
 };
 // "dashboard" (map, controls, mean, std, EI, convergence), "surrogate" (mean, std, truth, EI),
-// "map", "plans", "kriging" (mean, EI, convergence and the hyper-parameters); or a JSON file {"name": ..., "panels": [{"view": "slice", "layer": "ei", "rect": [x, y, w, h]}]}.
+// "map", "plans", "kriging" (mean, EI, convergence and the hyper-parameters), "matrix" (the
+// slice matrix of the mean); or a JSON file {"name": ..., "panels": [{"view": "slice", "layer": "ei", "rect": [x, y, w, h]}]}.
 Layout layout_by_name_or_file(const std::string& name_or_file);
 Layout layout_from_json(const engine::Json&, const std::string& path = "layout");
 std::vector<std::string> layout_names();

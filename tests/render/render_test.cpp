@@ -451,3 +451,52 @@ TEST(Views, TheHyperParameterViewPlotsEachIterationsAndEachStepsLastValues) {
       if (!std::isnan(b[s].log10_value[k])) EXPECT_EQ(a[s].log10_value[k], b[s].log10_value[k]) << s << " " << k;
   }
 }
+
+TEST(Views, TheSliceMatrixHoldsEveryPairAndA1DSliceAlongEachCoordinateThroughTheBestPlan) {
+  const Trace& t = fig8_trace();
+  const int d = t.scene.decision_dim();
+  const SliceMatrix m = compute_slice_matrix(t, 2, -1, 12, true);
+  ASSERT_EQ(m.d, d);
+  ASSERT_EQ(static_cast<int>(m.diagonal.size()), d);
+  ASSERT_EQ(static_cast<int>(m.pairs.size()), d * (d - 1) / 2);
+  for (int i = 1; i < d; ++i)
+    for (int j = 0; j < i; ++j) {
+      EXPECT_EQ(m.pair(i, j).dim_x, j);
+      EXPECT_EQ(m.pair(i, j).dim_y, i);
+      EXPECT_EQ(m.pair(i, j).mean.rows(), 12);
+    }
+  // Diagonal i: the model's prediction at u_h* with coordinate i moved along the slice, and the
+  // true cost there; the others held.
+  const TraceStep& st = t.steps[2];
+  const KrigingModel model = ego_model_at(st.solve, static_cast<int>(st.solve.iterations.size()) - 1, t.scene.decision_box(),
+                                          t.scene.solver.ego.kriging);
+  for (int i = 0; i < d; ++i) {
+    const SliceGrids& g = m.diagonal[static_cast<std::size_t>(i)];
+    EXPECT_EQ(g.dim_x, i);
+    EXPECT_LT(g.dim_y, 0);
+    ASSERT_EQ(g.mean.rows(), 1);
+    ASSERT_EQ(g.mean.cols(), 48);  // four times the pairs' resolution
+    Eigen::MatrixXd Q(g.xs.size(), d);
+    for (Eigen::Index k = 0; k < g.xs.size(); ++k) {
+      Q.row(k) = st.u_h.transpose();
+      Q(k, i) = g.xs[k];
+    }
+    Eigen::VectorXd mean, var;
+    PredictWorkspace ws;
+    predict(model, Q, mean, var, ws);
+    for (Eigen::Index k = 0; k < g.xs.size(); ++k) {
+      EXPECT_NEAR(g.mean(0, k), mean[k], 1e-9 * std::max(1.0, std::abs(mean[k])));
+      EXPECT_NEAR(g.sd(0, k), std::sqrt(var[k]), 1e-9);
+    }
+    ASSERT_EQ(g.truth.cols(), 48);
+    EXPECT_GE(g.truth.minCoeff(), st.cost - 1e-6) << "no plan on the slice beats the step's best evaluated one by much";
+  }
+  // The matrix layout exports every grid.
+  Renderer r(context());
+  std::vector<SliceGrids> grids;
+  FrameSpec f;
+  f.step = 2;
+  f.resolution = 32;
+  (void)render_frame(r, layout_by_name_or_file("matrix"), t, f, 800, 600, &grids);
+  EXPECT_EQ(static_cast<int>(grids.size()), d + d * (d - 1) / 2);
+}
