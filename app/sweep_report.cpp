@@ -273,6 +273,15 @@ std::string path_label(const std::string& p) {
   return it == labels.end() ? p : it->second + " [" + p + "]";
 }
 
+// A panel with its title and axes and nothing to draw in it.
+void empty_panel(Renderer& r, Canvas dl, Rect rect, const std::string& title, const std::string& xlabel, const std::string& ylabel) {
+  Plot p(r, dl, rect);
+  p.set_title(title);
+  p.set_range(0, 1, 0, 1);
+  p.axes(xlabel, ylabel);
+  p.note("no finished runs");
+}
+
 // One panel of a figure over `members` (indices into results).
 void draw_panel(Renderer& r, Canvas dl, Rect rect, const SweepSpec& spec, const SweepFigure& f, const std::vector<Json>& results,
                 const std::vector<std::size_t>& members, const std::string& title) {
@@ -367,11 +376,7 @@ void draw_panel(Renderer& r, Canvas dl, Rect rect, const SweepSpec& spec, const 
         break;
       }
     if (!first) {
-      Plot p(r, dl, rect);
-      p.set_title(title);
-      p.set_range(0, 1, 0, 1);
-      p.axes("t (s)", "u");
-      p.note("no finished runs");
+      empty_panel(r, dl, rect, title, "t (s)", "u");
     } else {
       Trace t = rebuilt_trace(spec, *first);
       int k = 0;
@@ -408,11 +413,7 @@ void draw_panel(Renderer& r, Canvas dl, Rect rect, const SweepSpec& spec, const 
     std::vector<const Trace*> ptrs;
     for (const auto& t : traces) ptrs.push_back(&t);
     if (ptrs.empty()) {
-      Plot p(r, dl, rect);
-      p.set_title(title);
-      p.set_range(0, 1, 0, 1);
-      p.axes("x (m)", "y (m)");
-      p.note("no finished runs");
+      empty_panel(r, dl, rect, title, "x (m)", "y (m)");
     } else {
       draw_trajectories(r, dl, rect, ptrs, labels, title, which);
     }

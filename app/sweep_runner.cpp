@@ -57,9 +57,23 @@ Json read_run_file(const fs::path& runs, const std::string& id) {
   if (!f) return nullptr;
   std::string text((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
   Json j = Json::parse(text, nullptr, false);
-  if (j.is_discarded() || !j.is_object() || j.value("id", "") != id) return nullptr;
-  const std::string outcome = j.value("outcome", "");
-  if (outcome != "done" && outcome != "failed") return nullptr;
+  // A record of ours, whole: anything else (cut short, edited by hand) is a run to redo.
+  auto is = [&](const char* key, bool (Json::*kind)() const noexcept) { return j.contains(key) && (j.at(key).*kind)(); };
+  if (j.is_discarded() || !j.is_object() || !is("id", &Json::is_string) || j.at("id") != id) return nullptr;
+  if (!is("outcome", &Json::is_string) || !is("params", &Json::is_object) || !is("scene", &Json::is_string) ||
+      !is("solver", &Json::is_string) || !is("software", &Json::is_string))
+    return nullptr;
+  const std::string outcome = j.at("outcome").get<std::string>();
+  if (outcome == "failed") return is("error", &Json::is_string) ? j : Json(nullptr);
+  if (outcome != "done" || !is("summary", &Json::is_object) || !is("step_ms", &Json::is_array) || !is("path", &Json::is_array) ||
+      !is("controls", &Json::is_array))
+    return nullptr;
+  for (const auto& t : j.at("step_ms"))
+    if (!t.is_number()) return nullptr;
+  for (const auto& q : j.at("path"))
+    if (!q.is_array() || q.size() != 2 || !q[0].is_number() || !q[1].is_number()) return nullptr;
+  for (const auto& u : j.at("controls"))
+    if (!u.is_array()) return nullptr;
   return j;
 }
 

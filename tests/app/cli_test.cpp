@@ -602,6 +602,16 @@ TEST(Cli, AKilledSweepRerunGivesTheResultsOfAnUninterruptedOneAndLeavesNoTempora
   // A third run has nothing left to do.
   const Result third = egompc("sweep " + spec_file + " --out " + killed.string() + " --no-figures");
   EXPECT_NE(third.out.find("0 run now (0 failed)"), std::string::npos) << third.out;
+  // A record that is not whole (edited, or of the wrong shape) is a run to redo, not a crash.
+  fs::path some;
+  for (const auto& e : fs::directory_iterator(runs))
+    if (e.path().extension() == ".json") some = e.path();
+  const std::string id = some.stem().string();
+  std::ofstream(some, std::ios::trunc) << "{\"id\": \"" << id << "\", \"outcome\": \"done\", \"params\": 3}";
+  const Result fourth = egompc("sweep " + spec_file + " --out " + killed.string() + " --no-figures");
+  ASSERT_EQ(fourth.code, 0) << fourth.out;
+  EXPECT_NE(fourth.out.find("1 run now (0 failed)"), std::string::npos) << fourth.out;
+  EXPECT_EQ(results_without_times(killed / "results.csv"), b);
   fs::remove_all(d);
 }
 
