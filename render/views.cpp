@@ -7,6 +7,7 @@
 #include <limits>
 
 #include "engine/io/error.hpp"
+#include "engine/io/statistics.hpp"
 #include "render/charts.hpp"
 
 namespace egompc::render {
@@ -173,6 +174,17 @@ std::vector<PlanPath> plan_paths(const Trace& t, int step) {
   return out;
 }
 
+std::pair<double, double> plan_cost_range(const std::vector<PlanPath>& paths) {
+  std::vector<double> c;
+  for (const auto& pp : paths)
+    if (std::isfinite(pp.cost)) c.push_back(pp.cost);
+  if (c.empty()) return {0.0, 1.0};
+  const double lo = *std::min_element(c.begin(), c.end());
+  double hi = quantile(c, 0.9);
+  if (!(hi > lo)) hi = lo + std::max(1e-9, 1e-9 * std::abs(lo));
+  return {lo, hi};
+}
+
 void draw_map(Renderer& r, Canvas dl, Rect rect, const Trace& t, int step, bool with_plans) {
   Plot p(r, dl, rect);
   p.set_title(with_plans ? "Plans evaluated at this step" : "Trajectory and zones");
@@ -183,6 +195,11 @@ void draw_map(Renderer& r, Canvas dl, Rect rect, const Trace& t, int step, bool 
   const std::vector<PlanPath> paths =
       with_plans ? plan_paths(t, std::clamp(step, 0, std::max(0, static_cast<int>(t.steps.size()) - 1)))
                  : std::vector<PlanPath>{};
+  // Plans coloured by their cost (but MPPI's samples, shaded by their weight), with a colour bar.
+  const int kk = std::clamp(step, 0, std::max(0, static_cast<int>(t.steps.size()) - 1));
+  const bool by_weight = !paths.empty() && t.steps[static_cast<std::size_t>(kk)].solve.weight.size() > 0;
+  const auto [cost_lo, cost_hi] = plan_cost_range(paths);
+  if (!paths.empty() && !by_weight) p.reserve_colorbar();
   if (!paths.empty()) {
     x0 = y0 = 1e300;
     x1 = y1 = -1e300;
@@ -225,10 +242,14 @@ void draw_map(Renderer& r, Canvas dl, Rect rect, const Trace& t, int step, bool 
     for (int pass = 0; pass < 2; ++pass)  // the design first, then the EI points over it
       for (const auto& pp : paths) {
         if ((pp.kind == 1) != (pass == 1) || pp.kind == 2) continue;
-        const int alpha = weighted ? static_cast<int>(25 + 230 * pp.weight) : pp.kind == 1 ? 235 : 90;
-        p.line(pp.points, pp.kind == 1 ? rgba(204, 121, 167, alpha) : weighted ? rgba(0, 114, 178, alpha)
-                                                                          : rgba(86, 180, 233, alpha),
-               pp.kind == 1 ? 1.8f : 1.1f);
+        if (weighted) {
+          p.line(pp.points, rgba(0, 114, 178, static_cast<int>(25 + 230 * pp.weight)), 1.1f);
+          continue;
+        }
+        // By cost: the initial design (or samples) faint and thin, EI points opaque and bold.
+        const ImU32 c = viridis().at((pp.cost - cost_lo) / (cost_hi - cost_lo));
+        const ImU32 col = pp.kind == 1 ? c : (c & ~IM_COL32_A_MASK) | (static_cast<ImU32>(110) << IM_COL32_A_SHIFT);
+        p.line(pp.points, col, pp.kind == 1 ? 2.2f : 1.1f);
       }
   }
   if (k < nsteps) {
@@ -248,14 +269,15 @@ void draw_map(Renderer& r, Canvas dl, Rect rect, const Trace& t, int step, bool 
     if (weighted) {
       legend.push_back({"samples, shaded by weight (" + std::to_string(plans_drawn - 1) + ")", rgba(0, 114, 178), Marker::FilledCircle, true});
     } else {
-      legend.push_back({"evaluated plans (" + std::to_string(plans_drawn) + ")", rgba(86, 180, 233), Marker::FilledCircle, true});
+      legend.push_back({"evaluated plans (" + std::to_string(plans_drawn) + "), by cost", viridis().at(0.5), Marker::FilledCircle, true});
       if (k < nsteps && t.steps[static_cast<std::size_t>(k)].solve.solver == "ego")
-        legend.push_back({"EI points", rgba(204, 121, 167), Marker::FilledCircle, true});
+        legend.push_back({"EI points: bold", viridis().at(0.5), Marker::FilledCircle, true});
     }
   }
   if (s.has_goal) legend.push_back({"goal", kGoal});
   if (!s.zones.empty()) legend.push_back({"forbidden zone", rgba(60, 170, 80)});
   p.legend(legend, false);
+  if (plans_drawn > 0 && !weighted) p.colorbar(viridis(), cost_lo, cost_hi, "plan cost");
 }
 
 void draw_controls(Renderer& r, Canvas dl, Rect rect, const Trace& t, int step, const std::string& title) {

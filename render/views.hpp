@@ -44,6 +44,10 @@ struct PlanPath {
   int kind = 0;
 };
 std::vector<PlanPath> plan_paths(const engine::Trace&, int step);
+// The cost range the plans view colours by: from the cheapest plan to the 90th percentile of the
+// plans' costs (a zone's penalty would otherwise leave every other plan one colour); costs above
+// it take the top colour.
+std::pair<double, double> plan_cost_range(const std::vector<PlanPath>&);
 void draw_controls(Renderer&, Canvas, Rect, const engine::Trace&, int step,
                    const std::string& title = "Applied controls");
 // The EI layer also says what the iteration's search found (EI or log EI at the point it chose)

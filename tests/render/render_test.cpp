@@ -500,3 +500,24 @@ TEST(Views, TheSliceMatrixHoldsEveryPairAndA1DSliceAlongEachCoordinateThroughThe
   (void)render_frame(r, layout_by_name_or_file("matrix"), t, f, 800, 600, &grids);
   EXPECT_EQ(static_cast<int>(grids.size()), d + d * (d - 1) / 2);
 }
+
+TEST(Views, ThePlansViewColoursByCostFromTheCheapestToThe90thPercentile) {
+  std::vector<PlanPath> paths(11);
+  for (std::size_t i = 0; i < paths.size(); ++i) paths[i].cost = static_cast<double>(i);  // 0 .. 10
+  paths[10].cost = 1e4;  // a plan through a zone
+  const auto [lo, hi] = plan_cost_range(paths);
+  EXPECT_EQ(lo, 0.0);
+  EXPECT_DOUBLE_EQ(hi, 9.0) << "the 90th percentile of 0..9 and 1e4: the penalty does not set the scale";
+  paths.assign(3, PlanPath{});
+  for (auto& p : paths) p.cost = 5.0;
+  const auto [a, b] = plan_cost_range(paths);
+  EXPECT_EQ(a, 5.0);
+  EXPECT_GT(b, a) << "equal costs still give a range to colour by";
+  EXPECT_EQ(plan_cost_range({}), (std::pair<double, double>{0.0, 1.0}));
+  // The step's plans carry the costs the solver saw.
+  const Trace& t = fig8_trace();
+  const auto plans = plan_paths(t, 2);
+  ASSERT_FALSE(plans.empty());
+  const auto& y = t.steps[2].solve.y;
+  EXPECT_EQ(plans.front().cost, y[0]);
+}
