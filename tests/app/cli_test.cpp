@@ -686,3 +686,36 @@ TEST(Cli, RenderTakesTheEiScaleAndRefusesAnUnknownOne) {
   EXPECT_NE(bad.out.find("--ei-scale: expected auto, linear or log, got \"decibel\""), std::string::npos) << bad.out;
   fs::remove_all(d);
 }
+
+// The README cannot go stale on the main job: its sample summary is what the command prints,
+// the wall times aside (the step-time line is compared from its evaluation count on).
+TEST(Cli, TheReadmesSampleOfTheMainJobIsWhatTheCommandPrints) {
+  const std::string readme = slurp(fs::path(EGOMPC_SOURCE_DIR) / "README.md");
+  const auto intro = readme.find("prints a summary like this one");
+  ASSERT_NE(intro, std::string::npos);
+  const auto open = readme.find("```\n", intro), close = readme.find("```", open + 4);
+  ASSERT_NE(open, std::string::npos);
+  ASSERT_NE(close, std::string::npos);
+  std::vector<std::string> sample, printed;
+  std::istringstream a(readme.substr(open + 4, close - open - 4));
+  for (std::string l; std::getline(a, l);) sample.push_back(l);
+  const fs::path d = fresh_dir("readme_main_job");
+  const Result r = egompc("run " + kScenes + "fig8.json --out " + (d / "out" / "fig8").string());
+  ASSERT_EQ(r.code, 0) << r.out;
+  std::istringstream b(r.stdout_);
+  for (std::string l; std::getline(b, l);) {
+    for (auto at = l.find((d / "out").string()); at != std::string::npos; at = l.find((d / "out").string()))
+      l.replace(at, (d / "out").string().size(), "out");
+    printed.push_back(l);
+  }
+  ASSERT_EQ(printed.size(), sample.size()) << r.stdout_;
+  for (std::size_t i = 0; i < sample.size(); ++i) {
+    if (sample[i].rfind("step time", 0) == 0) {
+      ASSERT_EQ(printed[i].rfind("step time", 0), 0u);
+      EXPECT_EQ(printed[i].substr(printed[i].find('(')), sample[i].substr(sample[i].find('('))) << "the evaluation count";
+      continue;
+    }
+    EXPECT_EQ(printed[i], sample[i]) << "README line " << i + 1 << " of the sample";
+  }
+  fs::remove_all(d);
+}
