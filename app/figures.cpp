@@ -122,8 +122,9 @@ int figures_command(int argc, char** argv, int first) {
     MergeOptions mo;
     mo.figures = false;
     mo.quiet = true;
-    merge_sweep(sp, {dir}, dir, mo);  // its tables and results.csv beside its runs
-    results[name] = collect_sweep_results(sp, {dir}, nullptr);
+    std::vector<std::string> missing;
+    results[name] = collect_sweep_results(sp, {dir}, &missing);
+    merge_results(sp, results[name], missing, dir, mo);  // its tables and results.csv beside its runs
   }
   const std::unique_ptr<GlContext> ctx = offscreen_context_for_flag(args.value("--gl", "auto"));
   Renderer r(*ctx);

@@ -101,14 +101,17 @@ int sweep_command(int argc, char** argv, int first) {
 
   // The last shard to finish merges: every run of the sweep has its record.
   if (args.has("--no-merge")) return 0;
-  if (!sweep_complete(spec, out)) {
+  // The records are read once: to see whether any is missing, and to merge them.
+  std::vector<std::string> missing;
+  const std::vector<Json> results = collect_sweep_results(spec, {out}, &missing);
+  if (!missing.empty()) {
     if (!quiet) std::printf("not merged       runs of other shards are still missing; 'egompc sweep merge %s' when they are done\n", out.c_str());
     return 0;
   }
   MergeOptions mo;
   mo.figures = !args.has("--no-figures");
   mo.quiet = quiet;
-  merge_sweep(spec, {out}, out, mo);
+  merge_results(spec, results, missing, out, mo);
   return 0;
 }
 

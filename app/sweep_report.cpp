@@ -103,11 +103,6 @@ std::vector<std::pair<std::vector<Json>, std::vector<std::size_t>>> group(const 
   return groups;
 }
 
-std::string label_of(const std::string& key) {
-  if (key == "scene" || key == "solver") return key;
-  return key;
-}
-
 int seed_count(const std::vector<Json>& results) {
   std::set<std::string> seeds;
   for (const auto& r : results)
@@ -174,7 +169,7 @@ TableText sweep_table(const SweepSpec& spec, const SweepTable& table, const std:
   if (table.step_times) c << ",steps,step_ms_mean,step_ms_std,step_ms_pooled_median,step_ms_p05,step_ms_p95";
   c << "\n";
   m << "|";
-  for (const auto& k : table.group_by) m << " " << label_of(k) << " |";
+  for (const auto& k : table.group_by) m << " " << k << " |";
   m << " runs | reached |";
   for (const auto& x : table.metrics) m << " " << x << " median [10 %, 90 %] |";
   if (ratio) m << " cost / " << spec.reference << " median [10 %, 90 %] |";

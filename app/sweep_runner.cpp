@@ -189,17 +189,17 @@ std::vector<Json> collect_sweep_results(const SweepSpec& spec, const std::vector
   return results;
 }
 
-bool sweep_complete(const SweepSpec& spec, const fs::path& out) {
-  for (std::size_t i = 0; i < spec.run_count(); ++i)
-    if (read_run_file(out / "runs", sweep_run(spec, i).id).is_null()) return false;
-  return true;
+MergeReport merge_sweep(const SweepSpec& spec, const std::vector<fs::path>& folders, const fs::path& out, const MergeOptions& options) {
+  std::vector<std::string> missing;
+  const std::vector<Json> results = collect_sweep_results(spec, folders, &missing);
+  return merge_results(spec, results, missing, out, options);
 }
 
-MergeReport merge_sweep(const SweepSpec& spec, const std::vector<fs::path>& folders, const fs::path& out, const MergeOptions& options) {
+MergeReport merge_results(const SweepSpec& spec, const std::vector<Json>& results, const std::vector<std::string>& missing,
+                          const fs::path& out, const MergeOptions& options) {
   MergeReport rep;
   rep.runs = spec.run_count();
-  std::vector<std::string> missing, failed;
-  const std::vector<Json> results = collect_sweep_results(spec, folders, &missing);
+  std::vector<std::string> failed;
   for (const auto& r : results)
     if (r.value("outcome", "") == "failed") failed.push_back(r.value("id", "") + " (" + r.value("error", "") + ")");
   const bool partial = options.partial, figures = options.figures, quiet = options.quiet;

@@ -48,7 +48,6 @@ SweepRunReport run_sweep(const engine::SweepSpec&, const std::filesystem::path& 
 // ids of runs without one go to `missing`.
 std::vector<engine::Json> collect_sweep_results(const engine::SweepSpec&, const std::vector<std::filesystem::path>& folders,
                                                 std::vector<std::string>* missing);
-bool sweep_complete(const engine::SweepSpec&, const std::filesystem::path& out);
 
 struct MergeOptions {
   bool partial = false;  // merge with runs missing (else InputError)
@@ -58,7 +57,11 @@ struct MergeOptions {
 struct MergeReport {
   std::size_t runs = 0, missing = 0, failed = 0;
 };
+// collect_sweep_results from the folders, then merge_results.
 MergeReport merge_sweep(const engine::SweepSpec&, const std::vector<std::filesystem::path>& folders,
                         const std::filesystem::path& out, const MergeOptions&);
+// The merge of records already collected (`missing`: the ids collect_sweep_results gave).
+MergeReport merge_results(const engine::SweepSpec&, const std::vector<engine::Json>& results,
+                          const std::vector<std::string>& missing, const std::filesystem::path& out, const MergeOptions&);
 
 }  // namespace egompc::app

@@ -314,6 +314,12 @@ void draw_controls(Renderer& r, Canvas dl, Rect rect, const Trace& t, int step, 
   p.legend(legend);
 }
 
+namespace {
+// Far from the data log EI falls like -w^2 / 2 (to -1e11 and below); the views show the top
+// kLogEiSpan of it (natural log: 26 decades), where the search's choices are made.
+constexpr double kLogEiSpan = 60.0;
+}  // namespace
+
 bool ei_on_log_scale(const SliceGrids& g, const std::string& ei_scale) {
   if (ei_scale == "log") return g.log_ei.size() > 0;
   if (ei_scale == "linear" || g.ei.size() == 0 || g.log_ei.size() == 0) return false;
@@ -345,9 +351,6 @@ void draw_slice(Renderer& r, Canvas dl, Rect rect, const Trace& t, const SliceGr
   const std::string title = log_ei ? "Expected improvement, log scale" : titles[static_cast<int>(layer)];
   // log EI: cells where EI is exactly 0 (log -inf) are drawn as missing, grey.
   Eigen::MatrixXd log_cells;
-  // Far from the data log EI falls like -w^2 / 2 (to -1e11 and below); the view shows the top
-  // kLogEiSpan of it (natural log: 26 decades), where the search's choices are made.
-  constexpr double kLogEiSpan = 60.0;
   if (log_ei) {
     double top = -std::numeric_limits<double>::infinity();  // the slice's own top: the search's may lie between cells
     for (Eigen::Index i = 0; i < g.log_ei.size(); ++i)
@@ -607,7 +610,7 @@ void draw_slice_matrix(Renderer& r, Canvas dl, Rect rect, const Trace& t, const 
     for (Eigen::Index i = 0; i < v.size(); ++i)
       if (std::isfinite(v.data()[i])) vmin = std::min(vmin, v.data()[i]), vmax = std::max(vmax, v.data()[i]);
   }
-  if (log_ei && std::isfinite(vmax)) vmin = std::max(vmin, vmax - 60.0);
+  if (log_ei && std::isfinite(vmax)) vmin = std::max(vmin, vmax - kLogEiSpan);
   if (!(vmax > vmin)) vmax = vmin + 1.0;
   const Colormap& cmap = !colormap.empty() ? colormap_by_name(colormap) : layer == SliceLayer::Ei ? magma() : viridis();
   for (int i = 0; i < d; ++i) {
