@@ -15,6 +15,9 @@
 #include "app/sweep_runner.hpp"
 #include "app/table.hpp"
 #include "engine/io/statistics.hpp"
+#include "engine/mpc/simulate.hpp"
+#include "render/slices.hpp"
+#include "render/views.hpp"
 #include "render/canvas.hpp"
 
 namespace egompc::app {
@@ -25,7 +28,35 @@ namespace fs = std::filesystem;
 
 namespace {
 
-const std::vector<std::string> kFigures = {"fig2", "fig3", "fig4", "fig5", "fig6", "fig7", "fig8", "table1"};
+const std::vector<std::string> kFigures = {"fig2", "fig3", "fig4", "fig5", "fig6", "fig7", "fig8", "table1", "matrix"};
+
+// The slice matrix of a d = 7 step (Table 1's 7 x 500 ms scene, seed 1, step 10): the Kriging mean
+// on every pair of u_h's coordinates through u_h*, and the same as partial dependence averaged
+// over 64 samples of the other coordinates. Not in the paper: what the surrogate looks like in
+// the dimensions its Fig. 1 cannot show.
+constexpr int kMatrixStep = 10, kMatrixSamples = 64;
+void draw_matrix_figures(Renderer& r, const fs::path& scenes, const fs::path& out, const std::vector<std::string>& formats) {
+  const Scene scene = load_scene((scenes / "table1_7x500.json").string());
+  Rng rng(scene.seed);
+  const Trace trace = simulate(scene, rng);
+  if (static_cast<int>(trace.steps.size()) <= kMatrixStep)
+    throw SystemError("figures matrix: the run of table1_7x500 ended before step " + std::to_string(kMatrixStep));
+  const int w = 1920, h = 1080;
+  for (const int samples : {0, kMatrixSamples}) {
+    const SliceMatrix m = compute_slice_matrix(trace, kMatrixStep, -1, 40, true, samples);
+    auto draw = [&](Canvas c) {
+      c.AddRectFilled({0, 0}, {static_cast<float>(w), static_cast<float>(h)}, rgba(255, 255, 255));
+      draw_slice_matrix(r, c, {0, 0, static_cast<float>(w), static_cast<float>(h)}, trace, m, SliceLayer::Mean);
+    };
+    const std::string name = samples ? "matrix_pd" : "matrix";
+    for (const auto& format : formats) {
+      const std::string file = (out / (name + "." + format)).string();
+      if (format == "png") write_png(r.render(w, h, [&](ImDrawList& dl) { draw(dl); }), file);
+      else write_vector(file, w, h, draw);
+      std::printf("wrote %s\n", file.c_str());
+    }
+  }
+}
 
 // The spec a figure comes from: its own, but Fig. 5 is drawn from Table 1's runs.
 std::string spec_of(const std::string& figure) { return figure == "fig5" ? "table1" : figure; }
@@ -69,7 +100,8 @@ int figures_command(int argc, char** argv, int first) {
             "fig3 (controls over time), fig4 (20 seeds), fig5 (time per step against the horizon:\n"
             "medians with 5-95 % whiskers), fig6 (limited turn rate, several time steps), fig7 (limited\n"
             "turn rate, several goals), fig8 (obstacle avoidance) as PNG, PDF and SVG, and table1 as CSV\n"
-            "and Markdown. Each experiment is a sweep spec in SCENES/sweeps/paper/ (README, \"Sweeps\"),\n"
+            "and Markdown; matrix: the slice matrix of a d = 7 step, exact and as partial dependence\n"
+            "(1920 x 1080; not in the paper). Each experiment is a sweep spec in SCENES/sweeps/paper/ (README, \"Sweeps\"),\n"
             "run into OUT/sweeps/NAME/; a rerun of the same build reuses its finished runs.",
             {{"--all", "", "every figure (the default when no NAME is given)"},
              {"--out", "DIR", "output folder (default out/figures)"},
@@ -100,6 +132,7 @@ int figures_command(int argc, char** argv, int first) {
   // Every spec read (and its scenes with it) before any work.
   std::map<std::string, SweepSpec> spec;
   for (const auto& n : names) {
+    if (n == "matrix") continue;  // one closed loop, no sweep
     const std::string s = spec_of(n);
     if (spec.count(s)) continue;
     const fs::path file = specs / (s + ".json");
@@ -129,6 +162,10 @@ int figures_command(int argc, char** argv, int first) {
   const std::unique_ptr<GlContext> ctx = offscreen_context_for_flag(args.value("--gl", "auto"));
   Renderer r(*ctx);
   for (const auto& n : names) {
+    if (n == "matrix") {
+      draw_matrix_figures(r, fs::path(args.value("--scenes", "scenes")), out, formats);
+      continue;
+    }
     const SweepSpec& sp = spec.at(spec_of(n));
     const std::vector<Json>& res = results.at(spec_of(n));
     if (n == "table1") {

@@ -25,6 +25,7 @@
 #include "app/run_support.hpp"
 #include "engine/mpc/simulate.hpp"
 #include "render/gl_api.hpp"
+#include "render/linking.hpp"
 #include "render/video.hpp"
 #include "render/views.hpp"
 
@@ -294,6 +295,10 @@ public:
         ei_scale_ = v.get<std::string>();
         dirty_ = true;
         return;
+      } else if (field == "partial_samples") {
+        partial_samples_ = v.get<int>();
+        dirty_ = true;
+        return;
       } else {
         message_ = "unknown field \"" + field + "\"";
         return;
@@ -348,6 +353,7 @@ public:
     f.dim_y = dim_y_;
     f.colormap = colormap_;
     f.ei_scale = ei_scale_;
+    f.partial_samples = partial_samples_;
     return f;
   }
 
@@ -356,7 +362,8 @@ public:
     try {
       const int d = shown.scene.decision_dim();
       if (d > 1 && (dim_x_ >= d || dim_y_ >= d || dim_x_ == dim_y_)) dim_x_ = 0, dim_y_ = 1;
-      view_ = render_frame(*renderer_, current_layout(), shown, frame_spec(step_, iteration_), view_w_, view_h_);
+      view_ = render_frame(*renderer_, current_layout(), shown, frame_spec(step_, iteration_), view_w_, view_h_, nullptr, &hits_);
+      plans_ = plan_paths(shown, hits_.step);  // for the hover: a plan under the mouse on the map
     } catch (const std::exception& e) {
       message_ = std::string("cannot draw: ") + e.what();
     }
@@ -391,6 +398,7 @@ public:
     ImGui::Image(reinterpret_cast<ImTextureID>(static_cast<std::intptr_t>(view_tex_)), size);
     const ImVec2 m = ImGui::GetMousePos();
     const float fx = (m.x - origin.x) / scale, fy = (m.y - origin.y) / scale;
+    if (ImGui::IsItemHovered() && drag_.kind == Drag::None) hover(fx, fy);
     if (ImGui::IsItemClicked(ImGuiMouseButton_Left)) press_map(fx, fy);
     if (drag_.kind != Drag::None && ImGui::IsMouseDown(ImGuiMouseButton_Left)) drag_map(fx, fy);
     if (drag_.kind != Drag::None && ImGui::IsMouseReleased(ImGuiMouseButton_Left)) release_map(fx, fy);
@@ -403,12 +411,35 @@ public:
     ImGui::End();
   }
 
+  // The link between the decision space and the map: a point on a slice is a plan, drawn as its
+  // predicted path on the map; a plan's path under the mouse on the map marks its coordinates on
+  // every slice (render/linking.hpp). Drawn over the frame's image, so the frame is not redrawn.
+  void hover(float fx, float fy) {
+    const Trace& shown = shown_trace();
+    const auto h = hover_at(shown, hits_, plans_, fx, fy);
+    auto fmt = [](const char* f, double v) {
+      char b[64];
+      std::snprintf(b, sizeof b, f, v);
+      return std::string(b);
+    };
+    if (!h) return;
+    draw_hover(*ImGui::GetWindowDrawList(), hits_, *h, view_origin_, view_scale_);
+    std::string u;
+    for (Eigen::Index j = 0; j < h->u.size() && j < 8; ++j) u += (j ? ", " : "") + fmt("%.3g", h->u[j]);
+    if (h->u.size() > 8) u += ", ...";
+    const char* kinds[] = {"plan evaluated", "EI point", "plan applied"};
+    const std::string what = h->plan < 0 ? "plan at this point of the slice"
+                                         : kinds[std::clamp(plans_[static_cast<std::size_t>(h->plan)].kind, 0, 2)];
+    ImGui::SetTooltip("%s\nu_h = [%s]\ncost %s", what.c_str(), u.c_str(),
+                      std::isfinite(h->cost) ? fmt("%.6g", h->cost).c_str() : "(a user's cost: not in the trace)");
+  }
+
   // Frame pixel -> world point on the map panel (none outside it); px_per_m: its scale.
   std::optional<Eigen::Vector2d> frame_to_world(float fx, float fy, double* px_per_m = nullptr) {
-    const auto m = map_transform(*renderer_, current_layout(), shown_trace(), view_w_, view_h_);
+    const auto& m = hits_.map;  // the map (or plans) panel as the frame on screen drew it
     if (!m || !m->contains(fx, fy)) return std::nullopt;
-    if (px_per_m) *px_per_m = m->pixels_per_metre;
-    return m->to_world(fx, fy);
+    if (px_per_m) *px_per_m = m->area.w / (m->x1 - m->x0);
+    return m->data(fx, fy);
   }
   // The run on screen, or (before a run, or after an edit) a preview of the edited scene; by
   // reference, since this is asked on every redraw and mouse move.
@@ -470,10 +501,21 @@ public:
     drag_ = Drag{};
   }
   // Script: the window pixel where the map shows world point (x, y), printed for external drivers.
-  void locate(double x, double y) {
-    const auto m = map_transform(*renderer_, current_layout(), shown_trace(), view_w_, view_h_);
+  void locate(double x, double y, bool on_slice = false) {
+    if (on_slice) {  // (x, y): coordinates of u_h on the first 2-D slice panel
+      for (const SliceRegion& s : hits_.slices) {
+        if (s.dim_y < 0) continue;
+        const ImVec2 q = s.axes.px(x, y);
+        std::printf("locate slice %g %g: window pixel %d %d\n", x, y, static_cast<int>(std::lround(view_origin_.x + q.x * view_scale_)),
+                    static_cast<int>(std::lround(view_origin_.y + q.y * view_scale_)));
+        std::fflush(stdout);
+        return;
+      }
+      return void(message_ = "the layout has no 2-D slice");
+    }
+    const auto& m = hits_.map;
     if (!m) return void(message_ = "the layout has no map");
-    const ImVec2 q = m->to_pixel(x, y);
+    const ImVec2 q = m->px(x, y);
     std::printf("locate %g %g: window pixel %d %d\n", x, y, static_cast<int>(std::lround(view_origin_.x + q.x * view_scale_)),
                 static_cast<int>(std::lround(view_origin_.y + q.y * view_scale_)));
     std::fflush(stdout);
@@ -649,6 +691,16 @@ public:
       const char* scales[] = {"auto", "linear", "log"};
       int si = static_cast<int>(std::find(std::begin(scales), std::end(scales), ei_scale_) - std::begin(scales));
       if (ImGui::Combo("EI scale", &si, scales, 3)) ei_scale_ = scales[si], dirty_ = true;
+      // Partial dependence: the slices averaged over samples of the other coordinates (0: exact slices).
+      bool pd = partial_samples_ > 0;
+      if (ImGui::Checkbox("partial dependence", &pd)) partial_samples_ = pd ? 64 : 0, dirty_ = true;
+      if (pd) {
+        ImGui::SameLine();
+        ImGui::SetNextItemWidth(90);
+        int n = partial_samples_;
+        if (ImGui::InputInt("samples", &n, 16, 64, ImGuiInputTextFlags_EnterReturnsTrue))
+          partial_samples_ = std::clamp(n, 1, kMaxPartialSamples), dirty_ = true;
+      }
     }
     if (ImGui::CollapsingHeader("Export", ImGuiTreeNodeFlags_DefaultOpen)) {
       ImGui::TextDisabled("into %s/", out_.c_str());
@@ -757,7 +809,7 @@ public:
     else if (what == "step") set_step(a.at("value").get<int>());
     else if (what == "iteration") set_iteration(a.at("value").get<int>());
     else if (what == "click_map") click_map(a.at("x").get<double>(), a.at("y").get<double>());
-    else if (what == "locate") locate(a.at("x").get<double>(), a.at("y").get<double>());
+    else if (what == "locate") locate(a.at("x").get<double>(), a.at("y").get<double>(), a.value("slice", false));
     else if (what == "drag_zone") drag_zone(a.at("zone").get<int>(), {a.at("to")[0].get<double>(), a.at("to")[1].get<double>()});
     else if (what == "drag_vertex")
       drag_vertex(a.at("zone").get<int>(), a.at("vertex").get<int>(), {a.at("to")[0].get<double>(), a.at("to")[1].get<double>()});
@@ -882,6 +934,9 @@ private:
   std::string layout_ = "dashboard";
   std::string colormap_;
   std::string ei_scale_ = "auto";
+  int partial_samples_ = 0;
+  FrameHits hits_;               // where the frame on screen shows what (hover)
+  std::vector<PlanPath> plans_;  // the shown step's plans on the map
   bool show_layer_[4] = {true, true, false, true};  // mean, std, true cost, EI
   struct Drag {
     enum Kind { None, Goal, Move, Corner, Radius, Vertex } kind = None;

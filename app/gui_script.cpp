@@ -6,6 +6,7 @@
 
 #include "engine/io/error.hpp"
 #include "engine/mpc/model.hpp"
+#include "render/slices.hpp"
 
 namespace egompc::app {
 
@@ -32,7 +33,8 @@ void check_set(ObjectReader& r) {
   std::string field;
   r.required("field", field);
   static const std::vector<std::string> fields{"goal", "start", "h",    "delta",  "seed",   "solver",  "mode",
-                                               "lower", "upper", "dims", "layout", "layers", "colormap", "ei_scale"};
+                                               "lower", "upper", "dims", "layout", "layers", "colormap", "ei_scale",
+                                               "partial_samples"};
   if (std::find(fields.begin(), fields.end(), field) == fields.end()) {
     const std::string near = engine::nearest_key(field, fields);
     throw InputError(r.path_of("field"), "unknown field \"" + field + "\"" +
@@ -61,6 +63,10 @@ void check_set(ObjectReader& r) {
       if (!(*v)[i].is_string() || !layers.count((*v)[i].get<std::string>()))
         throw InputError(vp + "[" + std::to_string(i) + "]", "expected one of \"mean\", \"std\", \"truth\", \"ei\", got " +
                                                                  engine::describe_json((*v)[i]));
+  } else if (field == "partial_samples") {
+    if (!v->is_number_integer() || v->get<long long>() < 0 || v->get<long long>() > render::kMaxPartialSamples)
+      throw InputError(vp, "expected an integer in [0, " + std::to_string(render::kMaxPartialSamples) +
+                               "] (0: exact slices), got " + engine::describe_json(*v));
   } else if (field == "ei_scale") {
     if (!v->is_string() || (*v != "auto" && *v != "linear" && *v != "log"))
       throw InputError(vp, "expected \"auto\", \"linear\" or \"log\", got " + engine::describe_json(*v));
@@ -113,6 +119,10 @@ void validate_script(const Json& script, const std::string& file) {
           r.read(key, s);
           if (s.empty()) throw InputError(r.path_of(key), "must not be empty");
         }
+      }
+      if (what == "locate" && r.has("slice")) {
+        bool b;
+        r.read("slice", b);
       }
       if (what == "sleep" && r.has("seconds")) {
         double s;

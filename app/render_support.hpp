@@ -25,6 +25,7 @@ struct RenderOptions {
   int resolution = 128;
   std::string colormap;
   std::string ei_scale = "auto";  // auto, linear or log (render/views.hpp, ei_on_log_scale)
+  int partial_samples = 0;        // --partial-dependence N: 0 exact slices, else N <= render::kMaxPartialSamples
   std::string out = "out/render";
   std::string video;
   int fps = 4;

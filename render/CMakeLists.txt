@@ -26,6 +26,7 @@ add_library(egompc_render STATIC
   export.cpp
   gl_context.cpp
   image.cpp
+  linking.cpp
   plot.cpp
   renderer.cpp
   slices.cpp

@@ -42,6 +42,20 @@ std::string tick_label(double value, double step);
 
 enum class Marker { Circle, FilledCircle, Square, Diamond, Cross, Plus, Star, Triangle };
 
+// A plot's mapping between data and frame pixels, as plain numbers: it outlives the frame it was
+// drawn in (what a mouse position over a drawn view means, in the window).
+struct AxisMap {
+  Rect area;
+  double x0 = 0, x1 = 1, y0 = 0, y1 = 1;
+  ImVec2 px(double x, double y) const {
+    return {static_cast<float>(area.x + (x - x0) / (x1 - x0) * area.w), static_cast<float>(area.y + (y1 - y) / (y1 - y0) * area.h)};
+  }
+  Eigen::Vector2d data(float px_x, float px_y) const {
+    return {x0 + (px_x - area.x) / area.w * (x1 - x0), y1 - (px_y - area.y) / area.h * (y1 - y0)};
+  }
+  bool contains(float x, float y) const { return x >= area.x && x <= area.right() && y >= area.y && y <= area.bottom(); }
+};
+
 class Plot {
 public:
   Plot(Renderer& renderer, Canvas canvas, Rect panel);
@@ -62,6 +76,7 @@ public:
     return {x0_ + (px_x - area_.x) / area_.w * (x1_ - x0_), y1_ - (px_y - area_.y) / area_.h * (y1_ - y0_)};
   }
   const Rect& area() const { return area_; }
+  AxisMap axis_map() const { return {area_, x0_, x1_, y0_, y1_}; }
 
   // x_ticks = false: no numeric ticks on x (a chart of categories labels them itself, category_labels).
   void axes(const std::string& xlabel, const std::string& ylabel, bool grid = true, bool x_ticks = true);

@@ -1,5 +1,7 @@
 #include "render/slices.hpp"
 
+#include <cmath>
+#include <limits>
 #include <sstream>
 
 #include "engine/opt/ego.hpp"
@@ -7,6 +9,8 @@
 #include "engine/gp/expected_improvement.hpp"
 #include "engine/mpc/cost.hpp"
 #include "engine/io/json_io.hpp"
+#include "engine/gp/latin_hypercube.hpp"
+#include "engine/io/rng.hpp"
 
 namespace egompc::render {
 
@@ -37,19 +41,37 @@ SliceGrids compute_slice(const Trace& trace, const SliceSpec& spec) {
   if (one) g.ys = Eigen::VectorXd::Zero(1);
   else g.ys = Eigen::VectorXd::LinSpaced(n, box.lo[g.dim_y], box.hi[g.dim_y]);
   const int ny = static_cast<int>(g.ys.size());
-  // The query points, row-major over (y, x), other coordinates at u_h*.
-  Eigen::MatrixXd Q(static_cast<Eigen::Index>(n) * ny, d);
-  for (int r = 0; r < ny; ++r)
-    for (int c = 0; c < n; ++c) {
-      Q.row(r * n + c) = st.u_h.transpose();
-      Q(r * n + c, g.dim_x) = g.xs[c];
-      if (!one) Q(r * n + c, g.dim_y) = g.ys[r];
-    }
+  if (spec.partial_samples < 0 || spec.partial_samples > kMaxPartialSamples)
+    throw InputError("partial_samples", "must be in [0, " + std::to_string(kMaxPartialSamples) + "], got " +
+                                            std::to_string(spec.partial_samples));
+  // The other coordinates: u_h*, or for partial dependence (d > 1) S points of a Latin hypercube
+  // over the box, seeded by the step so that the same frame always gets the same samples.
+  const bool partial = spec.partial_samples > 0 && d > 1;
+  g.partial_samples = partial ? spec.partial_samples : 0;
+  Eigen::MatrixXd others = st.u_h.transpose();
+  if (partial) {
+    Rng rng(0x9e3779b97f4a7c15ULL ^ static_cast<std::uint64_t>(spec.step));
+    others = latin_hypercube(spec.partial_samples, box, rng);
+    g.partial_points = others;
+  }
+  const Eigen::Index cells = static_cast<Eigen::Index>(n) * ny, samples = others.rows();
+  // The query points of sample s, row-major over (y, x); one sample at a time, so partial
+  // dependence needs no more memory than a slice.
+  Eigen::MatrixXd Q(cells, d);
+  auto fill_queries = [&](Eigen::Index s) {
+    for (int r = 0; r < ny; ++r)
+      for (int c = 0; c < n; ++c) {
+        Q.row(r * n + c) = others.row(s);
+        Q(r * n + c, g.dim_x) = g.xs[c];
+        if (!one) Q(r * n + c, g.dim_y) = g.ys[r];
+      }
+  };
   auto to_grid = [&](const Eigen::VectorXd& v) {
     Eigen::MatrixXd m(ny, n);
     for (int r = 0; r < ny; ++r) m.row(r) = v.segment(r * n, n).transpose();
     return m;
   };
+  const double inv_samples = 1.0 / static_cast<double>(samples);
 
   const auto& its = st.solve.iterations;
   g.iterations = static_cast<int>(its.size());
@@ -61,19 +83,39 @@ SliceGrids compute_slice(const Trace& trace, const SliceSpec& spec) {
     g.iteration = k;
     const EgoIteration& it = its[static_cast<std::size_t>(k)];
     const KrigingModel model = ego_model_at(st.solve, k, box, scene.solver.ego.kriging);
-    // In batches of 1024 points, so that the n x batch intermediates stay in cache.
-    Eigen::VectorXd mean(Q.rows()), var(Q.rows()), bm, bv;
+    // Sums over the samples; log EI as the log of the mean of EI, accumulated without underflow
+    // (a running log-sum-exp). In batches of 1024 points, so that the n x batch intermediates
+    // stay in cache.
+    const double y_min = model.y.minCoeff();
+    Eigen::VectorXd sum_mean = Eigen::VectorXd::Zero(cells), sum_sd = sum_mean, sum_ei = sum_mean,
+                    log_sum_ei = Eigen::VectorXd::Constant(cells, -std::numeric_limits<double>::infinity());
+    Eigen::VectorXd bm, bv;
     PredictWorkspace ws;
-    for (Eigen::Index i0 = 0; i0 < Q.rows(); i0 += 1024) {
-      const Eigen::Index m = std::min<Eigen::Index>(1024, Q.rows() - i0);
-      predict(model, Q.middleRows(i0, m), bm, bv, ws);
-      mean.segment(i0, m) = bm;
-      var.segment(i0, m) = bv;
+    for (Eigen::Index s = 0; s < samples; ++s) {
+      fill_queries(s);
+      for (Eigen::Index i0 = 0; i0 < cells; i0 += 1024) {
+        const Eigen::Index m = std::min<Eigen::Index>(1024, cells - i0);
+        predict(model, Q.middleRows(i0, m), bm, bv, ws);
+        const Eigen::ArrayXd sd = bv.array().sqrt();
+        const Eigen::ArrayXd ei = expected_improvement(bm.array(), sd, y_min);
+        const Eigen::ArrayXd lei = log_expected_improvement(bm.array(), sd, y_min);
+        sum_mean.segment(i0, m) += bm;
+        sum_sd.segment(i0, m) += sd.matrix();
+        sum_ei.segment(i0, m) += ei.matrix();
+        for (Eigen::Index q = 0; q < m; ++q) {
+          double& acc = log_sum_ei[i0 + q];
+          const double x = lei[q];
+          if (x == -std::numeric_limits<double>::infinity()) continue;
+          acc = acc == -std::numeric_limits<double>::infinity() ? x
+                : acc > x                                     ? acc + std::log1p(std::exp(x - acc))
+                                                              : x + std::log1p(std::exp(acc - x));
+        }
+      }
     }
-    g.mean = to_grid(mean);
-    g.sd = to_grid(var.array().sqrt().matrix());
-    g.ei = to_grid(expected_improvement(mean.array(), var.array().sqrt(), model.y.minCoeff()).matrix());
-    g.log_ei = to_grid(log_expected_improvement(mean.array(), var.array().sqrt(), model.y.minCoeff()).matrix());
+    g.mean = to_grid(sum_mean * inv_samples);
+    g.sd = to_grid(sum_sd * inv_samples);
+    g.ei = to_grid(sum_ei * inv_samples);
+    g.log_ei = to_grid((log_sum_ei.array() + std::log(inv_samples)).matrix());
     g.ei_max = it.ei_max;
     g.log_ei_max = it.log_ei_max;
     g.skipped = it.skipped;
@@ -104,17 +146,22 @@ SliceGrids compute_slice(const Trace& trace, const SliceSpec& spec) {
     const auto model = scene.make_model();
     StateVector x0 = st.state;
     const HorizonCost cost(*model, x0, scene.goal, scene.horizon, scene.cost, scene.zones);
-    Eigen::VectorXd truth(Q.rows());
-    for (Eigen::Index i = 0; i < Q.rows(); ++i) truth[i] = cost(Q.row(i).transpose());
-    g.truth = to_grid(truth);
+    Eigen::VectorXd truth = Eigen::VectorXd::Zero(cells);
+    for (Eigen::Index s = 0; s < samples; ++s) {
+      fill_queries(s);
+      for (Eigen::Index i = 0; i < cells; ++i) truth[i] += cost(Q.row(i).transpose());
+    }
+    g.truth = to_grid(truth * inv_samples);
   }
   return g;
 }
 
-SliceMatrix compute_slice_matrix(const Trace& trace, int step, int iteration, int resolution, bool with_truth) {
+SliceMatrix compute_slice_matrix(const Trace& trace, int step, int iteration, int resolution, bool with_truth,
+                                 int partial_samples) {
   SliceMatrix m;
   m.d = trace.scene.decision_dim();
   SliceSpec spec;
+  spec.partial_samples = partial_samples;
   spec.step = step;
   spec.iteration = iteration;
   spec.with_truth = with_truth;

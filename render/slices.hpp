@@ -20,11 +20,19 @@ struct SliceSpec {
   int resolution = 128;  // cells per axis, >= 2
   bool with_truth = true;  // the true cost, for traces of built-in problems (a user's cost is not in the trace)
   bool one_dim = false;    // a 1-D slice along dim_x (the others at u_h*), whatever d: the slice matrix's diagonal
+  // Partial dependence instead of a slice: each cell averages its layers over this many points
+  // of the other coordinates, a Latin hypercube over the decision box with a fixed seed (so the
+  // same step gives the same grids), as scikit-optimize's plot_objective does. 0: the exact slice
+  // through u_h*. At most kMaxPartialSamples.
+  int partial_samples = 0;
 };
+constexpr int kMaxPartialSamples = 1024;
 
 struct SliceGrids {
   int step = 0, iteration = -1, iterations = 0;  // iteration used, and how many the step had
   int dim_x = 0, dim_y = -1;      // dim_y < 0: a 1-D slice (m*h = 1)
+  int partial_samples = 0;        // > 0: partial dependence over that many samples (SliceSpec)
+  Eigen::MatrixXd partial_points; // those samples (rows, all d coordinates; the sliced ones replaced per cell)
   bool has_model = false;         // false: the step's solver built no Kriging model
   std::string solver;
   Eigen::VectorXd xs, ys;         // grid coordinates (ys has one entry, 0, for 1-D)
@@ -56,8 +64,10 @@ struct SliceMatrix {
   std::vector<SliceGrids> pairs;     // (1, 0), (2, 0), (2, 1), (3, 0), ...: pair (i, j) at i (i - 1) / 2 + j
   const SliceGrids& pair(int i, int j) const { return pairs[static_cast<std::size_t>(i * (i - 1) / 2 + j)]; }
 };
-// resolution: cells per axis of each 2-D slice (the 1-D ones get 4 times as many points).
-SliceMatrix compute_slice_matrix(const engine::Trace&, int step, int iteration, int resolution, bool with_truth);
+// resolution: cells per axis of each 2-D slice (the 1-D ones get 4 times as many points);
+// partial_samples as in SliceSpec (0: exact slices).
+SliceMatrix compute_slice_matrix(const engine::Trace&, int step, int iteration, int resolution, bool with_truth,
+                                 int partial_samples = 0);
 
 // CSV: x, y (absent in 1-D), mean, sd, truth, ei, one row per cell.
 std::string slice_csv(const SliceGrids& g);

@@ -129,23 +129,20 @@ Rect panel_rect(const Panel& p, int width, int height) {
   return {p.x * width, kHeaderHeight + p.y * (height - kHeaderHeight), p.w * width, p.h * (height - kHeaderHeight)};
 }
 
-std::optional<MapTransform> map_transform(Renderer& r, const Layout& L, const Trace& t, int width, int height) {
-  for (const Panel& p : L.panels) {
-    if (p.view != "map") continue;
-    double x0, x1, y0, y1;
-    map_range(t, x0, x1, y0, y1);
-    static ImDrawList unused(nullptr);  // never drawn into: the Plot only maps coordinates here
-    auto plot = std::make_shared<Plot>(r, unused, panel_rect(p, width, height));
-    plot->set_range(x0, x1, y0, y1, true);  // as draw_map does
-    MapTransform m;
-    m.area = plot->area();
-    m.pixels_per_metre = plot->px_per_unit_x();
-    m.to_pixel = [plot](double x, double y) { return plot->px(x, y); };
-    m.to_world = [plot](float x, float y) { return plot->data(x, y); };
-    return m;
+namespace {
+std::vector<Eigen::Vector2d> rollout(const Trace& t, const TraceStep& st, const Model& model, const Eigen::VectorXd& u) {
+  const int m = t.scene.controls.dim(), h = t.scene.horizon.h;
+  std::vector<Eigen::Vector2d> out;
+  StateVector x = st.state;
+  out.push_back(planar(t, x));
+  for (int k = 0; k < h; ++k) {
+    const ControlVector uk = u.segment(k * m, m);
+    x = model.advance(x, uk, t.scene.horizon.delta, t.scene.horizon.substeps, nullptr);
+    out.push_back(planar(t, x));
   }
-  return std::nullopt;
+  return out;
 }
+}  // namespace
 
 std::vector<PlanPath> plan_paths(const Trace& t, int step) {
   std::vector<PlanPath> out;
@@ -154,17 +151,11 @@ std::vector<PlanPath> plan_paths(const Trace& t, int step) {
   const SolveResult& r = st.solve;
   if (r.X.rows() == 0 || r.X.cols() != t.scene.decision_dim()) return out;
   const auto model = t.scene.make_model();
-  const int m = t.scene.controls.dim(), h = t.scene.horizon.h;
   const double wmax = r.weight.size() == r.X.rows() && r.weight.size() > 0 ? r.weight.maxCoeff() : 0.0;
   for (Eigen::Index i = 0; i < r.X.rows(); ++i) {
     PlanPath p;
-    StateVector x = st.state;
-    p.points.push_back(planar(t, x));
-    for (int k = 0; k < h; ++k) {
-      const ControlVector u = r.X.row(i).segment(k * m, m).transpose();
-      x = model->advance(x, u, t.scene.horizon.delta, t.scene.horizon.substeps, nullptr);
-      p.points.push_back(planar(t, x));
-    }
+    p.u = r.X.row(i).transpose();
+    p.points = rollout(t, st, *model, p.u);
     p.cost = r.y[i];
     p.kind = r.solver == "ego" && r.origin[static_cast<std::size_t>(i)] >= 1 ? 1 : 0;
     if (wmax > 0.0) p.weight = r.weight[i] / wmax;
@@ -172,6 +163,12 @@ std::vector<PlanPath> plan_paths(const Trace& t, int step) {
     out.push_back(std::move(p));
   }
   return out;
+}
+
+std::vector<Eigen::Vector2d> predicted_path(const Trace& t, int step, const Eigen::VectorXd& u) {
+  std::vector<Eigen::Vector2d> out;
+  if (!t.info.builtin || step < 0 || step >= static_cast<int>(t.steps.size()) || u.size() != t.scene.decision_dim()) return out;
+  return rollout(t, t.steps[static_cast<std::size_t>(step)], *t.scene.make_model(), u);
 }
 
 std::pair<double, double> plan_cost_range(const std::vector<PlanPath>& paths) {
@@ -185,7 +182,7 @@ std::pair<double, double> plan_cost_range(const std::vector<PlanPath>& paths) {
   return {lo, hi};
 }
 
-void draw_map(Renderer& r, Canvas dl, Rect rect, const Trace& t, int step, bool with_plans) {
+void draw_map(Renderer& r, Canvas dl, Rect rect, const Trace& t, int step, bool with_plans, AxisMap* map_out) {
   Plot p(r, dl, rect);
   p.set_title(with_plans ? "Plans evaluated at this step" : "Trajectory and zones");
   const Scene& s = t.scene;
@@ -211,6 +208,7 @@ void draw_map(Renderer& r, Canvas dl, Rect rect, const Trace& t, int step, bool 
     x0 = cx - half, x1 = cx + half, y0 = cy - half, y1 = cy + half;
   }
   p.set_range(x0, x1, y0, y1, true);
+  if (map_out) *map_out = p.axis_map();
   p.axes(state_label(t, t.info.planar.x, "x (m)"), state_label(t, t.info.planar.y, "y (m)"));
   draw_zones(p, s.zones);
   // The goal and the radius within which the run stops.
@@ -345,10 +343,11 @@ std::vector<std::string> ei_notes(const SliceGrids& g, bool log_scale) {
 }  // namespace
 
 void draw_slice(Renderer& r, Canvas dl, Rect rect, const Trace& t, const SliceGrids& g, SliceLayer layer,
-                const std::string& colormap, const std::string& ei_scale) {
+                const std::string& colormap, const std::string& ei_scale, std::vector<SliceRegion>* regions) {
   const bool log_ei = layer == SliceLayer::Ei && ei_on_log_scale(g, ei_scale);
   const char* titles[] = {"Kriging mean", "Kriging std. deviation", "True cost y(u\u2095)", "Expected improvement"};
-  const std::string title = log_ei ? "Expected improvement, log scale" : titles[static_cast<int>(layer)];
+  const std::string title = std::string(log_ei ? "Expected improvement, log scale" : titles[static_cast<int>(layer)]) +
+                            (g.partial_samples > 0 ? ", partial dependence (" + std::to_string(g.partial_samples) + " samples)" : "");
   // log EI: cells where EI is exactly 0 (log -inf) are drawn as missing, grey.
   Eigen::MatrixXd log_cells;
   if (log_ei) {
@@ -401,6 +400,7 @@ void draw_slice(Renderer& r, Canvas dl, Rect rect, const Trace& t, const SliceGr
     if ((layer == SliceLayer::Ei && !log_ei) || layer == SliceLayer::Sd) y0 = 0.0;
     const double pad = 0.06 * (y1 - y0) + 1e-300;
     p.set_range(g.xs[0], g.xs[g.xs.size() - 1], y0 - (y0 == 0.0 ? 0.0 : pad), y1 + pad);
+    if (regions) regions->push_back({p.axis_map(), g.dim_x, -1});
     p.axes(with_unit(xl, unit), layer == SliceLayer::Sd ? "\u03C3 (cost)" : log_ei ? "log EI (natural log)" : layer == SliceLayer::Ei ? "EI (cost)" : "cost");
     std::vector<Plot::LegendEntry> legend;
     if (layer == SliceLayer::Mean) {
@@ -446,6 +446,7 @@ void draw_slice(Renderer& r, Canvas dl, Rect rect, const Trace& t, const SliceGr
   p.set_title(title);
   p.reserve_colorbar();
   p.set_range(g.xs[0], g.xs[g.xs.size() - 1], g.ys[0], g.ys[g.ys.size() - 1]);
+  if (regions) regions->push_back({p.axis_map(), g.dim_x, g.dim_y});
   const std::string unit = control_unit(t, g.dim_x % t.scene.controls.dim());
   if (v.size() == 0) {
     p.axes(xl, decision_label(t.info, g.dim_y));
@@ -585,7 +586,7 @@ void draw_hyperparameters(Renderer& r, Canvas dl, Rect rect, const Trace& t, int
 }
 
 void draw_slice_matrix(Renderer& r, Canvas dl, Rect rect, const Trace& t, const SliceMatrix& m, SliceLayer layer,
-                       const std::string& colormap, const std::string& ei_scale) {
+                       const std::string& colormap, const std::string& ei_scale, std::vector<SliceRegion>* regions) {
   const int d = m.d;
   if (d <= 0 || static_cast<int>(m.diagonal.size()) != d) return;
   const char* names[] = {"Kriging mean", "Kriging std. deviation", "true cost", "expected improvement"};
@@ -597,8 +598,12 @@ void draw_slice_matrix(Renderer& r, Canvas dl, Rect rect, const Trace& t, const 
   };
   ImFont* title = r.font(FontRole::Title);
   ImFont* small = r.font(FontRole::Small);
-  const std::string heading = std::string(log_ei ? "log expected improvement" : names[static_cast<int>(layer)]) +
-                              " on every pair of u\u2095's coordinates, and the mean \u00b1 2\u03c3 along each (the others at u\u2095*)";
+  const int pd = m.diagonal.front().partial_samples;
+  const std::string heading =
+      std::string(log_ei ? "log expected improvement" : names[static_cast<int>(layer)]) +
+      (pd > 0 ? " on every pair of u\u2095's coordinates, and the mean \u00b1 2\u03c3 along each: partial dependence, averaged over " +
+                    std::to_string(pd) + " samples of the others"
+              : " on every pair of u\u2095's coordinates, and the mean \u00b1 2\u03c3 along each (the others at u\u2095*)");
   dl.AddText(title, title->FontSize, {rect.x + 10, rect.y + 4}, rgba(10, 10, 10), heading.c_str());
   // The grid: room on the left and below for the coordinates' names, and a colour bar at the right.
   const float top = rect.y + title->FontSize + 14, left = rect.x + 30, bottom = rect.bottom() - 22, right = rect.right() - 110;
@@ -640,6 +645,7 @@ void draw_slice_matrix(Renderer& r, Canvas dl, Rect rect, const Trace& t, const 
         }
         const double pad = 0.05 * (y1 - y0) + 1e-12;
         p.set_range(g.xs[0], g.xs[g.xs.size() - 1], y0 - pad, y1 + pad);
+        if (regions) regions->push_back({p.axis_map(), i, -1});
         p.axes("", "", false);
         p.band(xs, lo, hi, rgba(31, 94, 191, 60));
         std::vector<Eigen::Vector2d> mean, truth;
@@ -654,6 +660,7 @@ void draw_slice_matrix(Renderer& r, Canvas dl, Rect rect, const Trace& t, const 
       }
       const SliceGrids& g = m.pair(i, j);  // x: coordinate j, y: coordinate i
       p.set_range(g.xs[0], g.xs[g.xs.size() - 1], g.ys[0], g.ys[g.ys.size() - 1]);
+      if (regions) regions->push_back({p.axis_map(), j, i});
       const Eigen::MatrixXd v = values(g);
       if (v.size()) p.heatmap(g.xs, g.ys, v.unaryExpr([&](double x) { return std::isfinite(x) ? std::max(x, vmin) : x; }), vmin, vmax, cmap);
       p.axes("", "", false);
@@ -872,7 +879,7 @@ Layout layout_by_name_or_file(const std::string& name) {
 }
 
 Image render_frame(Renderer& r, const Layout& L, const Trace& t, const FrameSpec& f, int width, int height,
-                   std::vector<SliceGrids>* grids_out) {
+                   std::vector<SliceGrids>* grids_out, FrameHits* hits) {
   const int nsteps = static_cast<int>(t.steps.size());
   const int step = std::clamp(f.step, 0, std::max(0, nsteps - 1));
   // One set of grids per frame, shared by every slice panel.
@@ -885,6 +892,7 @@ Image render_frame(Renderer& r, const Layout& L, const Trace& t, const FrameSpec
     spec.dim_x = f.dim_x;
     spec.dim_y = f.dim_y;
     spec.resolution = f.resolution;
+    spec.partial_samples = f.partial_samples;
     spec.with_truth = t.info.builtin && (L.needs_truth() || t.scene.decision_dim() == 1);  // 1-D: the truth is the point of the plot
     grids = compute_slice(t, spec);
     if (grids_out) grids_out->push_back(grids);
@@ -892,7 +900,7 @@ Image render_frame(Renderer& r, const Layout& L, const Trace& t, const FrameSpec
   // The slice matrix: a quarter of the resolution per pair (d = 7: 21 pairs of 32 x 32).
   SliceMatrix matrix;
   if (L.needs_matrix() && nsteps > 0) {
-    matrix = compute_slice_matrix(t, step, f.iteration, std::max(8, f.resolution / 4), t.info.builtin);
+    matrix = compute_slice_matrix(t, step, f.iteration, std::max(8, f.resolution / 4), t.info.builtin, f.partial_samples);
     if (grids_out) {
       grids_out->insert(grids_out->end(), matrix.diagonal.begin(), matrix.diagonal.end());
       grids_out->insert(grids_out->end(), matrix.pairs.begin(), matrix.pairs.end());
@@ -900,7 +908,15 @@ Image render_frame(Renderer& r, const Layout& L, const Trace& t, const FrameSpec
     if (!slices && !matrix.diagonal.empty()) grids = matrix.diagonal.front();  // for the header
   }
   const float header = kHeaderHeight;
-  return r.render(width, height, [&](ImDrawList& dl) {
+  if (hits) {
+    *hits = FrameHits{};
+    hits->step = step;
+    if (nsteps > 0) hits->u_best = t.steps[static_cast<std::size_t>(step)].u_h;
+  }
+  AxisMap* map_out = hits ? &hits->map.emplace() : nullptr;
+  std::vector<SliceRegion>* regions = hits ? &hits->slices : nullptr;
+  bool drew_map = false;
+  Image frame = r.render(width, height, [&](ImDrawList& dl) {
     ImFont* title = r.font(FontRole::Title);
     std::string h = (t.scene.name.empty() ? std::string("run") : t.scene.name) + "   step " + std::to_string(step) + " of " +
                     std::to_string(nsteps) + ",  t = " + fmt("%.2f s", nsteps ? t.steps[static_cast<std::size_t>(step)].time : 0.0);
@@ -913,15 +929,21 @@ Image render_frame(Renderer& r, const Layout& L, const Trace& t, const FrameSpec
     dl.AddText(title, title->FontSize, {12, 7}, rgba(20, 20, 30), h.c_str());
     for (const Panel& p : L.panels) {
       const Rect rect = panel_rect(p, width, height);
-      if (p.view == "map") draw_map(r, dl, rect, t, step);
-      if (p.view == "plans") draw_map(r, dl, rect, t, step, /*with_plans=*/true);
-      else if (p.view == "controls") draw_controls(r, dl, rect, t, step);
+      // The first map or plans panel is the one the window links to the slices.
+      if (p.view == "map" || p.view == "plans") {
+        if (!drew_map && hits) hits->map_shows_plans = p.view == "plans";
+        draw_map(r, dl, rect, t, step, p.view == "plans", drew_map ? nullptr : map_out);
+        drew_map = true;
+      } else if (p.view == "controls") draw_controls(r, dl, rect, t, step);
       else if (p.view == "convergence") draw_convergence(r, dl, rect, t, step, grids.iteration);
       else if (p.view == "hyper") draw_hyperparameters(r, dl, rect, t, step, slices ? grids.iteration : f.iteration);
-      else if (p.view == "slice" && slices) draw_slice(r, dl, rect, t, grids, p.layer, f.colormap, f.ei_scale);
-      else if (p.view == "matrix" && !matrix.diagonal.empty()) draw_slice_matrix(r, dl, rect, t, matrix, p.layer, f.colormap, f.ei_scale);
+      else if (p.view == "slice" && slices) draw_slice(r, dl, rect, t, grids, p.layer, f.colormap, f.ei_scale, regions);
+      else if (p.view == "matrix" && !matrix.diagonal.empty())
+        draw_slice_matrix(r, dl, rect, t, matrix, p.layer, f.colormap, f.ei_scale, regions);
     }
   });
+  if (hits && !drew_map) hits->map.reset();
+  return frame;
 }
 
 }  // namespace egompc::render

@@ -29,9 +29,18 @@ struct FrameSpec {
   int resolution = 128;
   std::string colormap;  // "" = viridis for mean, std and truth, magma for EI; or "viridis", "magma", "diverging"
   std::string ei_scale = "auto";  // "auto", "linear" or "log" (ei_on_log_scale)
+  int partial_samples = 0;  // > 0: slices and the matrix as partial dependence (SliceSpec::partial_samples)
 };
 
-void draw_map(Renderer&, Canvas, Rect, const engine::Trace&, int step, bool with_plans = false);
+// map_out: where the map's plot area landed and what it shows (for the window's hover).
+void draw_map(Renderer&, Canvas, Rect, const engine::Trace&, int step, bool with_plans = false, AxisMap* map_out = nullptr);
+
+// Where a drawn slice panel (or cell of the slice matrix) shows which coordinates of u_h:
+// dim_y < 0 for a 1-D slice, whose vertical axis is a value, not a coordinate.
+struct SliceRegion {
+  AxisMap axes;
+  int dim_x = 0, dim_y = -1;
+};
 
 // Every plan a step's solver evaluated, as the planar path it predicts from the step's state (the
 // built-in model rolled out over the horizon, h + 1 points), with how to draw it: `weight` in
@@ -39,11 +48,15 @@ void draw_map(Renderer&, Canvas, Rect, const engine::Trace&, int step, bool with
 // initial-design or sampled plan, 1 for an EI point (EGO), 2 for the plan applied. Empty for
 // a user's model (not rebuildable from the trace) or a step whose history is not loaded.
 struct PlanPath {
+  Eigen::VectorXd u;  // the plan, all d coordinates
   std::vector<Eigen::Vector2d> points;
   double cost = 0.0, weight = 1.0;
   int kind = 0;
 };
 std::vector<PlanPath> plan_paths(const engine::Trace&, int step);
+// The planar path one plan u (d coordinates) predicts from the step's state, h + 1 points; empty
+// for a user's model.
+std::vector<Eigen::Vector2d> predicted_path(const engine::Trace&, int step, const Eigen::VectorXd& u);
 // The cost range the plans view colours by: from the cheapest plan to the 90th percentile of the
 // plans' costs (a zone's penalty would otherwise leave every other plan one colour); costs above
 // it take the top colour.
@@ -53,14 +66,16 @@ void draw_controls(Renderer&, Canvas, Rect, const engine::Trace&, int step,
 // The EI layer also says what the iteration's search found (EI or log EI at the point it chose)
 // and whether that point was skipped as a duplicate of a design point.
 void draw_slice(Renderer&, Canvas, Rect, const engine::Trace&, const SliceGrids&, SliceLayer,
-                const std::string& colormap = "", const std::string& ei_scale = "auto");
+                const std::string& colormap = "", const std::string& ei_scale = "auto",
+                std::vector<SliceRegion>* regions = nullptr);
 void draw_convergence(Renderer&, Canvas, Rect, const engine::Trace&, int step, int iteration);
 // The slice matrix (compute_slice_matrix): below the diagonal, cell (i, j) the 2-D slice of
 // `layer` over coordinates j (x) and i (y), on one colour scale; on the diagonal, the 1-D slice
 // of coordinate i: the mean with a +-2 sigma band and the true cost; the design points, u_h* and
 // the next point marked. Readable at d = 7 in 1920 x 1080.
 void draw_slice_matrix(Renderer&, Canvas, Rect, const engine::Trace&, const SliceMatrix&, SliceLayer layer,
-                       const std::string& colormap = "", const std::string& ei_scale = "auto");
+                       const std::string& colormap = "", const std::string& ei_scale = "auto",
+                       std::vector<SliceRegion>* regions = nullptr);
 // The Kriging hyper-parameters on a log10 scale: above, against the EGO iteration within the step
 // (the iteration shown marked); below, each step's last iteration against the step (the step
 // shown marked). Length-scales (scaled inputs, one line each), sigma^2 (of the standardized
@@ -107,21 +122,20 @@ Rect panel_rect(const Panel&, int width, int height);
 // The data range the map view shows for a trace (equal aspect is applied by Plot::set_range).
 void map_range(const engine::Trace&, double& x0, double& x1, double& y0, double& y1);
 
-// How the map panel of a layout shows world points in a frame, and back: what a click on the
-// map means (the window) and where a world point lands (tests).
-struct MapTransform {
-  Rect area;                   // the plot area, frame pixels
-  double pixels_per_metre = 1.0;
-  std::function<ImVec2(double, double)> to_pixel;
-  std::function<Eigen::Vector2d(float, float)> to_world;
-  bool contains(float x, float y) const { return x >= area.x && x <= area.right() && y >= area.y && y <= area.bottom(); }
+// What a drawn frame shows where: its map (or plans) panel and its slice panels, with the step
+// and the u_h* the slices go through. A click on the map and the window's hover read a mouse
+// position with it (render/linking.hpp), and tests find where a world point landed.
+struct FrameHits {
+  int step = 0;
+  std::optional<AxisMap> map;
+  bool map_shows_plans = false;  // the plans view: every evaluated plan drawn; else only the applied one
+  std::vector<SliceRegion> slices;
+  Eigen::VectorXd u_best;
 };
-// Empty when the layout has no map panel.
-std::optional<MapTransform> map_transform(Renderer&, const Layout&, const engine::Trace&, int width, int height);
 
 // One frame: a header line, then the layout's panels. Slices are computed here (once per frame).
 Image render_frame(Renderer&, const Layout&, const engine::Trace&, const FrameSpec&, int width, int height,
-                   std::vector<SliceGrids>* grids_out = nullptr);
+                   std::vector<SliceGrids>* grids_out = nullptr, FrameHits* hits = nullptr);
 
 // Coordinate j of u_h as a label: "ω₀" is omega(t), "v₁" is v(t + delta), ...
 std::string decision_label(const engine::TraceInfo&, int j);

@@ -673,6 +673,32 @@ TEST(Cli, FiguresAreWrittenInTheFormatsAskedForWithRealText) {
   fs::remove_all(d);
 }
 
+TEST(Cli, FiguresDrawsTheSliceMatrixExactAndAsPartialDependence) {
+  const fs::path d = fresh_dir("figures_matrix");
+  const Result r = egompc("figures matrix --formats svg --scenes " + kScenes + " --out " + d.string());
+  ASSERT_EQ(r.code, 0) << r.out;
+  const std::string exact = slurp(d / "matrix.svg"), pd = slurp(d / "matrix_pd.svg");
+  EXPECT_NE(exact.find("(the others at u"), std::string::npos) << "exact slices through u_h*";
+  EXPECT_NE(pd.find("partial dependence, averaged over 64 samples of the others"), std::string::npos);
+  EXPECT_NE(exact, pd);
+  EXPECT_FALSE(fs::exists(d / "sweeps")) << "one closed loop, no sweep";
+  fs::remove_all(d);
+}
+
+TEST(Cli, RenderTakesPartialDependenceWithinItsBound) {
+  const fs::path d = fresh_dir("partial_dependence");
+  ASSERT_EQ(egompc("run " + kScenes + "fig8.json --out " + (d / "run").string()).code, 0);
+  const std::string trace = (d / "run" / "trace.jsonl").string();
+  const Result r = egompc("render " + trace + " --layout matrix --step 2 --resolution 32 --partial-dependence 8 --export-grids --out " + (d / "pd").string());
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_TRUE(fs::exists(d / "pd" / "frame_00000.png"));
+  const Result bad = egompc("render " + trace + " --partial-dependence 5000 --out " + (d / "bad").string());
+  EXPECT_EQ(bad.code, 2);
+  EXPECT_NE(bad.out.find("--partial-dependence"), std::string::npos) << bad.out;
+  EXPECT_NE(bad.out.find("1024"), std::string::npos) << bad.out;
+  fs::remove_all(d);
+}
+
 TEST(Cli, RenderTakesTheEiScaleAndRefusesAnUnknownOne) {
   const fs::path d = fresh_dir("ei_scale");
   ASSERT_EQ(egompc("run " + kScenes + "table1_1x500.json --out " + (d / "run").string()).code, 0);

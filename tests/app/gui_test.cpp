@@ -210,3 +210,48 @@ TEST(Gui, AUsersTraceIsShownAndExportedButNotReRun) {
   stbi_image_free(frame);
   fs::remove_all(dir);
 }
+
+TEST(Gui, HoveringAPointOfASliceDrawsItsPredictedPathOnTheMap) {
+  if (run_shell("command -v xvfb-run") != 0 || run_shell("command -v xdotool") != 0)
+    GTEST_SKIP() << "xvfb-run or xdotool is not installed (Debian's xvfb, xdotool)";
+  const fs::path dir = fs::temp_directory_path() / ("egompc_gui_hover_test_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const std::string d = dir.string();
+  // A screenshot with the mouse off the view, then one with it on the point (0.6, -0.6) of the
+  // mean slice (coordinates 0 and 1 of u_h), moved there by the real mouse.
+  std::ofstream(dir / "script.json") << R"([{"action": "run"}, {"action": "wait"}, {"action": "step", "value": 3},
+    {"action": "sleep", "seconds": 0.3}, {"action": "screenshot", "file": ")" + d + R"(/before.png"},
+    {"action": "locate", "x": 0.6, "y": -0.6, "slice": true}, {"action": "sleep", "seconds": 4},
+    {"action": "screenshot", "file": ")" + d + R"(/after.png"}])";
+  std::ofstream(dir / "drive.sh") << "#!/bin/bash\n"
+      << "xdotool mousemove 5 5\n"
+      << EGOMPC_BINARY << " gui " << EGOMPC_SOURCE_DIR << "/scenes/fig8.json --script " << d << "/script.json --out " << d
+      << "/out > " << d << "/stdout.txt &\npid=$!\n"
+      << "for i in $(seq 300); do grep -q 'locate slice' " << d << "/stdout.txt 2>/dev/null && break; sleep 0.1; done\n"
+      << "read sx sy < <(grep 'locate slice' " << d << "/stdout.txt | awk '{print $7, $8}')\n"
+      << "xdotool mousemove $sx $sy; sleep 0.3; xdotool mousemove $((sx + 1)) $sy\nwait $pid\n";
+  std::string out;
+  ASSERT_EQ(run_shell("timeout 120 xvfb-run -a -s '-screen 0 1600x900x24' bash " + d + "/drive.sh", &out), 0) << out;
+  // The hover's orange path on the map (the left part of the view) and its mark on the slices.
+  auto orange_pixels = [](const fs::path& file, int x_max) {
+    int w = 0, h = 0, n = 0;
+    unsigned char* img = stbi_load(file.c_str(), &w, &h, &n, 4);
+    if (!img) return -1;
+    int count = 0;
+    for (int y = 0; y < h; ++y)
+      for (int x = 0; x < std::min(w, x_max); ++x) {
+        const unsigned char* p = img + 4 * (static_cast<std::size_t>(y) * w + x);
+        count += p[0] == 255 && p[1] == 140 && p[2] == 0;
+      }
+    stbi_image_free(img);
+    return count;
+  };
+  const int map_right = 330 + (1600 - 330) * 36 / 100;  // the side bar, then the map's 36 % of the view
+  const int before = orange_pixels(dir / "before.png", map_right), after = orange_pixels(dir / "after.png", map_right);
+  ASSERT_GE(before, 0) << out;
+  ASSERT_GE(after, 0) << out;
+  EXPECT_GT(after, before + 30) << "the hovered plan's path is drawn on the map: " << before << " -> " << after;
+  EXPECT_GT(orange_pixels(dir / "after.png", 1600), after + 30) << "and marked on the slices";
+  fs::remove_all(dir);
+}

@@ -6,9 +6,12 @@
 #include <sstream>
 #include <unistd.h>
 
+#include "engine/gp/expected_improvement.hpp"
+#include "engine/mpc/cost.hpp"
 #include "engine/mpc/simulate.hpp"
 #include "render/canvas.hpp"
 #include "render/image.hpp"
+#include "render/linking.hpp"
 #include "render/plot.hpp"
 #include "render/slices.hpp"
 #include "render/views.hpp"
@@ -35,9 +38,18 @@ GlContext& context() {
   return *c;
 }
 
+// Where the map view of a frame put its plot, as the frame recorded it while drawing.
+std::optional<AxisMap> map_axes(Renderer& r, const Trace& t, int w, int h, int step = 0) {
+  FrameHits hits;
+  FrameSpec f;
+  f.step = step;
+  (void)render_frame(r, layout_by_name_or_file("map"), t, f, w, h, nullptr, &hits);
+  return hits.map;
+}
+
 // The pixel where the map view puts a world point, from the view's own transform.
 ImVec2 map_pixel(Renderer& r, const Trace& t, int w, int h, double x, double y) {
-  return map_transform(r, layout_by_name_or_file("map"), t, w, h)->to_pixel(x, y);
+  return map_axes(r, t, w, h)->px(x, y);
 }
 
 const std::uint8_t* at(const Image& img, ImVec2 p) {
@@ -55,11 +67,11 @@ TEST(Render, MapFrameHasTheRequestedSizeAndPutsWorldPointsOnTheirPixels) {
   ASSERT_EQ(img.height, h);
   ASSERT_EQ(img.rgba.size(), static_cast<std::size_t>(w) * h * 4);
   // The transform a click on the map uses is the inverse of the one that drew it.
-  const auto m = map_transform(r, layout_by_name_or_file("map"), t, w, h);
+  const auto m = map_axes(r, t, w, h);
   ASSERT_TRUE(m.has_value());
-  const ImVec2 q = m->to_pixel(12.5, 7.25);
-  EXPECT_NEAR(m->to_world(q.x, q.y).x(), 12.5, 1e-4);
-  EXPECT_NEAR(m->to_world(q.x, q.y).y(), 7.25, 1e-4);
+  const ImVec2 q = m->px(12.5, 7.25);
+  EXPECT_NEAR(m->data(q.x, q.y).x(), 12.5, 1e-4);
+  EXPECT_NEAR(m->data(q.x, q.y).y(), 7.25, 1e-4);
   EXPECT_FALSE(m->contains(2.0f, 2.0f)) << "the frame's corner is outside the plot area";
   // The goal marker's colour at the goal's pixel.
   const std::uint8_t* goal = at(img, map_pixel(r, t, w, h, t.scene.goal.x(), t.scene.goal.y()));
@@ -235,13 +247,13 @@ TEST(Render, AUsersTraceIsDrawnFromItsPlanarIndicesWithItsOwnLabels) {
   EXPECT_EQ(grids[0].truth.size(), 0);
   // The flown path is drawn where the position components put it: the last position's pixel is
   // the flown colour (blue), or the vehicle dot over it (near black).
-  const auto m = map_transform(r, layout_by_name_or_file("map"), t, 640, 400);
+  const auto m = map_axes(r, t, 640, 400);
   ASSERT_TRUE(m.has_value());
   FrameSpec last;
   last.step = static_cast<int>(t.steps.size()) - 1;
   const Image map = render_frame(r, layout_by_name_or_file("map"), t, last, 640, 400);
   const Eigen::VectorXd& q = t.path[2];
-  const std::uint8_t* px = at(map, m->to_pixel(q[2], q[3]));
+  const std::uint8_t* px = at(map, m->px(q[2], q[3]));
   EXPECT_LT(px[0], 80);
   EXPECT_GT(px[2], 150) << "expected the blue of the flown path (31, 94, 191)";
   if (const char* dir = std::getenv("EGOMPC_TEST_PICTURES")) write_png(img, std::string(dir) + "/point_mass.png");
@@ -520,4 +532,141 @@ TEST(Views, ThePlansViewColoursByCostFromTheCheapestToThe90thPercentile) {
   ASSERT_FALSE(plans.empty());
   const auto& y = t.steps[2].solve.y;
   EXPECT_EQ(plans.front().cost, y[0]);
+}
+
+TEST(Views, PartialDependenceAveragesTheModelOverSamplesOfTheOtherCoordinates) {
+  const Trace& t = fig8_trace();
+  const int d = t.scene.decision_dim();
+  ASSERT_GE(d, 3) << "partial dependence needs coordinates to average over";
+  SliceSpec spec;
+  spec.step = 2;
+  spec.resolution = 6;
+  spec.partial_samples = 16;
+  const SliceGrids g = compute_slice(t, spec);
+  ASSERT_EQ(g.partial_samples, 16);
+  ASSERT_EQ(g.partial_points.rows(), 16);
+  ASSERT_EQ(g.partial_points.cols(), d);
+  const TraceStep& st = t.steps[2];
+  const Box box = t.scene.decision_box();
+  for (Eigen::Index s = 0; s < 16; ++s)  // samples inside the box
+    for (int j = 0; j < d; ++j) {
+      EXPECT_GE(g.partial_points(s, j), box.lo[j]);
+      EXPECT_LE(g.partial_points(s, j), box.hi[j]);
+    }
+  const KrigingModel model = ego_model_at(st.solve, static_cast<int>(st.solve.iterations.size()) - 1, box, t.scene.solver.ego.kriging);
+  const auto plant = t.scene.make_model();
+  const HorizonCost cost(*plant, st.state, t.scene.goal, t.scene.horizon, t.scene.cost, t.scene.zones);
+  for (const auto [r, c] : {std::pair{0, 0}, std::pair{2, 3}, std::pair{5, 5}}) {
+    Eigen::MatrixXd Q = g.partial_points;
+    Q.col(0).setConstant(g.xs[c]);
+    Q.col(1).setConstant(g.ys[r]);
+    Eigen::VectorXd mean, var;
+    PredictWorkspace ws;
+    predict(model, Q, mean, var, ws);
+    const Eigen::ArrayXd sd = var.array().sqrt();
+    const double y_min = model.y.minCoeff();
+    EXPECT_NEAR(g.mean(r, c), mean.mean(), 1e-9 * std::max(1.0, std::abs(mean.mean())));
+    EXPECT_NEAR(g.sd(r, c), sd.mean(), 1e-9 * std::max(1.0, sd.mean()));
+    const double ei = expected_improvement(mean.array(), sd, y_min).mean();
+    EXPECT_NEAR(g.ei(r, c), ei, 1e-12 + 1e-9 * ei);
+    if (ei > 1e-200) EXPECT_NEAR(g.log_ei(r, c), std::log(ei), 1e-8) << "log EI is the log of the averaged EI";
+    double truth = 0.0;
+    for (Eigen::Index s = 0; s < Q.rows(); ++s) truth += cost(Q.row(s).transpose());
+    EXPECT_NEAR(g.truth(r, c), truth / 16.0, 1e-9 * std::max(1.0, std::abs(truth / 16.0)));
+  }
+  // The same step gives the same samples and grids; 0 samples is the exact slice through u_h*.
+  const SliceGrids again = compute_slice(t, spec);
+  EXPECT_EQ(again.partial_points, g.partial_points);
+  EXPECT_EQ(again.mean, g.mean);
+  spec.partial_samples = 0;
+  const SliceGrids exact = compute_slice(t, spec);
+  EXPECT_EQ(exact.partial_samples, 0);
+  EXPECT_NE(exact.mean, g.mean);
+  spec.partial_samples = kMaxPartialSamples + 1;
+  EXPECT_THROW(compute_slice(t, spec), InputError);
+}
+
+TEST(Views, HoverReadsASlicePixelAsAPlanAndAMapPixelAsTheNearestEvaluatedPlan) {
+  const Trace& t = fig8_trace();
+  const int d = t.scene.decision_dim();
+  Renderer r(context());
+  FrameSpec f;
+  f.step = 2;
+  f.resolution = 24;
+  FrameHits hits;
+  (void)render_frame(r, layout_by_name_or_file("dashboard"), t, f, 1280, 720, nullptr, &hits);
+  ASSERT_TRUE(hits.map.has_value());
+  ASSERT_EQ(hits.step, 2);
+  ASSERT_EQ(hits.u_best, t.steps[2].u_h);
+  ASSERT_GE(hits.slices.size(), 2u);
+  const SliceRegion& s = hits.slices.front();
+  ASSERT_EQ(s.dim_x, 0);
+  ASSERT_EQ(s.dim_y, 1);
+  // The pixel where u_h* is drawn reads back as u_h*, to within a pixel; the others are u_h*'s.
+  const ImVec2 at = s.axes.px(hits.u_best[0], hits.u_best[1]);
+  const auto u = decision_at(hits, at.x, at.y);
+  ASSERT_TRUE(u.has_value());
+  const double per_px_x = (s.axes.x1 - s.axes.x0) / s.axes.area.w, per_px_y = (s.axes.y1 - s.axes.y0) / s.axes.area.h;
+  EXPECT_NEAR((*u)[0], hits.u_best[0], per_px_x);
+  EXPECT_NEAR((*u)[1], hits.u_best[1], per_px_y);
+  for (int j = 2; j < d; ++j) EXPECT_EQ((*u)[j], hits.u_best[j]);
+  // The slice's corner is the box's corner.
+  const auto corner = decision_at(hits, s.axes.area.x, s.axes.area.bottom());
+  ASSERT_TRUE(corner.has_value());
+  EXPECT_NEAR((*corner)[0], t.scene.decision_box().lo[0], 1e-9);
+  EXPECT_NEAR((*corner)[1], t.scene.decision_box().lo[1], 1e-9);
+  EXPECT_FALSE(decision_at(hits, 1.0f, 1.0f).has_value()) << "the header is no slice";
+  // The hovered point's path and cost: the model's prediction of that plan.
+  const auto plans = plan_paths(t, 2);
+  const auto h = hover_at(t, hits, plans, at.x, at.y);
+  ASSERT_TRUE(h.has_value());
+  EXPECT_EQ(h->plan, -1);
+  EXPECT_EQ(h->path, predicted_path(t, 2, h->u));
+  ASSERT_EQ(static_cast<int>(h->path.size()), t.scene.horizon.h + 1);
+  const auto plant = t.scene.make_model();
+  const HorizonCost cost(*plant, t.steps[2].state, t.scene.goal, t.scene.horizon, t.scene.cost, t.scene.zones);
+  EXPECT_EQ(h->cost, cost(h->u));
+  // The applied plan's path is the one the plans carry.
+  for (const auto& p : plans)
+    if (p.kind == 2) EXPECT_EQ(predicted_path(t, 2, p.u), p.points);
+  // On the dashboard's map only the applied plan is drawn: its end point picks it.
+  EXPECT_FALSE(hits.map_shows_plans);
+  std::size_t applied = plans.size();
+  for (std::size_t k = 0; k < plans.size(); ++k)
+    if (plans[k].kind == 2) applied = k;
+  ASSERT_LT(applied, plans.size());
+  const ImVec2 tip = hits.map->px(plans[applied].points.back().x(), plans[applied].points.back().y());
+  const auto ha = hover_at(t, hits, plans, tip.x, tip.y);
+  ASSERT_TRUE(ha.has_value());
+  EXPECT_EQ(ha->plan, static_cast<int>(applied));
+  EXPECT_EQ(ha->u, t.steps[2].u_h);
+  // In the plans view, every plan is drawn: the end point of one picks a plan passing there.
+  FrameHits ph;
+  (void)render_frame(r, layout_by_name_or_file("plans"), t, f, 1280, 720, nullptr, &ph);
+  ASSERT_TRUE(ph.map.has_value());
+  EXPECT_TRUE(ph.map_shows_plans);
+  const std::size_t i = applied == 0 ? 1 : 0;
+  const ImVec2 end = ph.map->px(plans[i].points.back().x(), plans[i].points.back().y());
+  const int near = plan_near(plans, *ph.map, end.x, end.y);
+  ASSERT_GE(near, 0);
+  const auto& q = plans[static_cast<std::size_t>(near)].points;
+  double nearest = 1e9;
+  for (std::size_t k = 0; k + 1 < q.size(); ++k)  // the picked path passes within a pixel (a segment, or a vertex)
+    for (double a = 0; a <= 1.0; a += 1.0 / 256) {
+      const ImVec2 pp = ph.map->px(q[k].x() + a * (q[k + 1].x() - q[k].x()), q[k].y() + a * (q[k + 1].y() - q[k].y()));
+      nearest = std::min(nearest, static_cast<double>(std::hypot(pp.x - end.x, pp.y - end.y)));
+    }
+  EXPECT_LT(nearest, 1.0);
+  const auto hm = hover_at(t, ph, plans, end.x, end.y);
+  ASSERT_TRUE(hm.has_value());
+  EXPECT_EQ(hm->plan, near);
+  EXPECT_EQ(hm->u, plans[static_cast<std::size_t>(near)].u);
+  EXPECT_EQ(hm->cost, cost(hm->u));
+  // Far from every path (the map's corner), nothing.
+  EXPECT_EQ(plan_near(plans, *hits.map, hits.map->area.x + 1, hits.map->area.y + 1), -1);
+  // The matrix layout: a region per cell, d on the diagonal and d (d - 1) / 2 pairs, and no map.
+  FrameHits mh;
+  (void)render_frame(r, layout_by_name_or_file("matrix"), t, f, 1280, 720, nullptr, &mh);
+  EXPECT_FALSE(mh.map.has_value());
+  EXPECT_EQ(static_cast<int>(mh.slices.size()), d + d * (d - 1) / 2);
 }
