@@ -10,6 +10,9 @@
 
 #include <chrono>
 #include <filesystem>
+#include <thread>
+
+#include <unistd.h>
 
 #include "app/cli.hpp"
 #include "app/render_support.hpp"
@@ -20,6 +23,7 @@
 #include "engine/mpc/simulate.hpp"
 #include "engine/io/statistics.hpp"
 #include "engine/opt/test_problems.hpp"
+#include "render/image.hpp"
 #include "render/video.hpp"
 #include "render/views.hpp"
 
@@ -321,6 +325,26 @@ int bench_render(int argc, char** argv, int first) {
     const auto png = encode_png(last);
     png_ms.push_back(std::chrono::duration<double, std::milli>(Clock::now() - t1).count());
   }
+  // Frames to disk as `egompc render --all` writes them: drawn here, encoded and written by the
+  // PNG writer's threads meanwhile.
+  std::vector<double> disk_fps;
+  {
+    const fs::path tmp = fs::temp_directory_path() / ("egompc_bench_png_" + std::to_string(::getpid()));
+    fs::create_directories(tmp);
+    const int cores = static_cast<int>(std::max(2u, std::thread::hardware_concurrency()));
+    for (int rep = 0; rep < repeats; ++rep) {
+      const auto t0 = Clock::now();
+      PngWriterPool pngs(std::min(cores - 1, 8), std::min(cores, 9));
+      for (int f = 0; f < frames; ++f) {
+        FrameSpec spec;
+        spec.step = f % nsteps;
+        pngs.write(render_frame(r, dashboard, trace, spec, 1280, 720), (tmp / ("frame_" + std::to_string(f) + ".png")).string());
+      }
+      pngs.finish();
+      disk_fps.push_back(frames / std::chrono::duration<double>(Clock::now() - t0).count());
+    }
+    fs::remove_all(tmp);
+  }
   const bool have_ffmpeg = !find_ffmpeg().empty();
   if (have_ffmpeg) {
     const fs::path tmp = fs::temp_directory_path() / "egompc_bench_render";
@@ -346,6 +370,7 @@ int bench_render(int argc, char** argv, int first) {
          {"dashboard_fps_median", median(fps)},
          {"dashboard_fps_min", *std::min_element(fps.begin(), fps.end())},
          {"png_encode_ms_median", median(png_ms)},
+         {"png_frames_to_disk_fps_median", median(disk_fps)},
          {"fig8_steps", nsteps},
          {"fig8_mp4_seconds_median", video_s.empty() ? Json(nullptr) : Json(median(video_s))}};
   if (args.has("--json")) {
@@ -355,6 +380,8 @@ int bench_render(int argc, char** argv, int first) {
     std::printf("dashboard 1280x720, 3 slices of 128x128: %.1f frames/s (median of %d x %d frames; min %.1f)\n",
                 median(fps), repeats, frames, *std::min_element(fps.begin(), fps.end()));
     std::printf("PNG encoding of one frame: %.1f ms (median)\n", median(png_ms));
+    std::printf("dashboard frames drawn, encoded and written to PNG files (as render --all): %.1f frames/s (median)\n",
+                median(disk_fps));
     if (video_s.empty()) std::printf("fig8 to MP4: skipped (no ffmpeg)\n");
     else std::printf("fig8 run (%d steps) simulated and rendered to MP4: %.2f s (median of %zu)\n", nsteps, median(video_s), video_s.size());
   }

@@ -1,13 +1,18 @@
 // `egompc render TRACE.json`: frames, videos and grid exports of a saved run, without re-running it.
 #include <cstdio>
 #include <cstring>
+#include <algorithm>
 #include <filesystem>
+#include <optional>
+#include <thread>
+#include <utility>
 #include <vector>
 
 #include "app/cli.hpp"
 #include "app/commands.hpp"
 #include "app/render_support.hpp"
 #include "app/run_support.hpp"
+#include "render/image.hpp"
 #include "render/video.hpp"
 
 namespace egompc::app {
@@ -140,18 +145,23 @@ int render_trace(TraceFile& file, const RenderOptions& o) {
     if (ec) throw engine::SystemError("cannot create the staging folder \"" + staging + "\": " + ec.message());
   }
   StagingGuard guard{staging};
+  // PNGs are encoded and written on other cores while this one draws the next frame (declared
+  // after the guard: destroyed first, so nothing is written into a staging folder being removed).
+  const int cores = static_cast<int>(std::max(2u, std::thread::hardware_concurrency()));
+  std::optional<PngWriterPool> pngs;
+  if (!video) pngs.emplace(std::min(cores - 1, 8), std::min(cores, 9));
   ProgressLine progress;
   int written = 0;
   for (std::size_t i = 0; i < frames.size(); ++i) {
     std::vector<SliceGrids> grids;
     file.focus(frames[i].step);  // this step's solver history, read from the file
-    const Image img = render_frame(renderer, layout, trace, frames[i], o.width, o.height, o.export_grids ? &grids : nullptr);
+    Image img = render_frame(renderer, layout, trace, frames[i], o.width, o.height, o.export_grids ? &grids : nullptr);
     if (video) {
       video->add(img);
     } else {
       char name[64];
       std::snprintf(name, sizeof name, "frame_%05d.png", static_cast<int>(i));
-      write_png(img, (fs::path(staging) / name).string());
+      pngs->write(std::move(img), (fs::path(staging) / name).string());
       ++written;
     }
     for (const auto& g : grids) {
@@ -163,6 +173,7 @@ int render_trace(TraceFile& file, const RenderOptions& o) {
     }
     progress.update("egompc render: frame " + std::to_string(i + 1) + "/" + std::to_string(frames.size()));
   }
+  if (pngs) pngs->finish();
   if (!staging.empty()) replace_frame_set(staging, o.out);
   progress.done();
   if (video) {

@@ -5,6 +5,7 @@ pkg_check_modules(IMGUI REQUIRED IMPORTED_TARGET imgui)   # Debian's libimgui-de
 pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
 pkg_check_modules(EGL REQUIRED IMPORTED_TARGET egl)
 pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)  # Debian's libcairo2-dev: PDF figures
+pkg_check_modules(PNG REQUIRED IMPORTED_TARGET libpng)   # Debian's libpng-dev: PNG frames (render/image.cpp)
 
 # Dear ImGui's OpenGL3 backend, compiled from the source Debian ships, with our loader: the copy
 # inside libimgui.a uses ImGui's own loader, which binds to libGL and fails under OSMesa.
@@ -38,4 +39,4 @@ set_target_properties(egompc_render PROPERTIES EXPORT_NAME render)
 target_include_directories(egompc_render PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
                                                 $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/egompc> /usr/include/imgui)
 target_link_libraries(egompc_render PUBLIC egompc_engine egompc_imgui_opengl3 PkgConfig::IMGUI
-                      PRIVATE $<BUILD_INTERFACE:egompc_flags> PkgConfig::OSMESA PkgConfig::EGL PkgConfig::CAIRO)
+                      PRIVATE $<BUILD_INTERFACE:egompc_flags> PkgConfig::OSMESA PkgConfig::EGL PkgConfig::CAIRO PkgConfig::PNG)

@@ -1,72 +1,131 @@
 #include "render/image.hpp"
 
-#include <stb_image_write.h>
+#include <png.h>
 
 #include <algorithm>
-#include <array>
 
+
+#include "engine/io/error.hpp"
 #include "engine/io/json_io.hpp"
 #include "engine/mpc/trace.hpp"
 
 namespace egompc::render {
 
-namespace {
-
-// CRC-32 of the PNG specification (ISO/IEC 15948, annex D), over a chunk's type and data.
-std::uint32_t crc32(const std::uint8_t* p, std::size_t n) {
-  static const std::array<std::uint32_t, 256> table = [] {
-    std::array<std::uint32_t, 256> t{};
-    for (std::uint32_t i = 0; i < 256; ++i) {
-      std::uint32_t c = i;
-      for (int k = 0; k < 8; ++k) c = (c & 1u) ? 0xEDB88320u ^ (c >> 1) : c >> 1;
-      t[i] = c;
-    }
-    return t;
-  }();
-  std::uint32_t c = 0xFFFFFFFFu;
-  for (std::size_t i = 0; i < n; ++i) c = table[(c ^ p[i]) & 0xFFu] ^ (c >> 8);
-  return c ^ 0xFFFFFFFFu;
-}
-
-void put_u32(std::uint8_t* p, std::uint32_t x) {
-  for (int i = 0; i < 4; ++i) p[i] = static_cast<std::uint8_t>(x >> (24 - 8 * i));
-}
-
-}  // namespace
-
-std::vector<std::uint8_t> png_text_chunk(const std::string& keyword, const std::string& text) {
-  // length (4) | "tEXt" keyword NUL text | CRC (4); the CRC covers the middle part.
-  const std::size_t data = keyword.size() + 1 + text.size();
-  std::vector<std::uint8_t> chunk(4 + 4 + data + 4, 0);
-  put_u32(chunk.data(), static_cast<std::uint32_t>(data));
-  std::copy_n("tEXt", 4, chunk.begin() + 4);
-  std::copy(keyword.begin(), keyword.end(), chunk.begin() + 8);
-  std::copy(text.begin(), text.end(), chunk.begin() + 8 + static_cast<std::ptrdiff_t>(keyword.size()) + 1);
-  put_u32(chunk.data() + 8 + data, crc32(chunk.data() + 4, 4 + data));
-  return chunk;
-}
-
+// libpng, at zlib level 1 with the "up" filter on every row: a dashboard frame encodes about six
+// times faster than with stb_image_write's defaults (level 8, every filter tried on every row),
+// and the file comes out smaller; the pixels are the same, PNG being lossless (README,
+// "Measured"). stb_image_write's own knobs got no more than twice as fast.
 std::vector<std::uint8_t> encode_png(const Image& img) {
-  std::vector<std::uint8_t> out;
-  stbi_write_png_to_func(
-      [](void* ctx, void* data, int size) {
-        auto* v = static_cast<std::vector<std::uint8_t>*>(ctx);
-        const auto* b = static_cast<const std::uint8_t*>(data);
-        v->insert(v->end(), b, b + size);
+  struct Sink {
+    std::vector<std::uint8_t> bytes;
+    std::string error;
+  } sink;
+  if (img.width <= 0 || img.height <= 0 || img.rgba.size() != static_cast<std::size_t>(img.width) * img.height * 4)
+    throw engine::SystemError("encode_png: an image of " + std::to_string(img.width) + " x " + std::to_string(img.height) +
+                              " pixels holds " + std::to_string(img.rgba.size()) + " bytes");
+  png_structp png = png_create_write_struct(
+      PNG_LIBPNG_VER_STRING, &sink,
+      [](png_structp p, png_const_charp message) {
+        static_cast<Sink*>(png_get_error_ptr(p))->error = message;
+        png_longjmp(p, 1);
       },
-      &out, img.width, img.height, 4, img.rgba.data(), img.width * 4);
-  // A tEXt chunk right after IHDR (8-byte signature + 25-byte IHDR chunk) says what drew it.
-  constexpr std::size_t kAfterHeader = 8 + 25;
-  if (out.size() > kAfterHeader) {
-    const auto text = png_text_chunk("Software", engine::version_string());
-    out.insert(out.begin() + kAfterHeader, text.begin(), text.end());
+      [](png_structp, png_const_charp) {});
+  if (!png) throw engine::SystemError("encode_png: libpng could not start (out of memory)");
+  png_infop info = png_create_info_struct(png);
+  // Everything that needs destroying exists before the setjmp; nothing with a destructor is made
+  // between it and the longjmp that libpng's error handler takes.
+  const std::string software = engine::version_string();
+  std::vector<png_bytep> rows(static_cast<std::size_t>(img.height));
+  for (int y = 0; y < img.height; ++y) rows[static_cast<std::size_t>(y)] = const_cast<png_bytep>(img.pixel(0, y));
+  png_text text{};
+  text.compression = PNG_TEXT_COMPRESSION_NONE;
+  text.key = const_cast<png_charp>("Software");
+  text.text = const_cast<png_charp>(software.c_str());
+  if (!info || setjmp(png_jmpbuf(png))) {
+    png_destroy_write_struct(&png, &info);
+    throw engine::SystemError("encode_png: " + (sink.error.empty() ? std::string("libpng failed") : sink.error));
   }
-  return out;
+  png_set_write_fn(
+      png, &sink,
+      [](png_structp p, png_bytep data, png_size_t n) {
+        auto* out = static_cast<Sink*>(png_get_io_ptr(p));
+        out->bytes.insert(out->bytes.end(), data, data + n);
+      },
+      [](png_structp) {});
+  png_set_IHDR(png, info, static_cast<png_uint_32>(img.width), static_cast<png_uint_32>(img.height), 8, PNG_COLOR_TYPE_RGBA,
+               PNG_INTERLACE_NONE, PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
+  png_set_compression_level(png, 1);
+  png_set_filter(png, PNG_FILTER_TYPE_BASE, PNG_FILTER_UP);
+  png_set_text(png, info, &text, 1);  // right after IHDR: what drew it
+  png_write_info(png, info);
+  png_write_image(png, rows.data());
+  png_write_end(png, nullptr);
+  png_destroy_write_struct(&png, &info);
+  return std::move(sink.bytes);
 }
 
 void write_png(const Image& img, const std::string& filename) {
   const std::vector<std::uint8_t> png = encode_png(img);
   engine::write_file_atomically(filename, std::string(png.begin(), png.end()));
+}
+
+PngWriterPool::PngWriterPool(int workers, int queue) : queue_(static_cast<std::size_t>(std::max(1, queue))) {
+  for (int i = 0; i < std::max(1, workers); ++i) threads_.emplace_back([this] { work(); });
+}
+
+PngWriterPool::~PngWriterPool() { stop(); }
+
+void PngWriterPool::stop() {
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    closing_ = true;
+  }
+  ready_.notify_all();
+  for (auto& t : threads_)
+    if (t.joinable()) t.join();
+  threads_.clear();
+}
+
+void PngWriterPool::write(Image image, std::string filename) {
+  std::unique_lock<std::mutex> lock(mutex_);
+  room_.wait(lock, [&] { return jobs_.size() < queue_ || error_; });
+  if (error_) std::rethrow_exception(error_);
+  jobs_.emplace_back(std::move(image), std::move(filename));
+  lock.unlock();
+  ready_.notify_one();
+}
+
+void PngWriterPool::finish() {
+  {
+    std::unique_lock<std::mutex> lock(mutex_);
+    room_.wait(lock, [&] { return (jobs_.empty() && busy_ == 0) || error_; });
+  }
+  stop();
+  if (error_) std::rethrow_exception(error_);
+}
+
+void PngWriterPool::work() {
+  for (;;) {
+    std::unique_lock<std::mutex> lock(mutex_);
+    ready_.wait(lock, [&] { return closing_ || !jobs_.empty(); });
+    if (jobs_.empty() || error_) return;  // closing, or a failure: the rest is not written
+    auto job = std::move(jobs_.front());
+    jobs_.pop_front();
+    ++busy_;
+    lock.unlock();
+    room_.notify_all();
+    std::exception_ptr failed;
+    try {
+      write_png(job.first, job.second);
+    } catch (...) {
+      failed = std::current_exception();
+    }
+    lock.lock();
+    --busy_;
+    if (failed && !error_) error_ = failed;
+    lock.unlock();
+    room_.notify_all();
+  }
 }
 
 }  // namespace egompc::render

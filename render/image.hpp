@@ -1,8 +1,14 @@
-// An RGBA8 image, top row first, and its PNG encoding (stb_image_write).
+// An RGBA8 image, top row first, and its PNG encoding (libpng).
 #pragma once
 
+#include <condition_variable>
 #include <cstdint>
+#include <deque>
+#include <exception>
+#include <mutex>
 #include <string>
+#include <thread>
+#include <utility>
 #include <vector>
 
 namespace egompc::render {
@@ -18,10 +24,34 @@ struct Image {
 };
 
 // The PNG carries a tEXt chunk "Software" = engine::version_string(): a figure says what made it.
+// Throws engine::SystemError if libpng fails.
 std::vector<std::uint8_t> encode_png(const Image&);
-// A PNG tEXt chunk (length, type, keyword NUL text, CRC-32).
-std::vector<std::uint8_t> png_text_chunk(const std::string& keyword, const std::string& text);
 // Atomic: a temporary name in the same folder, then a rename. Throws engine::InputError.
 void write_png(const Image&, const std::string& filename);
+
+// PNG files encoded and written on worker threads while the caller draws the next frame:
+// `egompc render --all`. At most `queue` images wait (memory stays bounded: each is w x h x 4
+// bytes). The first error of a worker is thrown by the next write() or by finish(); files are
+// written atomically (write_png), so a failed set leaves no half-written file.
+class PngWriterPool {
+public:
+  explicit PngWriterPool(int workers = 1, int queue = 2);
+  ~PngWriterPool();  // waits for the files in flight; errors then are dropped (call finish())
+  PngWriterPool(const PngWriterPool&) = delete;
+  PngWriterPool& operator=(const PngWriterPool&) = delete;
+  void write(Image image, std::string filename);
+  void finish();  // every file written, or the first error thrown
+
+private:
+  void work();
+  void stop();
+  std::mutex mutex_;
+  std::condition_variable ready_, room_;
+  std::deque<std::pair<Image, std::string>> jobs_;
+  std::size_t queue_, busy_ = 0;
+  bool closing_ = false;
+  std::exception_ptr error_;
+  std::vector<std::thread> threads_;
+};
 
 }  // namespace egompc::render

@@ -17,7 +17,7 @@ esac
 # Everything the build, the tests and the main job need, all from Debian 12.
 packages=(g++ cmake ninja-build pkg-config
           libeigen3-dev nlohmann-json3-dev libnlopt-dev libgtest-dev libgmock-dev libbenchmark-dev
-          libimgui-dev libstb-dev libgl-dev libosmesa6-dev libegl-dev libgl1-mesa-dri libglfw3-dev libcairo2-dev fonts-dejavu-core ffmpeg
+          libimgui-dev libstb-dev libgl-dev libosmesa6-dev libegl-dev libgl1-mesa-dri libglfw3-dev libcairo2-dev libpng-dev fonts-dejavu-core ffmpeg
           pybind11-dev python3-dev python3-numpy python3-matplotlib)
 
 # The tests also open the interactive window under a virtual X server, and shard sweeps under GNU

@@ -1,4 +1,5 @@
 #include <gtest/gtest.h>
+#include <stb_image.h>
 
 #include <cmath>
 #include <filesystem>
@@ -259,10 +260,27 @@ TEST(Render, AUsersTraceIsDrawnFromItsPlanarIndicesWithItsOwnLabels) {
   if (const char* dir = std::getenv("EGOMPC_TEST_PICTURES")) write_png(img, std::string(dir) + "/point_mass.png");
 }
 
+TEST(Render, APngDecodesToTheSamePixelsItWasMadeFrom) {
+  Renderer r(context());
+  FrameSpec f;
+  f.step = 2;
+  const Image img = render_frame(r, layout_by_name_or_file("dashboard"), fig8_trace(), f, 640, 360);
+  const auto png = encode_png(img);
+  int w = 0, h = 0, n = 0;
+  unsigned char* back = stbi_load_from_memory(png.data(), static_cast<int>(png.size()), &w, &h, &n, 4);
+  ASSERT_NE(back, nullptr) << stbi_failure_reason();
+  EXPECT_EQ(w, img.width);
+  EXPECT_EQ(h, img.height);
+  EXPECT_EQ(n, 4);
+  EXPECT_TRUE(std::equal(img.rgba.begin(), img.rgba.end(), back)) << "PNG is lossless";
+  stbi_image_free(back);
+  EXPECT_EQ(encode_png(img), png) << "the same image, the same bytes";
+  Image bad(4, 3);
+  bad.rgba.resize(7);
+  EXPECT_THROW(encode_png(bad), SystemError);
+}
+
 TEST(Render, PngFilesSayWhichVersionMadeThemInATextChunkWithAValidCrc) {
-  // The CRC of the PNG specification: IEND's is AE 42 60 82.
-  const auto iend = png_text_chunk("", "");
-  ASSERT_EQ(iend.size(), 4u + 4u + 1u + 4u);
   Image img(4, 3);
   const auto png = encode_png(img);
   const std::string bytes(png.begin(), png.end());
