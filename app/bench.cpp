@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <map>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -19,6 +20,8 @@
 #include "app/commands.hpp"
 #include "app/run_support.hpp"
 #include "app/table.hpp"
+#include "engine/opt/adaptive_random_search.hpp"
+#include "engine/opt/bounded_bfgs.hpp"
 #include "engine/opt/ego.hpp"
 #include "engine/mpc/simulate.hpp"
 #include "engine/io/statistics.hpp"
@@ -37,13 +40,20 @@ std::vector<std::string> all_problem_names() {
   return {"branin", "hartmann6", "uav1", "uav2", "uav3", "uav4", "uav5", "uav6", "uav7"};
 }
 
+// "uavD" (one input, d = h in 1..20) and "uav2-D" (two inputs, d = 2h even in 2..20).
 TestProblem problem_by_name(const std::string& name) {
   if (name == "branin") return branin_problem();
   if (name == "hartmann6") return hartmann6_problem();
-  if (name.size() == 4 && name.rfind("uav", 0) == 0 && name[3] >= '1' && name[3] <= '7') return uav_problem(name[3] - '0');
-  std::string list;
-  for (const auto& n : all_problem_names()) list += (list.empty() ? "" : ", ") + n;
-  throw UsageError("--problems", "unknown problem \"" + name + "\"; expected some of " + list);
+  auto number = [](const std::string& s, int& d) {
+    if (s.empty() || s.size() > 2 || !std::all_of(s.begin(), s.end(), [](char c) { return c >= '0' && c <= '9'; })) return false;
+    d = std::stoi(s);
+    return true;
+  };
+  int d = 0;
+  if (name.rfind("uav2-", 0) == 0 && number(name.substr(5), d) && d >= 2 && d <= kMaxUavDim && d % 2 == 0) return uav2_problem(d);
+  if (name.rfind("uav", 0) == 0 && number(name.substr(3), d) && d >= 1 && d <= kMaxUavDim) return uav_problem(d);
+  throw UsageError("--problems", "unknown problem \"" + name +
+                                     "\"; expected branin, hartmann6, uavD (one input, D = 1..20) or uav2-D (two inputs, D = 2, 4, ..., 20)");
 }
 
 int bench_ego(int argc, char** argv, int first) {
@@ -51,13 +61,15 @@ int bench_ego(int argc, char** argv, int first) {
             "Times full EGO solves and measures their quality: for each problem and mode, over\n"
             "several seeds, the median and spread of the wall time per solve and of the gap between\n"
             "the best value found and the known minimum. Problems: Branin, Hartmann-6, and the\n"
-            "first NMPC step of the paper's UAV problem (eq. 16) for d = 1..7.\n"
+            "first NMPC step of the paper's UAV problem (eq. 16): uavD for one input and d = 1..20,\n"
+            "uav2-D for two inputs (turn rate and speed) and d = 2, 4, ..., 20; their minima are\n"
+            "recomputed by 'egompc bench reference'.\n"
             "Modes: paper (SE, unit length-scale, simple Kriging, EI over the whole box) and ml\n"
             "(ours: Matern 5/2, ordinary Kriging, ML length-scales, EI within a trust region of\n"
             "the best point, the last two iterations on the mean); random is random search with\n"
             "EGO's budget.",
             {{"--seeds", "N", "seeds per problem and mode (default 20)"},
-             {"--problems", "LIST", "comma-separated, default all: branin,hartmann6,uav1,...,uav7"},
+             {"--problems", "LIST", "comma-separated: branin, hartmann6, uavD (D = 1..20), uav2-D (D = 2, 4, ..., 20); default branin,hartmann6,uav1,...,uav7"},
              {"--modes", "LIST", "comma-separated among paper,ml,random (default paper,ml)"},
              {"--json", "", "print the rows as a JSON array instead of a table"}},
             0, 0);
@@ -118,6 +130,109 @@ int bench_ego(int argc, char** argv, int first) {
     table.print(stdout);
     std::printf("\ntimes: wall ms per full solve (fit = Kriging fits, search = EI maximization by ARS,\n"
                 "objective = cost evaluations); gap = best value found - known minimum; %d seeds.\n", seeds);
+  }
+  return 0;
+}
+
+// The procedure behind the stored reference minima (engine/opt/uav_minima.inc): for each of
+// `runs` seeds, adaptive random search with `evaluations` evaluations from uniform draws, then
+// projected BFGS on central finite differences from its best point; the best of all runs.
+struct ReferenceMinimum {
+  double best = 0.0;
+  int agreeing = 0;  // runs within 1e-6 (relative) of the best: how sure the number is
+};
+ReferenceMinimum reference_minimum(const TestProblem& p, int runs, int evaluations) {
+  const Box& box = p.box;
+  const int d = box.dim();
+  const BatchObjective batch = [&](const Eigen::MatrixXd& X, Eigen::ArrayXd& f) {
+    f.resize(X.rows());
+    for (Eigen::Index i = 0; i < X.rows(); ++i) f[i] = p.f(X.row(i).transpose());
+  };
+  const ValueAndGradient fg = [&](const Eigen::VectorXd& x, Eigen::VectorXd& g) {
+    g.resize(d);
+    for (int j = 0; j < d; ++j) {  // central differences, one-sided at a bound
+      const double step = 1e-6 * (box.hi[j] - box.lo[j]);
+      Eigen::VectorXd a = x, b = x;
+      a[j] = std::min(box.hi[j], x[j] + step);
+      b[j] = std::max(box.lo[j], x[j] - step);
+      g[j] = (p.f(a) - p.f(b)) / (a[j] - b[j]);
+    }
+    return p.f(x);
+  };
+  std::vector<double> values;
+  for (int r = 1; r <= runs; ++r) {
+    Rng rng(static_cast<std::uint64_t>(r));
+    ArsOptions o;
+    o.evaluations = evaluations;
+    const ArsResult a = adaptive_random_search(batch, box, Eigen::MatrixXd(0, d), o, rng);
+    BfgsOptions bo;
+    bo.max_evaluations = 400;
+    bo.gradient_tolerance = 1e-8;
+    bo.relative_tolerance = 1e-14;
+    const BfgsResult b = minimize_bounded_bfgs(fg, a.x, box.lo, box.hi, bo);
+    values.push_back(std::min(a.f, b.f));
+  }
+  ReferenceMinimum m;
+  m.best = *std::min_element(values.begin(), values.end());
+  for (const double v : values) m.agreeing += v - m.best <= 1e-6 * std::max(1.0, std::abs(m.best));
+  return m;
+}
+
+int bench_reference(int argc, char** argv, int first) {
+  Args args("egompc bench reference [flags]",
+            "Recomputes the reference minima of the UAV problems that bench ego measures its gaps against\n"
+            "(stored in engine/opt/uav_minima.inc): for each problem, the best of --runs seeds of adaptive\n"
+            "random search with --evaluations evaluations, each polished by projected BFGS on central\n"
+            "finite differences. Prints each minimum beside the stored one, and how many runs agree with\n"
+            "it to 1e-6; --write FILE writes the table the engine compiles in.",
+            {{"--problems", "LIST", "comma-separated uavD and uav2-D (default: uav1..uav20 and uav2-2..uav2-20)"},
+             {"--runs", "N", "seeds per problem (default 8, at most 64)"},
+             {"--evaluations", "N", "adaptive random search budget per run (default 300000, at most 10^7)"},
+             {"--write", "FILE", "write the minima as engine/opt/uav_minima.inc (atomically)"},
+             {"--json", "", "print the rows as a JSON array instead of a table"}},
+            0, 0);
+  if (!args.parse(argc, argv, first)) return 0;
+  const int runs = static_cast<int>(args.integer("--runs", 8, 1, 64));
+  const int evaluations = static_cast<int>(args.integer("--evaluations", 300000, 1000, 10000000));
+  std::vector<std::string> names;
+  if (args.has("--problems")) {
+    names = split_list(args.value("--problems"));
+  } else {
+    for (int d = 1; d <= kMaxUavDim; ++d) names.push_back("uav" + std::to_string(d));
+    for (int d = 2; d <= kMaxUavDim; d += 2) names.push_back("uav2-" + std::to_string(d));
+  }
+  std::vector<TestProblem> problems;
+  for (const auto& n : names) {
+    problems.push_back(problem_by_name(n));
+    if (n.rfind("uav", 0) != 0) throw UsageError("--problems", "reference minima are for the UAV problems, got \"" + n + "\"");
+  }
+  Json rows = Json::array();
+  Table table({"problem", "d", "minimum", "agreeing_runs", "stored", "minimum - stored"});
+  std::ostringstream inc;
+  inc << "// {inputs, d, minimum}: the UAV problems' reference minima (engine/opt/test_problems.hpp),\n"
+      << "// written by `egompc bench reference --runs " << runs << " --evaluations " << evaluations << " --write FILE`:\n"
+      << "// per problem, the best of " << runs << " seeds of adaptive random search (" << evaluations
+      << " evaluations each) polished by\n// projected BFGS on central finite differences.\n";
+  for (const TestProblem& p : problems) {
+    const ReferenceMinimum m = reference_minimum(p, runs, evaluations);
+    const int inputs = p.name.rfind("uav2-", 0) == 0 ? 2 : 1;
+    const double stored = uav_reference_minimum(inputs, p.box.dim());
+    rows.push_back({{"problem", p.name}, {"d", p.box.dim()}, {"inputs", inputs}, {"minimum", m.best},
+                    {"agreeing_runs", m.agreeing}, {"runs", runs}, {"stored", std::isnan(stored) ? Json(nullptr) : Json(stored)}});
+    table.add({p.name, std::to_string(p.box.dim()), fixed(m.best, 6), std::to_string(m.agreeing) + "/" + std::to_string(runs),
+               std::isnan(stored) ? "-" : fixed(stored, 6), std::isnan(stored) ? "-" : fixed(m.best - stored, 6)});
+    char line[96];
+    std::snprintf(line, sizeof line, "{%d, %d, %.6f},\n", inputs, p.box.dim(), m.best);
+    inc << line;
+  }
+  if (args.has("--json")) std::printf("%s\n", rows.dump(2).c_str());
+  else table.print(stdout);
+  if (args.has("--write")) {
+    const std::string file = args.value("--write");
+    const std::string folder = std::filesystem::path(file).parent_path().string();
+    check_output_folder(folder.empty() ? "." : folder, "--write");
+    write_file_atomically(file, inc.str());
+    std::printf("wrote %s\n", file.c_str());
   }
   return 0;
 }
@@ -395,6 +510,7 @@ int bench_command(int argc, char** argv, int first) {
       "usage: egompc bench WHAT [flags]\n\n"
       "Benchmarks, printed as tables; each figure is a median over seeds or repetitions.\n\n"
       "  ego       full EGO solves on test problems and the UAV cost: time and gap to the optimum\n"
+      "  reference the UAV problems' reference minima that bench ego's gaps are measured against\n"
       "  table1    the paper's Table 1: ms per NMPC step for ten (h, delta), beside the paper's figures\n"
       "  quality   closed-loop cost against the reference-solver MPC, EGO vs random search, warm start\n"
       "  render    dashboard frames per second, and a whole Fig. 8 run to MP4\n\n"
@@ -406,6 +522,7 @@ int bench_command(int argc, char** argv, int first) {
     return 0;
   }
   if (what == "ego") return bench_ego(argc, argv, first + 1);
+  if (what == "reference") return bench_reference(argc, argv, first + 1);
   if (what == "table1") return bench_table1(argc, argv, first + 1);
   if (what == "quality") return bench_quality(argc, argv, first + 1);
   if (what == "render") return bench_render(argc, argv, first + 1);

@@ -22,6 +22,7 @@ add_executable(egompc_engine_tests
   engine/opt/adaptive_random_search_test.cpp
   engine/opt/baseline_solvers_test.cpp
   engine/opt/ego_test.cpp
+  engine/opt/test_problems_test.cpp
 )
 target_link_libraries(egompc_engine_tests PRIVATE egompc_engine egompc_flags GTest::gtest_main)
 target_compile_definitions(egompc_engine_tests PRIVATE EGOMPC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -25,9 +25,16 @@ TestProblem hartmann6_problem();
 TestProblem shifted_sphere_problem(int d);
 // Rosenbrock on [-2, 2]^d; minimum 0 at (1, ..., 1).
 TestProblem rosenbrock_problem(int d);
+constexpr int kMaxUavDim = 20;
 // The first NMPC step of the paper's Fig. 2 problem as one function of u_h (eq. 16): unicycle,
 // v0 = 2.5 m/s, start [2, 3], heading 1 rad, goal [15, 25], delta = 0.5 s, omega in [-1, 1],
-// one RK4 step per control step. Known minima for d = 1..7 (NaN beyond).
+// one RK4 step per control step, h = d in [1, 20]. "uavD".
 TestProblem uav_problem(int d);
+// The same with the two-input model (turn rate omega in [-1, 1] rad/s and speed v in [1, 3] m/s,
+// control weights 1 and 0.1): d = 2h, even, in [2, 20]. "uav2-D".
+TestProblem uav2_problem(int d);
+// The stored reference minimum of the UAV problem with `inputs` (1 or 2) inputs and dimension
+// d (engine/opt/uav_minima.inc, made by `egompc bench reference`); NaN if none.
+double uav_reference_minimum(int inputs, int d);
 
 }  // namespace egompc::engine
