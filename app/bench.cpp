@@ -26,6 +26,8 @@
 #include "engine/mpc/simulate.hpp"
 #include "engine/io/statistics.hpp"
 #include "engine/opt/test_problems.hpp"
+#include "render/canvas.hpp"
+#include "render/charts.hpp"
 #include "render/image.hpp"
 #include "render/video.hpp"
 #include "render/views.hpp"
@@ -56,6 +58,47 @@ TestProblem problem_by_name(const std::string& name) {
                                      "\"; expected branin, hartmann6, uavD (one input, D = 1..20) or uav2-D (two inputs, D = 2, 4, ..., 20)");
 }
 
+// How time per solve and gap grow with d, log-log: a series per mode and UAV family (one input
+// solid, two inputs dashed), medians with 10-90 % bands, from bench ego's rows.
+void draw_scaling_figure(const Json& rows, const std::vector<std::string>& modes, int seeds, const std::string& file) {
+  using namespace egompc::render;
+  std::vector<BandSeries> time, gap;
+  std::vector<bool> dashed;
+  for (const std::string family : {"uav", "uav2-"})
+    for (const auto& mode : modes) {
+      BandSeries t, g;
+      t.label = g.label = mode + (family == "uav" ? " mode, one input (uavD)" : " mode, two inputs (uav2-D)");
+      if (mode == "random") t.label = g.label = std::string("random search") + (family == "uav" ? ", one input" : ", two inputs");
+      for (const auto& r : rows) {
+        const std::string name = r.at("problem").get<std::string>();
+        const bool two = name.rfind("uav2-", 0) == 0, one = !two && name.rfind("uav", 0) == 0;
+        if (r.at("mode") != mode || (family == "uav" ? !one : !two)) continue;
+        const double d = r.at("d").get<double>();
+        t.x.push_back(d), g.x.push_back(d);
+        t.centre.push_back(r.at("median_ms")), t.lo.push_back(r.at("p10_ms")), t.hi.push_back(r.at("p90_ms"));
+        g.centre.push_back(r.at("median_gap")), g.lo.push_back(r.at("p10_gap")), g.hi.push_back(r.at("p90_gap"));
+      }
+      if (t.x.empty()) continue;
+      time.push_back(t), gap.push_back(g), dashed.push_back(family != "uav");
+    }
+  if (time.empty()) throw UsageError("--figure", "needs UAV problems among --problems (uavD, uav2-D)");
+  const int w = 1400, h = 640;
+  const std::unique_ptr<GlContext> ctx = offscreen_context_for_flag("auto");
+  Renderer r(*ctx);
+  auto draw = [&](Canvas c) {
+    c.AddRectFilled({0, 0}, {static_cast<float>(w), static_cast<float>(h)}, rgba(255, 255, 255));
+    draw_loglog_chart(r, c, {0, 0, w / 2.0f, h - 24.0f}, time, "Time per EGO solve", "d (decision variables)", "ms per solve", dashed);
+    draw_loglog_chart(r, c, {w / 2.0f, 0, w / 2.0f, h - 24.0f}, gap, "Gap to the reference minimum", "d (decision variables)",
+                      "best found - minimum", dashed);
+    draw_caption(r, c, {0, 0, static_cast<float>(w), static_cast<float>(h)},
+                 "egompc bench ego, " + engine::version_string() + ": medians and 10-90 % of " + std::to_string(seeds) +
+                     " seeds per point; gaps of 0 are not drawn (log scale).");
+  };
+  if (file.size() > 4 && file.substr(file.size() - 4) == ".png") write_png(r.render(w, h, [&](ImDrawList& dl) { draw(dl); }), file);
+  else write_vector(file, w, h, draw);
+  std::printf("wrote %s\n", file.c_str());
+}
+
 int bench_ego(int argc, char** argv, int first) {
   Args args("egompc bench ego [flags]",
             "Times full EGO solves and measures their quality: for each problem and mode, over\n"
@@ -71,9 +114,18 @@ int bench_ego(int argc, char** argv, int first) {
             {{"--seeds", "N", "seeds per problem and mode (default 20)"},
              {"--problems", "LIST", "comma-separated: branin, hartmann6, uavD (D = 1..20), uav2-D (D = 2, 4, ..., 20); default branin,hartmann6,uav1,...,uav7"},
              {"--modes", "LIST", "comma-separated among paper,ml,random (default paper,ml)"},
+             {"--figure", "FILE", "also draw how time and gap grow with d over the UAV problems, log-log (.png, .pdf or .svg)"},
              {"--json", "", "print the rows as a JSON array instead of a table"}},
             0, 0);
   if (!args.parse(argc, argv, first)) return 0;
+  const std::string figure = args.value("--figure", "");
+  if (!figure.empty()) {
+    const std::string ext = std::filesystem::path(figure).extension().string();
+    if (ext != ".png" && ext != ".pdf" && ext != ".svg")
+      throw UsageError("--figure", "expected a file ending in .png, .pdf or .svg, got \"" + figure + "\"");
+    const std::string folder = std::filesystem::path(figure).parent_path().string();
+    check_output_folder(folder.empty() ? "." : folder, "--figure");
+  }
   const int seeds = static_cast<int>(args.integer("--seeds", 20, 1, 100000));
   const std::vector<std::string> problems =
       args.has("--problems") ? split_list(args.value("--problems")) : all_problem_names();
@@ -131,6 +183,7 @@ int bench_ego(int argc, char** argv, int first) {
     std::printf("\ntimes: wall ms per full solve (fit = Kriging fits, search = EI maximization by ARS,\n"
                 "objective = cost evaluations); gap = best value found - known minimum; %d seeds.\n", seeds);
   }
+  if (!figure.empty()) draw_scaling_figure(rows, modes, seeds, figure);
   return 0;
 }
 

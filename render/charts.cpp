@@ -81,6 +81,53 @@ void draw_band_chart(Renderer& r, Canvas dl, Rect rect, const std::vector<BandSe
   p.legend(legend);
 }
 
+void draw_loglog_chart(Renderer& r, Canvas dl, Rect rect, const std::vector<BandSeries>& series, const std::string& title,
+                       const std::string& xlabel, const std::string& ylabel, const std::vector<bool>& dashed) {
+  Plot p(r, dl, rect);
+  p.set_title(title);
+  p.log_scale(true, true);
+  auto lg = [](double v) { return v > 0 && std::isfinite(v) ? std::log10(v) : std::nan(""); };
+  std::vector<BandSeries> logs;
+  double x0 = 1e300, x1 = -1e300, y0 = 1e300, y1 = -1e300;
+  for (const auto& s : series) {
+    BandSeries l;
+    l.label = s.label;
+    for (std::size_t i = 0; i < s.x.size(); ++i) {
+      const double x = lg(s.x[i]), c = lg(s.centre[i]), lo = lg(s.lo[i]), hi = lg(s.hi[i]);
+      if (!std::isfinite(x) || !std::isfinite(c)) continue;
+      l.x.push_back(x), l.centre.push_back(c);
+      l.lo.push_back(std::isfinite(lo) ? lo : c), l.hi.push_back(std::isfinite(hi) ? hi : c);
+      x0 = std::min(x0, x), x1 = std::max(x1, x);
+      y0 = std::min({y0, c, l.lo.back()}), y1 = std::max({y1, c, l.hi.back()});
+    }
+    logs.push_back(std::move(l));
+  }
+  if (x0 > x1) {
+    p.set_range(0, 1, 0, 1);
+    p.axes(xlabel, ylabel);
+    p.note("no data");
+    return;
+  }
+  const double xpad = 0.04 * std::max(x1 - x0, 0.5), ypad = 0.06 * std::max(y1 - y0, 0.5);
+  p.set_range(x0 - xpad, x1 + xpad, y0 - ypad, y1 + ypad);
+  p.axes(xlabel, ylabel);
+  std::vector<Plot::LegendEntry> legend;
+  for (std::size_t k = 0; k < logs.size(); ++k) {
+    const auto& s = logs[k];
+    const ImU32 c = okabe_ito(k);
+    const bool dash = k < dashed.size() && dashed[k];
+    if (s.x.size() > 1) p.band(s.x, s.lo, s.hi, okabe_ito(k, 45));
+    std::vector<Eigen::Vector2d> line;
+    for (std::size_t i = 0; i < s.x.size(); ++i) {
+      line.emplace_back(s.x[i], s.centre[i]);
+      p.marker(s.x[i], s.centre[i], Marker::FilledCircle, c, 4.0f);
+    }
+    p.line(line, c, 2.0f, dash);
+    legend.push_back({s.label, c, Marker::FilledCircle, true, dash});
+  }
+  p.legend(legend, false);
+}
+
 void draw_box_strip(Renderer& r, Canvas dl, Rect rect, const std::vector<Distribution>& groups, const std::string& title,
                     const std::string& ylabel) {
   Plot p(r, dl, rect);

@@ -28,6 +28,11 @@ void draw_band_chart(Renderer&, Canvas, Rect, const std::vector<BandSeries>&, co
                      const std::string& xlabel, const std::string& ylabel, bool band, bool y_from_zero,
                      const std::vector<std::string>& categories = {});
 
+// The same on log-log axes (values > 0; the others are left out): how a time grows with a size.
+// dashed[k]: series k drawn dashed (a second family beside the first, say).
+void draw_loglog_chart(Renderer&, Canvas, Rect, const std::vector<BandSeries>&, const std::string& title,
+                       const std::string& xlabel, const std::string& ylabel, const std::vector<bool>& dashed = {});
+
 // Values per category (a solver, say): a box from the 25th to the 75th percentile, the median
 // as a bar, whiskers from the 10th to the 90th, and every value a dot spread across the box.
 struct Distribution {

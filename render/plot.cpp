@@ -120,28 +120,57 @@ void Plot::category_labels(const std::vector<std::string>& labels) {
   }
 }
 
+namespace {
+// Ticks of a log10 axis over [lo, hi] (log10 units): 1, 2 and 5 times each power of ten, or the
+// powers alone when there would be more than `target`; labels are the values.
+std::vector<double> log_ticks(double lo, double hi, int target, std::vector<std::string>& labels) {
+  std::vector<double> t;
+  labels.clear();
+  for (const bool all : {true, false}) {
+    t.clear();
+    labels.clear();
+    for (int k = static_cast<int>(std::floor(lo)) - 1; k <= static_cast<int>(std::ceil(hi)); ++k)
+      for (const double m : all ? std::vector<double>{1, 2, 5} : std::vector<double>{1}) {
+        const double v = std::log10(m) + k;
+        if (v < lo - 1e-9 || v > hi + 1e-9) continue;
+        t.push_back(v);
+        char b[32];
+        std::snprintf(b, sizeof b, "%g", m * std::pow(10.0, k));
+        labels.push_back(b);
+      }
+    if (static_cast<int>(t.size()) <= target) break;
+  }
+  return t;
+}
+}  // namespace
+
 void Plot::axes(const std::string& xlabel, const std::string& ylabel, bool grid, bool x_ticks) {
   ImFont* small = r_.font(FontRole::Small);
   ImFont* normal = r_.font(FontRole::Normal);
   ImFont* title = r_.font(FontRole::Title);
   const ImU32 ink = rgba(40, 40, 40), grey = rgba(225, 225, 225);
   double sx = 1, sy = 1;
-  const auto xt = nice_ticks(x0_, x1_, std::max(2, static_cast<int>(area_.w / 90)), &sx);
-  const auto yt = nice_ticks(y0_, y1_, std::max(2, static_cast<int>(area_.h / 55)), &sy);
+  std::vector<std::string> xlabels, ylabels;
+  const auto xt = log_x_ ? log_ticks(x0_, x1_, std::max(2, static_cast<int>(area_.w / 50)), xlabels)
+                         : nice_ticks(x0_, x1_, std::max(2, static_cast<int>(area_.w / 90)), &sx);
+  const auto yt = log_y_ ? log_ticks(y0_, y1_, std::max(2, static_cast<int>(area_.h / 30)), ylabels)
+                         : nice_ticks(y0_, y1_, std::max(2, static_cast<int>(area_.h / 55)), &sy);
   if (compact_) x_ticks = x_ticks && x_ticks_;
-  for (double v : x_ticks ? xt : std::vector<double>{}) {
+  for (std::size_t i = 0; i < (x_ticks ? xt.size() : 0); ++i) {
+    const double v = xt[i];
     const ImVec2 p = px(v, y0_);
     if (grid) dl_.AddLine({p.x, area_.y}, {p.x, area_.bottom()}, grey);
     dl_.AddLine({p.x, area_.bottom()}, {p.x, area_.bottom() + 5}, ink, 1.2f);
-    const std::string s = tick_label(v, sx);
+    const std::string s = log_x_ ? xlabels[i] : tick_label(v, sx);
     const ImVec2 ts = small->CalcTextSizeA(small->FontSize, FLT_MAX, 0, s.c_str());
     dl_.AddText(small, small->FontSize, {p.x - ts.x / 2, area_.bottom() + 7}, ink, s.c_str());
   }
-  for (double v : !compact_ || y_ticks_ ? yt : std::vector<double>{}) {
+  for (std::size_t i = 0; i < (!compact_ || y_ticks_ ? yt.size() : 0); ++i) {
+    const double v = yt[i];
     const ImVec2 p = px(x0_, v);
     if (grid) dl_.AddLine({area_.x, p.y}, {area_.right(), p.y}, grey);
     dl_.AddLine({area_.x - 5, p.y}, {area_.x, p.y}, ink, 1.2f);
-    const std::string s = tick_label(v, sy);
+    const std::string s = log_y_ ? ylabels[i] : tick_label(v, sy);
     const ImVec2 ts = small->CalcTextSizeA(small->FontSize, FLT_MAX, 0, s.c_str());
     dl_.AddText(small, small->FontSize, {area_.x - 8 - ts.x, p.y - ts.y / 2}, ink, s.c_str());
   }

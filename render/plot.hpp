@@ -67,6 +67,9 @@ public:
   // and columns).
   void compact(bool x_ticks, bool y_ticks) { compact_ = true, x_ticks_ = x_ticks, y_ticks_ = y_ticks; layout(); }
   void set_title(const std::string& t) { title_ = t; }
+  // Log axes: the caller passes log10 of its values on that axis, and axes() ticks and labels
+  // the values themselves (1, 2, 5, 10, 20, ...; decades alone when those would crowd).
+  void log_scale(bool x, bool y) { log_x_ = x, log_y_ = y; }
   // equal_aspect: widen one range so that one unit has the same length on both axes.
   void set_range(double x0, double x1, double y0, double y1, bool equal_aspect = false);
   ImVec2 px(double x, double y) const;
@@ -115,6 +118,7 @@ private:
   std::string title_;
   bool colorbar_ = false;
   bool compact_ = false, x_ticks_ = true, y_ticks_ = true;
+  bool log_x_ = false, log_y_ = false;
   double x0_ = 0, x1_ = 1, y0_ = 0, y1_ = 1;
 };
 
