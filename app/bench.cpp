@@ -115,6 +115,7 @@ int bench_ego(int argc, char** argv, int first) {
              {"--problems", "LIST", "comma-separated: branin, hartmann6, uavD (D = 1..20), uav2-D (D = 2, 4, ..., 20); default branin,hartmann6,uav1,...,uav7"},
              {"--modes", "LIST", "comma-separated among paper,ml,random (default paper,ml)"},
              {"--figure", "FILE", "also draw how time and gap grow with d over the UAV problems, log-log (.png, .pdf or .svg)"},
+             {"--ml-options", "JSON", "ml mode's EGO options changed, as a scene's solver.ego object, e.g. '{\"refit_every\": 1}'"},
              {"--json", "", "print the rows as a JSON array instead of a table"}},
             0, 0);
   if (!args.parse(argc, argv, first)) return 0;
@@ -127,6 +128,16 @@ int bench_ego(int argc, char** argv, int first) {
     check_output_folder(folder.empty() ? "." : folder, "--figure");
   }
   const int seeds = static_cast<int>(args.integer("--seeds", 20, 1, 100000));
+  EgoOptions ml = ml_ego_options();
+  if (args.has("--ml-options")) {
+    Json j;
+    try {
+      j = Json::parse(args.value("--ml-options"));
+    } catch (const std::exception& e) {
+      throw UsageError("--ml-options", std::string("is not JSON: ") + e.what());
+    }
+    ml = ego_options_from_json(j, "--ml-options", ml);
+  }
   const std::vector<std::string> problems =
       args.has("--problems") ? split_list(args.value("--problems")) : all_problem_names();
   const std::vector<std::string> modes = split_list(args.value("--modes", "paper,ml"));
@@ -141,7 +152,7 @@ int bench_ego(int argc, char** argv, int first) {
                "objective_ms", "median_gap", "p10_gap", "p90_gap"});
   for (const TestProblem& p : resolved) {
     for (const auto& mode : modes) {
-      const EgoOptions o = mode == "paper" ? paper_ego_options() : ml_ego_options();
+      const EgoOptions o = mode == "paper" ? paper_ego_options() : ml;
       std::vector<double> ms, gap, fit, search, obj, evals;
       for (int s = 1; s <= seeds; ++s) {
         Rng rng(static_cast<std::uint64_t>(s));

@@ -28,6 +28,10 @@ void KrigingOptions::validate(const std::string& path) const {
                                                      "), got " + format_number(max_length_scale));
   require_in_range(ml_starts, 1, 100, path + ".ml_starts");
   require_in_range(ml_max_evaluations, 2, 100000, path + ".ml_max_evaluations");
+  require_in_range(ml_warm_evaluations, 2, 100000, path + ".ml_warm_evaluations");
+  require_finite(ml_relative_tolerance, path + ".ml_relative_tolerance");
+  require_nonnegative(ml_relative_tolerance, path + ".ml_relative_tolerance");
+  require_at_most(ml_relative_tolerance, 0.1, path + ".ml_relative_tolerance");
   require_nonnegative(nugget, path + ".nugget");
   require_finite(nugget, path + ".nugget");
   require_positive(min_nugget, path + ".min_nugget");
@@ -51,6 +55,8 @@ Json to_json(const KrigingOptions& o) {
               {"max_length_scale", o.max_length_scale},
               {"ml_starts", o.ml_starts},
               {"ml_max_evaluations", o.ml_max_evaluations},
+              {"ml_warm_evaluations", o.ml_warm_evaluations},
+              {"ml_relative_tolerance", o.ml_relative_tolerance},
               {"nugget", o.nugget},
               {"estimate_nugget", o.estimate_nugget},
               {"min_nugget", o.min_nugget},
@@ -76,6 +82,8 @@ KrigingOptions kriging_options_from_json(const Json& j, const std::string& path,
   r.read("max_length_scale", o.max_length_scale);
   r.read("ml_starts", o.ml_starts);
   r.read("ml_max_evaluations", o.ml_max_evaluations);
+  r.read("ml_warm_evaluations", o.ml_warm_evaluations);
+  r.read("ml_relative_tolerance", o.ml_relative_tolerance);
   r.read("nugget", o.nugget);
   r.read("estimate_nugget", o.estimate_nugget);
   r.read("min_nugget", o.min_nugget);
@@ -311,7 +319,8 @@ KrigingModel fit_kriging(const Eigen::MatrixXd& X, const Eigen::VectorXd& y, con
     if (with_nugget) t[d] = log_positive(nugget0);
     starts.push_back(t);
   };
-  if (warm.length_scales.size() == d && (warm.length_scales.array() > 0.0).all()) {
+  const bool warm_fit = warm.length_scales.size() == d && (warm.length_scales.array() > 0.0).all();
+  if (warm_fit) {
     start_at(warm.length_scales.unaryExpr([](double l) { return log_positive(l); }));
   } else {
     // Isotropic starts: the configured guess, then spread geometrically across the bounds.
@@ -323,7 +332,8 @@ KrigingModel fit_kriging(const Eigen::MatrixXd& X, const Eigen::VectorXd& y, con
   }
   LikelihoodEvaluator nll(X, y, domain, options, with_nugget, options.nugget);
   BfgsOptions bo;
-  bo.max_evaluations = options.ml_max_evaluations;
+  bo.max_evaluations = warm_fit ? options.ml_warm_evaluations : options.ml_max_evaluations;
+  bo.relative_tolerance = options.ml_relative_tolerance;
   Eigen::VectorXd best_theta = starts.front().cwiseMax(lo).cwiseMin(hi);
   double best_f = std::numeric_limits<double>::infinity();
   for (const auto& s : starts) {

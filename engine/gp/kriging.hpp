@@ -28,6 +28,8 @@ struct KrigingOptions {
   double max_length_scale = 50.0;
   int ml_starts = 4;                // ML starting points for a cold fit (a warm fit starts once, from the warm guess)
   int ml_max_evaluations = 60;      // likelihood evaluations per start
+  int ml_warm_evaluations = 60;     // likelihood evaluations of a warm fit (from the last fit's length-scales)
+  double ml_relative_tolerance = 1e-9;  // a start stops when an iteration improves -log L by less (relative), in [0, 0.1]
   double nugget = 0.0;              // added to the correlation diagonal (fraction of the process variance), >= 0
   bool estimate_nugget = false;     // ML mode: also estimate the nugget, in [min_nugget, max_nugget] (ours)
   double min_nugget = 1e-10;

@@ -19,6 +19,7 @@ void EgoOptions::validate(const std::string& path) const {
   require_in_range(maximin_candidates, 1, 1000, path + ".maximin_candidates");
   require_in_range(ars_start_points, 1, 1000, path + ".ars_start_points");
   require_in_range(exploit_last, 0, 10000, path + ".exploit_last");
+  require_in_range(refit_every, 1, 10000, path + ".refit_every");
   require_in_range(ei_evaluations_per_dimension, 0, 1000000, path + ".ei_evaluations_per_dimension");
   if (exploit_last > iterations)
     throw InputError(path + ".exploit_last", "must be <= iterations (" + std::to_string(iterations) + "), got " +
@@ -44,6 +45,7 @@ Json to_json(const EgoOptions& o) {
               {"trust_region", o.trust_region},
               {"duplicate_tolerance", o.duplicate_tolerance},
               {"incremental_update", o.incremental_update},
+              {"refit_every", o.refit_every},
               {"time_budget_ms", o.time_budget_ms},
               {"kriging", to_json(o.kriging)},
               {"ars", to_json(o.ars)}};
@@ -62,6 +64,7 @@ EgoOptions ego_options_from_json(const Json& j, const std::string& path, const E
   r.read("trust_region", o.trust_region);
   r.read("duplicate_tolerance", o.duplicate_tolerance);
   r.read("incremental_update", o.incremental_update);
+  r.read("refit_every", o.refit_every);
   r.read("time_budget_ms", o.time_budget_ms);
   if (const Json* k = r.child("kriging")) o.kriging = kriging_options_from_json(*k, r.path_of("kriging"), base.kriging);
   if (const Json* a = r.child("ars")) o.ars = ars_options_from_json(*a, r.path_of("ars"), base.ars);
@@ -80,6 +83,13 @@ EgoOptions ml_ego_options() {
   o.kriging.nugget = 1e-6;
   o.exploit_last = 2;
   o.trust_region = 0.25;
+  // The fits, nearly all of ml mode's time, made cheaper (README, "Measured"): one cold start,
+  // a refit every second iteration (the others grow the factor in O(n^2)), warm fits of at most
+  // 20 likelihood evaluations, stopping at a relative improvement of 1e-6.
+  o.kriging.ml_starts = 1;
+  o.kriging.ml_warm_evaluations = 20;
+  o.kriging.ml_relative_tolerance = 1e-6;
+  o.refit_every = 2;
   return o;
 }
 
@@ -385,7 +395,8 @@ SolveResult ego_run(const Objective& objective, const BatchedObjective* batched,
     it.iteration = i;
     // Step 5: fit (or, with fixed length-scales, grow the factor by the points added since).
     auto t = Clock::now();
-    if (i == 1 || !fixed || !options.incremental_update) {
+    const bool refit = fixed ? !options.incremental_update : (i - 1) % options.refit_every == 0;
+    if (i == 1 || refit) {
       const KrigingHyper seed = (i == 1) ? warm.hyper : model.hyper();
       model = fit_kriging(hist.X(), hist.y(), box, options.kriging, seed);
       it.refit = true;

@@ -38,6 +38,8 @@ struct EgoOptions {
                                    // best design point, per coordinate (0: the whole box, as the paper) (ours)
   double duplicate_tolerance = 1e-8;  // an EI point this close (scaled units) to a design point is skipped
   bool incremental_update = true;  // fixed length-scales: grow the Cholesky factor in O(n^2) per point
+  int refit_every = 1;             // ML length-scales: refit at iterations 1, 1 + k, 1 + 2k, ...; between,
+                                   // grow the factor with the last fit's hyper-parameters (O(n^2) per point) (ours)
   double time_budget_ms = 0.0;     // > 0: anytime stop after this wall time, returning the best so far
   KrigingOptions kriging;          // paper: squared exponential, zero trend, unit length-scale
   ArsOptions ars;                  // paper: fixed budget of EI evaluations (we use 1000)
