@@ -40,7 +40,11 @@ add_library(egompc_flags INTERFACE)
 target_compile_options(egompc_flags INTERFACE -Wall -Wextra -Wpedantic -Wno-psabi -ffp-contract=off
   $<$<BOOL:${EGOMPC_WARNINGS_AS_ERRORS}>:-Werror>
   $<$<CONFIG:Release>:-O3>)
-target_compile_definitions(egompc_flags INTERFACE $<$<CONFIG:Release>:NDEBUG>)
+# EIGEN_FAST_MATH=0: Eigen's vectorized sqrt of doubles is then IEEE's. With its default (1), an
+# AVX-512 build takes an approximate reciprocal square root refined by Newton steps, off by an
+# ulp for about half the inputs, and EGO's EI search, which takes sqrt(s^2), chose other points
+# than a portable build (found by scripts/check_identity.sh).
+target_compile_definitions(egompc_flags INTERFACE $<$<CONFIG:Release>:NDEBUG> EIGEN_FAST_MATH=0)
 if(EGOMPC_SANITIZE)
   target_compile_options(egompc_flags INTERFACE -fsanitize=address,undefined -fno-omit-frame-pointer)
   target_link_options(egompc_flags INTERFACE -fsanitize=address,undefined)

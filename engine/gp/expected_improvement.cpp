@@ -4,6 +4,7 @@
 #include <limits>
 #include <numbers>
 
+#include "engine/gp/fixed_order.hpp"
 #include "engine/gp/vector_math.hpp"
 
 namespace egompc::engine {
@@ -50,8 +51,9 @@ Eigen::ArrayXd expected_improvement(const Eigen::ArrayXd& mean, const Eigen::Arr
 void log_expected_improvement(const Eigen::ArrayXd& mean, const Eigen::ArrayXd& sd, double y_min, Eigen::ArrayXd& out) {
   const Eigen::Index n = mean.size();
   out.resize(n);
-  // The common case, sd > 0 and w > -5, as whole-array operations (Eigen's vectorized log and
-  // our exp); the rest, point by point. erfc has no vectorized form here and stays a loop.
+  // The common case, sd > 0 and w > -5, with our exp and our log (fixed_order.hpp: Eigen's
+  // vectorized log, with FMA in a -march=native build, differs in the last bit from the portable
+  // build's); the rest, point by point. erfc has no vectorized form here and stays a loop.
   const Eigen::ArrayXd w = (y_min - mean) / sd;
   Eigen::ArrayXd cdf(n);
   for (Eigen::Index i = 0; i < n; ++i) cdf[i] = w[i] > -5.0 ? 0.5 * std::erfc(-w[i] / std::numbers::sqrt2) : 0.0;
@@ -62,7 +64,10 @@ void log_expected_improvement(const Eigen::ArrayXd& mean, const Eigen::ArrayXd& 
     store8(pdf.data() + i, kInvSqrt2Pi * exp_nonpositive(-0.5 * wi * wi));
   }
   for (; i < n; ++i) pdf[i] = normal_pdf(w[i]);
-  out = (sd * (w * cdf + pdf)).log();
+  for (Eigen::Index k = 0; k < n; ++k) {
+    const double v = sd[k] * (w[k] * cdf[k] + pdf[k]);
+    out[k] = v > 0.0 ? fixed::log_positive(v) : -std::numeric_limits<double>::infinity();  // v <= 0: overwritten below
+  }
   for (Eigen::Index k = 0; k < n; ++k) {
     if (sd[k] > 0.0 && w[k] > -5.0) continue;  // NaN w (sd = 0) falls through too
     const double imp = y_min - mean[k];
