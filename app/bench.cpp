@@ -20,8 +20,6 @@
 #include "app/commands.hpp"
 #include "app/run_support.hpp"
 #include "app/table.hpp"
-#include "engine/opt/adaptive_random_search.hpp"
-#include "engine/opt/bounded_bfgs.hpp"
 #include "engine/opt/ego.hpp"
 #include "engine/mpc/simulate.hpp"
 #include "engine/io/statistics.hpp"
@@ -126,6 +124,7 @@ int bench_ego(int argc, char** argv, int first) {
       throw UsageError("--figure", "expected a file ending in .png, .pdf or .svg, got \"" + figure + "\"");
     const std::string folder = std::filesystem::path(figure).parent_path().string();
     check_output_folder(folder.empty() ? "." : folder, "--figure");
+    prepare_output_folder(folder.empty() ? "." : folder, "--figure");
   }
   const int seeds = static_cast<int>(args.integer("--seeds", 20, 1, 100000));
   EgoOptions ml = ml_ego_options();
@@ -206,36 +205,8 @@ struct ReferenceMinimum {
   int agreeing = 0;  // runs within 1e-6 (relative) of the best: how sure the number is
 };
 ReferenceMinimum reference_minimum(const TestProblem& p, int runs, int evaluations) {
-  const Box& box = p.box;
-  const int d = box.dim();
-  const BatchObjective batch = [&](const Eigen::MatrixXd& X, Eigen::ArrayXd& f) {
-    f.resize(X.rows());
-    for (Eigen::Index i = 0; i < X.rows(); ++i) f[i] = p.f(X.row(i).transpose());
-  };
-  const ValueAndGradient fg = [&](const Eigen::VectorXd& x, Eigen::VectorXd& g) {
-    g.resize(d);
-    for (int j = 0; j < d; ++j) {  // central differences, one-sided at a bound
-      const double step = 1e-6 * (box.hi[j] - box.lo[j]);
-      Eigen::VectorXd a = x, b = x;
-      a[j] = std::min(box.hi[j], x[j] + step);
-      b[j] = std::max(box.lo[j], x[j] - step);
-      g[j] = (p.f(a) - p.f(b)) / (a[j] - b[j]);
-    }
-    return p.f(x);
-  };
   std::vector<double> values;
-  for (int r = 1; r <= runs; ++r) {
-    Rng rng(static_cast<std::uint64_t>(r));
-    ArsOptions o;
-    o.evaluations = evaluations;
-    const ArsResult a = adaptive_random_search(batch, box, Eigen::MatrixXd(0, d), o, rng);
-    BfgsOptions bo;
-    bo.max_evaluations = 400;
-    bo.gradient_tolerance = 1e-8;
-    bo.relative_tolerance = 1e-14;
-    const BfgsResult b = minimize_bounded_bfgs(fg, a.x, box.lo, box.hi, bo);
-    values.push_back(std::min(a.f, b.f));
-  }
+  for (int r = 1; r <= runs; ++r) values.push_back(search_minimum(p, evaluations, static_cast<std::uint64_t>(r)));
   ReferenceMinimum m;
   m.best = *std::min_element(values.begin(), values.end());
   for (const double v : values) m.agreeing += v - m.best <= 1e-6 * std::max(1.0, std::abs(m.best));
@@ -295,6 +266,7 @@ int bench_reference(int argc, char** argv, int first) {
     const std::string file = args.value("--write");
     const std::string folder = std::filesystem::path(file).parent_path().string();
     check_output_folder(folder.empty() ? "." : folder, "--write");
+    prepare_output_folder(folder.empty() ? "." : folder, "--write");
     write_file_atomically(file, inc.str());
     std::printf("wrote %s\n", file.c_str());
   }

@@ -8,6 +8,8 @@
 #include <string>
 
 #include "engine/mpc/cost.hpp"
+#include "engine/opt/adaptive_random_search.hpp"
+#include "engine/opt/bounded_bfgs.hpp"
 
 namespace egompc::engine {
 
@@ -95,6 +97,35 @@ TestProblem uav_horizon(std::unique_ptr<Model> model, int h, const CostWeights& 
 }
 
 }  // namespace
+
+double search_minimum(const TestProblem& p, int evaluations, std::uint64_t seed) {
+  const Box& box = p.box;
+  const int d = box.dim();
+  const BatchObjective batch = [&](const Eigen::MatrixXd& X, Eigen::ArrayXd& f) {
+    f.resize(X.rows());
+    for (Eigen::Index i = 0; i < X.rows(); ++i) f[i] = p.f(X.row(i).transpose());
+  };
+  const ValueAndGradient fg = [&](const Eigen::VectorXd& x, Eigen::VectorXd& g) {
+    g.resize(d);
+    for (int j = 0; j < d; ++j) {
+      const double step = 1e-6 * (box.hi[j] - box.lo[j]);
+      Eigen::VectorXd a = x, b = x;
+      a[j] = std::min(box.hi[j], x[j] + step);
+      b[j] = std::max(box.lo[j], x[j] - step);
+      g[j] = (p.f(a) - p.f(b)) / (a[j] - b[j]);
+    }
+    return p.f(x);
+  };
+  Rng rng(seed);
+  ArsOptions o;
+  o.evaluations = evaluations;
+  const ArsResult a = adaptive_random_search(batch, box, Eigen::MatrixXd(0, d), o, rng);
+  BfgsOptions bo;
+  bo.max_evaluations = 400;
+  bo.gradient_tolerance = 1e-8;
+  bo.relative_tolerance = 1e-14;
+  return std::min(a.f, minimize_bounded_bfgs(fg, a.x, box.lo, box.hi, bo).f);
+}
 
 double uav_reference_minimum(int inputs, int d) {
   for (const auto& m : kStoredMinima)

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <Eigen/Dense>
+#include <cstdint>
 #include <string>
 
 #include "engine/opt/box.hpp"
@@ -33,6 +34,10 @@ TestProblem uav_problem(int d);
 // The same with the two-input model (turn rate omega in [-1, 1] rad/s and speed v in [1, 3] m/s,
 // control weights 1 and 0.1): d = 2h, even, in [2, 20]. "uav2-D".
 TestProblem uav2_problem(int d);
+// The procedure behind the stored minima, one seed of it: adaptive random search with
+// `evaluations` evaluations from uniform draws, then projected BFGS on central finite
+// differences (one-sided at a bound) from its best point; the lower of the two values.
+double search_minimum(const TestProblem& p, int evaluations, std::uint64_t seed);
 // The stored reference minimum of the UAV problem with `inputs` (1 or 2) inputs and dimension
 // d (engine/opt/uav_minima.inc, made by `egompc bench reference`); NaN if none.
 double uav_reference_minimum(int inputs, int d);

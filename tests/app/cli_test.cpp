@@ -699,6 +699,36 @@ TEST(Cli, RenderTakesPartialDependenceWithinItsBound) {
   fs::remove_all(d);
 }
 
+TEST(Cli, BenchReferenceReproducesAStoredMinimumAndWritesTheTable) {
+  const fs::path d = fresh_dir("bench_reference");
+  const std::string inc = (d / "minima.inc").string();
+  const Result r = egompc("bench reference --problems uav3,uav2-4 --runs 2 --evaluations 20000 --write " + inc);
+  ASSERT_EQ(r.code, 0) << r.out;
+  const std::string table = slurp(inc);
+  EXPECT_NE(table.find("{1, 3, 1597.610206},"), std::string::npos) << table;  // the stored uav3 minimum
+  EXPECT_NE(table.find("{2, 4, "), std::string::npos) << table;
+  EXPECT_NE(r.out.find("2/2"), std::string::npos) << "both runs agree: " << r.out;
+  const Result bad = egompc("bench reference --problems uav21");
+  EXPECT_EQ(bad.code, 2);
+  EXPECT_NE(bad.out.find("--problems: unknown problem \"uav21\""), std::string::npos) << bad.out;
+  fs::remove_all(d);
+}
+
+TEST(Cli, BenchEgoDrawsTheScalingFigureAndTakesMlOptions) {
+  const fs::path d = fresh_dir("bench_scaling");
+  const std::string svg = (d / "scaling.svg").string();
+  const Result r = egompc("bench ego --problems uav1,uav2,uav2-2 --seeds 2 --ml-options '{\"refit_every\": 3}' --figure " + svg);
+  ASSERT_EQ(r.code, 0) << r.out;
+  const std::string text = slurp(svg);
+  EXPECT_NE(text.find(">Time per EGO solve</text>"), std::string::npos);
+  EXPECT_NE(text.find(">ml mode, two inputs (uav2-D)</text>"), std::string::npos);
+  const Result bad = egompc("bench ego --problems uav1 --seeds 1 --ml-options '{\"refit_evry\": 3}'");
+  EXPECT_EQ(bad.code, 2);
+  EXPECT_NE(bad.out.find("refit_evry"), std::string::npos) << bad.out;
+  EXPECT_NE(bad.out.find("refit_every"), std::string::npos) << "the nearest key: " << bad.out;
+  fs::remove_all(d);
+}
+
 TEST(Cli, RenderTakesTheEiScaleAndRefusesAnUnknownOne) {
   const fs::path d = fresh_dir("ei_scale");
   ASSERT_EQ(egompc("run " + kScenes + "table1_1x500.json --out " + (d / "run").string()).code, 0);

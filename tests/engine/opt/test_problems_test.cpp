@@ -1,44 +1,15 @@
 // The test problems of bench ego, and the stored reference minima their gaps are measured
-// against: every UAV problem of d = 1..20 (one input) and d = 2..20 (two inputs) has one, and no
-// search below finds a lower value; a cheaper run of the procedure reaches it.
+// against: every UAV problem of d = 1..20 (one input) and d = 2..20 (two inputs) has one, and a
+// cheaper run of the procedure, from seeds the table was not made with, reaches it and does not
+// beat it.
 #include <gtest/gtest.h>
 
 #include <cmath>
 
-#include "engine/opt/adaptive_random_search.hpp"
-#include "engine/opt/bounded_bfgs.hpp"
 #include "engine/opt/test_problems.hpp"
 
 using namespace egompc::engine;
 
-namespace {
-// Adaptive random search then projected BFGS on central differences, from one seed.
-double search(const TestProblem& p, int evaluations, std::uint64_t seed) {
-  const int d = p.box.dim();
-  const BatchObjective batch = [&](const Eigen::MatrixXd& X, Eigen::ArrayXd& f) {
-    f.resize(X.rows());
-    for (Eigen::Index i = 0; i < X.rows(); ++i) f[i] = p.f(X.row(i).transpose());
-  };
-  Rng rng(seed);
-  ArsOptions o;
-  o.evaluations = evaluations;
-  const ArsResult a = adaptive_random_search(batch, p.box, Eigen::MatrixXd(0, d), o, rng);
-  const ValueAndGradient fg = [&](const Eigen::VectorXd& x, Eigen::VectorXd& g) {
-    g.resize(d);
-    for (int j = 0; j < d; ++j) {
-      Eigen::VectorXd u = x, v = x;
-      u[j] = std::min(p.box.hi[j], x[j] + 1e-6);
-      v[j] = std::max(p.box.lo[j], x[j] - 1e-6);
-      g[j] = (p.f(u) - p.f(v)) / (u[j] - v[j]);
-    }
-    return p.f(x);
-  };
-  BfgsOptions bo;
-  bo.max_evaluations = 400;
-  bo.gradient_tolerance = 1e-8;
-  return std::min(a.f, minimize_bounded_bfgs(fg, a.x, p.box.lo, p.box.hi, bo).f);
-}
-}  // namespace
 
 TEST(TestProblems, EveryUavProblemHasAStoredMinimumThatASearchReachesButDoesNotBeat) {
   for (int d = 1; d <= kMaxUavDim; ++d) EXPECT_TRUE(std::isfinite(uav_problem(d).minimum)) << "uav" << d;
@@ -46,7 +17,7 @@ TEST(TestProblems, EveryUavProblemHasAStoredMinimumThatASearchReachesButDoesNotB
   EXPECT_TRUE(std::isnan(uav_reference_minimum(2, 3))) << "two inputs: d is even";
   for (const TestProblem& p : {uav_problem(1), uav_problem(9), uav_problem(20), uav2_problem(2), uav2_problem(14)}) {
     for (std::uint64_t seed : {11u, 12u}) {  // seeds the stored table was not made with
-      const double found = search(p, 20000, seed);
+      const double found = search_minimum(p, 20000, seed);
       EXPECT_GE(found, p.minimum - 1e-6 * std::abs(p.minimum)) << p.name << ": a search found below the reference minimum";
       EXPECT_LE(found, p.minimum + 1e-5 * std::abs(p.minimum)) << p.name << ": the stored minimum is not reached";
     }
