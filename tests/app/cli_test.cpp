@@ -388,8 +388,10 @@ TEST(Cli, FrameSetsAreReplacedWholeAndAKilledRenderLeavesNoFfmpegAndNoPartialFil
   ASSERT_GT(all, 3);
   ASSERT_EQ(egompc("render " + trace + " --step 1 --size 320x200 --resolution 8 --out " + (d / "f").string()).code, 0);
   EXPECT_EQ(frames_in(d / "f"), 1) << "the stale frames of the longer set are gone";
-  // Killed mid-way: the previous set stays as it was, nothing partial appears beside it.
-  kill_after("render " + trace + " --all --iterations --size 320x200 --resolution 8 --out " + (d / "f").string(), 1.5);
+  // Killed mid-way: the previous set stays as it was, nothing partial appears beside it. Full-size
+  // frames, so that the 200 of them take several seconds however fast the machine draws and
+  // encodes (small ones were all written within the 1.5 s once PNGs were encoded on threads).
+  kill_after("render " + trace + " --all --iterations --size 1280x720 --resolution 128 --out " + (d / "f").string(), 1.5);
   EXPECT_EQ(frames_in(d / "f"), 1);
   bool staging_left = false;
   for (const auto& e : fs::directory_iterator(d / "f")) staging_left |= e.path().filename().string().rfind(".tmp.", 0) == 0;

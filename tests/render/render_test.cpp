@@ -478,7 +478,9 @@ TEST(Views, TheHyperParameterViewPlotsEachIterationsAndEachStepsLastValues) {
   for (std::size_t s = 0; s < a.size(); ++s) {
     ASSERT_EQ(a[s].log10_value.size(), b[s].log10_value.size());
     for (std::size_t k = 0; k < a[s].log10_value.size(); ++k)
-      if (!std::isnan(b[s].log10_value[k])) EXPECT_EQ(a[s].log10_value[k], b[s].log10_value[k]) << s << " " << k;
+      if (!std::isnan(b[s].log10_value[k])) {
+        EXPECT_EQ(a[s].log10_value[k], b[s].log10_value[k]) << s << " " << k;
+      }
   }
 }
 
@@ -587,7 +589,9 @@ TEST(Views, PartialDependenceAveragesTheModelOverSamplesOfTheOtherCoordinates) {
     EXPECT_NEAR(g.sd(r, c), sd.mean(), 1e-9 * std::max(1.0, sd.mean()));
     const double ei = expected_improvement(mean.array(), sd, y_min).mean();
     EXPECT_NEAR(g.ei(r, c), ei, 1e-12 + 1e-9 * ei);
-    if (ei > 1e-200) EXPECT_NEAR(g.log_ei(r, c), std::log(ei), 1e-8) << "log EI is the log of the averaged EI";
+    if (ei > 1e-200) {
+      EXPECT_NEAR(g.log_ei(r, c), std::log(ei), 1e-8) << "log EI is the log of the averaged EI";
+    }
     double truth = 0.0;
     for (Eigen::Index s = 0; s < Q.rows(); ++s) truth += cost(Q.row(s).transpose());
     EXPECT_NEAR(g.truth(r, c), truth / 16.0, 1e-9 * std::max(1.0, std::abs(truth / 16.0)));
@@ -645,8 +649,11 @@ TEST(Views, HoverReadsASlicePixelAsAPlanAndAMapPixelAsTheNearestEvaluatedPlan) {
   const HorizonCost cost(*plant, t.steps[2].state, t.scene.goal, t.scene.horizon, t.scene.cost, t.scene.zones);
   EXPECT_EQ(h->cost, cost(h->u));
   // The applied plan's path is the one the plans carry.
-  for (const auto& p : plans)
-    if (p.kind == 2) EXPECT_EQ(predicted_path(t, 2, p.u), p.points);
+  for (const auto& p : plans) {
+    if (p.kind == 2) {
+      EXPECT_EQ(predicted_path(t, 2, p.u), p.points);
+    }
+  }
   // On the dashboard's map only the applied plan is drawn: its end point picks it.
   EXPECT_FALSE(hits.map_shows_plans);
   std::size_t applied = plans.size();
