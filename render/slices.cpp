@@ -44,9 +44,10 @@ SliceGrids compute_slice(const Trace& trace, const SliceSpec& spec) {
   if (spec.partial_samples < 0 || spec.partial_samples > kMaxPartialSamples)
     throw InputError("partial_samples", "must be in [0, " + std::to_string(kMaxPartialSamples) + "], got " +
                                             std::to_string(spec.partial_samples));
-  // The other coordinates: u_h*, or for partial dependence (d > 1) S points of a Latin hypercube
-  // over the box, seeded by the step so that the same frame always gets the same samples.
-  const bool partial = spec.partial_samples > 0 && d > 1;
+  // The other coordinates: u_h*, or for partial dependence (when there are others) S points of a
+  // Latin hypercube over the box, seeded by the step so that the same frame always gets the same
+  // samples.
+  const bool partial = spec.partial_samples > 0 && d > (one ? 1 : 2);
   g.partial_samples = partial ? spec.partial_samples : 0;
   Eigen::MatrixXd others = st.u_h.transpose();
   if (partial) {

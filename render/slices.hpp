@@ -23,7 +23,8 @@ struct SliceSpec {
   // Partial dependence instead of a slice: each cell averages its layers over this many points
   // of the other coordinates, a Latin hypercube over the decision box with a fixed seed (so the
   // same step gives the same grids), as scikit-optimize's plot_objective does. 0: the exact slice
-  // through u_h*. At most kMaxPartialSamples.
+  // through u_h*, which is also what a slice gets that leaves no other coordinate (d = 2, or a
+  // 1-D slice of d = 1). At most kMaxPartialSamples.
   int partial_samples = 0;
 };
 constexpr int kMaxPartialSamples = 1024;
