@@ -11,7 +11,6 @@
 
 #include <chrono>
 #include <filesystem>
-#include <thread>
 
 #include <unistd.h>
 
@@ -92,8 +91,7 @@ void draw_scaling_figure(const Json& rows, const std::vector<std::string>& modes
                  "egompc bench ego, " + engine::version_string() + ": medians and 10-90 % of " + std::to_string(seeds) +
                      " seeds per point; gaps of 0 are not drawn (log scale).");
   };
-  if (file.size() > 4 && file.substr(file.size() - 4) == ".png") write_png(r.render(w, h, [&](ImDrawList& dl) { draw(dl); }), file);
-  else write_vector(file, w, h, draw);
+  write_figure(r, file, w, h, draw);
   std::printf("wrote %s\n", file.c_str());
 }
 
@@ -482,10 +480,9 @@ int bench_render(int argc, char** argv, int first) {
   {
     const fs::path tmp = fs::temp_directory_path() / ("egompc_bench_png_" + std::to_string(::getpid()));
     fs::create_directories(tmp);
-    const int cores = static_cast<int>(std::max(2u, std::thread::hardware_concurrency()));
     for (int rep = 0; rep < repeats; ++rep) {
       const auto t0 = Clock::now();
-      PngWriterPool pngs(std::min(cores - 1, 8), std::min(cores, 9));
+      PngWriterPool pngs;
       for (int f = 0; f < frames; ++f) {
         FrameSpec spec;
         spec.step = f % nsteps;

@@ -51,8 +51,7 @@ void draw_matrix_figures(Renderer& r, const fs::path& scenes, const fs::path& ou
     const std::string name = samples ? "matrix_pd" : "matrix";
     for (const auto& format : formats) {
       const std::string file = (out / (name + "." + format)).string();
-      if (format == "png") write_png(r.render(w, h, [&](ImDrawList& dl) { draw(dl); }), file);
-      else write_vector(file, w, h, draw);
+      write_figure(r, file, w, h, draw);
       std::printf("wrote %s\n", file.c_str());
     }
   }
@@ -182,8 +181,7 @@ int figures_command(int argc, char** argv, int first) {
     auto draw = [&](Canvas c) { draw_sweep_figure(r, c, sp, *f, res, w, h); };
     for (const auto& format : formats) {
       const std::string file = (out / (n + "." + format)).string();
-      if (format == "png") write_png(r.render(w, h, [&](ImDrawList& dl) { draw(dl); }), file);
-      else write_vector(file, w, h, draw);
+      write_figure(r, file, w, h, draw);
       std::printf("wrote %s\n", file.c_str());
     }
   }

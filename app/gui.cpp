@@ -363,7 +363,7 @@ public:
       const int d = shown.scene.decision_dim();
       if (d > 1 && (dim_x_ >= d || dim_y_ >= d || dim_x_ == dim_y_)) dim_x_ = 0, dim_y_ = 1;
       view_ = render_frame(*renderer_, current_layout(), shown, frame_spec(step_, iteration_), view_w_, view_h_, nullptr, &hits_);
-      plans_ = plan_paths(shown, hits_.step);  // for the hover: a plan under the mouse on the map
+      plans_ = hits_.map ? plan_paths(shown, hits_.step) : std::vector<PlanPath>{};  // the hover's plans on the map
     } catch (const std::exception& e) {
       message_ = std::string("cannot draw: ") + e.what();
     }

@@ -4,7 +4,6 @@
 #include <algorithm>
 #include <filesystem>
 #include <optional>
-#include <thread>
 #include <utility>
 #include <vector>
 
@@ -147,9 +146,8 @@ int render_trace(TraceFile& file, const RenderOptions& o) {
   StagingGuard guard{staging};
   // PNGs are encoded and written on other cores while this one draws the next frame (declared
   // after the guard: destroyed first, so nothing is written into a staging folder being removed).
-  const int cores = static_cast<int>(std::max(2u, std::thread::hardware_concurrency()));
   std::optional<PngWriterPool> pngs;
-  if (!video) pngs.emplace(std::min(cores - 1, 8), std::min(cores, 9));
+  if (!video) pngs.emplace();
   ProgressLine progress;
   int written = 0;
   for (std::size_t i = 0; i < frames.size(); ++i) {

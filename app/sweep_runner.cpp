@@ -230,9 +230,7 @@ MergeReport merge_results(const SweepSpec& spec, const std::vector<Json>& result
       const auto [w, h] = sweep_figure_size(spec, f);
       auto draw = [&](render::Canvas c) { draw_sweep_figure(r, c, spec, f, results, w, h); };
       const std::string base = (out / "figures" / f.name).string();
-      render::write_png(r.render(w, h, [&](ImDrawList& dl) { draw(dl); }), base + ".png");
-      render::write_vector(base + ".pdf", w, h, draw);
-      render::write_vector(base + ".svg", w, h, draw);
+      for (const char* ext : {".png", ".pdf", ".svg"}) render::write_figure(r, base + ext, w, h, draw);
       wrote.push_back("figures/" + f.name + ".png, .pdf, .svg");
     }
   }

@@ -360,6 +360,14 @@ bool is_vector_file(const std::string& filename) {
   return ext == ".pdf" || ext == ".svg";
 }
 
+void write_figure(Renderer& renderer, const std::string& filename, int width, int height,
+                  const std::function<void(Canvas)>& draw) {
+  if (std::filesystem::path(filename).extension() == ".png")
+    write_png(renderer.render(width, height, [&](ImDrawList& dl) { draw(dl); }), filename);
+  else
+    write_vector(filename, width, height, draw);
+}
+
 void write_vector(const std::string& filename, int width, int height, const std::function<void(Canvas)>& draw) {
   namespace fs = std::filesystem;
   const std::string ext = fs::path(filename).extension().string();

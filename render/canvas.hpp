@@ -55,6 +55,10 @@ private:
 // width x height pixels, a pixel being 0.75 pt (96 per inch, as the PNG). Written through a
 // temporary file and a rename. InputError for another extension or an unwritable file.
 void write_vector(const std::string& filename, int width, int height, const std::function<void(Canvas)>& draw);
+// One figure into a file by its extension: .png rasterized by `renderer` (ImGui's path, as the
+// frames), .pdf or .svg through write_vector. InputError for another extension.
+void write_figure(Renderer& renderer, const std::string& filename, int width, int height,
+                  const std::function<void(Canvas)>& draw);
 // Whether a file name asks for vector output.
 bool is_vector_file(const std::string& filename);
 

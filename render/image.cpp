@@ -69,8 +69,10 @@ void write_png(const Image& img, const std::string& filename) {
   engine::write_file_atomically(filename, std::string(png.begin(), png.end()));
 }
 
-PngWriterPool::PngWriterPool(int workers, int queue) : queue_(static_cast<std::size_t>(std::max(1, queue))) {
-  for (int i = 0; i < std::max(1, workers); ++i) threads_.emplace_back([this] { work(); });
+PngWriterPool::PngWriterPool(int workers, int queue) {
+  if (workers <= 0) workers = std::clamp(static_cast<int>(std::thread::hardware_concurrency()) - 1, 1, 8);
+  queue_ = static_cast<std::size_t>(queue > 0 ? queue : workers + 1);
+  for (int i = 0; i < workers; ++i) threads_.emplace_back([this] { work(); });
 }
 
 PngWriterPool::~PngWriterPool() { stop(); }

@@ -35,7 +35,8 @@ void write_png(const Image&, const std::string& filename);
 // written atomically (write_png), so a failed set leaves no half-written file.
 class PngWriterPool {
 public:
-  explicit PngWriterPool(int workers = 1, int queue = 2);
+  // workers 0: one fewer than the hardware threads, 1 to 8; queue 0: one more than the workers.
+  explicit PngWriterPool(int workers = 0, int queue = 0);
   ~PngWriterPool();  // waits for the files in flight; errors then are dropped (call finish())
   PngWriterPool(const PngWriterPool&) = delete;
   PngWriterPool& operator=(const PngWriterPool&) = delete;
@@ -48,7 +49,7 @@ private:
   std::mutex mutex_;
   std::condition_variable ready_, room_;
   std::deque<std::pair<Image, std::string>> jobs_;
-  std::size_t queue_, busy_ = 0;
+  std::size_t queue_ = 1, busy_ = 0;
   bool closing_ = false;
   std::exception_ptr error_;
   std::vector<std::thread> threads_;

@@ -23,12 +23,13 @@ std::optional<Eigen::VectorXd> decision_at(const FrameHits& hits, float fx, floa
   return std::nullopt;
 }
 
-int plan_near(const std::vector<PlanPath>& plans, const AxisMap& map, float fx, float fy, float max_px) {
+int plan_near(const std::vector<PlanPath>& plans, const AxisMap& map, float fx, float fy, float max_px, bool applied_only) {
   if (!map.contains(fx, fy)) return -1;
   const Eigen::Vector2d m(fx, fy);
   int best = -1;
   double best_d = max_px;
   for (std::size_t i = 0; i < plans.size(); ++i) {
+    if (applied_only && plans[i].kind != 2) continue;
     const auto& pts = plans[i].points;
     for (std::size_t k = 0; k + 1 < pts.size(); ++k) {  // distance to each segment, in pixels
       const ImVec2 a0 = map.px(pts[k].x(), pts[k].y()), b0 = map.px(pts[k + 1].x(), pts[k + 1].y());
@@ -48,16 +49,7 @@ std::optional<Hover> hover_at(const Trace& t, const FrameHits& hits, const std::
     h.u = *u;
     h.path = predicted_path(t, hits.step, h.u);
   } else if (hits.map) {
-    if (hits.map_shows_plans) {
-      h.plan = plan_near(plans, *hits.map, fx, fy);
-    } else {  // only the applied plan is on the map
-      std::vector<PlanPath> applied;
-      for (const auto& p : plans)
-        if (p.kind == 2) applied.push_back(p);
-      if (plan_near(applied, *hits.map, fx, fy) == 0)
-        for (std::size_t i = 0; i < plans.size() && h.plan < 0; ++i)
-          if (plans[i].kind == 2) h.plan = static_cast<int>(i);
-    }
+    h.plan = plan_near(plans, *hits.map, fx, fy, 8.0f, /*applied_only=*/!hits.map_shows_plans);  // the map view draws only it
     if (h.plan < 0) return std::nullopt;
     const PlanPath& p = plans[static_cast<std::size_t>(h.plan)];
     h.u = p.u;

@@ -17,7 +17,9 @@ std::optional<Eigen::VectorXd> decision_at(const FrameHits&, float fx, float fy)
 
 // The plan whose predicted path passes nearest a frame pixel on the map panel, within max_px
 // pixels of one of its segments; -1 if none. Ties go to the plan evaluated last (drawn on top).
-int plan_near(const std::vector<PlanPath>&, const AxisMap& map, float fx, float fy, float max_px = 8.0f);
+// applied_only: only the applied plan (kind 2) counts, as on the map view.
+int plan_near(const std::vector<PlanPath>&, const AxisMap& map, float fx, float fy, float max_px = 8.0f,
+              bool applied_only = false);
 
 // What the mouse points at: a plan, its predicted path and its true cost (NaN for a user's
 // cost), and which plan of the step it is (-1 for a point of a slice that was not evaluated).
