@@ -17,6 +17,7 @@
 #include "app/cli.hpp"
 #include "app/render_support.hpp"
 #include "app/commands.hpp"
+#include "app/crossover.hpp"
 #include "app/run_support.hpp"
 #include "app/table.hpp"
 #include "engine/opt/ego.hpp"
@@ -53,6 +54,19 @@ TestProblem problem_by_name(const std::string& name) {
   if (name.rfind("uav", 0) == 0 && number(name.substr(3), d) && d >= 1 && d <= kMaxUavDim) return uav_problem(d);
   throw UsageError("--problems", "unknown problem \"" + name +
                                      "\"; expected branin, hartmann6, uavD (one input, D = 1..20) or uav2-D (two inputs, D = 2, 4, ..., 20)");
+}
+
+// --figure FILE: a .png, .pdf or .svg file in a folder that can be written (made if needed).
+std::string figure_flag(const Args& args) {
+  const std::string figure = args.value("--figure", "");
+  if (figure.empty()) return figure;
+  const std::string ext = std::filesystem::path(figure).extension().string();
+  if (ext != ".png" && ext != ".pdf" && ext != ".svg")
+    throw UsageError("--figure", "expected a file ending in .png, .pdf or .svg, got \"" + figure + "\"");
+  const std::string folder = std::filesystem::path(figure).parent_path().string();
+  check_output_folder(folder.empty() ? "." : folder, "--figure");
+  prepare_output_folder(folder.empty() ? "." : folder, "--figure");
+  return figure;
 }
 
 // How time per solve and gap grow with d, log-log: a series per mode and UAV family (one input
@@ -115,15 +129,7 @@ int bench_ego(int argc, char** argv, int first) {
              {"--json", "", "print the rows as a JSON array instead of a table"}},
             0, 0);
   if (!args.parse(argc, argv, first)) return 0;
-  const std::string figure = args.value("--figure", "");
-  if (!figure.empty()) {
-    const std::string ext = std::filesystem::path(figure).extension().string();
-    if (ext != ".png" && ext != ".pdf" && ext != ".svg")
-      throw UsageError("--figure", "expected a file ending in .png, .pdf or .svg, got \"" + figure + "\"");
-    const std::string folder = std::filesystem::path(figure).parent_path().string();
-    check_output_folder(folder.empty() ? "." : folder, "--figure");
-    prepare_output_folder(folder.empty() ? "." : folder, "--figure");
-  }
+  const std::string figure = figure_flag(args);
   const int seeds = static_cast<int>(args.integer("--seeds", 20, 1, 100000));
   EgoOptions ml = ml_ego_options();
   if (args.has("--ml-options")) {
@@ -322,23 +328,8 @@ void scale_budget(Scene& s, double k) {
       target;
 }
 
-int bench_quality(int argc, char** argv, int first) {
-  Args args("egompc bench quality [flags]",
-            "Closed-loop quality, per scene, solver and budget, over --seeds seeds: success (the goal\n"
-            "reached without entering a zone), the median closed-loop cost as a ratio to the\n"
-            "reference-solver MPC, time to goal, and the time per step as the solver's own overhead\n"
-            "plus evaluations x a modelled cost per evaluation (--evaluation-ms: what a real plant\n"
-            "model would cost), the crossover where EGO's fewer evaluations beat cheaper steps.",
-            {{"--seeds", "N", "seeds per solver (default 20)"},
-             {"--scenes", "DIR", "folder of the scenes (default scenes)"},
-             {"--only", "LIST", "comma-separated scene names (default the four fig2_* scenes)"},
-             {"--solvers", "LIST", "default ego-paper,ego-ml,random; also mppi, cem, gradient, subplex"},
-             {"--budgets", "LIST", "multiples of EGO's budget B = n0 + n_max (default 1; e.g. 0.25,1,10)"},
-             {"--evaluation-ms", "LIST", "modelled ms per evaluation for the time columns (default: the scene's evaluation_ms)"},
-             {"--warm", "no|yes|both", "warm start (default both)"},
-             {"--json", "", "print the rows as a JSON array instead of a table"}},
-            0, 0);
-  if (!args.parse(argc, argv, first)) return 0;
+// Runs bench quality's closed loops; a row per scene, solver, budget, warm start and evaluation cost.
+Json run_quality(const Args& args) {
   const int seeds = static_cast<int>(args.integer("--seeds", 20, 1, 100000));
   const std::string dir = args.value("--scenes", "scenes");
   const std::vector<std::string> names =
@@ -362,8 +353,6 @@ int bench_quality(int argc, char** argv, int first) {
     apply_solver_flag(probe, solver);
   }
   Json rows = Json::array();
-  Table table({"scene", "d", "solver", "warm", "budget", "eval_ms", "success", "cost_ratio_median", "cost_ratio_p90",
-               "evals_step", "step_ms_median"});
   ProgressLine progress;
   for (const Scene& base : scenes) {
     const double ref = run_reference(base).summary.closed_loop_cost;
@@ -415,23 +404,77 @@ int bench_quality(int argc, char** argv, int first) {
                                 {"overhead_ms_median", median(overhead)},
                                 {"step_ms_median", median(modelled[c])},
                                 {"step_ms_p90", quantile(modelled[c], 0.9)}});
-            table.add({base.name, std::to_string(base.decision_dim()), solver, warm ? "yes" : "no", format_number(k),
-                       format_number(eval_ms[c]), std::to_string(success) + "/" + std::to_string(seeds),
-                       fixed(median(ratio), 5), fixed(quantile(ratio, 0.9), 5), fixed(median(evals), 0),
-                       fixed(median(modelled[c]), 3)});
           }
         }
       }
     }
   }
   progress.done();
+  return rows;
+}
+
+// bench quality's rows as a table (the run's own, or read back by --from).
+Table quality_table(const Json& rows) {
+  Table table({"scene", "d", "solver", "warm", "budget", "eval_ms", "success", "cost_ratio_median", "cost_ratio_p90",
+               "evals_step", "step_ms_median"});
+  for (const auto& r : rows)
+    table.add({r.value("scene", std::string()), std::to_string(r.value("d", 0)), r.value("solver", std::string()),
+               r.value("warm_start", false) ? "yes" : "no", format_number(r.value("budget_factor", 0.0)),
+               format_number(r.value("evaluation_ms", 0.0)),
+               std::to_string(r.value("reached", 0)) + "/" + std::to_string(r.value("seeds", 0)),
+               fixed(r.value("cost_ratio_median", 0.0), 5), fixed(r.value("cost_ratio_p90", 0.0), 5),
+               fixed(r.value("evaluations_per_step_median", 0.0), 0), fixed(r.value("step_ms_median", 0.0), 3)});
+  return table;
+}
+
+int bench_quality(int argc, char** argv, int first) {
+  Args args("egompc bench quality [flags]",
+            "Closed-loop quality, per scene, solver and budget, over --seeds seeds: success (the goal\n"
+            "reached without entering a zone), the median closed-loop cost as a ratio to the\n"
+            "reference-solver MPC, time to goal, and the time per step as the solver's own overhead\n"
+            "plus evaluations x a modelled cost per evaluation (--evaluation-ms: what a real plant\n"
+            "model would cost). Then, per scene, the fastest solver that meets a quality target\n"
+            "(--target-success, --target-cost-ratio) at each cost of an evaluation: the crossover\n"
+            "where EGO's fewer evaluations beat cheaper steps (--figure draws it).",
+            {{"--seeds", "N", "seeds per solver (default 20)"},
+             {"--scenes", "DIR", "folder of the scenes (default scenes)"},
+             {"--only", "LIST", "comma-separated scene names (default the four fig2_* scenes)"},
+             {"--solvers", "LIST", "default ego-paper,ego-ml,random; also mppi, cem, gradient, subplex"},
+             {"--budgets", "LIST", "multiples of EGO's budget B = n0 + n_max (default 1; e.g. 0.25,1,10)"},
+             {"--evaluation-ms", "LIST", "modelled ms per evaluation for the time columns (default: the scene's evaluation_ms)"},
+             {"--warm", "no|yes|both", "warm start (default both)"},
+             {"--target-success", "X", "the crossover's target: at least this share of seeds succeeds (default 0.9)"},
+             {"--target-cost-ratio", "X", "and the median cost ratio to the reference is at most this (default 1.05)"},
+             {"--figure", "FILE", "draw the crossover, a panel per scene (.png, .pdf or .svg)"},
+             {"--from", "ROWS.json", "read the rows a previous --json run printed instead of running (for the table, crossover and figure)"},
+             {"--json", "", "print the rows as a JSON array instead of a table"}},
+            0, 0);
+  if (!args.parse(argc, argv, first)) return 0;
+  const std::string figure = figure_flag(args);
+  QualityTarget target;
+  target.success = args.number("--target-success", 0.9, 0.0, 1.0);
+  target.cost_ratio = args.number("--target-cost-ratio", 1.05, 1.0, 1e6);
+  Json rows = Json::array();
+  if (args.has("--from")) {
+    for (const char* f : {"--seeds", "--scenes", "--only", "--solvers", "--budgets", "--evaluation-ms", "--warm"})
+      if (args.has(f)) throw UsageError(f, "is for a new run; --from reads the rows of one already made");
+    rows = read_json_file(args.value("--from"));
+  } else {
+    rows = run_quality(args);
+  }
+  const std::vector<SceneCrossover> crossover = compute_crossover(quality_rows_from_json(rows, args.value("--from", "rows")), target);
   if (args.has("--json")) {
     std::printf("%s\n", rows.dump(2).c_str());
   } else {
-    table.print(stdout);
+    quality_table(rows).print(stdout);
     std::printf("\nsuccess: runs that reached the goal without entering a zone; cost_ratio: closed-loop cost / that of\n"
                 "the reference-solver MPC; budget: multiple of EGO's n0 + n_max; step_ms: the solver's wall time per step\n"
-                "plus evaluations x eval_ms; warm: the previous u_h* shifted starts the next step.\n");
+                "plus evaluations x eval_ms; warm: the previous u_h* shifted starts the next step.\n\n%s",
+                describe_crossover(crossover, target).c_str());
+  }
+  if (!figure.empty()) {
+    draw_crossover_figure(crossover, target, figure);
+    std::fprintf(args.has("--json") ? stderr : stdout, "wrote %s\n", figure.c_str());
   }
   return 0;
 }

@@ -1,6 +1,7 @@
 #include "engine/mpc/scene.hpp"
 
 #include <cmath>
+#include <limits>
 
 #include "engine/io/error.hpp"
 
@@ -82,10 +83,22 @@ Scene describe_problem(const Problem& p, std::uint64_t seed) {
 
 Box Scene::decision_box() const { return repeat_box(controls, horizon.h); }
 
+double Scene::turning_radius() const {
+  const double omega = std::max(std::abs(controls.lo[0]), std::abs(controls.hi[0]));
+  // The slowest speed the model can fly: the unicycle's one, or the speed input's smallest magnitude
+  // (0 when its range holds 0: a vehicle that can stop turns on the spot).
+  const double vmin = model.type == "unicycle"                     ? model.speed
+                      : controls.lo[1] <= 0.0 && controls.hi[1] >= 0.0 ? 0.0
+                                                                   : std::min(std::abs(controls.lo[1]), std::abs(controls.hi[1]));
+  if (vmin == 0.0) return 0.0;
+  return omega > 0.0 ? vmin / omega : std::numeric_limits<double>::infinity();  // bounds hold lower < upper: omega > 0
+}
+
 double Scene::goal_tolerance() const {
   if (stop.goal_tolerance > 0.0 || !builtin_model()) return stop.goal_tolerance;
   const double vmax = model.type == "unicycle" ? model.speed : std::max(std::abs(controls.lo[1]), std::abs(controls.hi[1]));
-  return vmax * horizon.delta;  // ours (README, "Scenes"): at constant speed the vehicle cannot stop
+  const double step = vmax * horizon.delta;  // ours (README, "Scenes"): at constant speed the vehicle cannot stop
+  return stop.tolerance_rule == "turning_radius" ? std::max(step, turning_radius()) : step;
 }
 
 std::unique_ptr<Solver> Scene::make_solver() const { return engine::make_solver(solver); }
@@ -201,6 +214,10 @@ void Scene::validate() const {
     throw InputError("solver.type", "a dense grid is for m*h <= 3, this scene has m*h = " + std::to_string(decision_dim()));
   require_nonnegative(stop.goal_tolerance, "stop.goal_tolerance");
   require_finite(stop.goal_tolerance, "stop.goal_tolerance");
+  if (stop.tolerance_rule != "step" && stop.tolerance_rule != "turning_radius")
+    throw InputError("stop.tolerance_rule", "expected \"step\" or \"turning_radius\", got \"" + stop.tolerance_rule + "\"");
+  if (stop.tolerance_rule == "turning_radius" && stop.goal_tolerance == 0.0 && !builtin_model())
+    throw InputError("stop.tolerance_rule", "\"turning_radius\" is for the built-in models; give a user's model a stop.goal_tolerance");
   require_in_range(stop.max_steps, 1, kMaxSteps, "stop.max_steps");
   require_nonnegative(evaluation_ms, "evaluation_ms");
   require_at_most(evaluation_ms, 60000.0, "evaluation_ms");
@@ -218,9 +235,13 @@ void Scene::validate() const {
   const double tol = goal_tolerance();
   const double dist = (Eigen::Vector2d(start[0], start[1]) - goal).norm();
   if (tol >= dist)
-    throw InputError(stop.goal_tolerance > 0.0 ? "stop.goal_tolerance" : "horizon.delta",
+    throw InputError(stop.goal_tolerance > 0.0               ? "stop.goal_tolerance"
+                     : stop.tolerance_rule == "turning_radius" ? "stop.tolerance_rule"
+                                                               : "horizon.delta",
                      "the stop radius around the goal (" + format_number(tol) + " m" +
-                         (stop.goal_tolerance > 0.0 ? std::string() : ", speed x delta by default") +
+                         (stop.goal_tolerance > 0.0               ? std::string()
+                          : stop.tolerance_rule == "turning_radius" ? ", the larger of speed x delta and the turning radius"
+                                                                    : ", speed x delta by default") +
                          ") reaches the start, " + format_number(dist) + " m away: the run would end before it begins");
 }
 
@@ -281,6 +302,7 @@ Json to_json(const Scene& s) {
               {"evaluation_ms", s.evaluation_ms},
               {"stop",
                {{"goal_tolerance", s.stop.goal_tolerance},
+                {"tolerance_rule", s.stop.tolerance_rule},
                 {"max_steps", s.stop.max_steps},
                 {"stop_on_zone", s.stop.stop_on_zone}}}};
 }
@@ -377,6 +399,7 @@ Scene scene_from_json(const Json& j, bool allow_custom_model) {
   if (const Json* st = r.child("stop")) {
     ObjectReader sr(*st, "stop");
     sr.read("goal_tolerance", s.stop.goal_tolerance);
+    sr.read("tolerance_rule", s.stop.tolerance_rule);
     sr.read("max_steps", s.stop.max_steps);
     sr.read("stop_on_zone", s.stop.stop_on_zone);
     sr.finish();

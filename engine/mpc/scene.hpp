@@ -57,7 +57,13 @@ std::unique_ptr<Solver> make_solver(const SolverSpec&);
 SolverSpec solver_spec_from_json(const Json&, const std::string& path = "solver", bool allow_custom_type = false);
 
 struct StopSpec {
-  double goal_tolerance = 0.0;     // m; 0 means the distance covered in one step at top speed (v0 * delta)
+  double goal_tolerance = 0.0;     // m; 0 means the default that tolerance_rule names
+  // The default stop radius: "step", the distance covered in one step at top speed (v0 * delta);
+  // "turning_radius", the larger of that and the vehicle's tightest turning circle (slowest speed /
+  // largest |omega|). At constant speed a vehicle cannot stop: a near-optimal horizon plan circles
+  // the goal at about its turning radius, and a radius below that is met only by a plan that happens
+  // to fly over the goal (README, "Scenes").
+  std::string tolerance_rule = "step";
   int max_steps = 200;
   bool stop_on_zone = true;        // end the run (status zone_entered) when the vehicle enters a zone
 };
@@ -88,7 +94,8 @@ struct Scene {
   std::unique_ptr<Model> make_model() const;
   int decision_dim() const { return horizon.h * static_cast<int>(controls.dim()); }
   Box decision_box() const;        // the control bounds repeated h times (eq. 5)
-  double goal_tolerance() const;   // stop.goal_tolerance, or its default
+  double goal_tolerance() const;   // stop.goal_tolerance, or the default of stop.tolerance_rule
+  double turning_radius() const;   // m, a built-in model's tightest turning circle (slowest speed / largest |omega|)
   std::unique_ptr<Solver> make_solver() const;
 };
 

@@ -164,6 +164,72 @@ TEST(Cli, BenchQualityComparesSolversAtBudgetsAndModelledEvaluationCosts) {
   EXPECT_EQ(egompc("bench quality --warm sometimes").code, 2);
 }
 
+TEST(Cli, BenchQualityFindsWhereEachSolverIsFastestFromSavedRowsAndDrawsTheCrossover) {
+  const fs::path d = fresh_dir("crossover");
+  fs::create_directories(d);
+  // Rows as bench quality --json prints them: on scene a, EGO meets the target at B (40 evaluations,
+  // 10 ms of its own a step) and random search only at 4 B (160 evaluations, 0.1 ms); they cost the
+  // same where 10 + 40 c = 0.1 + 160 c, at c = 0.0825 ms per evaluation.
+  nlohmann::json rows = nlohmann::json::array();
+  auto row = [&](const char* scene, const char* solver, double k, double success, double ratio, double evals, double ms) {
+    rows.push_back({{"scene", scene}, {"d", 3}, {"solver", solver}, {"warm_start", true}, {"budget_factor", k},
+                    {"budget", 40 * k}, {"evaluation_ms", 0}, {"seeds", 10}, {"success_rate", success},
+                    {"cost_ratio_median", ratio}, {"cost_ratio_p90", ratio}, {"reached", 10 * success},
+                    {"time_to_goal_median_s", nullptr}, {"closest_approach_median_m", 0.5},
+                    {"evaluations_per_step_median", evals}, {"overhead_ms_median", ms}, {"step_ms_median", ms},
+                    {"step_ms_p90", ms}});
+  };
+  row("a", "ego-paper", 1, 1.0, 1.01, 40, 10.0);
+  row("a", "ego-paper", 4, 1.0, 1.0, 160, 50.0);
+  row("a", "random", 1, 0.5, 1.3, 40, 0.1);
+  row("a", "random", 4, 1.0, 1.02, 160, 0.1);
+  row("a", "gradient", 4, 0.0, 3.0, 160, 0.1);
+  row("b", "random", 1, 1.0, 1.0, 40, 0.1);
+  row("b", "ego-paper", 1, 1.0, 1.0, 40, 10.0);
+  const fs::path file = d / "rows.json";
+  std::ofstream(file) << rows.dump();
+  const std::string svg = (d / "crossover.svg").string();
+  const Result r = egompc("bench quality --from " + file.string() + " --figure " + svg);
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("a: random below 0.0825 ms, ego-paper from 0.0825 ms; never meet it: gradient"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("b: random at every cost"), std::string::npos) << r.out;
+  const std::string text = slurp(svg);
+  EXPECT_NE(text.find(">a: fastest random, then ego-paper from 0.0825 ms</text>"), std::string::npos);
+  EXPECT_NE(text.find(">gradient: never meets the target</text>"), std::string::npos);
+  // A laxer target lets random search meet it at B too, where it is always the faster.
+  const Result lax = egompc("bench quality --from " + file.string() + " --target-success 0.5 --target-cost-ratio 1.5");
+  ASSERT_EQ(lax.code, 0) << lax.out;
+  EXPECT_NE(lax.out.find("a: random at every cost; never meet it: gradient"), std::string::npos) << lax.out;
+  // Bad rows and flags: one line naming the field, exit 2.
+  rows[1].erase("overhead_ms_median");
+  std::ofstream(file) << rows.dump();
+  const Result missing = egompc("bench quality --from " + file.string());
+  EXPECT_EQ(missing.code, 2);
+  EXPECT_NE(missing.out.find("[1].overhead_ms_median: is required"), std::string::npos) << missing.out;
+  rows[1]["overhead_ms_median"] = 50.0;
+  rows[2]["success_rate"] = 1.5;
+  std::ofstream(file) << rows.dump();
+  const Result range = egompc("bench quality --from " + file.string());
+  EXPECT_EQ(range.code, 2);
+  EXPECT_NE(range.out.find("[2].success_rate: expected a number in [0, 1], got 1.5"), std::string::npos) << range.out;
+  EXPECT_EQ(egompc("bench quality --from " + file.string() + " --seeds 3").code, 2);
+  EXPECT_EQ(egompc("bench quality --from " + (d / "none.json").string()).code, 2);
+  EXPECT_EQ(egompc("bench quality --from " + file.string() + " --target-success 2").code, 2);
+  // A real run's rows read back give the same table.
+  const Result run = egompc("bench quality --seeds 1 --scenes " + kScenes + " --only fig2_500ms --solvers ego-paper,random "
+                            "--budgets 0.5,1 --warm yes --json");
+  ASSERT_EQ(run.code, 0) << run.out;
+  std::ofstream(file) << run.stdout_;
+  const Result again = egompc("bench quality --from " + file.string() + " --json");
+  ASSERT_EQ(again.code, 0) << again.out;
+  EXPECT_EQ(nlohmann::json::parse(again.stdout_), nlohmann::json::parse(run.stdout_));
+  const Result table = egompc("bench quality --from " + file.string() + " --target-success 0 --target-cost-ratio 1000000");
+  ASSERT_EQ(table.code, 0) << table.out;
+  EXPECT_NE(table.out.find("fig2_500ms: "), std::string::npos) << table.out;
+  EXPECT_EQ(table.out.find("never meet"), std::string::npos) << "every solver meets a target of 0 " << table.out;
+  fs::remove_all(d);
+}
+
 namespace {
 // A small trace to render, made once.
 const fs::path& small_trace() {

@@ -576,7 +576,7 @@ TEST(Views, PartialDependenceAveragesTheModelOverSamplesOfTheOtherCoordinates) {
   const KrigingModel model = ego_model_at(st.solve, static_cast<int>(st.solve.iterations.size()) - 1, box, t.scene.solver.ego.kriging);
   const auto plant = t.scene.make_model();
   const HorizonCost cost(*plant, st.state, t.scene.goal, t.scene.horizon, t.scene.cost, t.scene.zones);
-  for (const auto [r, c] : {std::pair{0, 0}, std::pair{2, 3}, std::pair{5, 5}}) {
+  for (const auto& [r, c] : {std::pair{0, 0}, std::pair{2, 3}, std::pair{5, 5}}) {
     Eigen::MatrixXd Q = g.partial_points;
     Q.col(0).setConstant(g.xs[c]);
     Q.col(1).setConstant(g.ys[r]);

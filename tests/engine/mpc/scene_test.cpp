@@ -59,3 +59,29 @@ TEST(Scene, OverridesApplyOnTopOfTheNamedPreset) {
   EXPECT_EQ(s.decision_box().hi, Eigen::VectorXd::Ones(3));
   EXPECT_DOUBLE_EQ(s.goal_tolerance(), 2.5 * 0.5);
 }
+
+TEST(Scene, TheTurningRadiusRuleTakesTheLargerOfTheStepAndTheTightestTurn) {
+  Scene s = default_scene();  // unicycle at 2.5 m/s, omega in [-1, 1], delta = 0.5 s
+  EXPECT_EQ(s.stop.tolerance_rule, "step");
+  EXPECT_DOUBLE_EQ(s.turning_radius(), 2.5);
+  EXPECT_DOUBLE_EQ(s.goal_tolerance(), 1.25);
+  s.stop.tolerance_rule = "turning_radius";
+  EXPECT_DOUBLE_EQ(s.goal_tolerance(), 2.5);
+  s.controls.lo[0] = -0.5;  // the largest |omega| sets the radius
+  EXPECT_DOUBLE_EQ(s.goal_tolerance(), 2.5);
+  s.controls.hi[0] = 0.5;
+  EXPECT_DOUBLE_EQ(s.goal_tolerance(), 5.0);
+  s.stop.goal_tolerance = 0.7;  // an explicit radius wins
+  EXPECT_DOUBLE_EQ(s.goal_tolerance(), 0.7);
+  // The variable-speed model: its slowest speed turns tightest; one that can stop turns on the spot.
+  Scene v = scene_from_json(Json::parse(R"({"model": {"type": "variable_speed_unicycle"},
+      "controls": {"lower": [-1, 1], "upper": [1, 3]}, "horizon": {"h": 2, "delta": 0.5}, "stop": {"tolerance_rule": "turning_radius"}})"));
+  EXPECT_DOUBLE_EQ(v.turning_radius(), 1.0);
+  EXPECT_DOUBLE_EQ(v.goal_tolerance(), 3.0 * 0.5) << "the step at top speed is the larger";
+  v.controls.lo[1] = 0.0;
+  EXPECT_DOUBLE_EQ(v.turning_radius(), 0.0);
+  // Written and read back.
+  EXPECT_EQ(scene_from_json(to_json(s)).stop.tolerance_rule, "turning_radius");
+  const Json j = to_json(scene_from_json(Json::parse(R"({"controls": {"lower": [-1], "upper": [1]}, "horizon": {"h": 2, "delta": 0.5}, "stop": {"tolerance_rule": "turning_radius"}})")));
+  EXPECT_EQ(j["stop"]["tolerance_rule"], "turning_radius");
+}

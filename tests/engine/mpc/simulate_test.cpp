@@ -154,7 +154,9 @@ TEST(Simulate, TheClosestApproachTellsALoiteringRunFromOneThatArrives) {
   ASSERT_EQ(reached.summary.status, RunStatus::GoalReached);
   EXPECT_LE(reached.summary.closest_approach, reached.summary.final_distance);
   Scene s = scene_named("table1_7x500");
+  s.stop.tolerance_rule = "step";  // the stop radius v0 * delta = 1.25 m
   s.stop.max_steps = 120;
+  ASSERT_DOUBLE_EQ(s.goal_tolerance(), 1.25);
   const Trace t = run(s, 1);
   EXPECT_EQ(t.summary.status, RunStatus::MaxSteps) << "paper mode circles the goal outside the 1.25 m stop radius";
   EXPECT_GT(t.summary.closest_approach, s.goal_tolerance());
@@ -162,4 +164,54 @@ TEST(Simulate, TheClosestApproachTellsALoiteringRunFromOneThatArrives) {
   double least = 1e300;
   for (const auto& x : t.path) least = std::min(least, (Eigen::Vector2d(x[0], x[1]) - s.goal).norm());
   EXPECT_DOUBLE_EQ(t.summary.closest_approach, least);
+}
+
+TEST(Simulate, TheTurningRadiusRuleLetsNearOptimalPlansArriveAndRanksTheReferenceFirst) {
+  // Under the step rule, table1_7x500 rewards the worse optimizer: the reference and most EGO seeds
+  // circle the goal for the whole budget, and a run that happens to fly over it stops early, cheaper.
+  // Under the turning-radius rule (the scene's) every run arrives, and the reference is the cheapest.
+  Scene s = scene_named("table1_7x500");
+  ASSERT_EQ(s.stop.tolerance_rule, "turning_radius");
+  ASSERT_DOUBLE_EQ(s.goal_tolerance(), 2.5);  // v0 / max|omega| = 2.5 / 1
+  s.solver.type = "reference";
+  const Trace ref = run(s, 1);
+  ASSERT_EQ(ref.summary.status, RunStatus::GoalReached);
+  EXPECT_LT(ref.summary.steps, 30);
+  for (std::uint64_t seed : {1, 2, 3}) {
+    Scene e = scene_named("table1_7x500");
+    const Trace t = run(e, seed);
+    EXPECT_EQ(t.summary.status, RunStatus::GoalReached) << "seed " << seed;
+    EXPECT_LE(t.summary.final_distance, 2.5) << "seed " << seed;
+    EXPECT_GE(t.summary.closed_loop_cost, ref.summary.closed_loop_cost) << "seed " << seed;
+    e.stop.tolerance_rule = "step";
+    e.stop.max_steps = 60;
+    const Trace loiter = run(e, seed);
+    if (loiter.summary.status == RunStatus::MaxSteps)
+      EXPECT_GT(loiter.summary.closed_loop_cost, t.summary.closed_loop_cost) << "seed " << seed;
+  }
+  s.stop.tolerance_rule = "step";
+  s.stop.max_steps = 60;
+  EXPECT_EQ(run(s, 1).summary.status, RunStatus::MaxSteps) << "the reference itself circles under the step rule";
+}
+
+TEST(Simulate, TheUTrapCatchesTheReferenceWhileRandomSearchCanEscapeIt) {
+  // The trap is the receding horizon's, not the optimizer's: the per-step reference flies into the
+  // cup, and random search with EGO's budget gets round it on some seeds (scene description).
+  Scene s = scene_named("zone_u_trap");
+  s.solver.type = "reference";
+  const Trace ref = run(s, 1);
+  EXPECT_EQ(ref.summary.status, RunStatus::ZoneEntered);
+  EXPECT_LT(ref.summary.steps, 25);
+  Scene r = scene_named("zone_u_trap");
+  r.solver.type = "random";
+  int escaped = 0;
+  for (std::uint64_t seed : {1, 2, 3}) {
+    const Trace t = run(r, seed);
+    if (t.summary.status == RunStatus::GoalReached) {
+      ++escaped;
+      EXPECT_GT(t.summary.min_clearance, 0.0);
+      EXPECT_LT(t.summary.closed_loop_cost, ref.summary.closed_loop_cost);
+    }
+  }
+  EXPECT_GE(escaped, 1);
 }
