@@ -80,6 +80,9 @@ int main(int argc, char** argv) {
   } catch (const engine::InputError& e) {
     std::fprintf(stderr, "egompc: error: %s\n", printable(e.what()).c_str());
     return 2;
+  } catch (const engine::NumericalError& e) {
+    std::fprintf(stderr, "egompc: numerical failure (of ours, not of the input): %s\n", printable(e.what()).c_str());
+    return 1;
   } catch (const engine::SystemError& e) {
     std::fprintf(stderr, "egompc: failed: %s\n", printable(e.what()).c_str());
     return 1;

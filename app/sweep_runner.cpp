@@ -125,6 +125,9 @@ Json run_one(const SweepSpec& spec, const SweepRun& run, const fs::path& runs) {
   } catch (const InputError& e) {
     line["outcome"] = "failed";
     line["error"] = e.what();
+  } catch (const NumericalError& e) {  // a run's own failure, recorded like bad input; a full disk stops the sweep
+    line["outcome"] = "failed";
+    line["error"] = std::string("numerical failure: ") + e.what();
   }
   line["software"] = version_string();
   line["wall_s"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

@@ -166,13 +166,13 @@ double factor_with_jitter(const Eigen::MatrixXd& R, const KrigingOptions& o, dou
                           Eigen::MatrixXd& L) {
   if (requested_jitter >= 0.0) {
     if (!try_cholesky(R, nugget + requested_jitter, L))
-      throw InputError("kriging", "Cholesky failed at the recorded jitter " + format_number(requested_jitter));
+      throw NumericalError("kriging", "Cholesky failed at the recorded jitter " + format_number(requested_jitter));
     return requested_jitter;
   }
   for (double j = o.initial_jitter; j <= o.max_jitter * (1.0 + 1e-12); j *= 10.0) {
     if (try_cholesky(R, nugget + j, L)) return j;
   }
-  throw InputError("kriging", "correlation matrix not positive definite even with jitter " + format_number(o.max_jitter) +
+  throw NumericalError("kriging", "correlation matrix not positive definite even with jitter " + format_number(o.max_jitter) +
                                   " (duplicated points with different values, or length-scales far too long?)");
 }
 

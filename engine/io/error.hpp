@@ -1,6 +1,8 @@
-// One exception type for bad input, carrying where the problem is (a JSON path, a flag, an
-// argument name) and what was wrong. The library throws it and never prints or exits;
-// app/ catches it once and turns it into one line and exit code 2.
+// Errors by kind. InputError is bad input, carrying where the problem is (a JSON path, a flag,
+// an argument name) and what was wrong: app/ turns it into one line and exit code 2. SystemError
+// is a failure of the system (a full disk, a helper process that died) and NumericalError one of
+// our numerics (a Kriging factorization that fails however much jitter is added): exit code 1,
+// and the message says which. The library throws them and never prints or exits.
 #pragma once
 
 #include <stdexcept>
@@ -31,6 +33,20 @@ private:
 class SystemError : public std::runtime_error {
 public:
   using std::runtime_error::runtime_error;
+};
+
+// A numerical failure of ours, not of the input (README, "Errors"): where it happened ("kriging")
+// and what failed.
+class NumericalError : public SystemError {
+public:
+  NumericalError(std::string where, const std::string& message)
+      : SystemError(where + ": " + message), where_(std::move(where)), message_(message) {}
+  const std::string& where() const { return where_; }
+  const std::string& message() const { return message_; }
+
+private:
+  std::string where_;
+  std::string message_;
 };
 
 }  // namespace egompc::engine

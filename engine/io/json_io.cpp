@@ -213,7 +213,7 @@ void AtomicFile::commit() {
   std::filesystem::rename(tmp_, filename_, ec);
   if (ec) {
     std::filesystem::remove(tmp_, ec);
-    throw InputError(filename_, "cannot be renamed into place: " + ec.message());
+    throw SystemError(filename_ + ": cannot be renamed into place: " + ec.message());
   }
 }
 

@@ -96,6 +96,8 @@ Trace run_loop(const Problem& problem, Rng& rng, const SimulateHooks& hooks, Sce
       st.solve = problem.solver->minimize(step_objective(y, problem, k), box, rng, warm);
     } catch (const InputError& e) {  // say when: a value the checks could not catch before the run
       throw InputError(e.path(), e.message() + " (at step " + std::to_string(k) + ", t = " + format_number(t) + " s)");
+    } catch (const NumericalError& e) {
+      throw NumericalError(e.where(), e.message() + " (at step " + std::to_string(k) + ", t = " + format_number(t) + " s)");
     }
     st.step_ms = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
     st.u_h = st.solve.x_best;
@@ -173,6 +175,9 @@ Trace simulate(const Scene& scene, Rng& rng, const SimulateHooks& hooks) {
     const std::string& p = e.path();
     for (const char* part : {"kriging", "ars", "latin_hypercube"})
       if (p.rfind(part, 0) == 0) throw InputError("solver." + scene.solver.type + "." + p, e.message());
+    throw;
+  } catch (const NumericalError& e) {
+    if (e.where().rfind("kriging", 0) == 0) throw NumericalError("solver." + scene.solver.type + "." + e.where(), e.message());
     throw;
   }
 }

@@ -285,11 +285,14 @@ PYBIND11_MODULE(_egompc, m) {
   m.def("kernels", [] { return std::string(kernels::active().name); }, "the Kriging kernel copy in use");
 
   static py::exception<InputError> input_error(m, "InputError", PyExc_ValueError);
+  static py::exception<NumericalError> numerical_error(m, "NumericalError", PyExc_RuntimeError);
   py::register_exception_translator([](std::exception_ptr p) {
     try {
       if (p) std::rethrow_exception(p);
     } catch (const InputError& e) {
       input_error(e.what());
+    } catch (const NumericalError& e) {
+      numerical_error(e.what());
     }
   });
 

@@ -481,16 +481,18 @@ TEST(Cli, FrameSetsAreReplacedWholeAndAKilledRenderLeavesNoFfmpegAndNoPartialFil
   fs::remove_all(d);
 }
 
-TEST(Cli, AValueRejectedOnlyDuringTheRunNamesItsSceneFieldAndStepAndLeavesNothing) {
+TEST(Cli, ANumericalFailureDuringTheRunExits1NamingItsSceneFieldAndStepAndLeavesNothing) {
   const fs::path d = fresh_dir("run_time");
   fs::create_directories(d);
   // Paper mode at d = 1 makes R nearly singular within a step; no jitter is allowed to fix it.
+  // The scene is valid: the failure is of the numerics (exit 1), and the message says where.
   auto s = nlohmann::json::parse(slurp(kScenes + "table1_1x500.json"));
   s["solver"]["ego"]["kriging"] = {{"initial_jitter", 1e-16}, {"max_jitter", 1e-16}};
   std::ofstream(d / "scene.json") << s.dump();
   const Result r = egompc("run " + (d / "scene.json").string() + " --out " + (d / "out" / "run").string());
-  EXPECT_EQ(r.code, 2) << r.out;
-  EXPECT_NE(r.out.find("solver.ego.kriging: correlation matrix not positive definite"), std::string::npos) << r.out;
+  EXPECT_EQ(r.code, 1) << r.out;
+  EXPECT_NE(r.out.find("egompc: numerical failure (of ours, not of the input): "
+                       "solver.ego.kriging: correlation matrix not positive definite"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("(at step 0, t = 0 s)"), std::string::npos) << r.out;
   EXPECT_FALSE(fs::exists(d / "out")) << "the folders the run created are removed again";
   fs::remove_all(d);
@@ -597,6 +599,28 @@ TEST(Cli, SweepBadInputExitsWith2InOneLineAndRunsNothing) {
     EXPECT_NE(r.out.find(expect), std::string::npos) << args << "\n" << r.out;
   }
   EXPECT_FALSE(fs::exists(d / "o")) << "nothing was run or written";
+  fs::remove_all(d);
+}
+
+TEST(Cli, ASweepRecordsARunsNumericalFailureAsAFailedRunAndGoesOn) {
+  const fs::path d = fresh_dir("sweep_numerical");
+  fs::create_directories(d);
+  auto spec = nlohmann::json::parse(slurp(kSweeps + "small.json"));
+  spec["scenes"] = {kScenes + "table1_1x500.json"};
+  spec["solvers"] = {"ego-paper"};
+  // No jitter allowed: paper mode at d = 1 cannot factor its matrix (see the run test above).
+  spec["vary"] = nlohmann::json::parse(R"([{"stop.max_steps": [3]}, {"solver.ego.kriging.initial_jitter": [1e-16, 1e-12]},
+                                          {"solver.ego.kriging.max_jitter": [1e-16, 0.01]}, {"seed": [1]}])");
+  spec["figures"] = nlohmann::json::array();
+  spec["tables"][0]["group_by"] = {"solver"};
+  std::ofstream(d / "spec.json") << spec.dump();
+  const Result r = egompc("sweep " + (d / "spec.json").string() + " --out " + (d / "out").string());
+  ASSERT_EQ(r.code, 0) << r.out;
+  // (1e-12, 1e-16) is refused as bad input (max_jitter below initial_jitter), (1e-16, 1e-16) fails
+  // numerically, and the two that allow jitter run.
+  EXPECT_NE(r.out.find("4 run now (2 failed)"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("numerical failure: solver.ego.kriging: correlation matrix not positive definite"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("max_jitter: must be >= initial_jitter"), std::string::npos) << r.out;
   fs::remove_all(d);
 }
 

@@ -259,6 +259,31 @@ TEST(Kriging, DuplicatedDesignPointsFitThroughJitter) {
   EXPECT_NEAR(mean[1], 2.0, 1e-3);
 }
 
+TEST(Kriging, AFactorizationThatNoAllowedJitterSavesIsANumericalFailureNotBadInput) {
+  // The same point twice with different values: R is singular, and with the jitter capped far
+  // below what it needs the fit fails. The input is valid; the failure is ours (exit 1, not 2).
+  Eigen::MatrixXd X(3, 2);
+  X << 0.1, 0.2, 0.5, 0.5, 0.5, 0.5;
+  Eigen::VectorXd y(3);
+  y << 1.0, 2.0, 3.0;
+  KrigingOptions o;
+  o.initial_jitter = 1e-18;
+  o.max_jitter = 1e-17;
+  try {
+    fit_kriging(X, y, Box::cube(2, 0.0, 1.0), o);
+    ADD_FAILURE() << "a singular matrix was factored";
+  } catch (const InputError& e) {
+    ADD_FAILURE() << "reported as bad input: " << e.what();
+  } catch (const NumericalError& e) {
+    EXPECT_EQ(e.where(), "kriging");
+    EXPECT_NE(std::string(e.what()).find("not positive definite even with jitter 1e-17"), std::string::npos) << e.what();
+    const SystemError& as_system = e;  // app/ turns every SystemError into exit 1
+    EXPECT_NE(std::string(as_system.what()).find("kriging: "), std::string::npos);
+  }
+  o.max_jitter = 1e-2;  // what the default allows: the fit goes through
+  EXPECT_NO_THROW(fit_kriging(X, y, Box::cube(2, 0.0, 1.0), o));
+}
+
 TEST(Kriging, IncrementalUpdateEqualsRefit) {
   Rng rng(8);
   const Box box = Box::cube(4, -1.0, 1.0);
