@@ -13,6 +13,7 @@ from ._egompc import (  # noqa: F401
     EgoIteration,
     InputError,
     KrigingModel,
+    NumericalError,
     Scene,
     SolveResult,
     Trace,

@@ -55,3 +55,13 @@ def test_bad_inputs_are_clear_errors():
         m.predict(np.zeros((4, 3)))
     with pytest.raises(egompc.InputError, match="options.corelation"):
         egompc.fit_kriging(X, y, [-1, -1], [1, 1], options={"corelation": "matern52"})
+
+
+def test_a_factorization_no_allowed_jitter_saves_is_a_numerical_error_not_bad_input():
+    # The same point twice with different values, and the jitter capped far below what it needs.
+    X = np.array([[0.1, 0.2], [0.5, 0.5], [0.5, 0.5]])
+    y = np.array([1.0, 2.0, 3.0])
+    with pytest.raises(egompc.NumericalError, match="not positive definite") as e:
+        egompc.fit_kriging(X, y, [0, 0], [1, 1], options={"initial_jitter": 1e-18, "max_jitter": 1e-17})
+    assert isinstance(e.value, RuntimeError) and not isinstance(e.value, ValueError)
+    egompc.fit_kriging(X, y, [0, 0], [1, 1], options={"initial_jitter": 1e-18})  # the default cap allows it
