@@ -126,13 +126,8 @@ SliceGrids compute_slice(const Trace& trace, const SliceSpec& spec) {
     g.origin.assign(st.solve.origin.begin(), st.solve.origin.begin() + it.design_size);
     g.x_next = it.skipped ? Eigen::VectorXd() : it.x_next;
     g.next_is_exploit = it.exploit;
-    if (scene.solver.ego.trust_region > 0.0 && it.design_size > 0) {  // around the best design point so far
-      Eigen::Index best;
-      st.solve.y.head(it.design_size).minCoeff(&best);
-      const Box region = ego_search_box(box, st.solve.X.row(best).transpose(), scene.solver.ego.trust_region);
-      g.search_lo = region.lo;
-      g.search_hi = region.hi;
-    }
+    g.search_lo = it.search_lo;  // the trust region EGO searched, as it recorded it (empty: the whole box)
+    g.search_hi = it.search_hi;
     g.y_min = model.y.minCoeff();
     g.jitter = model.jitter;
     g.nugget = model.nugget;

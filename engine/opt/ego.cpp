@@ -129,6 +129,10 @@ Json to_json(const SolveResult& r, bool with_timing) {
                        {"skipped", it.skipped},
                        {"ars_evaluations", it.ars_evaluations},
                        {"likelihood_evaluations", it.likelihood_evaluations}};
+    if (it.search_lo.size() != 0) {
+      ij["search_lo"] = vector_to_json(it.search_lo);
+      ij["search_hi"] = vector_to_json(it.search_hi);
+    }
     if (with_timing) {
       ij["fit_ms"] = it.fit_ms;
       ij["search_ms"] = it.search_ms;
@@ -202,6 +206,8 @@ SolveResult solve_result_from_json(const Json& j, const std::string& path) {
         it.log_ei_max = l->is_null() ? -std::numeric_limits<double>::infinity() : json_number(*l, ir.path_of("log_ei_max"));
       ir.read("exploit", it.exploit);
       ir.read("x_next", it.x_next);
+      ir.read("search_lo", it.search_lo);
+      ir.read("search_hi", it.search_hi);
       ir.read("skipped", it.skipped);
       ir.read("ars_evaluations", it.ars_evaluations);
       ir.read("likelihood_evaluations", it.likelihood_evaluations);
@@ -218,6 +224,13 @@ SolveResult solve_result_from_json(const Json& j, const std::string& path) {
       if (it.x_next.size() != 0 && it.x_next.size() != d)
         throw InputError(ir.path_of("x_next"), "expected " + std::to_string(d) + " values, got " +
                                                    std::to_string(it.x_next.size()));
+      if (it.search_lo.size() != it.search_hi.size() || (it.search_lo.size() != 0 && it.search_lo.size() != d))
+        throw InputError(ir.path_of("search_lo"), "expected search_lo and search_hi of " + std::to_string(d) +
+                                                      " values each, got " + std::to_string(it.search_lo.size()) + " and " +
+                                                      std::to_string(it.search_hi.size()));
+      if (it.search_lo.size() != 0 && (!it.search_lo.allFinite() || !it.search_hi.allFinite() ||
+                                       !(it.search_lo.array() <= it.search_hi.array()).all()))
+        throw InputError(ir.path_of("search_lo"), "must be finite with search_lo <= search_hi");
       if (!(it.nugget >= 0.0) || !std::isfinite(it.nugget) || !(it.jitter >= 0.0) || !std::isfinite(it.jitter))
         throw InputError(ir.path_of("nugget"), "nugget and jitter must be finite and >= 0");
       if (it.design_size < 2 || it.design_size > r.X.rows())
@@ -417,8 +430,7 @@ SolveResult ego_run(const Objective& objective, const BatchedObjective* batched,
     std::vector<int> order(static_cast<std::size_t>(hist.size()));
     for (int k = 0; k < hist.size(); ++k) order[static_cast<std::size_t>(k)] = k;
     std::partial_sort(order.begin(), order.begin() + ns, order.end(),
-                      [&](int a, int b) {  // ties to the earlier point: order[0] is the first minimum,
-                        // the point the slices centre the drawn trust region on (minCoeff)
+                      [&](int a, int b) {  // ties to the earlier point: order[0] is the first minimum
                         return hist.y()[a] < hist.y()[b] || (hist.y()[a] == hist.y()[b] && a < b);
                       });
     Eigen::MatrixXd starts(ns, d);
@@ -436,8 +448,12 @@ SolveResult ego_run(const Objective& objective, const BatchedObjective* batched,
             f = -f;
           })
                          : BatchObjective([&](const Eigen::MatrixXd& Xq, Eigen::ArrayXd& f) { f = -ei(Xq); });
-    const ArsResult ars = adaptive_random_search(criterion, ego_search_box(box, starts.row(0).transpose(), options.trust_region),
-                                                 starts, ars_options, rng);
+    const Box search = ego_search_box(box, starts.row(0).transpose(), options.trust_region);
+    if (options.trust_region > 0.0) {  // recorded, so that a view draws the box that was searched
+      it.search_lo = search.lo;
+      it.search_hi = search.hi;
+    }
+    const ArsResult ars = adaptive_random_search(criterion, search, starts, ars_options, rng);
     it.x_next = ars.x;
     it.ars_evaluations = ars.evaluations;
     const Eigen::MatrixXd xq = ars.x.transpose();

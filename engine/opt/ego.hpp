@@ -75,6 +75,8 @@ struct EgoIteration {
   double log_ei_max = 0.0;
   bool exploit = false;            // x_next minimizes the Kriging mean (EgoOptions::exploit_last), not -EI
   Eigen::VectorXd x_next;          // the point the criterion chose
+  Eigen::VectorXd search_lo, search_hi;  // the box it was searched in, when a trust region narrowed it
+                                   // (EgoOptions::trust_region > 0); empty: the whole box
   bool skipped = false;            // x_next duplicated a design point and was not evaluated
   int ars_evaluations = 0, likelihood_evaluations = 0;
   double fit_ms = 0.0, search_ms = 0.0, objective_ms = 0.0;

@@ -300,6 +300,8 @@ PYBIND11_MODULE(_egompc, m) {
   py::class_<EgoIteration>(m, "EgoIteration", "What one EI iteration did (SolveResult.iterations)")
       .def_readonly("iteration", &EgoIteration::iteration)
       .def_readonly("design_size", &EgoIteration::design_size)
+      .def_readonly("search_lo", &EgoIteration::search_lo, "the box the criterion was searched in, when a trust region narrowed it (else empty)")
+      .def_readonly("search_hi", &EgoIteration::search_hi)
       .def_readonly("refit", &EgoIteration::refit)
       .def_readonly("length_scales", &EgoIteration::length_scales)
       .def_readonly("nugget", &EgoIteration::nugget)

@@ -230,6 +230,22 @@ TEST(Ego, ATrustRegionKeepsEachSearchNearTheBestPointSoFar) {
         const Eigen::ArrayXd off = (it.x_next - r.X.row(best).transpose()).array().abs() / half.array();
         farthest = std::max(farthest, off.maxCoeff());
         ASSERT_TRUE(p.box.contains(it.x_next));
+        // The recorded search box is that region, clipped to the box, and holds the point chosen.
+        if (tr > 0.0) {
+          const Box region = ego_search_box(p.box, r.X.row(best).transpose(), tr);
+          ASSERT_EQ(it.search_lo.size(), 6);
+          EXPECT_EQ(it.search_lo, region.lo);
+          EXPECT_EQ(it.search_hi, region.hi);
+          EXPECT_TRUE((it.x_next.array() >= it.search_lo.array()).all() && (it.x_next.array() <= it.search_hi.array()).all());
+        } else {
+          EXPECT_EQ(it.search_lo.size(), 0) << "the whole box is not recorded";
+        }
+      }
+      // Written to JSON and read back with the rest of the result.
+      const SolveResult back = solve_result_from_json(to_json(r), "solve");
+      for (std::size_t k = 0; k < r.iterations.size(); ++k) {
+        EXPECT_EQ(back.iterations[k].search_lo, r.iterations[k].search_lo);
+        EXPECT_EQ(back.iterations[k].search_hi, r.iterations[k].search_hi);
       }
     }
     if (tr > 0.0) {
