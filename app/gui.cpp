@@ -270,6 +270,7 @@ public:
       else if (field == "seed") s.seed = v.get<std::uint64_t>();
       else if (field == "solver") s.solver.type = v.get<std::string>();
       else if (field == "mode") s.solver.mode = v.get<std::string>(), s.solver.ego = ego_preset(s.solver.mode);
+      else if (field == "iterations") s.solver.ego.iterations = v.get<int>();
       else if (field == "lower") s.controls.lo = json_vector(v, "lower");
       else if (field == "upper") s.controls.hi = json_vector(v, "upper");
       else if (field == "dims") {
@@ -583,23 +584,20 @@ public:
       if (ImGui::InputInt("h (steps)", &h)) set_field("h", h);
       double delta = edit_.horizon.delta;
       if (ImGui::InputDouble("delta (s)", &delta, 0.05, 0.25, "%.3f")) set_field("delta", delta);
-      const char* types[] = {"ego", "random", "mppi", "cem", "gradient", "subplex", "grid", "multistart", "reference"};
-      int ti = static_cast<int>(std::find(std::begin(types), std::end(types), edit_.solver.type) - std::begin(types));
-      if (ImGui::Combo("solver", &ti, types, static_cast<int>(std::size(types)))) set_field("solver", types[ti]);
+      const std::vector<std::string>& types = solver_types();  // the scene reader's list
+      int ti = static_cast<int>(std::find(types.begin(), types.end(), edit_.solver.type) - types.begin());
+      if (ImGui::Combo(
+              "solver", &ti,
+              [](void* data, int k, const char** out) {
+                *out = (*static_cast<const std::vector<std::string>*>(data))[static_cast<std::size_t>(k)].c_str();
+                return true;
+              },
+              const_cast<std::vector<std::string>*>(&types), static_cast<int>(types.size())))
+        set_field("solver", types[static_cast<std::size_t>(ti)]);
       int mode = edit_.solver.mode == "ml" ? 1 : 0;
       if (ImGui::Combo("EGO mode", &mode, "paper\0ml\0")) set_field("mode", mode ? "ml" : "paper");
       int iters = edit_.solver.ego.iterations;
-      if (ImGui::InputInt("EI iterations", &iters)) {
-        Scene s = edit_;
-        s.solver.ego.iterations = iters;
-        try {
-          s.validate();
-          edit_ = s;
-          scene_changed();
-        } catch (const InputError& e) {
-          message_ = std::string("not applied: ") + e.what();
-        }
-      }
+      if (ImGui::InputInt("EI iterations", &iters)) set_field("iterations", iters);
       int seed = static_cast<int>(edit_.seed);
       if (ImGui::InputInt("seed", &seed) && seed >= 0) set_field("seed", seed);
     }

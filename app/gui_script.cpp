@@ -6,6 +6,7 @@
 
 #include "engine/io/error.hpp"
 #include "engine/mpc/model.hpp"
+#include "engine/mpc/scene.hpp"
 #include "render/slices.hpp"
 
 namespace egompc::app {
@@ -34,7 +35,7 @@ void check_set(ObjectReader& r) {
   r.required("field", field);
   static const std::vector<std::string> fields{"goal", "start", "h",    "delta",  "seed",   "solver",  "mode",
                                                "lower", "upper", "dims", "layout", "layers", "colormap", "ei_scale",
-                                               "partial_samples"};
+                                               "partial_samples", "iterations"};
   if (std::find(fields.begin(), fields.end(), field) == fields.end()) {
     const std::string near = engine::nearest_key(field, fields);
     throw InputError(r.path_of("field"), "unknown field \"" + field + "\"" +
@@ -47,8 +48,10 @@ void check_set(ObjectReader& r) {
     require_point(*v, vp);
   } else if (field == "start" || field == "lower" || field == "upper") {
     require_vector(*v, vp, 1, engine::kMaxStateDim);
-  } else if (field == "h" || field == "seed") {
+  } else if (field == "h" || field == "seed" || field == "iterations") {
     if (!v->is_number_integer()) throw InputError(vp, "expected an integer, got " + engine::describe_json(*v));
+    if (field == "iterations" && (v->get<long long>() < 0 || v->get<long long>() > 10000))
+      throw InputError(vp, "expected EI iterations in [0, 10000], got " + engine::describe_json(*v));
   } else if (field == "delta") {
     (void)engine::json_number(*v, vp);
   } else if (field == "dims") {
@@ -72,6 +75,14 @@ void check_set(ObjectReader& r) {
       throw InputError(vp, "expected \"auto\", \"linear\" or \"log\", got " + engine::describe_json(*v));
   } else if (!v->is_string()) {
     throw InputError(vp, "expected a string, got " + engine::describe_json(*v));
+  } else if (field == "solver") {  // the scene reader's list, and the window's
+    const auto& types = engine::solver_types();
+    if (std::find(types.begin(), types.end(), v->get<std::string>()) == types.end()) {
+      const std::string near = engine::nearest_key(v->get<std::string>(), types);
+      throw InputError(vp, "unknown solver \"" + v->get<std::string>() + "\"" + (near.empty() ? "" : " (did you mean \"" + near + "\"?)"));
+    }
+  } else if (field == "mode" && *v != "paper" && *v != "ml") {
+    throw InputError(vp, "expected \"paper\" or \"ml\", got " + engine::describe_json(*v));
   }
 }
 

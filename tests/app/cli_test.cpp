@@ -361,6 +361,9 @@ TEST(Cli, BadGuiScriptsAreOneLineAndExit2BeforeAnyWindow) {
       {R"([3])", "[0]: expected an object, got a number 3"},
       {R"([{"action": "jum"}])", "unknown action \"jum\" (did you mean \"run\"?)"},
       {R"({"action": "run"})", "expected a JSON array of actions"},
+      {R"([{"action": "set", "field": "solver", "value": "mpi"}])", "[0].value: unknown solver \"mpi\" (did you mean \"mppi\"?)"},
+      {R"([{"action": "set", "field": "mode", "value": "fast"}])", "[0].value: expected \"paper\" or \"ml\""},
+      {R"([{"action": "set", "field": "iterations", "value": -1}])", "[0].value: expected EI iterations in [0, 10000], got"},
   };
   for (const auto& [script, message] : cases) {
     std::ofstream(d / "s.json") << script;

@@ -52,6 +52,7 @@ TEST(Gui, AScriptedSessionUnderXvfbRunsScrubsMovesTheGoalAndExports) {
     {"action": "key", "key": "right"},
     {"action": "click_map", "x": 20, "y": 21},
     {"action": "set", "field": "delta", "value": -1},
+    {"action": "set", "field": "iterations", "value": 4},
     {"action": "run"}, {"action": "wait"},
     {"action": "export_png", "file": ")" + d + R"(/frame.png"},
     {"action": "save_scene", "file": ")" + d + R"(/scene.json"},
@@ -70,10 +71,13 @@ TEST(Gui, AScriptedSessionUnderXvfbRunsScrubsMovesTheGoalAndExports) {
   const auto scene = nlohmann::json::parse(std::ifstream(dir / "scene.json"));
   EXPECT_EQ(scene["goal"], nlohmann::json({20.0, 21.0}));
   EXPECT_EQ(scene["horizon"]["delta"], 0.5);
+  EXPECT_EQ(scene["solver"]["ego"]["iterations"], 4) << "the \"EI iterations\" field, set by the script";
   // The trace of the re-run, toward the new goal.
   const auto trace = read_trace_lines((dir / "trace.jsonl").string());
   EXPECT_EQ(trace["scene"]["goal"], nlohmann::json({20.0, 21.0}));
   EXPECT_EQ(trace["summary"]["status"], "goal_reached");
+  ASSERT_FALSE(trace["steps"].empty());
+  for (const auto& st : trace["steps"]) EXPECT_EQ(st["solve"]["iterations"].size(), 4u) << "the re-run used 4 EI iterations";
   EXPECT_TRUE(fs::exists(dir / "out" / "frame.png")) << "Ctrl+E exports into --out";
   if (run_shell("command -v ffmpeg") == 0) {
     EXPECT_GT(fs::file_size(dir / "run.gif"), 10000u) << "the whole run as a GIF";
