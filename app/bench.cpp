@@ -28,6 +28,7 @@
 #include "render/charts.hpp"
 #include "render/image.hpp"
 #include "render/video.hpp"
+#include "render/frame.hpp"
 #include "render/views.hpp"
 
 namespace egompc::app {

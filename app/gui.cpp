@@ -27,6 +27,7 @@
 #include "render/gl_api.hpp"
 #include "render/linking.hpp"
 #include "render/video.hpp"
+#include "render/frame.hpp"
 #include "render/views.hpp"
 
 namespace egompc::app {
@@ -323,16 +324,16 @@ public:
     for (int k = 0; k < 4; ++k)
       if (show_layer_[k]) {
         Panel p;
-        p.view = "slice";
+        p.view = View::Slice;
         p.layer = layers[k];
         right.push_back(p);
       }
     Panel conv;
-    conv.view = "convergence";
+    conv.view = View::Convergence;
     right.push_back(conv);
     // Keep the map and the controls; the slices and the convergence plot are laid out anew.
     L.panels.erase(std::remove_if(L.panels.begin(), L.panels.end(),
-                                  [](const Panel& p) { return p.view == "slice" || p.view == "convergence"; }),
+                                  [](const Panel& p) { return p.view == View::Slice || p.view == View::Convergence; }),
                    L.panels.end());
     const int rows = (static_cast<int>(right.size()) + 1) / 2;
     for (std::size_t i = 0; i < right.size(); ++i) {

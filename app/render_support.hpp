@@ -8,6 +8,7 @@
 
 #include "app/cli.hpp"
 #include "engine/mpc/trace.hpp"
+#include "render/frame.hpp"
 #include "render/views.hpp"
 
 namespace egompc::app {

@@ -25,8 +25,10 @@ add_library(egompc_render STATIC
   charts.cpp
   gl_api.cpp
   export.cpp
+  frame.cpp
   gl_context.cpp
   image.cpp
+  layout.cpp
   linking.cpp
   plot.cpp
   renderer.cpp

@@ -4,6 +4,7 @@
 #include "render/gl_context.hpp"
 #include "render/renderer.hpp"
 #include "render/video.hpp"
+#include "render/frame.hpp"
 #include "render/views.hpp"
 
 namespace egompc::render {

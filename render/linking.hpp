@@ -7,6 +7,7 @@
 #include <optional>
 #include <vector>
 
+#include "render/frame.hpp"
 #include "render/views.hpp"
 
 namespace egompc::render {

@@ -85,15 +85,6 @@ void draw_zones(Plot& p, const std::vector<Zone>& zones) {
 
 }  // namespace
 
-std::string to_string(SliceLayer l) {
-  switch (l) {
-    case SliceLayer::Mean: return "mean";
-    case SliceLayer::Sd: return "std";
-    case SliceLayer::Truth: return "truth";
-    case SliceLayer::Ei: return "ei";
-  }
-  return "mean";
-}
 
 std::string decision_label(const TraceInfo& info, int j) {
   const int m = std::max<int>(1, static_cast<int>(info.controls.size()));
@@ -125,9 +116,6 @@ void map_range(const Trace& t, double& rx0, double& rx1, double& ry0, double& ry
   ry1 = y1 + pad;
 }
 
-Rect panel_rect(const Panel& p, int width, int height) {
-  return {p.x * width, kHeaderHeight + p.y * (height - kHeaderHeight), p.w * width, p.h * (height - kHeaderHeight)};
-}
 
 namespace {
 std::vector<Eigen::Vector2d> rollout(const Trace& t, const TraceStep& st, const Model& model, const Eigen::VectorXd& u) {
@@ -787,163 +775,6 @@ void draw_trajectories(Renderer& r, Canvas dl, Rect rect, const std::vector<cons
   if (!goals.empty()) legend.push_back({goals.size() > 1 ? "goals" : "goal", kGoal});
   if (!s0.zones.empty()) legend.push_back({"forbidden zone", rgba(60, 170, 80)});
   p.legend(legend, false);
-}
-
-// ---------------------------------------------------------------- layouts
-
-bool Layout::needs_slices() const {
-  return std::any_of(panels.begin(), panels.end(), [](const Panel& p) { return p.view == "slice"; });
-}
-bool Layout::needs_matrix() const {
-  return std::any_of(panels.begin(), panels.end(), [](const Panel& p) { return p.view == "matrix"; });
-}
-bool Layout::needs_truth() const {
-  return std::any_of(panels.begin(), panels.end(), [](const Panel& p) { return p.view == "slice" && p.layer == SliceLayer::Truth; });
-}
-
-std::vector<std::string> layout_names() { return {"dashboard", "surrogate", "map", "plans", "kriging", "matrix"}; }
-
-namespace {
-Panel panel(const char* view, float x, float y, float w, float h, SliceLayer l = SliceLayer::Mean) {
-  Panel p;
-  p.view = view;
-  p.layer = l;
-  p.x = x;
-  p.y = y;
-  p.w = w;
-  p.h = h;
-  return p;
-}
-}  // namespace
-
-Layout layout_from_json(const Json& j, const std::string& path) {
-  Layout L;
-  ObjectReader r(j, path);
-  r.read("name", L.name);
-  const Json* ps = r.child("panels");
-  if (!ps || !ps->is_array() || ps->empty()) throw InputError(r.path_of("panels"), "expected a non-empty array of panels");
-  for (std::size_t i = 0; i < ps->size(); ++i) {
-    const std::string pp = r.path_of("panels") + "[" + std::to_string(i) + "]";
-    ObjectReader pr((*ps)[i], pp);
-    Panel p;
-    pr.read_choice("view", p.view, {"map", "plans", "controls", "slice", "matrix", "convergence", "hyper"});
-    if (p.view.empty()) throw InputError(pp + ".view", "is required");
-    std::string layer = "mean";
-    pr.read_choice("layer", layer, {"mean", "std", "truth", "ei"});
-    p.layer = layer == "std" ? SliceLayer::Sd : layer == "truth" ? SliceLayer::Truth : layer == "ei" ? SliceLayer::Ei : SliceLayer::Mean;
-    Eigen::VectorXd rect;
-    pr.required("rect", rect);
-    if (rect.size() != 4 || (rect.array() < 0).any() || rect[0] + rect[2] > 1.0001 || rect[1] + rect[3] > 1.0001 ||
-        rect[2] <= 0 || rect[3] <= 0)
-      throw InputError(pp + ".rect", "expected [x, y, w, h] as fractions of the frame, inside [0, 1]");
-    p.x = static_cast<float>(rect[0]);
-    p.y = static_cast<float>(rect[1]);
-    p.w = static_cast<float>(rect[2]);
-    p.h = static_cast<float>(rect[3]);
-    pr.finish();
-    L.panels.push_back(p);
-  }
-  r.finish();
-  return L;
-}
-
-Layout layout_by_name_or_file(const std::string& name) {
-  Layout L;
-  L.name = name;
-  if (name == "dashboard") {
-    L.panels = {panel("map", 0.0f, 0.0f, 0.36f, 0.6f), panel("controls", 0.0f, 0.6f, 0.36f, 0.4f),
-                panel("slice", 0.36f, 0.0f, 0.32f, 0.5f, SliceLayer::Mean), panel("slice", 0.68f, 0.0f, 0.32f, 0.5f, SliceLayer::Sd),
-                panel("slice", 0.36f, 0.5f, 0.32f, 0.5f, SliceLayer::Ei), panel("convergence", 0.68f, 0.5f, 0.32f, 0.5f)};
-  } else if (name == "surrogate") {
-    L.panels = {panel("slice", 0.0f, 0.0f, 0.5f, 0.5f, SliceLayer::Mean), panel("slice", 0.5f, 0.0f, 0.5f, 0.5f, SliceLayer::Truth),
-                panel("slice", 0.0f, 0.5f, 0.5f, 0.5f, SliceLayer::Sd), panel("slice", 0.5f, 0.5f, 0.5f, 0.5f, SliceLayer::Ei)};
-  } else if (name == "map") {
-    L.panels = {panel("map", 0.0f, 0.0f, 1.0f, 1.0f)};
-  } else if (name == "matrix") {
-    L.panels = {panel("matrix", 0.0f, 0.0f, 1.0f, 1.0f, SliceLayer::Mean)};
-  } else if (name == "kriging") {
-    L.panels = {panel("slice", 0.0f, 0.0f, 0.34f, 0.5f, SliceLayer::Mean), panel("slice", 0.0f, 0.5f, 0.34f, 0.5f, SliceLayer::Ei),
-                panel("convergence", 0.34f, 0.0f, 0.26f, 1.0f), panel("hyper", 0.6f, 0.0f, 0.4f, 1.0f)};
-  } else if (name == "plans") {
-    L.panels = {panel("plans", 0.0f, 0.0f, 0.62f, 1.0f), panel("controls", 0.62f, 0.0f, 0.38f, 0.5f),
-                panel("convergence", 0.62f, 0.5f, 0.38f, 0.5f)};
-  } else {
-    if (name.size() < 5 || name.substr(name.size() - 5) != ".json") {
-      std::string names;
-      for (const auto& n : layout_names()) names += n + ", ";
-      throw InputError("--layout", "expected " + names + "or a .json file, got \"" + name + "\"");
-    }
-    L = layout_from_json(read_json_file(name), name);
-  }
-  return L;
-}
-
-Image render_frame(Renderer& r, const Layout& L, const Trace& t, const FrameSpec& f, int width, int height,
-                   std::vector<SliceGrids>* grids_out, FrameHits* hits) {
-  const int nsteps = static_cast<int>(t.steps.size());
-  const int step = std::clamp(f.step, 0, std::max(0, nsteps - 1));
-  // One set of grids per frame, shared by every slice panel.
-  SliceGrids grids;
-  const bool slices = L.needs_slices() && nsteps > 0;
-  if (slices) {
-    SliceSpec spec;
-    spec.step = step;
-    spec.iteration = f.iteration;
-    spec.dim_x = f.dim_x;
-    spec.dim_y = f.dim_y;
-    spec.resolution = f.resolution;
-    spec.partial_samples = f.partial_samples;
-    spec.with_truth = t.info.builtin && (L.needs_truth() || t.scene.decision_dim() == 1);  // 1-D: the truth is the point of the plot
-    grids = compute_slice(t, spec);
-    if (grids_out) grids_out->push_back(grids);
-  }
-  // The slice matrix: a quarter of the resolution per pair (d = 7: 21 pairs of 32 x 32).
-  SliceMatrix matrix;
-  if (L.needs_matrix() && nsteps > 0) {
-    matrix = compute_slice_matrix(t, step, f.iteration, std::max(8, f.resolution / 4), t.info.builtin, f.partial_samples);
-    if (grids_out) {
-      grids_out->insert(grids_out->end(), matrix.diagonal.begin(), matrix.diagonal.end());
-      grids_out->insert(grids_out->end(), matrix.pairs.begin(), matrix.pairs.end());
-    }
-    if (!slices && !matrix.diagonal.empty()) grids = matrix.diagonal.front();  // for the header
-  }
-  const float header = kHeaderHeight;
-  if (hits) {
-    *hits = FrameHits{};
-    hits->step = step;
-    if (nsteps > 0) hits->u_best = t.steps[static_cast<std::size_t>(step)].u_h;
-  }
-  AxisMap* map_out = hits ? &hits->map.emplace() : nullptr;
-  std::vector<SliceRegion>* regions = hits ? &hits->slices : nullptr;
-  bool drew_map = false;
-  Image frame = r.render(width, height, [&](ImDrawList& dl) {
-    ImFont* title = r.font(FontRole::Title);
-    std::string h = (t.scene.name.empty() ? std::string("run") : t.scene.name) + "   step " + std::to_string(step) + " of " +
-                    std::to_string(nsteps) + ",  t = " + fmt("%.2f s", nsteps ? t.steps[static_cast<std::size_t>(step)].time : 0.0);
-    if ((slices || !matrix.diagonal.empty()) && grids.has_model)
-      h += "   EGO iteration " + std::to_string(grids.iteration + 1) + " of " + std::to_string(grids.iterations) +
-           "  (n = " + std::to_string(grids.points.rows()) + ")";
-    h += "   solver " + (t.scene.solver.type == "ego" ? "EGO, " + t.scene.solver.mode + " mode" : t.scene.solver.type);
-    dl.AddRectFilled({0, 0}, {static_cast<float>(width), header}, rgba(242, 244, 248));
-    dl.AddLine({0, header}, {static_cast<float>(width), header}, rgba(200, 200, 210));
-    dl.AddText(title, title->FontSize, {12, 7}, rgba(20, 20, 30), h.c_str());
-    for (const Panel& p : L.panels) {
-      const Rect rect = panel_rect(p, width, height);
-      // The first map or plans panel is the one the window links to the slices.
-      if (p.view == "map" || p.view == "plans") {
-        if (!drew_map && hits) hits->map_shows_plans = p.view == "plans";
-        draw_map(r, dl, rect, t, step, p.view == "plans", drew_map ? nullptr : map_out);
-        drew_map = true;
-      } else if (p.view == "controls") draw_controls(r, dl, rect, t, step);
-      else if (p.view == "convergence") draw_convergence(r, dl, rect, t, step, grids.iteration);
-      else if (p.view == "hyper") draw_hyperparameters(r, dl, rect, t, step, slices ? grids.iteration : f.iteration);
-      else if (p.view == "slice" && slices) draw_slice(r, dl, rect, t, grids, p.layer, f.colormap, f.ei_scale, regions);
-      else if (p.view == "matrix" && !matrix.diagonal.empty())
-        draw_slice_matrix(r, dl, rect, t, matrix, p.layer, f.colormap, f.ei_scale, regions);
-    }
-  });
-  if (hits && !drew_map) hits->map.reset();
-  return frame;
 }
 
 }  // namespace egompc::render

@@ -1,6 +1,7 @@
 // The views: each a pure function of a trace (or one step and EGO iteration of it) and its
-// options, drawn into a rectangle of a draw list. A layout places views on a frame; the same
-// code draws `egompc render` frames and the interactive window.
+// options, drawn into a rectangle of a draw list. A layout (render/layout.hpp) places views on a
+// frame, composed by render_frame (render/frame.hpp); the same code draws `egompc render` frames
+// and the interactive window.
 #pragma once
 
 #include <functional>
@@ -10,27 +11,17 @@
 
 #include "engine/mpc/trace.hpp"
 #include "render/plot.hpp"
+#include "render/layout.hpp"
 #include "render/slices.hpp"
 
 namespace egompc::render {
 
-enum class SliceLayer { Mean, Sd, Truth, Ei };
-std::string to_string(SliceLayer);
 
 // How the EI layer is drawn: "auto" puts it on a log scale (natural log of EI, computed without
 // underflow) when EI is 0 over the whole slice or the slice's median cell is below a millionth of
 // its largest, so the panel shows what the search maximized (log EI); "linear", "log" force one.
 bool ei_on_log_scale(const SliceGrids&, const std::string& ei_scale);
 
-struct FrameSpec {
-  int step = 0;
-  int iteration = -1;   // EGO iteration within the step (-1: the last)
-  int dim_x = 0, dim_y = 1;
-  int resolution = 128;
-  std::string colormap;  // "" = viridis for mean, std and truth, magma for EI; or "viridis", "magma", "diverging"
-  std::string ei_scale = "auto";  // "auto", "linear" or "log" (ei_on_log_scale)
-  int partial_samples = 0;  // > 0: slices and the matrix as partial dependence (SliceSpec::partial_samples)
-};
 
 // map_out: where the map's plot area landed and what it shows (for the window's hover).
 void draw_map(Renderer&, Canvas, Rect, const engine::Trace&, int step, bool with_plans = false, AxisMap* map_out = nullptr);
@@ -97,45 +88,10 @@ std::vector<HyperSeries> hyper_series_of_run(const engine::Trace&);
 void draw_trajectories(Renderer&, Canvas, Rect, const std::vector<const engine::Trace*>&,
                        const std::vector<std::string>& labels, const std::string& title,
                        const std::vector<int>& series = {});
-struct Panel {
-  std::string view;                 // "map", "plans", "controls", "slice", "matrix", "convergence", "hyper"
-  SliceLayer layer = SliceLayer::Mean;
-  float x = 0, y = 0, w = 1, h = 1;  // fractions of the frame below its header
-};
-struct Layout {
-  std::string name;
-  std::vector<Panel> panels;
-  bool needs_slices() const;
-  bool needs_truth() const;
-  bool needs_matrix() const;
-};
-// "dashboard" (map, controls, mean, std, EI, convergence), "surrogate" (mean, std, truth, EI),
-// "map", "plans", "kriging" (mean, EI, convergence and the hyper-parameters), "matrix" (the
-// slice matrix of the mean); or a JSON file {"name": ..., "panels": [{"view": "slice", "layer": "ei", "rect": [x, y, w, h]}]}.
-Layout layout_by_name_or_file(const std::string& name_or_file);
-Layout layout_from_json(const engine::Json&, const std::string& path = "layout");
-std::vector<std::string> layout_names();
 
-constexpr float kHeaderHeight = 34.0f;  // the frame's title line, pixels
-// Where a panel lands in a frame of width x height.
-Rect panel_rect(const Panel&, int width, int height);
 // The data range the map view shows for a trace (equal aspect is applied by Plot::set_range).
 void map_range(const engine::Trace&, double& x0, double& x1, double& y0, double& y1);
 
-// What a drawn frame shows where: its map (or plans) panel and its slice panels, with the step
-// and the u_h* the slices go through. A click on the map and the window's hover read a mouse
-// position with it (render/linking.hpp), and tests find where a world point landed.
-struct FrameHits {
-  int step = 0;
-  std::optional<AxisMap> map;
-  bool map_shows_plans = false;  // the plans view: every evaluated plan drawn; else only the applied one
-  std::vector<SliceRegion> slices;
-  Eigen::VectorXd u_best;
-};
-
-// One frame: a header line, then the layout's panels. Slices are computed here (once per frame).
-Image render_frame(Renderer&, const Layout&, const engine::Trace&, const FrameSpec&, int width, int height,
-                   std::vector<SliceGrids>* grids_out = nullptr, FrameHits* hits = nullptr);
 
 // Coordinate j of u_h as a label: "ω₀" is omega(t), "v₁" is v(t + delta), ...
 std::string decision_label(const engine::TraceInfo&, int j);

@@ -18,6 +18,7 @@
 #include "render/gl_context.hpp"
 #include "render/renderer.hpp"
 #include "render/slices.hpp"
+#include "render/frame.hpp"
 #include "render/views.hpp"
 
 namespace py = pybind11;

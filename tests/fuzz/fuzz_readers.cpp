@@ -28,6 +28,7 @@
 #include "engine/mpc/scene.hpp"
 #include "engine/mpc/trace.hpp"
 #include "render/slices.hpp"
+#include "render/frame.hpp"
 #include "render/views.hpp"
 
 using namespace egompc;

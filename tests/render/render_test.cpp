@@ -15,6 +15,7 @@
 #include "render/linking.hpp"
 #include "render/plot.hpp"
 #include "render/slices.hpp"
+#include "render/frame.hpp"
 #include "render/views.hpp"
 
 #include "tests/support/point_mass.hpp"

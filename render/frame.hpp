@@ -1,0 +1,39 @@
+// One frame: a header line, then a layout's panels, each drawn by its view (render/views.hpp).
+#pragma once
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "engine/mpc/trace.hpp"
+#include "render/layout.hpp"
+#include "render/views.hpp"
+
+namespace egompc::render {
+
+struct FrameSpec {
+  int step = 0;
+  int iteration = -1;   // EGO iteration within the step (-1: the last)
+  int dim_x = 0, dim_y = 1;
+  int resolution = 128;
+  std::string colormap;  // "" = viridis for mean, std and truth, magma for EI; or "viridis", "magma", "diverging"
+  std::string ei_scale = "auto";  // "auto", "linear" or "log" (ei_on_log_scale)
+  int partial_samples = 0;  // > 0: slices and the matrix as partial dependence (SliceSpec::partial_samples)
+};
+
+// What a drawn frame shows where: its map (or plans) panel and its slice panels, with the step
+// and the u_h* the slices go through. A click on the map and the window's hover read a mouse
+// position with it (render/linking.hpp), and tests find where a world point landed.
+struct FrameHits {
+  int step = 0;
+  std::optional<AxisMap> map;
+  bool map_shows_plans = false;  // the plans view: every evaluated plan drawn; else only the applied one
+  std::vector<SliceRegion> slices;
+  Eigen::VectorXd u_best;
+};
+
+// One frame: a header line, then the layout's panels. Slices are computed here (once per frame).
+Image render_frame(Renderer&, const Layout&, const engine::Trace&, const FrameSpec&, int width, int height,
+                   std::vector<SliceGrids>* grids_out = nullptr, FrameHits* hits = nullptr);
+
+}  // namespace egompc::render
