@@ -440,7 +440,7 @@ int bench_quality(int argc, char** argv, int first) {
             {{"--seeds", "N", "seeds per solver (default 20)"},
              {"--scenes", "DIR", "folder of the scenes (default scenes)"},
              {"--only", "LIST", "comma-separated scene names (default the four fig2_* scenes)"},
-             {"--solvers", "LIST", "default ego-paper,ego-ml,random; also mppi, cem, gradient, subplex"},
+             {"--solvers", "LIST", "comma-separated among " + solver_names_text() + " (default ego-paper,ego-ml,random)"},
              {"--budgets", "LIST", "multiples of EGO's budget B = n0 + n_max (default 1; e.g. 0.25,1,10)"},
              {"--evaluation-ms", "LIST", "modelled ms per evaluation for the time columns (default: the scene's evaluation_ms)"},
              {"--warm", "no|yes|both", "warm start (default both)"},

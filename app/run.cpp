@@ -178,7 +178,7 @@ int run_command(int argc, char** argv, int first) {
             "DIR/trace.jsonl (everything, to render later) and DIR/steps.csv (a row per step),\n"
             "and prints a summary. Exit 0 when the run completed, 2 on bad input, 1 on failure.",
             {{"--seed", "N", "override the scene's seed"},
-             {"--solver", "NAME", "ego, ego-paper, ego-ml, random, mppi, cem, gradient, subplex, grid, multistart or reference"},
+             {"--solver", "NAME", solver_names_text()},
              {"--out", "DIR", "output folder (default out/SCENE-NAME)"},
              {"--json", "", "print the summary as one JSON object"},
              {"--render", "", "also draw the dashboard of every step to DIR/frames/ (see egompc render)"}},

@@ -116,6 +116,13 @@ std::vector<std::string> solver_names() {
   return out;
 }
 
+std::string solver_names_text() {
+  const std::vector<std::string> names = solver_names();
+  std::string s;
+  for (std::size_t i = 0; i < names.size(); ++i) s += (i == 0 ? "" : i + 1 == names.size() ? " or " : ", ") + names[i];
+  return s;
+}
+
 void set_solver_by_name(Scene& scene, const std::string& name, const std::string& field) {
   if (name == "ego-paper" || name == "ego-ml") {
     scene.solver.type = "ego";
