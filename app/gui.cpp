@@ -831,13 +831,8 @@ public:
   void write_screenshot(const std::string& file) {
     int w = 0, h = 0;
     glfwGetFramebufferSize(ctx_.window(), &w, &h);
-    Image img(w, h);
-    std::vector<std::uint8_t> buf(img.rgba.size());
     glReadBuffer(GL_BACK);
-    glPixelStorei(GL_PACK_ALIGNMENT, 1);
-    glReadPixels(0, 0, w, h, GL_RGBA, GL_UNSIGNED_BYTE, buf.data());
-    const std::size_t row = static_cast<std::size_t>(w) * 4;
-    for (int y = 0; y < h; ++y) std::copy_n(&buf[static_cast<std::size_t>(h - 1 - y) * row], row, &img.rgba[static_cast<std::size_t>(y) * row]);
+    Image img = read_back(w, h);
     for (std::size_t i = 3; i < img.rgba.size(); i += 4) img.rgba[i] = 255;
     try {
       write_png(img, file);

@@ -86,6 +86,24 @@ ImTextureID Renderer::texture(const Image& image, bool smooth) {
   return reinterpret_cast<ImTextureID>(static_cast<std::intptr_t>(tex));
 }
 
+Image read_back(int width, int height) {
+  // Straight into the image, then flipped in place (GL's first row is the bottom one): one
+  // frame-sized buffer, not two (a second one cost a zeroed 3.7 MB and a copy per 1280 x 720 frame).
+  Image img(width, height);
+  glPixelStorei(GL_PACK_ALIGNMENT, 1);
+  glReadPixels(0, 0, width, height, GL_RGBA, GL_UNSIGNED_BYTE, img.rgba.data());
+  const std::size_t row = static_cast<std::size_t>(width) * 4;
+  std::vector<std::uint8_t> tmp(row);
+  for (int y = 0; y < height / 2; ++y) {
+    std::uint8_t* top = &img.rgba[static_cast<std::size_t>(y) * row];
+    std::uint8_t* bottom = &img.rgba[static_cast<std::size_t>(height - 1 - y) * row];
+    std::copy_n(top, row, tmp.data());
+    std::copy_n(bottom, row, top);
+    std::copy_n(tmp.data(), row, bottom);
+  }
+  return img;
+}
+
 Image Renderer::render(int width, int height, const std::function<void(ImDrawList&)>& draw) {
   context_.make_current();
   ImGuiContext* previous = ImGui::GetCurrentContext();
@@ -106,15 +124,9 @@ Image Renderer::render(int width, int height, const std::function<void(ImDrawLis
   ImGui::Render();
   ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
 
-  Image img(width, height);
   glBindFramebuffer(GL_FRAMEBUFFER, fbo_);
   glReadBuffer(GL_COLOR_ATTACHMENT0);
-  glPixelStorei(GL_PACK_ALIGNMENT, 1);
-  std::vector<std::uint8_t> flipped(img.rgba.size());
-  glReadPixels(0, 0, width, height, GL_RGBA, GL_UNSIGNED_BYTE, flipped.data());
-  const std::size_t row = static_cast<std::size_t>(width) * 4;
-  for (int y = 0; y < height; ++y)  // GL's first row is the bottom one
-    std::copy_n(&flipped[static_cast<std::size_t>(height - 1 - y) * row], row, &img.rgba[static_cast<std::size_t>(y) * row]);
+  Image img = read_back(width, height);
   if (!frame_textures_.empty()) glDeleteTextures(static_cast<int>(frame_textures_.size()), frame_textures_.data());
   frame_textures_.clear();
   if (previous && previous != imgui_) ImGui::SetCurrentContext(previous);

@@ -17,6 +17,10 @@ namespace egompc::render {
 
 enum class FontRole { Small, Normal, Title };
 
+// The pixels of the bound read framebuffer (glReadBuffer), width x height from its lower left
+// corner, top row first: the one read-back of a Renderer's frame and of the window's screenshot.
+Image read_back(int width, int height);
+
 class Renderer {
 public:
   // font_scale multiplies every font size (1: 15/17/20 px, readable in a 1280 x 720 frame).
