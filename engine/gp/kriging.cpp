@@ -166,7 +166,9 @@ double factor_with_jitter(const Eigen::MatrixXd& R, const KrigingOptions& o, dou
                           Eigen::MatrixXd& L) {
   if (requested_jitter >= 0.0) {
     if (!try_cholesky(R, nugget + requested_jitter, L))
-      throw NumericalError("kriging", "Cholesky failed at the recorded jitter " + format_number(requested_jitter));
+      // Only a model rebuilt from a record (a trace) asks for a jitter: the record is the input.
+      throw InputError("kriging", "Cholesky failed at the recorded jitter " + format_number(requested_jitter) +
+                                      " (a record that was edited, or that does not match its points?)");
     return requested_jitter;
   }
   for (double j = o.initial_jitter; j <= o.max_jitter * (1.0 + 1e-12); j *= 10.0) {

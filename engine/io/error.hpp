@@ -35,7 +35,7 @@ public:
   using std::runtime_error::runtime_error;
 };
 
-// A numerical failure of ours, not of the input (README, "Errors"): where it happened ("kriging")
+// A numerical failure of ours, not of the input (README, "Commands"): where it happened ("kriging")
 // and what failed.
 class NumericalError : public SystemError {
 public:
