@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 #include <limits>
 #include <map>
 #include <memory>
@@ -20,13 +19,7 @@ using engine::InputError;
 using engine::Json;
 
 namespace {
-
-std::string short_number(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.3g", v);
-  return buf;
-}
-
+std::string short_number(double v) { return render::format_value("%.3g", v); }
 }  // namespace
 
 std::vector<QualityRow> quality_rows_from_json(const Json& rows, const std::string& file) {

@@ -284,9 +284,8 @@ public:
         dirty_ = true;
         return;
       } else if (field == "layers") {  // e.g. ["mean", "truth"]
-        const char* names[4] = {"mean", "std", "truth", "ei"};
         for (int k = 0; k < 4; ++k)
-          show_layer_[k] = std::any_of(v.begin(), v.end(), [&](const Json& x) { return x.get<std::string>() == names[k]; });
+          show_layer_[k] = std::any_of(v.begin(), v.end(), [&](const Json& x) { return x.get<std::string>() == to_string(kSliceLayers[k]); });
         dirty_ = true;
         return;
       } else if (field == "colormap") {
@@ -320,12 +319,11 @@ public:
     Layout L = layout_by_name_or_file(layout_);
     if (layout_ != "dashboard") return L;
     std::vector<Panel> right;
-    const SliceLayer layers[4] = {SliceLayer::Mean, SliceLayer::Sd, SliceLayer::Truth, SliceLayer::Ei};
     for (int k = 0; k < 4; ++k)
       if (show_layer_[k]) {
         Panel p;
         p.view = View::Slice;
-        p.layer = layers[k];
+        p.layer = kSliceLayers[k];
         right.push_back(p);
       }
     Panel conv;
@@ -419,21 +417,16 @@ public:
   void hover(float fx, float fy) {
     const Trace& shown = shown_trace();
     const auto h = hover_at(shown, hits_, plans_, fx, fy);
-    auto fmt = [](const char* f, double v) {
-      char b[64];
-      std::snprintf(b, sizeof b, f, v);
-      return std::string(b);
-    };
     if (!h) return;
     draw_hover(*ImGui::GetWindowDrawList(), hits_, *h, view_origin_, view_scale_);
     std::string u;
-    for (Eigen::Index j = 0; j < h->u.size() && j < 8; ++j) u += (j ? ", " : "") + fmt("%.3g", h->u[j]);
+    for (Eigen::Index j = 0; j < h->u.size() && j < 8; ++j) u += (j ? ", " : "") + format_value("%.3g", h->u[j]);
     if (h->u.size() > 8) u += ", ...";
     const char* kinds[] = {"plan evaluated", "EI point", "plan applied"};
     const std::string what = h->plan < 0 ? "plan at this point of the slice"
                                          : kinds[std::clamp(plans_[static_cast<std::size_t>(h->plan)].kind, 0, 2)];
     ImGui::SetTooltip("%s\nu_h = [%s]\ncost %s", what.c_str(), u.c_str(),
-                      std::isfinite(h->cost) ? fmt("%.6g", h->cost).c_str() : "(a user's cost: not in the trace)");
+                      std::isfinite(h->cost) ? format_value("%.6g", h->cost).c_str() : "(a user's cost: not in the trace)");
   }
 
   // Frame pixel -> world point on the map panel (none outside it); px_per_m: its scale.

@@ -7,6 +7,7 @@
 #include "engine/io/error.hpp"
 #include "engine/mpc/model.hpp"
 #include "engine/mpc/scene.hpp"
+#include "render/layout.hpp"
 #include "render/slices.hpp"
 
 namespace egompc::app {
@@ -60,7 +61,11 @@ void check_set(ObjectReader& r) {
         (*v)[1].get<long long>() > 63)
       throw InputError(vp, "expected [i, j], two coordinates of u_h in [0, 63], got " + engine::describe_json(*v));
   } else if (field == "layers") {
-    static const std::set<std::string> layers{"mean", "std", "truth", "ei"};
+    static const std::set<std::string> layers = [] {  // the layouts' layer names
+      std::set<std::string> names;
+      for (render::SliceLayer l : render::kSliceLayers) names.insert(render::to_string(l));
+      return names;
+    }();
     if (!v->is_array()) throw InputError(vp, "expected an array of layer names, got " + engine::describe_json(*v));
     for (std::size_t i = 0; i < v->size(); ++i)
       if (!(*v)[i].is_string() || !layers.count((*v)[i].get<std::string>()))

@@ -1,19 +1,10 @@
 #include "render/frame.hpp"
 
 #include <algorithm>
-#include <cstdio>
 
 namespace egompc::render {
 
 using engine::Trace;
-
-namespace {
-std::string seconds(double t) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.2f s", t);
-  return buf;
-}
-}  // namespace
 
 Image render_frame(Renderer& r, const Layout& L, const Trace& t, const FrameSpec& f, int width, int height,
                    std::vector<SliceGrids>* grids_out, FrameHits* hits) {
@@ -56,7 +47,7 @@ Image render_frame(Renderer& r, const Layout& L, const Trace& t, const FrameSpec
   Image frame = r.render(width, height, [&](ImDrawList& dl) {
     ImFont* title = r.font(FontRole::Title);
     std::string h = (t.scene.name.empty() ? std::string("run") : t.scene.name) + "   step " + std::to_string(step) + " of " +
-                    std::to_string(nsteps) + ",  t = " + seconds(nsteps ? t.steps[static_cast<std::size_t>(step)].time : 0.0);
+                    std::to_string(nsteps) + ",  t = " + format_value("%.2f s", nsteps ? t.steps[static_cast<std::size_t>(step)].time : 0.0);
     if ((slices || !matrix.diagonal.empty()) && grids.has_model)
       h += "   EGO iteration " + std::to_string(grids.iteration + 1) + " of " + std::to_string(grids.iterations) +
            "  (n = " + std::to_string(grids.points.rows()) + ")";

@@ -11,10 +11,6 @@ using engine::Json;
 using engine::ObjectReader;
 using engine::read_json_file;
 
-namespace {
-constexpr SliceLayer kSliceLayers[] = {SliceLayer::Mean, SliceLayer::Sd, SliceLayer::Truth, SliceLayer::Ei};
-}  // namespace
-
 Rect panel_rect(const Panel& p, int width, int height) {
   return {p.x * width, kHeaderHeight + p.y * (height - kHeaderHeight), p.w * width, p.h * (height - kHeaderHeight)};
 }

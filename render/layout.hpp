@@ -13,7 +13,8 @@
 namespace egompc::render {
 
 enum class SliceLayer { Mean, Sd, Truth, Ei };
-std::string to_string(SliceLayer);
+inline constexpr SliceLayer kSliceLayers[] = {SliceLayer::Mean, SliceLayer::Sd, SliceLayer::Truth, SliceLayer::Ei};
+std::string to_string(SliceLayer);  // "mean", "std", "truth", "ei"
 
 // The views a panel can show, with the one name each has in layout files and messages.
 enum class View { Map, Plans, Controls, Slice, Matrix, Convergence, Hyper };

@@ -63,6 +63,12 @@ std::vector<double> nice_ticks(double lo, double hi, int target, double* step_ou
   return ticks;
 }
 
+std::string format_value(const char* printf_format, double value) {
+  char buf[96];
+  std::snprintf(buf, sizeof buf, printf_format, value);
+  return buf;
+}
+
 std::string tick_label(double v, double step) {
   char buf[48];
   const double a = std::max(std::abs(v), step);

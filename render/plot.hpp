@@ -39,6 +39,8 @@ const Colormap& colormap_by_name(const std::string& name);  // "viridis", "magma
 // Tick positions covering [lo, hi] with about `target` steps of 1, 2 or 5 times a power of 10.
 std::vector<double> nice_ticks(double lo, double hi, int target, double* step = nullptr);
 std::string tick_label(double value, double step);
+// One number through a printf format that takes one double ("%.3g", "%.2f s"): labels and captions.
+std::string format_value(const char* printf_format, double value);
 
 enum class Marker { Circle, FilledCircle, Square, Diamond, Cross, Plus, Star, Triangle };
 

@@ -21,12 +21,6 @@ const ImU32 kGoal = rgba(250, 190, 20), kZoneFill = rgba(60, 170, 80, 80), kZone
 const ImU32 kBound = rgba(200, 40, 40), kInitial = rgba(255, 255, 255), kEiPoint = rgba(255, 120, 30);
 const ImU32 kNext = rgba(230, 20, 60), kWarm = rgba(160, 160, 160);
 
-std::string fmt(const char* f, double v) {
-  char b[64];
-  std::snprintf(b, sizeof b, f, v);
-  return b;
-}
-
 std::string subscript(int k) {
   static const char* digits[] = {"\u2080", "\u2081", "\u2082", "\u2083", "\u2084",
                                  "\u2085", "\u2086", "\u2087", "\u2088", "\u2089"};
