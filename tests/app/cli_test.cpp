@@ -605,19 +605,28 @@ TEST(Cli, SweepBadInputExitsWith2InOneLineAndRunsNothing) {
   fs::remove_all(d);
 }
 
-TEST(Cli, ASweepRecordsARunsNumericalFailureAsAFailedRunAndGoesOn) {
-  const fs::path d = fresh_dir("sweep_numerical");
-  fs::create_directories(d);
+namespace {
+// The small test sweep on one scene and solver with `vary`, no figures and a table by solver,
+// written to DIR/spec.json and run into DIR/out.
+Result sweep_small(const fs::path& d, const std::string& scene, const std::string& solver, const std::string& vary) {
   auto spec = nlohmann::json::parse(slurp(kSweeps + "small.json"));
-  spec["scenes"] = {kScenes + "table1_1x500.json"};
-  spec["solvers"] = {"ego-paper"};
-  // No jitter allowed: paper mode at d = 1 cannot factor its matrix (see the run test above).
-  spec["vary"] = nlohmann::json::parse(R"([{"stop.max_steps": [3]}, {"solver.ego.kriging.initial_jitter": [1e-16, 1e-12]},
-                                          {"solver.ego.kriging.max_jitter": [1e-16, 0.01]}, {"seed": [1]}])");
+  spec["scenes"] = {kScenes + scene};
+  spec["solvers"] = {solver};
+  spec["vary"] = nlohmann::json::parse(vary);
   spec["figures"] = nlohmann::json::array();
   spec["tables"][0]["group_by"] = {"solver"};
   std::ofstream(d / "spec.json") << spec.dump();
-  const Result r = egompc("sweep " + (d / "spec.json").string() + " --out " + (d / "out").string());
+  return egompc("sweep " + (d / "spec.json").string() + " --out " + (d / "out").string());
+}
+}  // namespace
+
+TEST(Cli, ASweepRecordsARunsNumericalFailureAsAFailedRunAndGoesOn) {
+  const fs::path d = fresh_dir("sweep_numerical");
+  fs::create_directories(d);
+  // No jitter allowed: paper mode at d = 1 cannot factor its matrix (see the run test above).
+  const Result r = sweep_small(d, "table1_1x500.json", "ego-paper",
+                               R"([{"stop.max_steps": [3]}, {"solver.ego.kriging.initial_jitter": [1e-16, 1e-12]},
+                                   {"solver.ego.kriging.max_jitter": [1e-16, 0.01]}, {"seed": [1]}])");
   ASSERT_EQ(r.code, 0) << r.out;
   // (1e-12, 1e-16) is refused as bad input (max_jitter below initial_jitter), (1e-16, 1e-16) fails
   // numerically, and the two that allow jitter run.
@@ -630,14 +639,7 @@ TEST(Cli, ASweepRecordsARunsNumericalFailureAsAFailedRunAndGoesOn) {
 TEST(Cli, ASweepRecordsARunThatFailsAndGoesOnAndTheMergeReportsIt) {
   const fs::path d = fresh_dir("sweep_failed");
   fs::create_directories(d);
-  auto spec = nlohmann::json::parse(slurp(kSweeps + "small.json"));
-  spec["scenes"] = {kScenes + "fig8.json"};
-  spec["solvers"] = {"mppi"};
-  spec["vary"] = nlohmann::json::parse(R"([{"stop.max_steps": [4]}, {"horizon.delta": [0.5, -0.5]}, {"seed": [1, 2]}])");
-  spec["figures"] = nlohmann::json::array();
-  spec["tables"][0]["group_by"] = {"solver"};
-  std::ofstream(d / "spec.json") << spec.dump();
-  const Result r = egompc("sweep " + (d / "spec.json").string() + " --out " + (d / "out").string());
+  const Result r = sweep_small(d, "fig8.json", "mppi", R"([{"stop.max_steps": [4]}, {"horizon.delta": [0.5, -0.5]}, {"seed": [1, 2]}])");
   ASSERT_EQ(r.code, 0) << r.out;
   EXPECT_NE(r.out.find("4 run now (2 failed)"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("failed runs      2:"), std::string::npos) << r.out;
