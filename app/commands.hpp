@@ -10,5 +10,6 @@ int render_command(int argc, char** argv, int first);
 int figures_command(int argc, char** argv, int first);
 int gui_command(int argc, char** argv, int first);
 int sweep_command(int argc, char** argv, int first);
+int options_command(int argc, char** argv, int first);
 
 }  // namespace egompc::app

@@ -26,7 +26,8 @@ const char* kHelp =
     "  figures   the paper's Figures 2 to 8 and Table 1: 'egompc figures --out out/figures'\n"
     "  gui       the interactive window: 'egompc gui scenes/fig8.json'\n"
     "  sweep     an experiment's runs to tables and figures: 'egompc sweep sweeps/horizon.json'\n"
-    "  bench     benchmarks: 'egompc bench ego' (also table1, quality, render)\n\n"
+    "  bench     benchmarks: 'egompc bench ego' (also table1, quality, render)\n"
+    "  options   every solver option of a scene, its defaults, range and meaning\n\n"
     "Run 'egompc COMMAND --help' for a command's flags; 'egompc --version' for the version.\n";
 
 // A message as one printable line: control characters of the input (a key holding a newline or
@@ -76,6 +77,7 @@ int main(int argc, char** argv) {
     if (cmd == "gui") return app::gui_command(argc, argv, 2);
     if (cmd == "bench") return app::bench_command(argc, argv, 2);
     if (cmd == "sweep") return app::sweep_command(argc, argv, 2);
+    if (cmd == "options") return app::options_command(argc, argv, 2);
     throw app::UsageError("", "unknown command '" + cmd + "'; see 'egompc --help'");
   } catch (const engine::InputError& e) {
     std::fprintf(stderr, "egompc: error: %s\n", printable(e.what()).c_str());

@@ -184,7 +184,9 @@ int render_trace(TraceFile& file, const RenderOptions& o) {
 }
 
 std::vector<FlagSpec> render_flags() {
-  return {{"--layout", "NAME|FILE", "dashboard (default), surrogate, map, or a layout .json"},
+  std::string layouts;
+  for (const std::string& n : layout_names()) layouts += (layouts.empty() ? "" : ", ") + n;
+  return {{"--layout", "NAME|FILE", layouts + " (the first is the default), or a layout .json"},
           {"--step", "K", "the step to draw (default 0)"},
           {"--all", "", "every step"},
           {"--iterations", "", "a frame per EGO iteration of the chosen step(s): the explanatory sequence"},

@@ -11,6 +11,7 @@ add_library(egompc_engine STATIC
   gp/kriging.cpp
   gp/latin_hypercube.cpp
   io/json_io.cpp
+  io/options.cpp
   mpc/cost.cpp
   mpc/model.cpp
   mpc/problem.cpp

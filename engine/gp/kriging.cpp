@@ -18,78 +18,67 @@ std::string to_string(Correlation c) { return c == Correlation::SquaredExponenti
 std::string to_string(Trend t) { return t == Trend::Zero ? "zero" : "constant"; }
 std::string to_string(LengthScaleMode m) { return m == LengthScaleMode::Fixed ? "fixed" : "ml"; }
 
+const OptionFields<KrigingOptions>& kriging_option_fields() {
+  using O = KrigingOptions;
+  static const OptionFields<O> fields = {
+      {"correlation",
+       EnumOption<O>{{"squared_exponential", "matern52"},
+                     [](const O& o) { return to_string(o.correlation); },
+                     [](O& o, const std::string& v) {
+                       o.correlation = v == "matern52" ? Correlation::Matern52 : Correlation::SquaredExponential;
+                     }},
+       {},
+       "correlation function: eq. 9's squared exponential, or Matern 5/2"},
+      {"trend",
+       EnumOption<O>{{"zero", "constant"},
+                     [](const O& o) { return to_string(o.trend); },
+                     [](O& o, const std::string& v) { o.trend = v == "constant" ? Trend::Constant : Trend::Zero; }},
+       {},
+       "zero: simple Kriging, eq. 10's zero-mean process; constant: ordinary Kriging"},
+      {"length_scale_mode",
+       EnumOption<O>{{"fixed", "ml"},
+                     [](const O& o) { return to_string(o.length_scale_mode); },
+                     [](O& o, const std::string& v) {
+                       o.length_scale_mode = v == "ml" ? LengthScaleMode::MaximumLikelihood : LengthScaleMode::Fixed;
+                     }},
+       {},
+       "fixed length-scales, or anisotropic ones by maximum likelihood"},
+      {"length_scale", &O::length_scale, {0, kInf, true}, "fixed mode's length-scale (scaled units; paper: 1); ml: the first guess"},
+      {"min_length_scale", &O::min_length_scale, {0, kInf, true}, "ml: smallest length-scale (scaled units)"},
+      {"max_length_scale", &O::max_length_scale, {0, kInf, true}, "ml: largest length-scale, > min_length_scale"},
+      {"ml_starts", &O::ml_starts, {1, 100}, "ml: starting points of a cold fit (a warm fit starts once)"},
+      {"ml_max_evaluations", &O::ml_max_evaluations, {2, 1e5}, "ml: likelihood evaluations per start"},
+      {"ml_warm_evaluations", &O::ml_warm_evaluations, {2, 1e5}, "ml: likelihood evaluations of a fit warm-started from the last"},
+      {"ml_relative_tolerance", &O::ml_relative_tolerance, {0, 0.1}, "ml: a start stops when -log L improves by less (relative)"},
+      {"nugget", &O::nugget, {0, kInf}, "added to the correlation diagonal (fraction of the process variance)"},
+      {"estimate_nugget", &O::estimate_nugget, {}, "ml: estimate the nugget too, in [min_nugget, max_nugget]"},
+      {"min_nugget", &O::min_nugget, {0, kInf, true}, "estimate_nugget: smallest nugget"},
+      {"max_nugget", &O::max_nugget, {0, kInf, true}, "estimate_nugget: largest nugget, > min_nugget"},
+      {"initial_jitter", &O::initial_jitter, {0, kInf, true}, "first diagonal jitter tried; times 10 until the factorization succeeds"},
+      {"max_jitter", &O::max_jitter, {0, kInf, true}, "give up (a numerical failure) past this jitter, >= initial_jitter"},
+  };
+  return fields;
+}
+
 void KrigingOptions::validate(const std::string& path) const {
-  require_positive(length_scale, path + ".length_scale");
-  require_finite(length_scale, path + ".length_scale");
-  require_positive(min_length_scale, path + ".min_length_scale");
-  require_finite(max_length_scale, path + ".max_length_scale");
+  validate_option_fields(*this, kriging_option_fields(), path);
   if (!(max_length_scale > min_length_scale))
     throw InputError(path + ".max_length_scale", "must be > min_length_scale (" + format_number(min_length_scale) +
                                                      "), got " + format_number(max_length_scale));
-  require_in_range(ml_starts, 1, 100, path + ".ml_starts");
-  require_in_range(ml_max_evaluations, 2, 100000, path + ".ml_max_evaluations");
-  require_in_range(ml_warm_evaluations, 2, 100000, path + ".ml_warm_evaluations");
-  require_finite(ml_relative_tolerance, path + ".ml_relative_tolerance");
-  require_nonnegative(ml_relative_tolerance, path + ".ml_relative_tolerance");
-  require_at_most(ml_relative_tolerance, 0.1, path + ".ml_relative_tolerance");
-  require_nonnegative(nugget, path + ".nugget");
-  require_finite(nugget, path + ".nugget");
-  require_positive(min_nugget, path + ".min_nugget");
-  require_finite(max_nugget, path + ".max_nugget");
   if (!(max_nugget > min_nugget))
     throw InputError(path + ".max_nugget", "must be > min_nugget (" + format_number(min_nugget) + "), got " +
                                                format_number(max_nugget));
-  require_positive(initial_jitter, path + ".initial_jitter");
-  require_finite(max_jitter, path + ".max_jitter");
   if (!(max_jitter >= initial_jitter))
     throw InputError(path + ".max_jitter", "must be >= initial_jitter (" + format_number(initial_jitter) + "), got " +
                                                format_number(max_jitter));
 }
 
-Json to_json(const KrigingOptions& o) {
-  return Json{{"correlation", to_string(o.correlation)},
-              {"trend", to_string(o.trend)},
-              {"length_scale_mode", to_string(o.length_scale_mode)},
-              {"length_scale", o.length_scale},
-              {"min_length_scale", o.min_length_scale},
-              {"max_length_scale", o.max_length_scale},
-              {"ml_starts", o.ml_starts},
-              {"ml_max_evaluations", o.ml_max_evaluations},
-              {"ml_warm_evaluations", o.ml_warm_evaluations},
-              {"ml_relative_tolerance", o.ml_relative_tolerance},
-              {"nugget", o.nugget},
-              {"estimate_nugget", o.estimate_nugget},
-              {"min_nugget", o.min_nugget},
-              {"max_nugget", o.max_nugget},
-              {"initial_jitter", o.initial_jitter},
-              {"max_jitter", o.max_jitter}};
-}
+Json to_json(const KrigingOptions& o) { return option_fields_to_json(o, kriging_option_fields()); }
 
 KrigingOptions kriging_options_from_json(const Json& j, const std::string& path, const KrigingOptions& base) {
   KrigingOptions o = base;
   ObjectReader r(j, path);
-  std::string s = to_string(o.correlation);
-  r.read_choice("correlation", s, {"squared_exponential", "matern52"});
-  o.correlation = s == "matern52" ? Correlation::Matern52 : Correlation::SquaredExponential;
-  s = to_string(o.trend);
-  r.read_choice("trend", s, {"zero", "constant"});
-  o.trend = s == "constant" ? Trend::Constant : Trend::Zero;
-  s = to_string(o.length_scale_mode);
-  r.read_choice("length_scale_mode", s, {"fixed", "ml"});
-  o.length_scale_mode = s == "ml" ? LengthScaleMode::MaximumLikelihood : LengthScaleMode::Fixed;
-  r.read("length_scale", o.length_scale);
-  r.read("min_length_scale", o.min_length_scale);
-  r.read("max_length_scale", o.max_length_scale);
-  r.read("ml_starts", o.ml_starts);
-  r.read("ml_max_evaluations", o.ml_max_evaluations);
-  r.read("ml_warm_evaluations", o.ml_warm_evaluations);
-  r.read("ml_relative_tolerance", o.ml_relative_tolerance);
-  r.read("nugget", o.nugget);
-  r.read("estimate_nugget", o.estimate_nugget);
-  r.read("min_nugget", o.min_nugget);
-  r.read("max_nugget", o.max_nugget);
-  r.read("initial_jitter", o.initial_jitter);
-  r.read("max_jitter", o.max_jitter);
+  read_option_fields(r, o, kriging_option_fields());
   r.finish();
   o.validate(path);
   return o;

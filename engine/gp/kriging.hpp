@@ -12,6 +12,7 @@
 
 #include "engine/opt/box.hpp"
 #include "engine/io/json_io.hpp"
+#include "engine/io/options.hpp"
 
 namespace egompc::engine {
 
@@ -42,6 +43,8 @@ struct KrigingOptions {
 Json to_json(const KrigingOptions&);
 // Keys present in the JSON override `base` (the defaults unless given).
 KrigingOptions kriging_options_from_json(const Json&, const std::string& path = "kriging", const KrigingOptions& base = {});
+// The options' one field list: keys, members, ranges, help (engine/io/options.hpp).
+const OptionFields<KrigingOptions>& kriging_option_fields();
 std::string to_string(Correlation);
 std::string to_string(Trend);
 std::string to_string(LengthScaleMode);

@@ -299,12 +299,7 @@ Json to_json(const Scene& s) {
                 {"cem", to_json(s.solver.cem)},
                 {"gradient", to_json(s.solver.gradient)},
                 {"subplex", to_json(s.solver.subplex)},
-                {"reference",
-                 {{"grid_points", s.solver.reference.grid_points},
-                  {"starts", s.solver.reference.starts},
-                  {"evaluations_per_start", s.solver.reference.evaluations_per_start},
-                  {"screen_points", s.solver.reference.screen_points},
-                  {"xtol_rel", s.solver.reference.xtol_rel}}}}},
+                {"reference", to_json(s.solver.reference)}}},
               {"seed", s.seed},
               {"evaluation_ms", s.evaluation_ms},
               {"stop",
@@ -337,15 +332,7 @@ SolverSpec solver_spec_from_json(const Json& j, const std::string& path, bool al
   if (const Json* c = sr.child("cem")) spec.cem = cem_options_from_json(*c, path + ".cem");
   if (const Json* g = sr.child("gradient")) spec.gradient = gradient_options_from_json(*g, path + ".gradient");
   if (const Json* x = sr.child("subplex")) spec.subplex = subplex_options_from_json(*x, path + ".subplex");
-  if (const Json* rf = sr.child("reference")) {
-    ObjectReader rr(*rf, path + ".reference");
-    rr.read("grid_points", spec.reference.grid_points);
-    rr.read("starts", spec.reference.starts);
-    rr.read("evaluations_per_start", spec.reference.evaluations_per_start);
-    rr.read("screen_points", spec.reference.screen_points);
-    rr.read("xtol_rel", spec.reference.xtol_rel);
-    rr.finish();
-  }
+  if (const Json* rf = sr.child("reference")) spec.reference = reference_options_from_json(*rf, path + ".reference");
   sr.finish();
   return spec;
 }

@@ -8,35 +8,29 @@
 
 namespace egompc::engine {
 
-void ArsOptions::validate(const std::string& path) const {
-  require_in_range(evaluations, 1, 10000000, path + ".evaluations");
-  require_in_range(radii, 1, 15, path + ".radii");
-  require_in_range(selection_trials, 1, 100000, path + ".selection_trials");
-  require_in_range(exploitation_trials, 0, 1000000, path + ".exploitation_trials");
-  require_in_range(restart_after, 1, 1000, path + ".restart_after");
-  require_in_range(initial_draws, 0, 100000, path + ".initial_draws");
-  require_in_range(restart_draws, 1, 100000, path + ".restart_draws");
-  require_in_range(batch, 1, 10000, path + ".batch");
+const OptionFields<ArsOptions>& ars_option_fields() {
+  using O = ArsOptions;
+  static const OptionFields<O> fields = {
+      {"evaluations", &O::evaluations, {1, 1e7}, "evaluations of log EI per EGO iteration, the start points included"},
+      {"radii", &O::radii, {1, 15}, "search radii sigma_i = (hi - lo) 10^-(i-1), i = 1..radii"},
+      {"selection_trials", &O::selection_trials, {1, 1e5}, "trials per radius in each selection phase"},
+      {"exploitation_trials", &O::exploitation_trials, {0, 1e6}, "trials with the chosen radius in each exploitation phase"},
+      {"restart_after", &O::restart_after, {1, 1000}, "restart when the smallest radius wins this many cycles in a row"},
+      {"initial_draws", &O::initial_draws, {0, 1e5}, "uniform draws added to the given start points"},
+      {"restart_draws", &O::restart_draws, {1, 1e5}, "uniform draws a restart picks its best from"},
+      {"batch", &O::batch, {1, 1e4}, "candidates per batch (the selection walks share one batch)"},
+  };
+  return fields;
 }
 
-Json to_json(const ArsOptions& o) {
-  return Json{{"evaluations", o.evaluations},         {"radii", o.radii},
-              {"selection_trials", o.selection_trials}, {"exploitation_trials", o.exploitation_trials},
-              {"restart_after", o.restart_after},     {"initial_draws", o.initial_draws},
-              {"restart_draws", o.restart_draws},     {"batch", o.batch}};
-}
+void ArsOptions::validate(const std::string& path) const { validate_option_fields(*this, ars_option_fields(), path); }
+
+Json to_json(const ArsOptions& o) { return option_fields_to_json(o, ars_option_fields()); }
 
 ArsOptions ars_options_from_json(const Json& j, const std::string& path, const ArsOptions& base) {
   ArsOptions o = base;
   ObjectReader r(j, path);
-  r.read("evaluations", o.evaluations);
-  r.read("radii", o.radii);
-  r.read("selection_trials", o.selection_trials);
-  r.read("exploitation_trials", o.exploitation_trials);
-  r.read("restart_after", o.restart_after);
-  r.read("initial_draws", o.initial_draws);
-  r.read("restart_draws", o.restart_draws);
-  r.read("batch", o.batch);
+  read_option_fields(r, o, ars_option_fields());
   r.finish();
   o.validate(path);
   return o;

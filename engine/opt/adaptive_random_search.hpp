@@ -11,6 +11,7 @@
 
 #include "engine/opt/box.hpp"
 #include "engine/io/json_io.hpp"
+#include "engine/io/options.hpp"
 #include "engine/io/rng.hpp"
 
 namespace egompc::engine {
@@ -32,6 +33,8 @@ struct ArsOptions {
 };
 Json to_json(const ArsOptions&);
 ArsOptions ars_options_from_json(const Json&, const std::string& path = "ars", const ArsOptions& base = {});
+// The options' one field list: keys, members, ranges, help (engine/io/options.hpp).
+const OptionFields<ArsOptions>& ars_option_fields();
 
 struct ArsResult {
   Eigen::VectorXd x;     // best point found

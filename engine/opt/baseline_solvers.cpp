@@ -17,117 +17,106 @@ namespace egompc::engine {
 
 // ---------------------------------------------------------------- options
 
-void MppiOptions::validate(const std::string& path) const {
-  if (evaluations != 0) require_in_range(evaluations, 2, 10000000, path + ".evaluations");
-  require_in_range(rounds, 1, 10000, path + ".rounds");
-  require_positive(temperature, path + ".temperature");
-  require_finite(temperature, path + ".temperature");
-  require_positive(noise, path + ".noise");
-  require_at_most(noise, 10.0, path + ".noise");
-  require_nonnegative(time_budget_ms, path + ".time_budget_ms");
-  require_at_most(time_budget_ms, 3600000.0, path + ".time_budget_ms");
+namespace {
+
+// Every baseline's budget: `evaluations` (0: EGO's) and `time_budget_ms`.
+template <class O>
+void add_budget_fields(OptionFields<O>& f) {
+  f.insert(f.begin(), {"evaluations", &O::evaluations, {2, 1e7, false, false, "EGO's budget, 10 d + 10"},
+                       "objective evaluations per step"});
+  f.push_back({"time_budget_ms", &O::time_budget_ms, {0, 3.6e6}, "> 0: stop after this wall time with the best plan so far"});
 }
 
+template <class O>
+OptionFields<O> with_budget(OptionFields<O> f) {
+  add_budget_fields(f);
+  return f;
+}
+
+template <class O>
+O options_from_json(const Json& j, const std::string& path, const O& base, const OptionFields<O>& fields) {
+  O o = base;
+  ObjectReader r(j, path);
+  read_option_fields(r, o, fields);
+  r.finish();
+  o.validate(path);
+  return o;
+}
+
+}  // namespace
+
+const OptionFields<MppiOptions>& mppi_option_fields() {
+  using O = MppiOptions;
+  static const OptionFields<O> fields = with_budget<O>({
+      {"rounds", &O::rounds, {1, 1e4}, "sampling rounds per step (the nominal plan is updated after each)"},
+      {"temperature", &O::temperature, {0, kInf, true}, "lambda, as a fraction of the round's mean cost above its minimum"},
+      {"noise", &O::noise, {0, 10, true}, "sampling standard deviation, as a fraction of each half-range"},
+  });
+  return fields;
+}
+
+const OptionFields<CemOptions>& cem_option_fields() {
+  using O = CemOptions;
+  static const OptionFields<O> fields = with_budget<O>({
+      {"rounds", &O::rounds, {1, 1e4}, "rounds of sampling and refitting per step"},
+      {"elite_fraction", &O::elite_fraction, {0, 1, true}, "the share of each round's samples refitted to"},
+      {"initial_std", &O::initial_std, {0, 10, true}, "first standard deviation, as a fraction of each half-range"},
+      {"min_std", &O::min_std, {0, 10, true}, "floor of the refitted standard deviation (same units), <= initial_std"},
+      {"smoothing", &O::smoothing, {0, 1, false, true}, "new mean and std = (1 - smoothing) fit + smoothing old"},
+  });
+  return fields;
+}
+
+const OptionFields<GradientOptions>& gradient_option_fields() {
+  using O = GradientOptions;
+  static const OptionFields<O> fields = with_budget<O>({
+      {"algorithm", &O::algorithm, {}, "NLopt's LD_SLSQP or LD_LBFGS", {"slsqp", "lbfgs"}},
+      {"step", &O::step, {0, 0.1, true}, "forward-difference step, as a fraction of each range (d evaluations a gradient)"},
+      {"xtol_rel", &O::xtol_rel, {0, kInf, true}, "stop when steps shrink below this (relative)"},
+  });
+  return fields;
+}
+
+const OptionFields<SubplexOptions>& subplex_option_fields() {
+  using O = SubplexOptions;
+  static const OptionFields<O> fields = with_budget<O>({
+      {"starts", &O::starts, {1, 1e4}, "the nominal plan, then Latin-hypercube points, sharing the budget"},
+      {"xtol_rel", &O::xtol_rel, {0, kInf, true}, "stop when steps shrink below this (relative)"},
+  });
+  return fields;
+}
+
+void MppiOptions::validate(const std::string& path) const { validate_option_fields(*this, mppi_option_fields(), path); }
+
 void CemOptions::validate(const std::string& path) const {
-  if (evaluations != 0) require_in_range(evaluations, 2, 10000000, path + ".evaluations");
-  require_in_range(rounds, 1, 10000, path + ".rounds");
-  require_positive(elite_fraction, path + ".elite_fraction");
-  require_at_most(elite_fraction, 1.0, path + ".elite_fraction");
-  require_positive(initial_std, path + ".initial_std");
-  require_at_most(initial_std, 10.0, path + ".initial_std");
-  require_positive(min_std, path + ".min_std");
+  validate_option_fields(*this, cem_option_fields(), path);
   require_at_most(min_std, initial_std, path + ".min_std");
-  require_nonnegative(smoothing, path + ".smoothing");
-  if (!(smoothing < 1.0)) throw InputError(path + ".smoothing", "must be < 1, got " + format_number(smoothing));
-  require_nonnegative(time_budget_ms, path + ".time_budget_ms");
-  require_at_most(time_budget_ms, 3600000.0, path + ".time_budget_ms");
 }
 
 void GradientOptions::validate(const std::string& path) const {
-  if (evaluations != 0) require_in_range(evaluations, 2, 10000000, path + ".evaluations");
-  if (algorithm != "slsqp" && algorithm != "lbfgs")
-    throw InputError(path + ".algorithm", "expected \"slsqp\" or \"lbfgs\", got \"" + algorithm + "\"");
-  require_positive(step, path + ".step");
-  require_at_most(step, 0.1, path + ".step");
-  require_positive(xtol_rel, path + ".xtol_rel");
-  require_nonnegative(time_budget_ms, path + ".time_budget_ms");
-  require_at_most(time_budget_ms, 3600000.0, path + ".time_budget_ms");
+  validate_option_fields(*this, gradient_option_fields(), path);
 }
 
 void SubplexOptions::validate(const std::string& path) const {
-  if (evaluations != 0) require_in_range(evaluations, 2, 10000000, path + ".evaluations");
-  require_in_range(starts, 1, 10000, path + ".starts");
-  require_positive(xtol_rel, path + ".xtol_rel");
-  require_nonnegative(time_budget_ms, path + ".time_budget_ms");
-  require_at_most(time_budget_ms, 3600000.0, path + ".time_budget_ms");
+  validate_option_fields(*this, subplex_option_fields(), path);
 }
 
-Json to_json(const MppiOptions& o) {
-  return Json{{"evaluations", o.evaluations}, {"rounds", o.rounds}, {"temperature", o.temperature},
-              {"noise", o.noise}, {"time_budget_ms", o.time_budget_ms}};
-}
-Json to_json(const CemOptions& o) {
-  return Json{{"evaluations", o.evaluations}, {"rounds", o.rounds},       {"elite_fraction", o.elite_fraction},
-              {"initial_std", o.initial_std}, {"min_std", o.min_std},     {"smoothing", o.smoothing},
-              {"time_budget_ms", o.time_budget_ms}};
-}
-Json to_json(const GradientOptions& o) {
-  return Json{{"evaluations", o.evaluations}, {"algorithm", o.algorithm}, {"step", o.step},
-              {"xtol_rel", o.xtol_rel}, {"time_budget_ms", o.time_budget_ms}};
-}
-Json to_json(const SubplexOptions& o) {
-  return Json{{"evaluations", o.evaluations}, {"starts", o.starts}, {"xtol_rel", o.xtol_rel},
-              {"time_budget_ms", o.time_budget_ms}};
-}
+Json to_json(const MppiOptions& o) { return option_fields_to_json(o, mppi_option_fields()); }
+Json to_json(const CemOptions& o) { return option_fields_to_json(o, cem_option_fields()); }
+Json to_json(const GradientOptions& o) { return option_fields_to_json(o, gradient_option_fields()); }
+Json to_json(const SubplexOptions& o) { return option_fields_to_json(o, subplex_option_fields()); }
 
 MppiOptions mppi_options_from_json(const Json& j, const std::string& path, const MppiOptions& base) {
-  MppiOptions o = base;
-  ObjectReader r(j, path);
-  r.read("evaluations", o.evaluations);
-  r.read("rounds", o.rounds);
-  r.read("temperature", o.temperature);
-  r.read("noise", o.noise);
-  r.read("time_budget_ms", o.time_budget_ms);
-  r.finish();
-  o.validate(path);
-  return o;
+  return options_from_json(j, path, base, mppi_option_fields());
 }
 CemOptions cem_options_from_json(const Json& j, const std::string& path, const CemOptions& base) {
-  CemOptions o = base;
-  ObjectReader r(j, path);
-  r.read("evaluations", o.evaluations);
-  r.read("rounds", o.rounds);
-  r.read("elite_fraction", o.elite_fraction);
-  r.read("initial_std", o.initial_std);
-  r.read("min_std", o.min_std);
-  r.read("smoothing", o.smoothing);
-  r.read("time_budget_ms", o.time_budget_ms);
-  r.finish();
-  o.validate(path);
-  return o;
+  return options_from_json(j, path, base, cem_option_fields());
 }
 GradientOptions gradient_options_from_json(const Json& j, const std::string& path, const GradientOptions& base) {
-  GradientOptions o = base;
-  ObjectReader r(j, path);
-  r.read("evaluations", o.evaluations);
-  r.read_choice("algorithm", o.algorithm, {"slsqp", "lbfgs"});
-  r.read("step", o.step);
-  r.read("xtol_rel", o.xtol_rel);
-  r.read("time_budget_ms", o.time_budget_ms);
-  r.finish();
-  o.validate(path);
-  return o;
+  return options_from_json(j, path, base, gradient_option_fields());
 }
 SubplexOptions subplex_options_from_json(const Json& j, const std::string& path, const SubplexOptions& base) {
-  SubplexOptions o = base;
-  ObjectReader r(j, path);
-  r.read("evaluations", o.evaluations);
-  r.read("starts", o.starts);
-  r.read("xtol_rel", o.xtol_rel);
-  r.read("time_budget_ms", o.time_budget_ms);
-  r.finish();
-  o.validate(path);
-  return o;
+  return options_from_json(j, path, base, subplex_option_fields());
 }
 
 // ---------------------------------------------------------------- the budget and the record

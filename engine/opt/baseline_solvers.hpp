@@ -71,6 +71,11 @@ MppiOptions mppi_options_from_json(const Json&, const std::string& path, const M
 CemOptions cem_options_from_json(const Json&, const std::string& path, const CemOptions& base = {});
 GradientOptions gradient_options_from_json(const Json&, const std::string& path, const GradientOptions& base = {});
 SubplexOptions subplex_options_from_json(const Json&, const std::string& path, const SubplexOptions& base = {});
+// Each options struct's one field list (engine/io/options.hpp).
+const OptionFields<MppiOptions>& mppi_option_fields();
+const OptionFields<CemOptions>& cem_option_fields();
+const OptionFields<GradientOptions>& gradient_option_fields();
+const OptionFields<SubplexOptions>& subplex_option_fields();
 
 // Each with an explicit budget (>= 2 evaluations; MPPI needs one sample and its mean).
 SolveResult mppi_minimize(const Objective&, const Box&, const MppiOptions&, int budget, Rng&, const WarmStart& = {});

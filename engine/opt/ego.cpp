@@ -13,59 +13,47 @@ namespace egompc::engine {
 
 // ---------------------------------------------------------------- options
 
+const OptionFields<EgoOptions>& ego_option_fields() {
+  using O = EgoOptions;
+  static const OptionFields<O> fields = {
+      {"initial_points", &O::initial_points, {2, 1e4, false, false, "10 d"}, "n0, the Latin-hypercube design (Jones et al. 1998; paper: 10 m h)"},
+      {"iterations", &O::iterations, {0, 1e4}, "n_max, EI iterations (paper: 10)"},
+      {"maximin_candidates", &O::maximin_candidates, {1, 1000}, "> 1: the best of that many Latin hypercubes by maximin (ours)"},
+      {"log_ei", &O::log_ei, {}, "ARS maximizes log EI: the same argmax as EI, without flat zeros (ours)"},
+      {"ars_start_points", &O::ars_start_points, {1, 1000}, "ARS starts from this many best design points, and uniform draws"},
+      {"ei_evaluations_per_dimension", &O::ei_evaluations_per_dimension, {0, 1e6},
+       "ARS budget per iteration: min(ars.evaluations, this x d); 0: ars.evaluations (ours)"},
+      {"exploit_last", &O::exploit_last, {0, 1e4}, "the last this many iterations minimize the Kriging mean instead of EI (ours)"},
+      {"trust_region", &O::trust_region, {0, kInf},
+       "> 0: each iteration searches within this many half-ranges of the best point; 0: the whole box (ours)"},
+      {"duplicate_tolerance", &O::duplicate_tolerance, {0, kInf}, "an EI point this close (scaled units) to a design point is skipped"},
+      {"incremental_update", &O::incremental_update, {}, "fixed length-scales: grow the Cholesky factor in O(n^2) per point"},
+      {"refit_every", &O::refit_every, {1, 1e4}, "ml: refit at iterations 1, 1 + k, ...; between, grow the factor (ours)"},
+      {"time_budget_ms", &O::time_budget_ms, {0, 3.6e6}, "> 0: anytime stop after this wall time with the best so far"},
+  };
+  return fields;
+}
+
 void EgoOptions::validate(const std::string& path) const {
-  if (initial_points != 0) require_in_range(initial_points, 2, 10000, path + ".initial_points");
-  require_in_range(iterations, 0, 10000, path + ".iterations");
-  require_in_range(maximin_candidates, 1, 1000, path + ".maximin_candidates");
-  require_in_range(ars_start_points, 1, 1000, path + ".ars_start_points");
-  require_in_range(exploit_last, 0, 10000, path + ".exploit_last");
-  require_in_range(refit_every, 1, 10000, path + ".refit_every");
-  require_in_range(ei_evaluations_per_dimension, 0, 1000000, path + ".ei_evaluations_per_dimension");
+  validate_option_fields(*this, ego_option_fields(), path);
   if (exploit_last > iterations)
     throw InputError(path + ".exploit_last", "must be <= iterations (" + std::to_string(iterations) + "), got " +
                                                  std::to_string(exploit_last));
-  require_finite(trust_region, path + ".trust_region");
-  require_nonnegative(trust_region, path + ".trust_region");
-  require_nonnegative(duplicate_tolerance, path + ".duplicate_tolerance");
-  require_finite(time_budget_ms, path + ".time_budget_ms");
-  require_nonnegative(time_budget_ms, path + ".time_budget_ms");
-  require_at_most(time_budget_ms, 3.6e6, path + ".time_budget_ms");
   kriging.validate(path + ".kriging");
   ars.validate(path + ".ars");
 }
 
 Json to_json(const EgoOptions& o) {
-  return Json{{"initial_points", o.initial_points},
-              {"iterations", o.iterations},
-              {"maximin_candidates", o.maximin_candidates},
-              {"log_ei", o.log_ei},
-              {"ars_start_points", o.ars_start_points},
-              {"ei_evaluations_per_dimension", o.ei_evaluations_per_dimension},
-              {"exploit_last", o.exploit_last},
-              {"trust_region", o.trust_region},
-              {"duplicate_tolerance", o.duplicate_tolerance},
-              {"incremental_update", o.incremental_update},
-              {"refit_every", o.refit_every},
-              {"time_budget_ms", o.time_budget_ms},
-              {"kriging", to_json(o.kriging)},
-              {"ars", to_json(o.ars)}};
+  Json j = option_fields_to_json(o, ego_option_fields());
+  j["kriging"] = to_json(o.kriging);
+  j["ars"] = to_json(o.ars);
+  return j;
 }
 
 EgoOptions ego_options_from_json(const Json& j, const std::string& path, const EgoOptions& base) {
   EgoOptions o = base;
   ObjectReader r(j, path);
-  r.read("initial_points", o.initial_points);
-  r.read("iterations", o.iterations);
-  r.read("maximin_candidates", o.maximin_candidates);
-  r.read("log_ei", o.log_ei);
-  r.read("ars_start_points", o.ars_start_points);
-  r.read("ei_evaluations_per_dimension", o.ei_evaluations_per_dimension);
-  r.read("exploit_last", o.exploit_last);
-  r.read("trust_region", o.trust_region);
-  r.read("duplicate_tolerance", o.duplicate_tolerance);
-  r.read("incremental_update", o.incremental_update);
-  r.read("refit_every", o.refit_every);
-  r.read("time_budget_ms", o.time_budget_ms);
+  read_option_fields(r, o, ego_option_fields());
   if (const Json* k = r.child("kriging")) o.kriging = kriging_options_from_json(*k, r.path_of("kriging"), base.kriging);
   if (const Json* a = r.child("ars")) o.ars = ars_options_from_json(*a, r.path_of("ars"), base.ars);
   r.finish();

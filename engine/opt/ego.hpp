@@ -53,6 +53,8 @@ struct EgoOptions {
 Json to_json(const EgoOptions&);
 // Keys present in the JSON override `base` (the defaults unless given), nested objects too.
 EgoOptions ego_options_from_json(const Json&, const std::string& path = "ego", const EgoOptions& base = {});
+// The options' one field list, its nested kriging and ars aside (engine/io/options.hpp).
+const OptionFields<EgoOptions>& ego_option_fields();
 
 // The paper's method as printed: SE correlation with unit length-scale, simple Kriging.
 EgoOptions paper_ego_options();

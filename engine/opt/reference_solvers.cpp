@@ -13,12 +13,32 @@
 
 namespace egompc::engine {
 
+const OptionFields<ReferenceOptions>& reference_option_fields() {
+  using O = ReferenceOptions;
+  static const OptionFields<O> fields = {
+      {"grid_points", &O::grid_points, {2, 1e6, false, false, "2001, 201, 41 at d = 1, 2, 3"},
+       "grid: points per dimension (the grid at most 1e8 points)"},
+      {"starts", &O::starts, {1, 1e4}, "multistart: local searches, from the best points of the screen"},
+      {"evaluations_per_start", &O::evaluations_per_start, {10, 1e7}, "evaluations of each local search (NLopt's Subplex)"},
+      {"screen_points", &O::screen_points, {0, 1e7},
+       "multistart: uniform draws screened, with piecewise-constant plans and the warm start"},
+      {"xtol_rel", &O::xtol_rel, {0, kInf, true}, "a local search stops when steps shrink below this (relative)"},
+  };
+  return fields;
+}
+
 void ReferenceOptions::validate(const std::string& path) const {
-  if (grid_points != 0) require_in_range(grid_points, 2, 1000000, path + ".grid_points");
-  require_in_range(starts, 1, 10000, path + ".starts");
-  require_in_range(evaluations_per_start, 10, 10000000, path + ".evaluations_per_start");
-  require_in_range(screen_points, 0, 10000000, path + ".screen_points");
-  require_positive(xtol_rel, path + ".xtol_rel");
+  validate_option_fields(*this, reference_option_fields(), path);
+}
+
+Json to_json(const ReferenceOptions& o) { return option_fields_to_json(o, reference_option_fields()); }
+
+ReferenceOptions reference_options_from_json(const Json& j, const std::string& path, const ReferenceOptions& base) {
+  ReferenceOptions o = base;
+  ObjectReader r(j, path);
+  read_option_fields(r, o, reference_option_fields());
+  r.finish();
+  return o;
 }
 
 namespace {

@@ -18,6 +18,12 @@ struct ReferenceOptions {
 
   void validate(const std::string& path = "reference") const;
 };
+Json to_json(const ReferenceOptions&);
+// Keys present override `base`; checked by the scene's validate() (the grid's size needs d).
+ReferenceOptions reference_options_from_json(const Json&, const std::string& path = "reference",
+                                             const ReferenceOptions& base = {});
+// The options' one field list (engine/io/options.hpp).
+const OptionFields<ReferenceOptions>& reference_option_fields();
 
 // Grid, then a local polish from the best grid point. d must be <= 3.
 SolveResult grid_minimize(const Objective& f, const Box& box, const ReferenceOptions& o, const WarmStart& warm = {});

@@ -6,6 +6,8 @@
 
 #include <algorithm>
 #include <array>
+#include <cctype>
+#include <map>
 #include <vector>
 #include <cstdio>
 #include <filesystem>
@@ -870,5 +872,95 @@ TEST(Cli, TheReadmesSampleOfTheMainJobIsWhatTheCommandPrints) {
     }
     EXPECT_EQ(printed[i], sample[i]) << "README line " << i + 1 << " of the sample";
   }
+  fs::remove_all(d);
+}
+
+// The README's option tables are what `egompc options` prints from the options' field lists.
+TEST(Cli, TheReadmesOptionTablesAreWhatEgompcOptionsPrints) {
+  const std::string readme = slurp(fs::path(EGOMPC_SOURCE_DIR) / "README.md");
+  const std::string begin = "<!-- egompc options: begin -->\n", end = "\n<!-- egompc options: end -->";
+  const auto a = readme.find(begin), b = readme.find(end);
+  ASSERT_NE(a, std::string::npos);
+  ASSERT_NE(b, std::string::npos);
+  const Result r = egompc("options");
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_EQ(readme.substr(a + begin.size(), b - a - begin.size()), r.stdout_)
+      << "regenerate the README's tables: build/release/app/egompc options";
+  // Every option of every solver is in them, with its range.
+  for (const char* row : {"| `trust_region` | 0 | 0.25 | >= 0 |", "| `ml_starts` | 4 | 1 | 1 to 100 |",
+                          "| `smoothing` | 0 | >= 0 and < 1 |", "| `algorithm` | \"slsqp\" | `\"slsqp\"`, `\"lbfgs\"` |"})
+    EXPECT_NE(r.stdout_.find(row), std::string::npos) << row;
+}
+
+// The README's smallest program is examples/hello/main.cpp (which CTest builds against the
+// installed package and runs), its opening comment aside.
+TEST(Cli, TheReadmesCppExampleIsTheOneTheTestsBuild) {
+  const std::string readme = slurp(fs::path(EGOMPC_SOURCE_DIR) / "README.md");
+  const auto open = readme.find("```cpp\n");
+  ASSERT_NE(open, std::string::npos);
+  const auto close = readme.find("```\n", open + 7);
+  std::string program = slurp(fs::path(EGOMPC_SOURCE_DIR) / "examples" / "hello" / "main.cpp");
+  while (program.rfind("//", 0) == 0) program.erase(0, program.find('\n') + 1);
+  EXPECT_EQ(readme.substr(open + 7, close - open - 7), program);
+}
+
+// Every flag the README's command synopses name is one the command takes: each line of a code
+// block that starts "egompc COMMAND" (and "egompc bench KIND") is checked against that
+// command's --help.
+TEST(Cli, EveryFlagInTheReadmesSynopsesIsInTheCommandsHelp) {
+  const std::string readme = slurp(fs::path(EGOMPC_SOURCE_DIR) / "README.md");
+  std::map<std::string, std::string> help;
+  int checked = 0;
+  bool in_block = false;
+  std::istringstream lines(readme);
+  std::string command;  // the synopsis a continuation line belongs to
+  for (std::string l; std::getline(lines, l);) {
+    if (l.rfind("```", 0) == 0) {
+      in_block = !in_block;
+      command.clear();
+      continue;
+    }
+    if (!in_block) continue;
+    const std::string text = l.substr(0, l.find('#'));
+    std::istringstream words(text);
+    std::string w0, w1, w2;
+    words >> w0 >> w1 >> w2;
+    if (w0 == "egompc" && !w1.empty() && w1[0] != '-' && w1 != "COMMAND") {
+      command = w1 == "bench" || (w1 == "sweep" && w2 == "merge") ? w1 + " " + w2 : w1;
+    } else if (!(w0.rfind("[", 0) == 0 && !command.empty())) {
+      command.clear();
+      continue;
+    }
+    if (!help.count(command)) {
+      const Result r = egompc(command + " --help");
+      ASSERT_EQ(r.code, 0) << command << ": " << r.out;
+      help[command] = r.stdout_;
+    }
+    for (std::size_t at = text.find("--"); at != std::string::npos; at = text.find("--", at + 2)) {
+      std::size_t e = at + 2;
+      while (e < text.size() && (std::isalnum(static_cast<unsigned char>(text[e])) || text[e] == '-')) ++e;
+      const std::string flag = text.substr(at, e - at);
+      if (flag == "--help") continue;
+      EXPECT_NE(help[command].find("  " + flag + " "), std::string::npos) << "egompc " << command << ": " << flag;
+      ++checked;
+      at = e - 2;
+    }
+  }
+  EXPECT_GT(checked, 40);
+}
+
+// The README's scene by example is a scene: it reads, and every key of its solver object is one
+// the options take.
+TEST(Cli, TheReadmesSceneByExampleIsAValidScene) {
+  const std::string readme = slurp(fs::path(EGOMPC_SOURCE_DIR) / "README.md");
+  const auto intro = readme.find("The schema, by example");
+  ASSERT_NE(intro, std::string::npos);
+  const auto open = readme.find("```json\n", intro), close = readme.find("```\n", open + 8);
+  const fs::path d = fresh_dir("readme_scene");
+  fs::create_directories(d);
+  std::ofstream(d / "scene.json") << readme.substr(open + 8, close - open - 8);
+  const Result r = egompc("run " + (d / "scene.json").string() + " --out " + (d / "out").string());
+  EXPECT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.stdout_.find("scene            fig8 (seed 1, solver ego-paper)"), std::string::npos) << r.stdout_;
   fs::remove_all(d);
 }
