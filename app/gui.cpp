@@ -1,6 +1,9 @@
 // `egompc gui`: the views of `egompc render` in a window, with a scene editor, runs in a
-// background thread, a timeline, and export. The panels are the very pixels render_frame
-// draws offscreen (on this window's GL context), so what you see is what you export.
+// background thread (RunJob), a timeline, and export (VideoExport). The panels are the very
+// pixels render_frame draws offscreen (on this window's GL context), so what you see is what you
+// export. After MuJoCo's `simulate`: every widget, key, mouse drag and script line emits one
+// Action (a JSON object, the script's own form), queued and applied by one function, apply(),
+// at the start of the next frame; the fields they set are app/gui_fields.hpp's one list.
 #include "render/gl_api.hpp"
 #define GLFW_INCLUDE_NONE  // our GL declarations come from render/gl_api.hpp
 #include <GLFW/glfw3.h>
@@ -8,21 +11,22 @@
 #include <backends/imgui_impl_opengl3.h>
 #include <imgui.h>
 
-#include <atomic>
 #include <chrono>
 #include <cstdio>
+#include <deque>
 #include <filesystem>
 #include <memory>
-#include <mutex>
 #include <optional>
-#include <thread>
 
 #include "app/cli.hpp"
 #include "app/commands.hpp"
 #include "app/gui_context.hpp"
+#include "app/gui_fields.hpp"
 #include "app/gui_script.hpp"
 #include "app/render_support.hpp"
+#include "app/run_job.hpp"
 #include "app/run_support.hpp"
+#include "app/video_export.hpp"
 #include "engine/mpc/simulate.hpp"
 #include "render/gl_api.hpp"
 #include "render/linking.hpp"
@@ -44,6 +48,26 @@ Trace preview_of(const Scene& s) {
   t.path.push_back(s.start);
   t.final_state = s.start;
   return t;
+}
+
+// An action: {"action": "set", "field": "h", "value": 4}, {"action": "key", "key": "space"}, ...
+Json action(const std::string& what, Json args = Json::object()) {
+  args["action"] = what;
+  return args;
+}
+
+// The solver options the window shows for a solver type: the field-list prefix.
+std::string options_prefix(const SolverSpec& solver) {
+  const auto kind = solver.kind();
+  if (!kind) return "solver." + solver.type;
+  switch (*kind) {
+    case SolverKind::Ego:
+    case SolverKind::Random: return "solver.ego";
+    case SolverKind::Grid:
+    case SolverKind::Multistart:
+    case SolverKind::Reference: return "solver.reference";
+    default: return "solver." + to_string(*kind);
+  }
 }
 
 class GuiApp {
@@ -68,8 +92,8 @@ public:
   }
 
   ~GuiApp() {
-    cancel_ = true;
-    if (worker_.joinable()) worker_.join();
+    job_.reset();  // cancels and joins the run in progress
+    export_.reset();
     ctx_.make_current();
     glDeleteTextures(1, &view_tex_);
     renderer_.reset();
@@ -79,64 +103,76 @@ public:
     ImGui::DestroyContext(imgui_);
   }
 
-  // ------------------------------------------------------------ actions (UI and script alike)
+  // ------------------------------------------------------------ actions
+  // Widgets, keys, the mouse and the script all emit; apply_pending() applies, in order.
+  void emit(Json a) { pending_.push_back(std::move(a)); }
+  void emit_set(const std::string& field, Json value) {
+    emit(action("set", {{"field", field}, {"value", std::move(value)}}));
+  }
+  void apply_pending() {
+    while (!pending_.empty()) {
+      const Json a = std::move(pending_.front());
+      pending_.pop_front();
+      apply(a);
+    }
+  }
+
+  // The one place an action changes the window: a script's actions are checked whole before the
+  // window opens (app/gui_script.hpp), and the widgets emit only well-formed ones.
+  void apply(const Json& a) {
+    const std::string what = a.value("action", "");
+    const auto point = [&](const char* key) { return Eigen::Vector2d(a.at(key)[0].get<double>(), a.at(key)[1].get<double>()); };
+    if (what == "set") set_field(a.at("field").get<std::string>(), a.at("value"));
+    else if (what == "run") start_run();
+    else if (what == "cancel") job_->cancel();
+    else if (what == "key") press(a.at("key").get<std::string>());
+    else if (what == "step") set_step(a.at("value").get<int>());
+    else if (what == "iteration") set_iteration(a.at("value").get<int>());
+    else if (what == "click_map") click_map(a.at("x").get<double>(), a.at("y").get<double>());
+    else if (what == "locate") locate(a.at("x").get<double>(), a.at("y").get<double>(), a.value("slice", false));
+    else if (what == "drag_zone") drag_zone(a.at("zone").get<int>(), point("to"));
+    else if (what == "drag_vertex") drag_vertex(a.at("zone").get<int>(), a.at("vertex").get<int>(), point("to"));
+    else if (what == "set_zone") set_zone(a.at("zone").get<int>(), a.at("definition"));
+    else if (what == "add_zone") add_zone(a.at("definition"));
+    else if (what == "delete_zone") delete_zone(a.at("zone").get<int>());
+    else if (what == "export_png") export_frame(a.at("file").get<std::string>());
+    else if (what == "export_video") export_video(a.at("file").get<std::string>());
+    else if (what == "cancel_export") cancel_export();
+    else if (what == "save_scene") save_scene(a.at("file").get<std::string>());
+    else if (what == "save_trace") save_trace_to(a.at("file").get<std::string>());
+    else if (what == "screenshot") screenshot_file_ = a.at("file").get<std::string>();
+    else if (what == "quit") quit_ = true;
+    else if (what == "measure_fps")
+      measure_frames_ = a.value("frames", 60), measure_start_ = std::chrono::steady_clock::now(), measured_ = 0;
+    else message_ = "unknown action \"" + what + "\"";
+  }
+
   void start_run() {
-    if (running_) {
-      message_ = "a run is already going; Cancel it first";
-      return;
-    }
-    if (!edit_.builtin_model()) {
-      message_ = "not run: \"" + edit_.model.type + "\" is a model of your own; run the program that defines it";
-      return;
-    }
+    if (job_->running()) return void(message_ = "a run is already going; Cancel it first");
+    if (!edit_.builtin_model())
+      return void(message_ = "not run: \"" + edit_.model.type + "\" is a model of your own; run the program that defines it");
     try {
       edit_.validate();
     } catch (const InputError& e) {
-      message_ = std::string("cannot run: ") + e.what();
-      return;
+      return void(message_ = std::string("cannot run: ") + e.what());
     }
-    if (worker_.joinable()) worker_.join();
-    running_ = true;
-    cancel_ = false;
-    progress_ = 0;
+    job_->start(edit_);
     message_ = "running " + edit_.name + " ...";
-    const Scene scene = edit_;
-    worker_ = std::thread([this, scene] {
-      try {
-        Rng rng(scene.seed);
-        SimulateHooks hooks;
-        hooks.cancel = &cancel_;
-        hooks.on_step = [this](const Trace& t) { progress_ = static_cast<int>(t.steps.size()); };
-        Trace t = simulate(scene, rng, hooks);
-        std::lock_guard<std::mutex> lock(mutex_);
-        finished_ = std::move(t);
-      } catch (const std::exception& e) {
-        std::lock_guard<std::mutex> lock(mutex_);
-        run_error_ = e.what();
-      }
-      running_ = false;
-    });
   }
-  void cancel_run() { cancel_ = true; }
 
-  void poll_worker() {
-    std::lock_guard<std::mutex> lock(mutex_);
-    if (finished_) {
-      const bool cancelled = finished_->summary.status == RunStatus::Cancelled;
-      trace_ = std::make_shared<Trace>(std::move(*finished_));
-      finished_.reset();
-      edited_ = false;
-      step_ = 0;
-      iteration_ = -1;
-      const auto& s = trace_->summary;
-      message_ = (cancelled ? "cancelled after " : to_string(s.status) + " after ") + std::to_string(s.steps) +
-                 " steps, closed-loop cost " + format_number(std::round(s.closed_loop_cost * 100) / 100);
-      dirty_ = true;
-    }
-    if (!run_error_.empty()) {
-      message_ = "run failed: " + run_error_ + " (the last good run is kept)";
-      run_error_.clear();
-    }
+  void poll_run() {
+    auto outcome = job_->take();
+    if (!outcome) return;
+    if (!outcome->trace) return void(message_ = "run failed: " + outcome->error + " (the last good run is kept)");
+    const bool cancelled = outcome->trace->summary.status == RunStatus::Cancelled;
+    trace_ = std::make_shared<Trace>(std::move(*outcome->trace));
+    edited_ = false;
+    step_ = 0;
+    iteration_ = -1;
+    const auto& s = trace_->summary;
+    message_ = (cancelled ? "cancelled after " : to_string(s.status) + " after ") + std::to_string(s.steps) +
+               " steps, closed-loop cost " + format_number(std::round(s.closed_loop_cost * 100) / 100);
+    dirty_ = true;
   }
 
   int steps() const { return trace_ && !edited_ ? static_cast<int>(trace_->steps.size()) : 0; }
@@ -169,18 +205,86 @@ public:
     else message_ = "unknown key \"" + key + "\"";
   }
 
+  // "set FIELD VALUE": a field of the one list (app/gui_fields.hpp). An invalid value never
+  // replaces the last good scene.
+  void set_field(const std::string& field, const Json& v) {
+    try {
+      const bool scene = edit_field(field).scene;
+      set_edit_field(edit_, view_, field, v);
+      if (scene) scene_changed();
+      else dirty_ = true;
+    } catch (const std::exception& e) {
+      message_ = "not applied: " + std::string(e.what());
+    }
+  }
+
   // A click on the map at world coordinates moves the goal there.
   void click_map(double x, double y) {
-    const Eigen::Vector2d old = edit_.goal;
-    edit_.goal = {x, y};
     try {
-      edit_.validate();
+      set_edit_field(edit_, view_, "goal", Json{x, y});
       message_ = "goal moved to [" + format_number(std::round(x * 100) / 100) + ", " + format_number(std::round(y * 100) / 100) + "]; press Run";
       scene_changed();
     } catch (const InputError& e) {
-      edit_.goal = old;
       message_ = std::string("goal not moved: ") + e.what();
     }
+  }
+
+  bool try_zone(std::size_t i, const Zone& z) {
+    Scene s = edit_;
+    s.zones[i] = z;
+    try {
+      s.validate();
+      edit_ = s;
+      scene_changed();
+      return true;
+    } catch (const InputError& e) {
+      message_ = std::string("not applied: ") + e.what();
+      return false;
+    }
+  }
+  void set_zone(int i, const Json& definition) {
+    if (i < 0 || i >= static_cast<int>(edit_.zones.size())) return void(message_ = "no zone " + std::to_string(i));
+    try {
+      try_zone(static_cast<std::size_t>(i), zone_from_json(definition, "zone"));
+    } catch (const InputError& e) {
+      message_ = std::string("not applied: ") + e.what();
+    }
+  }
+  void add_zone(const Json& definition) {
+    try {
+      Scene s = edit_;
+      s.zones.push_back(zone_from_json(definition, "zone"));
+      s.validate();
+      edit_ = s;
+      if (edit_.cost.zone < 100) edit_.cost.zone = 1e4;  // eq. 17's weight of 1 changes nothing
+      scene_changed();
+    } catch (const InputError& e) {
+      message_ = std::string("zone not added: ") + e.what();
+    }
+  }
+  void delete_zone(int i) {
+    if (i < 0 || i >= static_cast<int>(edit_.zones.size())) return void(message_ = "no zone " + std::to_string(i));
+    edit_.zones.erase(edit_.zones.begin() + i);
+    scene_changed();
+  }
+  // Script: move zone i so that its centre is at `to` (the same path as a mouse drag).
+  void drag_zone(int i, const Eigen::Vector2d& to) {
+    if (i < 0 || i >= static_cast<int>(edit_.zones.size())) return void(message_ = "no zone " + std::to_string(i));
+    Zone z = edit_.zones[static_cast<std::size_t>(i)];
+    const Eigen::Vector2d c = z.shape == Zone::Shape::Box ? Eigen::Vector2d(0.5 * (z.lo + z.hi)) : z.center;
+    const Eigen::Vector2d d = to - c;
+    z.lo += d, z.hi += d, z.center += d;
+    for (auto& v : z.vertices) v += d;
+    try_zone(static_cast<std::size_t>(i), z);
+  }
+  // Script: move vertex k of polygon zone i to `to` (what dragging the vertex does).
+  void drag_vertex(int i, int k, const Eigen::Vector2d& to) {
+    if (i < 0 || i >= static_cast<int>(edit_.zones.size())) return void(message_ = "no zone " + std::to_string(i));
+    Zone z = edit_.zones[static_cast<std::size_t>(i)];
+    if (z.shape != Zone::Shape::Polygon || k < 0 || k >= static_cast<int>(z.vertices.size()))
+      return void(message_ = "zone " + std::to_string(i) + " has no vertex " + std::to_string(k));
+    z.vertices[static_cast<std::size_t>(k)] = to;
+    try_zone(static_cast<std::size_t>(i), z);
   }
 
   bool ensure_out() {
@@ -196,7 +300,7 @@ public:
     if (!ensure_out()) return;
     refresh_view();
     try {
-      write_png(view_, file);
+      write_png(frame_, file);
       message_ = "wrote " + file;
     } catch (const InputError& e) {
       message_ = e.what();
@@ -221,18 +325,13 @@ public:
       message_ = e.what();
     }
   }
-  // A video is rendered one frame per window frame (advance_export), so the window stays live
-  // while it is written; the trace and the view settings are held, so a re-run or a change of
-  // slice meanwhile does not change it. The video
-  // appears under its name only when complete (VideoWriter); cancelling removes the partial file.
   void export_video(const std::string& file) {
     if (steps() == 0) return void(message_ = "nothing to export: run the scene first");
-    if (export_) return void(message_ = "an export is in progress: " + export_->file);
+    if (export_) return void(message_ = "an export is in progress: " + export_->file());
     if (!ensure_out()) return;
     try {
-      export_.emplace(Export{std::make_unique<VideoWriter>(file, view_w_, view_h_, 6), current_layout(),
-                             frame_spec(0, -1), trace_, 0, steps(), file});
-      message_ = "exporting " + file + ": 0 of " + std::to_string(export_->total) + " frames";
+      export_ = std::make_unique<VideoExport>(file, trace_, current_layout(), frame_spec(0, -1), view_w_, view_h_);
+      message_ = export_->status();
     } catch (const InputError& e) {
       message_ = e.what();
     }
@@ -240,15 +339,9 @@ public:
   void advance_export() {
     if (!export_) return;
     try {
-      Export& x = *export_;
-      x.spec.step = x.next;
-      x.video->add(render_frame(*renderer_, x.layout, *x.trace, x.spec, view_w_, view_h_));
-      if (++x.next < x.total) {
-        message_ = "exporting " + x.file + ": " + std::to_string(x.next) + " of " + std::to_string(x.total) + " frames";
-        return;
-      }
-      x.video->finish();
-      message_ = "wrote " + x.file + " (" + std::to_string(x.video->frames()) + " frames)";
+      const bool complete = export_->advance(*renderer_);
+      message_ = export_->status();
+      if (!complete) return;
     } catch (const InputError& e) {
       message_ = e.what();
     }
@@ -256,71 +349,35 @@ public:
   }
   void cancel_export() {
     if (!export_) return;
-    message_ = "export cancelled: " + export_->file + " not written";
-    export_.reset();  // ~VideoWriter removes the partial video
+    message_ = "export cancelled: " + export_->file() + " not written";
+    export_.reset();  // removes the partial video
   }
 
-  // "set FIELD VALUE" of a script, the same fields the editor changes.
-  void set_field(const std::string& field, const Json& v) {
-    try {
-      Scene s = edit_;
-      if (field == "goal") s.goal = {json_vector(v, "goal")[0], json_vector(v, "goal")[1]};
-      else if (field == "start") s.start = json_vector(v, "start");
-      else if (field == "h") s.horizon.h = v.get<int>();
-      else if (field == "delta") s.horizon.delta = json_number(v, "delta");
-      else if (field == "seed") s.seed = v.get<std::uint64_t>();
-      else if (field == "solver") s.solver.type = v.get<std::string>();
-      else if (field == "mode") s.solver.mode = v.get<std::string>(), s.solver.ego = ego_preset(s.solver.mode);
-      else if (field == "iterations") s.solver.ego.iterations = v.get<int>();
-      else if (field == "lower") s.controls.lo = json_vector(v, "lower");
-      else if (field == "upper") s.controls.hi = json_vector(v, "upper");
-      else if (field == "dims") {
-        dim_x_ = v[0].get<int>();
-        dim_y_ = v[1].get<int>();
-        dirty_ = true;
-        return;
-      } else if (field == "layout") {
-        layout_ = v.get<std::string>();
-        dirty_ = true;
-        return;
-      } else if (field == "layers") {  // e.g. ["mean", "truth"]
-        for (int k = 0; k < 4; ++k)
-          show_layer_[k] = std::any_of(v.begin(), v.end(), [&](const Json& x) { return x.get<std::string>() == to_string(kSliceLayers[k]); });
-        dirty_ = true;
-        return;
-      } else if (field == "colormap") {
-        colormap_ = v.get<std::string>();
-        dirty_ = true;
-        return;
-      } else if (field == "ei_scale") {
-        ei_scale_ = v.get<std::string>();
-        dirty_ = true;
-        return;
-      } else if (field == "partial_samples") {
-        partial_samples_ = v.get<int>();
-        dirty_ = true;
-        return;
-      } else {
-        message_ = "unknown field \"" + field + "\"";
-        return;
-      }
-      s.validate();
-      edit_ = s;
-      scene_changed();
-    } catch (const std::exception& e) {
-      message_ = "not applied: " + std::string(e.what());  // an invalid edit never replaces the last good scene
+  // Script: the window pixel where the map shows world point (x, y), printed for external drivers.
+  void locate(double x, double y, bool on_slice = false) {
+    const auto print = [&](const char* what, const ImVec2& q) {
+      std::printf("locate %s%g %g: window pixel %d %d\n", what, x, y, static_cast<int>(std::lround(view_origin_.x + q.x * view_scale_)),
+                  static_cast<int>(std::lround(view_origin_.y + q.y * view_scale_)));
+      std::fflush(stdout);
+    };
+    if (on_slice) {  // (x, y): coordinates of u_h on the first 2-D slice panel
+      for (const SliceRegion& s : hits_.slices)
+        if (s.dim_y >= 0) return print("slice ", s.axes.px(x, y));
+      return void(message_ = "the layout has no 2-D slice");
     }
+    if (!hits_.map) return void(message_ = "the layout has no map");
+    print("", hits_.map->px(x, y));
   }
 
   // ------------------------------------------------------------ drawing
   // The named layout; the dashboard's right side shows the layers ticked in the View section
   // (and the convergence plot), two columns.
   Layout current_layout() const {
-    Layout L = layout_by_name_or_file(layout_);
-    if (layout_ != "dashboard") return L;
+    Layout L = layout_by_name_or_file(view_.layout);
+    if (view_.layout != "dashboard") return L;
     std::vector<Panel> right;
     for (int k = 0; k < 4; ++k)
-      if (show_layer_[k]) {
+      if (view_.show_layer[k]) {
         Panel p;
         p.view = View::Slice;
         p.layer = kSliceLayers[k];
@@ -349,11 +406,11 @@ public:
     FrameSpec f;
     f.step = step;
     f.iteration = iteration;
-    f.dim_x = dim_x_;
-    f.dim_y = dim_y_;
-    f.colormap = colormap_;
-    f.ei_scale = ei_scale_;
-    f.partial_samples = partial_samples_;
+    f.dim_x = view_.dim_x;
+    f.dim_y = view_.dim_y;
+    f.colormap = view_.colormap;
+    f.ei_scale = view_.ei_scale;
+    f.partial_samples = view_.partial_samples;
     return f;
   }
 
@@ -361,19 +418,14 @@ public:
     const Trace& shown = shown_trace();
     try {
       const int d = shown.scene.decision_dim();
-      if (d > 1 && (dim_x_ >= d || dim_y_ >= d || dim_x_ == dim_y_)) dim_x_ = 0, dim_y_ = 1;
-      view_ = render_frame(*renderer_, current_layout(), shown, frame_spec(step_, iteration_), view_w_, view_h_, nullptr, &hits_);
+      if (d > 1 && (view_.dim_x >= d || view_.dim_y >= d || view_.dim_x == view_.dim_y)) view_.dim_x = 0, view_.dim_y = 1;
+      frame_ = render_frame(*renderer_, current_layout(), shown, frame_spec(step_, iteration_), view_w_, view_h_, nullptr, &hits_);
       plans_ = hits_.map ? plan_paths(shown, hits_.step) : std::vector<PlanPath>{};  // the hover's plans on the map
     } catch (const std::exception& e) {
       message_ = std::string("cannot draw: ") + e.what();
     }
     ImGui::SetCurrentContext(imgui_);
-    glBindFramebuffer(GL_FRAMEBUFFER, 0);
-    glBindTexture(GL_TEXTURE_2D, view_tex_);
-    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
-    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
-    glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
-    glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA8, view_.width, view_.height, 0, GL_RGBA, GL_UNSIGNED_BYTE, view_.rgba.data());
+    upload_texture(view_tex_, frame_);
     dirty_ = false;
   }
 
@@ -445,7 +497,7 @@ public:
   }
 
   // Press on the map: on a box corner, a disk's rim or a polygon's vertex, reshape; inside a
-  // zone, move it; elsewhere, the release moves the goal.
+  // zone, move it; elsewhere, the release moves the goal. The drag emits set_zone actions.
   void press_map(float fx, float fy) {
     double scale = 1.0;
     const auto w = frame_to_world(fx, fy, &scale);
@@ -488,53 +540,13 @@ public:
       z.lo = opposite.cwiseMin(*w);
       z.hi = opposite.cwiseMax(*w);
     }
-    try_zone(static_cast<std::size_t>(drag_.zone), z);  // an invalid shape (over the start, say) is refused
+    // An invalid shape (over the start, say) is refused when applied.
+    emit(action("set_zone", {{"zone", drag_.zone}, {"definition", to_json(z)}}));
   }
   void release_map(float fx, float fy) {
     const auto w = frame_to_world(fx, fy);
-    if (drag_.kind == Drag::Goal && w) click_map(w->x(), w->y());
+    if (drag_.kind == Drag::Goal && w) emit(action("click_map", {{"x", w->x()}, {"y", w->y()}}));
     drag_ = Drag{};
-  }
-  // Script: the window pixel where the map shows world point (x, y), printed for external drivers.
-  void locate(double x, double y, bool on_slice = false) {
-    if (on_slice) {  // (x, y): coordinates of u_h on the first 2-D slice panel
-      for (const SliceRegion& s : hits_.slices) {
-        if (s.dim_y < 0) continue;
-        const ImVec2 q = s.axes.px(x, y);
-        std::printf("locate slice %g %g: window pixel %d %d\n", x, y, static_cast<int>(std::lround(view_origin_.x + q.x * view_scale_)),
-                    static_cast<int>(std::lround(view_origin_.y + q.y * view_scale_)));
-        std::fflush(stdout);
-        return;
-      }
-      return void(message_ = "the layout has no 2-D slice");
-    }
-    const auto& m = hits_.map;
-    if (!m) return void(message_ = "the layout has no map");
-    const ImVec2 q = m->px(x, y);
-    std::printf("locate %g %g: window pixel %d %d\n", x, y, static_cast<int>(std::lround(view_origin_.x + q.x * view_scale_)),
-                static_cast<int>(std::lround(view_origin_.y + q.y * view_scale_)));
-    std::fflush(stdout);
-  }
-
-  // Script: move zone i so that its centre is at `to` (the same path as a mouse drag).
-  void drag_zone(int i, const Eigen::Vector2d& to) {
-    if (i < 0 || i >= static_cast<int>(edit_.zones.size())) return void(message_ = "no zone " + std::to_string(i));
-    Zone z = edit_.zones[static_cast<std::size_t>(i)];
-    const Eigen::Vector2d c = z.shape == Zone::Shape::Box ? Eigen::Vector2d(0.5 * (z.lo + z.hi)) : z.center;
-    const Eigen::Vector2d d = to - c;
-    z.lo += d, z.hi += d, z.center += d;
-    for (auto& v : z.vertices) v += d;
-    try_zone(static_cast<std::size_t>(i), z);
-  }
-
-  // Script: move vertex k of polygon zone i to `to` (what dragging the vertex does).
-  void drag_vertex(int i, int k, const Eigen::Vector2d& to) {
-    if (i < 0 || i >= static_cast<int>(edit_.zones.size())) return void(message_ = "no zone " + std::to_string(i));
-    Zone z = edit_.zones[static_cast<std::size_t>(i)];
-    if (z.shape != Zone::Shape::Polygon || k < 0 || k >= static_cast<int>(z.vertices.size()))
-      return void(message_ = "zone " + std::to_string(i) + " has no vertex " + std::to_string(k));
-    z.vertices[static_cast<std::size_t>(k)] = to;
-    try_zone(static_cast<std::size_t>(i), z);
   }
 
   // A trace of a user's own model: what it is, read-only. Its model and cost live in the
@@ -555,224 +567,263 @@ public:
     }
   }
 
+  // A combo over `names`; emits `field` = the chosen name.
+  void combo(const char* label, const std::string& field, const std::vector<std::string>& names, const std::string& current,
+             const std::vector<std::string>& shown = {}) {
+    int k = static_cast<int>(std::find(names.begin(), names.end(), current) - names.begin());
+    const auto& labels = shown.empty() ? names : shown;
+    if (ImGui::BeginCombo(label, k < static_cast<int>(labels.size()) ? labels[static_cast<std::size_t>(k)].c_str() : current.c_str())) {
+      for (std::size_t i = 0; i < names.size(); ++i)
+        if (ImGui::Selectable(labels[i].c_str(), static_cast<int>(i) == k)) emit_set(field, names[i]);
+      ImGui::EndCombo();
+    }
+  }
+
+  // The rows of the options' field lists under `prefix` ("solver.mppi", ...): one widget a field,
+  // by the type of its value, emitting `set` with the field's name. Nested lists (kriging, ars)
+  // are tree nodes.
+  void option_rows(const std::string& prefix, const Json& scene_json) {
+    const Json* at = &scene_json;
+    for (std::size_t a = 0, b; a < prefix.size(); a = b + 1) {
+      b = std::min(prefix.find('.', a), prefix.size());
+      if (!at->contains(prefix.substr(a, b - a))) return;  // a solver of the user's own: no options here
+      at = &at->at(prefix.substr(a, b - a));
+    }
+    std::vector<std::string> nested;
+    for (const EditField& f : edit_fields()) {
+      if (f.name.rfind(prefix + ".", 0) != 0) continue;
+      const std::string key = f.name.substr(prefix.size() + 1);
+      if (key.find('.') != std::string::npos) {
+        const std::string sub = key.substr(0, key.find('.'));
+        if (std::find(nested.begin(), nested.end(), sub) == nested.end()) nested.push_back(sub);
+        continue;
+      }
+      const Json& v = at->at(key);
+      ImGui::PushID(f.name.c_str());
+      if (!f.choices.empty()) {
+        combo(key.c_str(), f.name, f.choices, v.get<std::string>());
+      } else if (v.is_boolean()) {
+        bool b = v.get<bool>();
+        if (ImGui::Checkbox(key.c_str(), &b)) emit_set(f.name, b);
+      } else if (v.is_number_integer()) {
+        int k = v.get<int>();
+        if (ImGui::InputInt(key.c_str(), &k, 1, 10, ImGuiInputTextFlags_EnterReturnsTrue)) emit_set(f.name, k);
+      } else if (v.is_number()) {
+        double x = v.get<double>();
+        if (ImGui::InputDouble(key.c_str(), &x, 0.0, 0.0, "%g", ImGuiInputTextFlags_EnterReturnsTrue)) emit_set(f.name, x);
+      }
+      if (ImGui::IsItemHovered()) ImGui::SetTooltip("%s", f.help.c_str());
+      ImGui::PopID();
+    }
+    for (const std::string& sub : nested)
+      if (ImGui::TreeNode(sub.c_str())) {
+        option_rows(prefix + "." + sub, scene_json);
+        ImGui::TreePop();
+      }
+  }
+
   void scene_editor() {
     ImGui::PushItemWidth(-118.0f);  // room for the labels
     ImGui::TextWrapped("%s", edit_.name.empty() ? "(unnamed scene)" : edit_.name.c_str());
     if (!edit_.builtin_model()) {
       user_problem_panel();
     } else {
-    if (ImGui::CollapsingHeader("Vehicle and goal", ImGuiTreeNodeFlags_DefaultOpen)) {
-      double st[3] = {edit_.start[0], edit_.start[1], edit_.start[2]};
-      if (ImGui::InputScalarN("start x,y,\u03B8", ImGuiDataType_Double, st, 3, nullptr, nullptr, "%.3f"))
-        set_field("start", Json{st[0], st[1], st[2]});
-      double g[2] = {edit_.goal.x(), edit_.goal.y()};
-      if (ImGui::InputScalarN("goal (or click)", ImGuiDataType_Double, g, 2, nullptr, nullptr, "%.2f"))
-        set_field("goal", Json{g[0], g[1]});
-      Json lo = vector_to_json(edit_.controls.lo), hi = vector_to_json(edit_.controls.hi);
-      double l0 = edit_.controls.lo[0], h0 = edit_.controls.hi[0];
-      if (ImGui::InputDouble("\u03C9 lower", &l0, 0.1, 0.5, "%.3f")) lo[0] = l0, set_field("lower", lo);
-      if (ImGui::InputDouble("\u03C9 upper", &h0, 0.1, 0.5, "%.3f")) hi[0] = h0, set_field("upper", hi);
-    }
-    if (ImGui::CollapsingHeader("Horizon and solver", ImGuiTreeNodeFlags_DefaultOpen)) {
-      int h = edit_.horizon.h;
-      if (ImGui::InputInt("h (steps)", &h)) set_field("h", h);
-      double delta = edit_.horizon.delta;
-      if (ImGui::InputDouble("delta (s)", &delta, 0.05, 0.25, "%.3f")) set_field("delta", delta);
-      const std::vector<std::string>& types = solver_types();  // the scene reader's list
-      int ti = static_cast<int>(std::find(types.begin(), types.end(), edit_.solver.type) - types.begin());
-      if (ImGui::Combo(
-              "solver", &ti,
-              [](void* data, int k, const char** out) {
-                *out = (*static_cast<const std::vector<std::string>*>(data))[static_cast<std::size_t>(k)].c_str();
-                return true;
-              },
-              const_cast<std::vector<std::string>*>(&types), static_cast<int>(types.size())))
-        set_field("solver", types[static_cast<std::size_t>(ti)]);
-      int mode = edit_.solver.mode == "ml" ? 1 : 0;
-      if (ImGui::Combo("EGO mode", &mode, "paper\0ml\0")) set_field("mode", mode ? "ml" : "paper");
-      int iters = edit_.solver.ego.iterations;
-      if (ImGui::InputInt("EI iterations", &iters)) set_field("iterations", iters);
-      int seed = static_cast<int>(edit_.seed);
-      if (ImGui::InputInt("seed", &seed) && seed >= 0) set_field("seed", seed);
-    }
-    if (ImGui::CollapsingHeader("Zones", ImGuiTreeNodeFlags_DefaultOpen)) {
-      for (std::size_t i = 0; i < edit_.zones.size(); ++i) {
-        Zone& z = edit_.zones[i];
-        ImGui::PushID(static_cast<int>(i));
-        if (ImGui::SmallButton("delete")) {
-          edit_.zones.erase(edit_.zones.begin() + static_cast<std::ptrdiff_t>(i));
-          scene_changed();
-          ImGui::PopID();
-          break;
-        }
-        ImGui::SameLine();
-        bool changed = false;
-        if (z.shape == Zone::Shape::Box) {
-          double lo[2] = {z.lo.x(), z.lo.y()}, hi[2] = {z.hi.x(), z.hi.y()};
-          ImGui::TextUnformatted("box");
-          const bool a = ImGui::InputScalarN("min x,y", ImGuiDataType_Double, lo, 2, nullptr, nullptr, "%.2f");
-          const bool b = ImGui::InputScalarN("max x,y", ImGuiDataType_Double, hi, 2, nullptr, nullptr, "%.2f");
-          if (a || b) {
-            Zone nz = z;
-            nz.lo = {lo[0], lo[1]};
-            nz.hi = {hi[0], hi[1]};
-            changed = try_zone(i, nz);
-          }
-        } else if (z.shape == Zone::Shape::Disk) {
-          double c[3] = {z.center.x(), z.center.y(), z.radius};
-          ImGui::TextUnformatted("disk");
-          if (ImGui::InputScalarN("x, y, r", ImGuiDataType_Double, c, 3, nullptr, nullptr, "%.2f")) {
-            Zone nz = z;
-            nz.center = {c[0], c[1]};
-            nz.radius = c[2];
-            changed = try_zone(i, nz);
-          }
-        } else {
-          ImGui::Text("polygon, %zu vertices", z.vertices.size());
-        }
-        (void)changed;
-        ImGui::PopID();
-      }
-      if (ImGui::Button("add a box zone")) {
-        Zone z;
-        z.lo = {edit_.goal.x() - 6, edit_.goal.y() - 8};
-        z.hi = {edit_.goal.x() - 3, edit_.goal.y() - 5};
-        add_zone(z);
-      }
-      ImGui::SameLine();
-      if (ImGui::Button("add a disk")) {
-        Zone z;
-        z.shape = Zone::Shape::Disk;
-        z.center = 0.5 * (edit_.goal + Eigen::Vector2d(edit_.start[0], edit_.start[1]));
-        z.radius = 2.0;
-        add_zone(z);
-      }
-    }
-    ImGui::Separator();
-    if (!running_) {
-      if (ImGui::Button(trace_ ? "Re-run" : "Run", {140, 0})) start_run();
-    } else {
-      const float frac = static_cast<float>(progress_) / std::max(1, edit_.stop.max_steps);
-      ImGui::ProgressBar(frac, {140, 0}, (std::to_string(progress_.load()) + " steps").c_str());
-      ImGui::SameLine();
-      if (ImGui::Button("Cancel")) cancel_run();
-    }
-    }  // built-in model
-    if (ImGui::CollapsingHeader("View", ImGuiTreeNodeFlags_DefaultOpen)) {
-      const int d = edit_.decision_dim();
-      int dx = dim_x_, dy = dim_y_;
-      if (ImGui::SliderInt("slice x (u_h)", &dx, 0, std::max(0, d - 1)) && dx != dy) dim_x_ = dx, dirty_ = true;
-      if (d > 1 && ImGui::SliderInt("slice y (u_h)", &dy, 0, d - 1) && dx != dy) dim_y_ = dy, dirty_ = true;
-      // The named layouts, from the one list render/views.hpp keeps.
-      static const std::vector<std::string> names = layout_names();
-      std::vector<const char*> layouts;
-      for (const auto& n : names) layouts.push_back(n.c_str());
-      int li = static_cast<int>(std::find(names.begin(), names.end(), layout_) - names.begin());
-      if (ImGui::Combo("layout", &li, layouts.data(), static_cast<int>(layouts.size()))) layout_ = names[static_cast<std::size_t>(li)], dirty_ = true;
-      if (layout_ == "dashboard") {
-        ImGui::TextUnformatted("slices:");
-        const char* names[4] = {"mean", "std", "true cost", "EI"};
-        for (int k = 0; k < 4; ++k) {
-          ImGui::SameLine();
-          if (ImGui::Checkbox(names[k], &show_layer_[k])) dirty_ = true;
-        }
-      }
-      const char* cmaps[] = {"default", "viridis", "magma", "diverging"};
-      int ci = colormap_.empty() ? 0 : static_cast<int>(std::find(std::begin(cmaps), std::end(cmaps), colormap_) - std::begin(cmaps));
-      if (ImGui::Combo("colormap", &ci, cmaps, 4)) colormap_ = ci == 0 ? "" : cmaps[ci], dirty_ = true;
-      const char* scales[] = {"auto", "linear", "log"};
-      int si = static_cast<int>(std::find(std::begin(scales), std::end(scales), ei_scale_) - std::begin(scales));
-      if (ImGui::Combo("EI scale", &si, scales, 3)) ei_scale_ = scales[si], dirty_ = true;
-      // Partial dependence: the slices averaged over samples of the other coordinates (0: exact slices).
-      bool pd = partial_samples_ > 0;
-      if (ImGui::Checkbox("partial dependence", &pd)) partial_samples_ = pd ? 64 : 0, dirty_ = true;
-      if (pd) {
-        ImGui::SameLine();
-        ImGui::SetNextItemWidth(90);
-        int n = partial_samples_;
-        if (ImGui::InputInt("samples", &n, 16, 64, ImGuiInputTextFlags_EnterReturnsTrue))
-          partial_samples_ = std::clamp(n, 1, kMaxPartialSamples), dirty_ = true;
-      }
-    }
-    if (ImGui::CollapsingHeader("Export", ImGuiTreeNodeFlags_DefaultOpen)) {
-      ImGui::TextDisabled("into %s/", out_.c_str());
-      if (ImGui::Button("frame PNG (Ctrl+E)")) export_frame((fs::path(out_) / "frame.png").string());
-      if (export_) {  // on a line of its own: the bar and its button
-        ImGui::ProgressBar(static_cast<float>(export_->next) / static_cast<float>(std::max(1, export_->total)), {120, 0});
-        ImGui::SameLine();
-        if (ImGui::Button("cancel export")) cancel_export();
+      vehicle_and_goal();
+      horizon_and_solver();
+      zones();
+      ImGui::Separator();
+      if (!job_->running()) {
+        if (ImGui::Button(trace_ ? "Re-run" : "Run", {140, 0})) emit(action("run"));
       } else {
+        const float frac = static_cast<float>(job_->progress()) / std::max(1, edit_.stop.max_steps);
+        ImGui::ProgressBar(frac, {140, 0}, (std::to_string(job_->progress()) + " steps").c_str());
         ImGui::SameLine();
-        if (ImGui::Button("run MP4")) export_video((fs::path(out_) / "run.mp4").string());
-        ImGui::SameLine();
-        if (ImGui::Button("GIF")) export_video((fs::path(out_) / "run.gif").string());
+        if (ImGui::Button("Cancel")) emit(action("cancel"));
       }
-      if (ImGui::Button("scene JSON (Ctrl+S)")) save_scene((fs::path(out_) / "scene.json").string());
-      ImGui::SameLine();
-      if (ImGui::Button("trace JSON")) save_trace_to((fs::path(out_) / "trace.jsonl").string());
     }
+    view_section();
+    export_section();
     ImGui::Separator();
     ImGui::TextWrapped("%s", message_.c_str());
     ImGui::PopItemWidth();
   }
 
-  bool try_zone(std::size_t i, const Zone& z) {
-    Scene s = edit_;
-    s.zones[i] = z;
-    try {
-      s.validate();
-      edit_ = s;
-      scene_changed();
-      return true;
-    } catch (const InputError& e) {
-      message_ = std::string("not applied: ") + e.what();
-      return false;
-    }
+  void vehicle_and_goal() {
+    if (!ImGui::CollapsingHeader("Vehicle and goal", ImGuiTreeNodeFlags_DefaultOpen)) return;
+    double st[3] = {edit_.start[0], edit_.start[1], edit_.start[2]};
+    if (ImGui::InputScalarN("start x,y,\u03B8", ImGuiDataType_Double, st, 3, nullptr, nullptr, "%.3f"))
+      emit_set("start", Json{st[0], st[1], st[2]});
+    double g[2] = {edit_.goal.x(), edit_.goal.y()};
+    if (ImGui::InputScalarN("goal (or click)", ImGuiDataType_Double, g, 2, nullptr, nullptr, "%.2f")) emit_set("goal", Json{g[0], g[1]});
+    Json lo = vector_to_json(edit_.controls.lo), hi = vector_to_json(edit_.controls.hi);
+    double l0 = edit_.controls.lo[0], h0 = edit_.controls.hi[0];
+    if (ImGui::InputDouble("\u03C9 lower", &l0, 0.1, 0.5, "%.3f")) lo[0] = l0, emit_set("lower", lo);
+    if (ImGui::InputDouble("\u03C9 upper", &h0, 0.1, 0.5, "%.3f")) hi[0] = h0, emit_set("upper", hi);
   }
-  void add_zone(const Zone& z) {
-    Scene s = edit_;
-    s.zones.push_back(z);
-    try {
-      s.validate();
-      edit_ = s;
-      if (edit_.cost.zone < 100) edit_.cost.zone = 1e4;  // eq. 17's weight of 1 changes nothing
-      scene_changed();
-    } catch (const InputError& e) {
-      message_ = std::string("zone not added: ") + e.what();
+
+  void horizon_and_solver() {
+    if (!ImGui::CollapsingHeader("Horizon and solver", ImGuiTreeNodeFlags_DefaultOpen)) return;
+    int h = edit_.horizon.h;
+    if (ImGui::InputInt("h (steps)", &h)) emit_set("h", h);
+    double delta = edit_.horizon.delta;
+    if (ImGui::InputDouble("delta (s)", &delta, 0.05, 0.25, "%.3f")) emit_set("delta", delta);
+    combo("solver", "solver", solver_types(), edit_.solver.type);  // the scene reader's list
+    combo("EGO mode", "mode", {"paper", "ml"}, edit_.solver.mode);
+    int iters = edit_.solver.ego.iterations;
+    if (ImGui::InputInt("EI iterations", &iters)) emit_set("iterations", iters);
+    int seed = static_cast<int>(edit_.seed);
+    if (ImGui::InputInt("seed", &seed) && seed >= 0) emit_set("seed", seed);
+    bool warm = edit_.solver.warm_start;
+    if (ImGui::Checkbox("warm start", &warm)) emit_set("solver.warm_start", warm);
+    const std::string prefix = options_prefix(edit_.solver);
+    ImGui::SetNextItemOpen(true, ImGuiCond_Once);
+    if (ImGui::TreeNode("options", "%s options", prefix.c_str())) {  // from the options' field lists
+      option_rows(prefix, to_json(edit_));
+      ImGui::TreePop();
     }
   }
 
+  void zones() {
+    if (!ImGui::CollapsingHeader("Zones", ImGuiTreeNodeFlags_DefaultOpen)) return;
+    for (std::size_t i = 0; i < edit_.zones.size(); ++i) {
+      const Zone& z = edit_.zones[i];
+      const int zi = static_cast<int>(i);
+      ImGui::PushID(zi);
+      if (ImGui::SmallButton("delete")) emit(action("delete_zone", {{"zone", zi}}));
+      ImGui::SameLine();
+      if (z.shape == Zone::Shape::Box) {
+        double lo[2] = {z.lo.x(), z.lo.y()}, hi[2] = {z.hi.x(), z.hi.y()};
+        ImGui::TextUnformatted("box");
+        const bool a = ImGui::InputScalarN("min x,y", ImGuiDataType_Double, lo, 2, nullptr, nullptr, "%.2f");
+        const bool b = ImGui::InputScalarN("max x,y", ImGuiDataType_Double, hi, 2, nullptr, nullptr, "%.2f");
+        if (a || b) {
+          Zone nz = z;
+          nz.lo = {lo[0], lo[1]};
+          nz.hi = {hi[0], hi[1]};
+          emit(action("set_zone", {{"zone", zi}, {"definition", to_json(nz)}}));
+        }
+      } else if (z.shape == Zone::Shape::Disk) {
+        double c[3] = {z.center.x(), z.center.y(), z.radius};
+        ImGui::TextUnformatted("disk");
+        if (ImGui::InputScalarN("x, y, r", ImGuiDataType_Double, c, 3, nullptr, nullptr, "%.2f")) {
+          Zone nz = z;
+          nz.center = {c[0], c[1]};
+          nz.radius = c[2];
+          emit(action("set_zone", {{"zone", zi}, {"definition", to_json(nz)}}));
+        }
+      } else {
+        ImGui::Text("polygon, %zu vertices", z.vertices.size());
+      }
+      ImGui::PopID();
+    }
+    if (ImGui::Button("add a box zone")) {
+      Zone z;
+      z.lo = {edit_.goal.x() - 6, edit_.goal.y() - 8};
+      z.hi = {edit_.goal.x() - 3, edit_.goal.y() - 5};
+      emit(action("add_zone", {{"definition", to_json(z)}}));
+    }
+    ImGui::SameLine();
+    if (ImGui::Button("add a disk")) {
+      Zone z;
+      z.shape = Zone::Shape::Disk;
+      z.center = 0.5 * (edit_.goal + Eigen::Vector2d(edit_.start[0], edit_.start[1]));
+      z.radius = 2.0;
+      emit(action("add_zone", {{"definition", to_json(z)}}));
+    }
+  }
+
+  void view_section() {
+    if (!ImGui::CollapsingHeader("View", ImGuiTreeNodeFlags_DefaultOpen)) return;
+    const int d = edit_.decision_dim();
+    int dx = view_.dim_x, dy = view_.dim_y;
+    const bool mx = ImGui::SliderInt("slice x (u_h)", &dx, 0, std::max(0, d - 1));
+    const bool my = d > 1 && ImGui::SliderInt("slice y (u_h)", &dy, 0, d - 1);
+    if ((mx || my) && dx != dy) emit_set("dims", Json{dx, dy});
+    combo("layout", "layout", layout_names(), view_.layout);  // the one list of render/layout.hpp
+    if (view_.layout == "dashboard") {
+      ImGui::TextUnformatted("slices:");
+      const char* labels[4] = {"mean", "std", "true cost", "EI"};
+      for (int k = 0; k < 4; ++k) {
+        ImGui::SameLine();
+        bool show[4];
+        std::copy(std::begin(view_.show_layer), std::end(view_.show_layer), show);
+        if (ImGui::Checkbox(labels[k], &show[k])) {
+          Json layers = Json::array();
+          for (int j = 0; j < 4; ++j)
+            if (show[j]) layers.push_back(to_string(kSliceLayers[j]));
+          emit_set("layers", layers);
+        }
+      }
+    }
+    combo("colormap", "colormap", {"", "viridis", "magma", "diverging"}, view_.colormap, {"default", "viridis", "magma", "diverging"});
+    combo("EI scale", "ei_scale", {"auto", "linear", "log"}, view_.ei_scale);
+    // Partial dependence: the slices averaged over samples of the other coordinates (0: exact slices).
+    bool pd = view_.partial_samples > 0;
+    if (ImGui::Checkbox("partial dependence", &pd)) emit_set("partial_samples", pd ? 64 : 0);
+    if (pd) {
+      ImGui::SameLine();
+      ImGui::SetNextItemWidth(90);
+      int n = view_.partial_samples;
+      if (ImGui::InputInt("samples", &n, 16, 64, ImGuiInputTextFlags_EnterReturnsTrue))
+        emit_set("partial_samples", std::clamp(n, 1, kMaxPartialSamples));
+    }
+  }
+
+  void export_section() {
+    if (!ImGui::CollapsingHeader("Export", ImGuiTreeNodeFlags_DefaultOpen)) return;
+    const auto file = [&](const char* name) { return Json{{"file", (fs::path(out_) / name).string()}}; };
+    ImGui::TextDisabled("into %s/", out_.c_str());
+    if (ImGui::Button("frame PNG (Ctrl+E)")) emit(action("key", {{"key", "ctrl+e"}}));
+    if (export_) {  // on a line of its own: the bar and its button
+      ImGui::ProgressBar(static_cast<float>(export_->done()) / static_cast<float>(std::max(1, export_->total())), {120, 0});
+      ImGui::SameLine();
+      if (ImGui::Button("cancel export")) emit(action("cancel_export"));
+    } else {
+      ImGui::SameLine();
+      if (ImGui::Button("run MP4")) emit(action("export_video", file("run.mp4")));
+      ImGui::SameLine();
+      if (ImGui::Button("GIF")) emit(action("export_video", file("run.gif")));
+    }
+    if (ImGui::Button("scene JSON (Ctrl+S)")) emit(action("key", {{"key", "ctrl+s"}}));
+    ImGui::SameLine();
+    if (ImGui::Button("trace JSON")) emit(action("save_trace", file("trace.jsonl")));
+  }
+
   void timeline() {
-    if (ImGui::Button(playing_ ? "Pause" : "Play")) playing_ = !playing_;
+    if (ImGui::Button(playing_ ? "Pause" : "Play")) emit(action("key", {{"key", "space"}}));
     ImGui::SameLine();
     ImGui::SetNextItemWidth(140);
-    ImGui::SliderFloat("steps/s", &speed_, 0.5f, 20.0f, "%.1f");
+    float speed = static_cast<float>(view_.play_speed);
+    if (ImGui::SliderFloat("steps/s", &speed, 0.5f, 20.0f, "%.1f")) emit_set("play_speed", speed);
     ImGui::SameLine();
     ImGui::TextDisabled("space: play   left/right: step   Home/End   Ctrl+S   Ctrl+E");
     int k = step_;
     ImGui::SetNextItemWidth(-1);
-    if (ImGui::SliderInt("##step", &k, 0, std::max(0, steps() - 1), steps() ? "step %d" : "no run yet")) set_step(k);
+    if (ImGui::SliderInt("##step", &k, 0, std::max(0, steps() - 1), steps() ? "step %d" : "no run yet"))
+      emit(action("step", {{"value", k}}));
     // Counted from 1, as in the frame's header.
     int it = (iteration_ < 0 ? iterations() - 1 : iteration_) + 1;
     ImGui::SetNextItemWidth(-1);
     const std::string fmt = iterations() ? "EGO iteration %d of " + std::to_string(iterations()) : std::string("no EGO iterations");
-    if (ImGui::SliderInt("##iteration", &it, 1, std::max(1, iterations()), fmt.c_str())) set_iteration(it - 1);
+    if (ImGui::SliderInt("##iteration", &it, 1, std::max(1, iterations()), fmt.c_str())) emit(action("iteration", {{"value", it - 1}}));
   }
 
   void handle_keys() {
     const ImGuiIO& io = ImGui::GetIO();
     if (io.WantTextInput) return;
-    if (ImGui::IsKeyPressed(GLFW_KEY_SPACE)) press("space");
-    if (ImGui::IsKeyPressed(GLFW_KEY_RIGHT)) press("right");
-    if (ImGui::IsKeyPressed(GLFW_KEY_LEFT)) press("left");
-    if (ImGui::IsKeyPressed(GLFW_KEY_HOME)) press("home");
-    if (ImGui::IsKeyPressed(GLFW_KEY_END)) press("end");
-    if (io.KeyCtrl && ImGui::IsKeyPressed(GLFW_KEY_S)) press("ctrl+s");
-    if (io.KeyCtrl && ImGui::IsKeyPressed(GLFW_KEY_E)) press("ctrl+e");
+    const auto key = [&](const char* k) { emit(action("key", {{"key", k}})); };
+    if (ImGui::IsKeyPressed(GLFW_KEY_SPACE)) key("space");
+    if (ImGui::IsKeyPressed(GLFW_KEY_RIGHT)) key("right");
+    if (ImGui::IsKeyPressed(GLFW_KEY_LEFT)) key("left");
+    if (ImGui::IsKeyPressed(GLFW_KEY_HOME)) key("home");
+    if (ImGui::IsKeyPressed(GLFW_KEY_END)) key("end");
+    if (io.KeyCtrl && ImGui::IsKeyPressed(GLFW_KEY_S)) key("ctrl+s");
+    if (io.KeyCtrl && ImGui::IsKeyPressed(GLFW_KEY_E)) key("ctrl+e");
   }
 
   // ------------------------------------------------------------ script and main loop
-  // One action per frame; "wait" holds until the run in progress ends.
+  // One action per frame, emitted like a widget's; "sleep" and "wait" (until the run in progress
+  // ends) hold the script. Returns true when the script is done.
   bool script_step() {
     if (script_pos_ >= script_.size()) return !export_;
     const Json& a = script_[script_pos_];
@@ -789,36 +840,13 @@ public:
       return false;
     }
     if (what == "wait") {
-      if (running_ || finished_pending()) return false;
+      if (job_->running() || job_->pending()) return false;
       ++script_pos_;
       return false;
     }
     ++script_pos_;
-    if (what == "set") set_field(a.at("field").get<std::string>(), a.at("value"));
-    else if (what == "run") start_run();
-    else if (what == "cancel") cancel_run();
-    else if (what == "key") press(a.at("key").get<std::string>());
-    else if (what == "step") set_step(a.at("value").get<int>());
-    else if (what == "iteration") set_iteration(a.at("value").get<int>());
-    else if (what == "click_map") click_map(a.at("x").get<double>(), a.at("y").get<double>());
-    else if (what == "locate") locate(a.at("x").get<double>(), a.at("y").get<double>(), a.value("slice", false));
-    else if (what == "drag_zone") drag_zone(a.at("zone").get<int>(), {a.at("to")[0].get<double>(), a.at("to")[1].get<double>()});
-    else if (what == "drag_vertex")
-      drag_vertex(a.at("zone").get<int>(), a.at("vertex").get<int>(), {a.at("to")[0].get<double>(), a.at("to")[1].get<double>()});
-    else if (what == "export_png") export_frame(a.at("file").get<std::string>());
-    else if (what == "export_video") export_video(a.at("file").get<std::string>());
-    else if (what == "cancel_export") cancel_export();
-    else if (what == "save_scene") save_scene(a.at("file").get<std::string>());
-    else if (what == "save_trace") save_trace_to(a.at("file").get<std::string>());
-    else if (what == "screenshot") screenshot_file_ = a.at("file").get<std::string>();
-    else if (what == "quit") quit_ = true;
-    else if (what == "measure_fps") measure_frames_ = a.value("frames", 60), measure_start_ = std::chrono::steady_clock::now(), measured_ = 0;
-    else message_ = "script: unknown action \"" + what + "\"";
+    emit(a);
     return false;
-  }
-  bool finished_pending() {
-    std::lock_guard<std::mutex> lock(mutex_);
-    return finished_.has_value();
   }
 
   void write_screenshot(const std::string& file) {
@@ -842,18 +870,19 @@ public:
     int frames_after_script = 0;
     while (!glfwWindowShouldClose(ctx_.window()) && !quit_) {
       glfwPollEvents();
-      poll_worker();
+      poll_run();
       const auto now = std::chrono::steady_clock::now();
       const double dt = std::chrono::duration<double>(now - last).count();
       last = now;
       if (playing_ && steps() > 0) {
-        play_acc += dt * speed_;
+        play_acc += dt * view_.play_speed;
         while (play_acc >= 1.0) {
           play_acc -= 1.0;
           set_step(step_ + 1 >= steps() ? 0 : step_ + 1);
         }
       }
       const bool script_done = measure_frames_ > 0 ? false : script_step();
+      apply_pending();  // the script's action, and what the widgets emitted last frame
       if (measure_frames_ > 0) {  // the worst case: the dashboard redrawn every frame, at the next step
         set_step(steps() ? (step_ + 1) % steps() : 0);
         if (++measured_ == measure_frames_) {
@@ -884,12 +913,13 @@ public:
         write_screenshot(screenshot_file_);
         screenshot_file_.clear();
       }
-      if (script_done && !script_.empty() && ++frames_after_script > 2) {
+      if (script_done && !script_.empty() && pending_.empty() && ++frames_after_script > 2) {
         if (!screenshot_at_end.empty()) write_screenshot(screenshot_at_end);
         break;  // a scripted session ends when its script does
       }
       glfwSwapBuffers(ctx_.window());
-      if (script_.empty() && !running_ && !playing_ && !export_) glfwWaitEventsTimeout(0.05);  // idle: do not spin
+      if (script_.empty() && !job_->running() && !playing_ && !export_ && pending_.empty())
+        glfwWaitEventsTimeout(0.05);  // idle: do not spin
     }
     if (script_.empty() && !screenshot_at_end.empty()) write_screenshot(screenshot_at_end);
     return 0;
@@ -897,49 +927,32 @@ public:
 
 private:
   GlfwContext& ctx_;
-  Scene edit_;
-  std::shared_ptr<Trace> trace_;
-  struct Export {  // what was shown when the export started: layout, slice settings, trace
-    std::unique_ptr<VideoWriter> video;
-    Layout layout;
-    FrameSpec spec;
-    std::shared_ptr<const Trace> trace;
-    int next = 0, total = 0;
-    std::string file;
-  };
-  std::optional<Export> export_;
+  Scene edit_;                    // the scene being edited
+  std::shared_ptr<Trace> trace_;  // the last run (or the trace opened)
+  bool edited_ = false;           // the scene changed since that run
   Trace preview_;
-  bool edited_ = false;
+  ViewSettings view_;             // what the view shows (app/gui_fields.hpp)
   std::string out_;
   int view_w_, view_h_;
   ImGuiContext* imgui_ = nullptr;
   std::unique_ptr<Renderer> renderer_;
   unsigned view_tex_ = 0;
-  Image view_;
+  Image frame_;                   // the frame on screen
   bool dirty_ = true;
-  int step_ = 0, iteration_ = -1, dim_x_ = 0, dim_y_ = 1;
-  std::string layout_ = "dashboard";
-  std::string colormap_;
-  std::string ei_scale_ = "auto";
-  int partial_samples_ = 0;
-  FrameHits hits_;               // where the frame on screen shows what (hover)
-  std::vector<PlanPath> plans_;  // the shown step's plans on the map
-  bool show_layer_[4] = {true, true, false, true};  // mean, std, true cost, EI
-  struct Drag {
+  int step_ = 0, iteration_ = -1;
+  FrameHits hits_;                // where the frame on screen shows what (hover)
+  std::vector<PlanPath> plans_;   // the shown step's plans on the map
+  struct Drag {                   // a mouse drag on the map in progress
     enum Kind { None, Goal, Move, Corner, Radius, Vertex } kind = None;
-    int zone = -1, corner = 0;  // corner: a box's corner (0..3) or a polygon's vertex
+    int zone = -1, corner = 0;    // corner: a box's corner (0..3) or a polygon's vertex
     Eigen::Vector2d from{0, 0};
     Zone original;
   } drag_;
   bool playing_ = false;
-  float speed_ = 4.0f;
   std::string message_ = "edit the scene, then Run";
-  std::thread worker_;
-  std::atomic<bool> running_{false}, cancel_{false};
-  std::atomic<int> progress_{0};
-  std::mutex mutex_;
-  std::optional<Trace> finished_;
-  std::string run_error_;
+  std::unique_ptr<RunJob> job_ = std::make_unique<RunJob>();
+  std::unique_ptr<VideoExport> export_;
+  std::deque<Json> pending_;      // actions emitted, applied at the start of the next frame
   Json script_ = Json::array();
   std::size_t script_pos_ = 0;
   std::string screenshot_file_;
@@ -953,6 +966,18 @@ private:
 
 }  // namespace
 
+// The fields a script's "set" takes, from the one list, for --help.
+std::string script_fields_text() {
+  std::string s = "A script's {\"action\": \"set\", \"field\": F, \"value\": V} takes F among:\n";
+  std::string line = " ";
+  for (const EditField& f : edit_fields()) {
+    if (f.name.rfind("solver.", 0) == 0 && f.name != "solver.warm_start") continue;
+    if (line.size() + f.name.size() > 88) s += line + "\n", line = " ";
+    line += " " + f.name;
+  }
+  return s + line + "\n  and every solver option as solver.NAME.KEY (see 'egompc options'), e.g. solver.ego.trust_region.";
+}
+
 int gui_command(int argc, char** argv, int first) {
   Args args("egompc gui [SCENE.json | TRACE.json] [flags]",
             "The views of egompc render in a window, with a scene editor (start, goal - also by a\n"
@@ -960,7 +985,7 @@ int gui_command(int argc, char** argv, int first) {
             "background with progress and Cancel, a timeline with step and EGO-iteration\n"
             "scrubbers, and export of the frame, the run, the scene and the trace.\n"
             "Keys: space play/pause, left/right one step, Home/End, Ctrl+S save the scene,\n"
-            "Ctrl+E export the frame.",
+            "Ctrl+E export the frame.\n\n" + script_fields_text(),
             {{"--out", "DIR", "folder for exports (default out/gui)"},
              {"--size", "WxH", "window size (default 1600x900)"},
              {"--script", "FILE", "play a JSON list of UI actions, then exit (for tests and demos)"},

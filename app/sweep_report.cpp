@@ -11,6 +11,7 @@
 #include "engine/mpc/problem.hpp"
 #include "engine/mpc/trace.hpp"
 #include "render/charts.hpp"
+#include "render/figure_views.hpp"
 #include "render/views.hpp"
 
 namespace egompc::app {

@@ -35,6 +35,8 @@ add_library(egompc_render STATIC
   slices.cpp
   video.cpp
   views.cpp
+  figure_views.cpp
+  map_parts.cpp
 )
 add_library(egompc::render ALIAS egompc_render)
 set_target_properties(egompc_render PROPERTIES EXPORT_NAME render)

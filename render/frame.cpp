@@ -51,7 +51,7 @@ Image render_frame(Renderer& r, const Layout& L, const Trace& t, const FrameSpec
     if ((slices || !matrix.diagonal.empty()) && grids.has_model)
       h += "   EGO iteration " + std::to_string(grids.iteration + 1) + " of " + std::to_string(grids.iterations) +
            "  (n = " + std::to_string(grids.points.rows()) + ")";
-    h += "   solver " + (t.scene.solver.type == "ego" ? "EGO, " + t.scene.solver.mode + " mode" : t.scene.solver.type);
+    h += "   solver " + (t.scene.solver.kind() == engine::SolverKind::Ego ? "EGO, " + t.scene.solver.mode + " mode" : t.scene.solver.type);
     dl.AddRectFilled({0, 0}, {static_cast<float>(width), header}, rgba(242, 244, 248));
     dl.AddLine({0, header}, {static_cast<float>(width), header}, rgba(200, 200, 210));
     dl.AddText(title, title->FontSize, {12, 7}, rgba(20, 20, 30), h.c_str());

@@ -20,6 +20,9 @@ enum class FontRole { Small, Normal, Title };
 // The pixels of the bound read framebuffer (glReadBuffer), width x height from its lower left
 // corner, top row first: the one read-back of a Renderer's frame and of the window's screenshot.
 Image read_back(int width, int height);
+// Uploads `image` into GL texture `texture` (RGBA8, linear filtering) on the current context:
+// how the window shows a frame drawn by render_frame.
+void upload_texture(unsigned texture, const Image& image);
 
 class Renderer {
 public:

@@ -9,15 +9,16 @@
 #include "engine/io/error.hpp"
 #include "engine/io/statistics.hpp"
 #include "render/charts.hpp"
+#include "render/map_parts.hpp"
 
 namespace egompc::render {
 
 using namespace egompc::engine;
+using namespace egompc::render::map_parts;
 
 namespace {
 
 const ImU32 kFlown = rgba(31, 94, 191), kFuture = rgba(150, 170, 200), kPredicted = rgba(230, 120, 20);
-const ImU32 kGoal = rgba(250, 190, 20), kZoneFill = rgba(60, 170, 80, 80), kZoneEdge = rgba(30, 120, 50);
 const ImU32 kBound = rgba(200, 40, 40), kInitial = rgba(255, 255, 255), kEiPoint = rgba(255, 120, 30);
 const ImU32 kNext = rgba(230, 20, 60), kWarm = rgba(160, 160, 160);
 
@@ -39,42 +40,6 @@ std::string control_symbol(const std::string& name) {
 std::string control_unit(const Trace& t, int j) {
   const auto& c = t.info.controls;
   return j >= 0 && j < static_cast<int>(c.size()) ? c[static_cast<std::size_t>(j)].unit : std::string();
-}
-std::string with_unit(const std::string& label, const std::string& unit) {
-  return unit.empty() ? label : label + " (" + unit + ")";
-}
-
-// Where the map finds the vehicle in a state: the model's planar() indices, recorded in the trace.
-Eigen::Vector2d planar(const Trace& t, const Eigen::VectorXd& x) {
-  return {x[t.info.planar.x], x[t.info.planar.y]};
-}
-// "px (m)": state component i as its model named it, or `fallback` for an older trace.
-std::string state_label(const Trace& t, int i, const std::string& fallback) {
-  if (i < 0 || i >= static_cast<int>(t.info.states.size())) return fallback;
-  const Variable& v = t.info.states[static_cast<std::size_t>(i)];
-  return with_unit(v.name, v.unit);
-}
-// An arrow along the heading where the model has one, else a dot.
-void draw_vehicle(Plot& p, const Trace& t, const Eigen::VectorXd& x, float length) {
-  const Eigen::Vector2d q = planar(t, x);
-  if (t.info.planar.heading >= 0 && t.info.planar.heading < x.size())
-    p.arrow(q.x(), q.y(), x[t.info.planar.heading], length, rgba(20, 20, 20), 2.5f);
-  else
-    p.marker(q.x(), q.y(), Marker::FilledCircle, rgba(20, 20, 20), 5.0f);
-}
-
-void draw_zones(Plot& p, const std::vector<Zone>& zones) {
-  for (const auto& z : zones) {
-    switch (z.shape) {
-      case Zone::Shape::Box:
-        p.polygon({{z.lo.x(), z.lo.y()}, {z.hi.x(), z.lo.y()}, {z.hi.x(), z.hi.y()}, {z.lo.x(), z.hi.y()}}, kZoneFill, kZoneEdge, 2.0f);
-        break;
-      case Zone::Shape::Disk: p.circle(z.center.x(), z.center.y(), z.radius, kZoneFill, kZoneEdge, 2.0f); break;
-      case Zone::Shape::Polygon:
-        p.polygon(std::vector<Eigen::Vector2d>(z.vertices.begin(), z.vertices.end()), kZoneFill, kZoneEdge, 2.0f);
-        break;
-    }
-  }
 }
 
 }  // namespace
@@ -723,52 +688,6 @@ void draw_convergence(Renderer& r, Canvas dl, Rect rect, const Trace& t, int ste
     if (o > 0) p.marker(static_cast<double>(i + 1), s.y[i] - offset, Marker::FilledCircle, o - 1 == iteration || iteration < 0 ? kNext : kEiPoint, 4.0f);
   }
   p.legend({{"best so far", kFlown, Marker::FilledCircle, true}, {"EI points", kEiPoint}}, true);
-}
-
-void draw_trajectories(Renderer& r, Canvas dl, Rect rect, const std::vector<const Trace*>& traces,
-                       const std::vector<std::string>& labels, const std::string& title, const std::vector<int>& series) {
-  Plot p(r, dl, rect);
-  p.set_title(title);
-  if (traces.empty()) return;
-  double x0 = 1e300, x1 = -1e300, y0 = 1e300, y1 = -1e300;
-  for (const Trace* t : traces) {
-    double a, b, c, d;
-    map_range(*t, a, b, c, d);
-    x0 = std::min(x0, a), x1 = std::max(x1, b), y0 = std::min(y0, c), y1 = std::max(y1, d);
-  }
-  p.set_range(x0, x1, y0, y1, true);
-  p.axes(state_label(*traces.front(), traces.front()->info.planar.x, "x (m)"),
-         state_label(*traces.front(), traces.front()->info.planar.y, "y (m)"));
-  const Scene& s0 = traces.front()->scene;
-  draw_zones(p, s0.zones);
-  const bool grouped = series.size() == traces.size();
-  const bool many = !grouped && traces.size() > 8;
-  std::vector<Plot::LegendEntry> legend;
-  for (std::size_t i = 0; i < traces.size(); ++i) {
-    std::vector<Eigen::Vector2d> path;
-    for (const auto& q : traces[i]->path) path.push_back(planar(*traces[i], q));
-    const ImU32 c = grouped ? okabe_ito(static_cast<std::size_t>(series[i]), traces.size() > 8 ? 150 : 255)
-                    : many  ? okabe_ito(0, 110)
-                            : okabe_ito(i);
-    p.line(path, c, many || (grouped && traces.size() > 8) ? 1.5f : 2.2f);
-    if (!many && !grouped && i < labels.size()) legend.push_back({labels[i], c, Marker::FilledCircle, true});
-  }
-  if (grouped)
-    for (std::size_t k = 0; k < labels.size(); ++k) legend.push_back({labels[k], okabe_ito(k), Marker::FilledCircle, true});
-  if (many && !labels.empty()) legend.push_back({labels.front(), okabe_ito(0), Marker::FilledCircle, true});
-  std::vector<Eigen::Vector2d> goals;
-  for (const Trace* t : traces) {
-    if (!t->scene.has_goal) continue;
-    const auto g = t->scene.goal;
-    if (std::none_of(goals.begin(), goals.end(), [&](const Eigen::Vector2d& q) { return (q - g).norm() < 1e-9; })) goals.push_back(g);
-  }
-  for (const auto& g : goals) p.marker(g.x(), g.y(), Marker::Star, kGoal, 8.0f);
-  const Eigen::Vector2d a = planar(*traces.front(), s0.start);
-  p.marker(a.x(), a.y(), Marker::Square, rgba(120, 120, 120), 5.0f);
-  draw_vehicle(p, *traces.front(), s0.start, 24.0f);
-  if (!goals.empty()) legend.push_back({goals.size() > 1 ? "goals" : "goal", kGoal});
-  if (!s0.zones.empty()) legend.push_back({"forbidden zone", rgba(60, 170, 80)});
-  p.legend(legend, false);
 }
 
 }  // namespace egompc::render

@@ -81,14 +81,6 @@ struct HyperSeries {
 std::vector<HyperSeries> hyper_series_of_step(const engine::Trace&, int step);
 std::vector<HyperSeries> hyper_series_of_run(const engine::Trace&);
 
-// Several runs on one map (Fig. 2, 4, 6, 7): each trace's flown path with its label, every
-// distinct goal, the shared start and the zones of the first trace. Colours from the Okabe-Ito
-// palette. With `series` (one entry per trace), trace i takes the colour of series[i] and
-// `labels` name the series (a sweep's runs grouped by solver, say).
-void draw_trajectories(Renderer&, Canvas, Rect, const std::vector<const engine::Trace*>&,
-                       const std::vector<std::string>& labels, const std::string& title,
-                       const std::vector<int>& series = {});
-
 // The data range the map view shows for a trace (equal aspect is applied by Plot::set_range).
 void map_range(const engine::Trace&, double& x0, double& x1, double& y0, double& y1);
 

@@ -34,6 +34,13 @@ target_compile_definitions(egompc_render_tests PRIVATE EGOMPC_SOURCE_DIR="${PROJ
 gtest_discover_tests(egompc_render_tests DISCOVERY_TIMEOUT 60)
 
 # The egompc command, run as a user runs it.
+# The window's field list and script checker, without a window.
+add_executable(egompc_gui_fields_tests app/gui_fields_test.cpp ${PROJECT_SOURCE_DIR}/app/gui_fields.cpp
+                                       ${PROJECT_SOURCE_DIR}/app/gui_script.cpp)
+target_link_libraries(egompc_gui_fields_tests PRIVATE egompc_render egompc_flags GTest::gtest_main)
+target_include_directories(egompc_gui_fields_tests PRIVATE ${PROJECT_SOURCE_DIR})
+gtest_discover_tests(egompc_gui_fields_tests DISCOVERY_TIMEOUT 60)
+
 add_executable(egompc_cli_tests app/cli_test.cpp)
 target_link_libraries(egompc_cli_tests PRIVATE egompc_flags nlohmann_json::nlohmann_json GTest::gtest_main)
 target_compile_definitions(egompc_cli_tests PRIVATE EGOMPC_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
@@ -92,7 +99,7 @@ set_tests_properties(Sweep.GnuParallelShardsMergeToTheUnshardedResults Sweep.Slu
 
 # The readers under mutation (tests/fuzz/fuzz_readers.cpp): a short smoke run here; the asan preset
 # runs it under AddressSanitizer and UBSan, and the README gives the longer command.
-add_executable(egompc_fuzz fuzz/fuzz_readers.cpp ${PROJECT_SOURCE_DIR}/app/gui_script.cpp)
+add_executable(egompc_fuzz fuzz/fuzz_readers.cpp ${PROJECT_SOURCE_DIR}/app/gui_script.cpp ${PROJECT_SOURCE_DIR}/app/gui_fields.cpp)
 target_include_directories(egompc_fuzz PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(egompc_fuzz PRIVATE egompc_render egompc_flags)
 file(GLOB EGOMPC_FUZZ_CORPUS ${PROJECT_SOURCE_DIR}/scenes/*.json ${PROJECT_SOURCE_DIR}/tests/data/traces/*.json

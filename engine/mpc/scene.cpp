@@ -26,8 +26,10 @@ Scene default_scene() {
 }
 
 std::unique_ptr<Model> Scene::make_model() const {
-  if (model.type == "unicycle") return std::make_unique<Unicycle>(model.speed);
-  if (model.type == "variable_speed_unicycle") return std::make_unique<VariableSpeedUnicycle>();
+  if (const auto kind = model.kind()) switch (*kind) {
+      case ModelKind::Unicycle: return std::make_unique<Unicycle>(model.speed);
+      case ModelKind::VariableSpeedUnicycle: return std::make_unique<VariableSpeedUnicycle>();
+    }
   throw InputError("model.type", "\"" + model.type +
                                      "\" is not a built-in model (\"unicycle\", \"variable_speed_unicycle\"): a model of "
                                      "your own is built by your program, through the library (README, \"Your own problem\")");
@@ -87,7 +89,7 @@ double Scene::turning_radius() const {
   const double omega = std::max(std::abs(controls.lo[0]), std::abs(controls.hi[0]));
   // The slowest speed the model can fly: the unicycle's one, or the speed input's smallest magnitude
   // (0 when its range holds 0: a vehicle that can stop turns on the spot).
-  const double vmin = model.type == "unicycle"                     ? model.speed
+  const double vmin = model.kind() == ModelKind::Unicycle                     ? model.speed
                       : controls.lo[1] <= 0.0 && controls.hi[1] >= 0.0 ? 0.0
                                                                    : std::min(std::abs(controls.lo[1]), std::abs(controls.hi[1]));
   if (vmin == 0.0) return 0.0;
@@ -96,16 +98,53 @@ double Scene::turning_radius() const {
 
 double Scene::goal_tolerance() const {
   if (stop.goal_tolerance > 0.0 || !builtin_model()) return stop.goal_tolerance;
-  const double vmax = model.type == "unicycle" ? model.speed : std::max(std::abs(controls.lo[1]), std::abs(controls.hi[1]));
+  const double vmax = model.kind() == ModelKind::Unicycle ? model.speed : std::max(std::abs(controls.lo[1]), std::abs(controls.hi[1]));
   const double step = vmax * horizon.delta;  // ours (README, "Scenes"): at constant speed the vehicle cannot stop
   return stop.tolerance_rule == "turning_radius" ? std::max(step, turning_radius()) : step;
 }
 
 std::unique_ptr<Solver> Scene::make_solver() const { return engine::make_solver(solver); }
 
+const std::vector<std::pair<ModelKind, std::string>>& model_kinds() {
+  static const std::vector<std::pair<ModelKind, std::string>> kinds{
+      {ModelKind::Unicycle, "unicycle"}, {ModelKind::VariableSpeedUnicycle, "variable_speed_unicycle"}};
+  return kinds;
+}
+
+const std::vector<std::pair<SolverKind, std::string>>& solver_kinds() {
+  static const std::vector<std::pair<SolverKind, std::string>> kinds{
+      {SolverKind::Ego, "ego"},       {SolverKind::Random, "random"},         {SolverKind::Mppi, "mppi"},
+      {SolverKind::Cem, "cem"},       {SolverKind::Gradient, "gradient"},     {SolverKind::Subplex, "subplex"},
+      {SolverKind::Grid, "grid"},     {SolverKind::Multistart, "multistart"}, {SolverKind::Reference, "reference"}};
+  return kinds;
+}
+
+namespace {
+template <class K>
+std::optional<K> kind_of(const std::vector<std::pair<K, std::string>>& table, const std::string& name) {
+  for (const auto& [k, n] : table)
+    if (n == name) return k;
+  return std::nullopt;
+}
+template <class K>
+std::string name_of(const std::vector<std::pair<K, std::string>>& table, K kind) {
+  for (const auto& [k, n] : table)
+    if (k == kind) return n;
+  return "";
+}
+}  // namespace
+
+std::optional<ModelKind> model_kind(const std::string& type) { return kind_of(model_kinds(), type); }
+std::optional<SolverKind> solver_kind(const std::string& type) { return kind_of(solver_kinds(), type); }
+std::string to_string(ModelKind k) { return name_of(model_kinds(), k); }
+std::string to_string(SolverKind k) { return name_of(solver_kinds(), k); }
+
 const std::vector<std::string>& solver_types() {
-  static const std::vector<std::string> types{"ego", "random", "mppi", "cem", "gradient", "subplex", "grid",
-                                              "multistart", "reference"};
+  static const std::vector<std::string> types = [] {
+    std::vector<std::string> t;
+    for (const auto& [k, n] : solver_kinds()) t.push_back(n);
+    return t;
+  }();
   return types;
 }
 
@@ -141,20 +180,24 @@ void set_solver_by_name(Scene& scene, const std::string& name, const std::string
 }
 
 std::string solver_label(const SolverSpec& s) {
-  return s.type == "ego" ? "ego-" + s.mode : s.type;
+  return s.kind() == SolverKind::Ego ? "ego-" + s.mode : s.type;
 }
 
 std::unique_ptr<Solver> make_solver(const SolverSpec& solver) {
-  if (solver.type == "ego") return std::make_unique<EgoSolver>(solver.ego);
-  if (solver.type == "random") return std::make_unique<RandomSearchSolver>(solver.ego);
-  if (solver.type == "mppi") return make_mppi_solver(solver.mppi, solver.ego);
-  if (solver.type == "cem") return make_cem_solver(solver.cem, solver.ego);
-  if (solver.type == "gradient") return make_gradient_solver(solver.gradient, solver.ego);
-  if (solver.type == "subplex") return make_subplex_solver(solver.subplex, solver.ego);
-  if (solver.type == "grid") return std::make_unique<ReferenceSolver>(solver.reference, ReferenceSolver::Kind::Grid);
-  if (solver.type == "multistart")
-    return std::make_unique<ReferenceSolver>(solver.reference, ReferenceSolver::Kind::Multistart);
-  if (solver.type == "reference") return std::make_unique<ReferenceSolver>(solver.reference, ReferenceSolver::Kind::Auto);
+  const auto kind = solver.kind();
+  if (!kind) throw InputError("solver.type", "unknown solver \"" + solver.type + "\"");
+  switch (*kind) {
+    case SolverKind::Ego: return std::make_unique<EgoSolver>(solver.ego);
+    case SolverKind::Random: return std::make_unique<RandomSearchSolver>(solver.ego);
+    case SolverKind::Mppi: return make_mppi_solver(solver.mppi, solver.ego);
+    case SolverKind::Cem: return make_cem_solver(solver.cem, solver.ego);
+    case SolverKind::Gradient: return make_gradient_solver(solver.gradient, solver.ego);
+    case SolverKind::Subplex: return make_subplex_solver(solver.subplex, solver.ego);
+    case SolverKind::Grid: return std::make_unique<ReferenceSolver>(solver.reference, ReferenceSolver::Kind::Grid);
+    case SolverKind::Multistart:
+      return std::make_unique<ReferenceSolver>(solver.reference, ReferenceSolver::Kind::Multistart);
+    case SolverKind::Reference: return std::make_unique<ReferenceSolver>(solver.reference, ReferenceSolver::Kind::Auto);
+  }
   throw InputError("solver.type", "unknown solver \"" + solver.type + "\"");
 }
 
@@ -163,7 +206,7 @@ void Scene::validate() const {
     validate_description();
     return;
   }
-  if (model.type == "unicycle") {
+  if (model.kind() == ModelKind::Unicycle) {
     require_positive(model.speed, "model.speed");
     require_at_most(model.speed, 1000.0, "model.speed");
   }
@@ -179,7 +222,7 @@ void Scene::validate() const {
     throw InputError("controls.lower", "the " + m->name() + " model has " + std::to_string(m->control_dim()) +
                                            " control input(s), got " + std::to_string(controls.dim()) + " bound(s)");
   controls.validate("controls");
-  if (model.type == "variable_speed_unicycle" && !(controls.lo[1] >= 0.0))
+  if (model.kind() == ModelKind::VariableSpeedUnicycle && !(controls.lo[1] >= 0.0))
     throw InputError("controls.lower[1]", "the speed bound must be >= 0, got " + format_number(controls.lo[1]));
   validate_horizon(horizon, m->control_dim());
   require_nonnegative(cost.distance, "cost.distance_weight");
@@ -217,7 +260,7 @@ void Scene::validate() const {
   solver.cem.validate("solver.cem");
   solver.gradient.validate("solver.gradient");
   solver.subplex.validate("solver.subplex");
-  if (solver.type == "grid" && decision_dim() > 3)
+  if (solver.kind() == SolverKind::Grid && decision_dim() > 3)
     throw InputError("solver.type", "a dense grid is for m*h <= 3, this scene has m*h = " + std::to_string(decision_dim()));
   require_nonnegative(stop.goal_tolerance, "stop.goal_tolerance");
   require_finite(stop.goal_tolerance, "stop.goal_tolerance");
@@ -228,7 +271,7 @@ void Scene::validate() const {
   require_in_range(stop.max_steps, 1, kMaxSteps, "stop.max_steps");
   require_nonnegative(evaluation_ms, "evaluation_ms");
   require_at_most(evaluation_ms, 60000.0, "evaluation_ms");
-  if (solver.type == "grid" || solver.type == "reference") {
+  if (solver.kind() == SolverKind::Grid || solver.kind() == SolverKind::Reference) {
     const int d = decision_dim();
     const double per_axis = solver.reference.grid_points > 0 ? solver.reference.grid_points
                             : d == 1                        ? 2001
@@ -276,7 +319,7 @@ Json to_json(const Scene& s) {
             {"zone_margin", s.cost.zone_margin}};
   if (s.cost.control.size() > 0) cost["control_weights"] = vector_to_json(s.cost.control);
   Json model{{"type", s.model.type}};
-  if (s.model.type == "unicycle") model["speed"] = s.model.speed;
+  if (s.model.kind() == ModelKind::Unicycle) model["speed"] = s.model.speed;
   return Json{{"name", s.name},
               {"description", s.description},
               {"model", model},
@@ -345,8 +388,12 @@ Scene scene_from_json(const Json& j, bool allow_custom_model) {
   if (const Json* m = r.child("model")) {
     ObjectReader mr(*m, "model");
     if (allow_custom_model) mr.read("type", s.model.type);
-    else mr.read_choice("type", s.model.type, {"unicycle", "variable_speed_unicycle"});
-    if (s.model.type == "unicycle") mr.read("speed", s.model.speed);
+    else {
+      std::vector<std::string> names;
+      for (const auto& [k, n] : model_kinds()) names.push_back(n);
+      mr.read_choice("type", s.model.type, names);
+    }
+    if (s.model.kind() == ModelKind::Unicycle) mr.read("speed", s.model.speed);
     mr.finish();
   }
   s.start = default_scene().start;

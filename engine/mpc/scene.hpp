@@ -7,6 +7,7 @@
 #include <Eigen/Dense>
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -22,10 +23,25 @@
 
 namespace egompc::engine {
 
+// The built-in models and solvers, each kind with one name table: the scene reader and its
+// messages, --help, the window's combo boxes and the factories (make_model, make_solver, by a
+// switch over the kind) all read these. A scene stores the name, since a trace of a user's
+// problem carries the name of a model or solver of the user's own, which has no kind.
+enum class ModelKind { Unicycle, VariableSpeedUnicycle };
+enum class SolverKind { Ego, Random, Mppi, Cem, Gradient, Subplex, Grid, Multistart, Reference };
+const std::vector<std::pair<ModelKind, std::string>>& model_kinds();
+const std::vector<std::pair<SolverKind, std::string>>& solver_kinds();
+// The kind a name names; nullopt for a name of the user's own.
+std::optional<ModelKind> model_kind(const std::string& type);
+std::optional<SolverKind> solver_kind(const std::string& type);
+std::string to_string(ModelKind);
+std::string to_string(SolverKind);
+
 struct ModelSpec {
   std::string type = "unicycle";   // "unicycle" (eq. 15) or "variable_speed_unicycle"; in a trace of a
                                    // user's problem, that model's name
   double speed = 2.5;              // unicycle: v0 (m/s, > 0)
+  std::optional<ModelKind> kind() const { return model_kind(type); }
 };
 
 struct SolverSpec {
@@ -39,9 +55,11 @@ struct SolverSpec {
   GradientOptions gradient;
   SubplexOptions subplex;
   bool warm_start = false;         // ours: previous u_h* shifted joins the design; previous hyper-parameters seed ML
+  std::optional<SolverKind> kind() const { return solver_kind(type); }
 };
 
-// Every solver type a scene may name, in the order --help and the window list them.
+// Every solver type a scene may name (solver_kinds()' names), in the order --help and the window
+// list them.
 const std::vector<std::string>& solver_types();
 // The names `--solver` and sweep specs take: "ego" (the scene's own mode), "ego-paper" and
 // "ego-ml" (that preset), or any other solver type.
@@ -91,7 +109,7 @@ struct Scene {
   void validate() const;
   // The checks that apply to the description of a user's problem (in its trace).
   void validate_description() const;
-  bool builtin_model() const { return model.type == "unicycle" || model.type == "variable_speed_unicycle"; }
+  bool builtin_model() const { return model.kind().has_value(); }
   // The built-in model; InputError for a user's model, which only the program that defined it can build.
   std::unique_ptr<Model> make_model() const;
   int decision_dim() const { return horizon.h * static_cast<int>(controls.dim()); }

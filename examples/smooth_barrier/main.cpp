@@ -6,7 +6,7 @@
 #include <engine/egompc.hpp>
 #include <render/gl_context.hpp>
 #include <render/renderer.hpp>
-#include <render/views.hpp>
+#include <render/figure_views.hpp>
 
 using namespace egompc::engine;
 

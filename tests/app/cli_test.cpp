@@ -363,9 +363,17 @@ TEST(Cli, BadGuiScriptsAreOneLineAndExit2BeforeAnyWindow) {
       {R"([3])", "[0]: expected an object, got a number 3"},
       {R"([{"action": "jum"}])", "unknown action \"jum\" (did you mean \"run\"?)"},
       {R"({"action": "run"})", "expected a JSON array of actions"},
-      {R"([{"action": "set", "field": "solver", "value": "mpi"}])", "[0].value: unknown solver \"mpi\" (did you mean \"mppi\"?)"},
-      {R"([{"action": "set", "field": "mode", "value": "fast"}])", "[0].value: expected \"paper\" or \"ml\""},
-      {R"([{"action": "set", "field": "iterations", "value": -1}])", "[0].value: expected EI iterations in [0, 10000], got"},
+      {R"([{"action": "set", "field": "solver", "value": "mpi"}])", "got \"mpi\" (did you mean \"mppi\"?)"},
+      {R"([{"action": "set", "field": "mode", "value": "fast"}])", "[0].value: expected one of \"paper\", \"ml\", got \"fast\""},
+      {R"([{"action": "set", "field": "iterations", "value": -1}])", "[0].value: expected an integer in [0, 10000], got -1"},
+      // The solver options, from their field lists: the range and the nearest name.
+      {R"([{"action": "set", "field": "solver.ego.trust_region", "value": -1}])",
+       "[0].value: solver.ego.trust_region: must be >= 0, got -1"},
+      {R"([{"action": "set", "field": "solver.mppi.temperatur", "value": 1}])",
+       "unknown field \"solver.mppi.temperatur\" (did you mean \"solver.mppi.temperature\"?)"},
+      {R"([{"action": "set", "field": "solver.ego.kriging.correlation", "value": "gauss"}])",
+       "solver.ego.kriging.correlation: expected one of \"squared_exponential\", \"matern52\", got \"gauss\""},
+      {R"([{"action": "set_zone", "zone": 0, "definition": {"shape": "disk", "center": [1, 2]}}])", "[0].definition.radius"},
   };
   for (const auto& [script, message] : cases) {
     std::ofstream(d / "s.json") << script;

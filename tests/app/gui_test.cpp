@@ -53,6 +53,9 @@ TEST(Gui, AScriptedSessionUnderXvfbRunsScrubsMovesTheGoalAndExports) {
     {"action": "click_map", "x": 20, "y": 21},
     {"action": "set", "field": "delta", "value": -1},
     {"action": "set", "field": "iterations", "value": 4},
+    {"action": "set", "field": "solver.ego.ars.evaluations", "value": 500},
+    {"action": "add_zone", "definition": {"shape": "disk", "center": [30, 5], "radius": 1.5}},
+    {"action": "delete_zone", "zone": 1},
     {"action": "run"}, {"action": "wait"},
     {"action": "export_png", "file": ")" + d + R"(/frame.png"},
     {"action": "save_scene", "file": ")" + d + R"(/scene.json"},
@@ -72,6 +75,9 @@ TEST(Gui, AScriptedSessionUnderXvfbRunsScrubsMovesTheGoalAndExports) {
   EXPECT_EQ(scene["goal"], nlohmann::json({20.0, 21.0}));
   EXPECT_EQ(scene["horizon"]["delta"], 0.5);
   EXPECT_EQ(scene["solver"]["ego"]["iterations"], 4) << "the \"EI iterations\" field, set by the script";
+  EXPECT_EQ(scene["solver"]["ego"]["ars"]["evaluations"], 500) << "a solver option, from its field list";
+  ASSERT_EQ(scene["zones"].size(), 1u) << "a zone added, then the added one deleted";
+  EXPECT_EQ(scene["zones"][0]["shape"], "box");
   // The trace of the re-run, toward the new goal.
   const auto trace = read_trace_lines((dir / "trace.jsonl").string());
   EXPECT_EQ(trace["scene"]["goal"], nlohmann::json({20.0, 21.0}));

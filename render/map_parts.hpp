@@ -1,0 +1,25 @@
+// What the dashboard's map (views.cpp) and the figures' maps (figure_views.cpp) draw alike: the
+// vehicle, the zones, the axis labels a model names, and their colours. The render library's own.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "engine/mpc/trace.hpp"
+#include "render/plot.hpp"
+
+namespace egompc::render::map_parts {
+
+inline constexpr ImU32 kGoal = rgba(250, 190, 20), kZoneFill = rgba(60, 170, 80, 80), kZoneEdge = rgba(30, 120, 50);
+
+// "u (rad/s)": a label and its unit ("" leaves the label alone).
+std::string with_unit(const std::string& label, const std::string& unit);
+// Where the map finds the vehicle in a state: the model's planar() indices, recorded in the trace.
+Eigen::Vector2d planar(const engine::Trace& t, const Eigen::VectorXd& x);
+// "px (m)": state component i as its model named it, or `fallback` for an older trace.
+std::string state_label(const engine::Trace& t, int i, const std::string& fallback);
+// An arrow along the heading where the model has one, else a dot.
+void draw_vehicle(Plot& p, const engine::Trace& t, const Eigen::VectorXd& x, float length);
+void draw_zones(Plot& p, const std::vector<engine::Zone>& zones);
+
+}  // namespace egompc::render::map_parts
