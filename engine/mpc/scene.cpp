@@ -30,9 +30,11 @@ std::unique_ptr<Model> Scene::make_model() const {
       case ModelKind::Unicycle: return std::make_unique<Unicycle>(model.speed);
       case ModelKind::VariableSpeedUnicycle: return std::make_unique<VariableSpeedUnicycle>();
     }
-  throw InputError("model.type", "\"" + model.type +
-                                     "\" is not a built-in model (\"unicycle\", \"variable_speed_unicycle\"): a model of "
-                                     "your own is built by your program, through the library (README, \"Your own problem\")");
+  std::string names;
+  for (const auto& [k, n] : model_kinds()) names += (names.empty() ? "\"" : ", \"") + n + "\"";
+  throw InputError("model.type", "\"" + model.type + "\" is not a built-in model (" + names +
+                                     "): a model of your own is built by your program, through the library (README, "
+                                     "\"Your own problem\")");
 }
 
 Problem make_problem(const Scene& s) {

@@ -957,6 +957,76 @@ TEST(Cli, EveryFlagInTheReadmesSynopsesIsInTheCommandsHelp) {
   EXPECT_GT(checked, 40);
 }
 
+// The README's sweep example: its spec is the file, the sweep prints what the README shows (the
+// wall time aside; the list of files up to its "..."), and the README's table rows are rows of
+// the table it writes, column by column.
+TEST(Cli, TheReadmesSweepExampleIsTheSpecFileAndWhatTheSweepPrintsAndWrites) {
+  const std::string readme = slurp(fs::path(EGOMPC_SOURCE_DIR) / "README.md");
+  const std::string spec = slurp(fs::path(EGOMPC_SOURCE_DIR) / "scenes" / "sweeps" / "solvers_zone.json");
+  EXPECT_NE(readme.find("```json\n" + spec + "```\n"), std::string::npos) << "the README shows scenes/sweeps/solvers_zone.json";
+  const auto cmd = readme.find("egompc sweep scenes/sweeps/solvers_zone.json --jobs 2");
+  ASSERT_NE(cmd, std::string::npos);
+  const auto open = readme.find("```\n", readme.find("```\n", cmd) + 4), close = readme.find("```\n", open + 4);
+  std::vector<std::string> sample;
+  std::istringstream a(readme.substr(open + 4, close - open - 4));
+  for (std::string l; std::getline(a, l);) sample.push_back(l);
+  ASSERT_EQ(sample.size(), 3u);
+  const fs::path d = fresh_dir("readme_sweep");
+  const Result r = egompc("sweep " + kScenes + "sweeps/solvers_zone.json --jobs 2 --out " + (d / "out").string());
+  ASSERT_EQ(r.code, 0) << r.out;
+  std::vector<std::string> printed;
+  std::istringstream b(r.stdout_);
+  for (std::string l; std::getline(b, l);) {
+    for (auto at = l.find((d / "out").string()); at != std::string::npos; at = l.find((d / "out").string()))
+      l.replace(at, (d / "out").string().size(), "out/sweeps/solvers_zone");
+    printed.push_back(l);
+  }
+  ASSERT_EQ(printed.size(), 3u) << r.stdout_;
+  const auto time_aside = [](const std::string& l) { return l.substr(0, l.find(" in ", l.find("failed"))) + l.substr(l.find(" s, ")); };
+  EXPECT_EQ(time_aside(printed[0]), time_aside(sample[0]));
+  EXPECT_EQ(printed[1], sample[1]);
+  EXPECT_EQ(printed[2].substr(0, sample[2].find("...")), sample[2].substr(0, sample[2].find("...")));
+  // The README's rows of tables/by_solver.md, in its columns.
+  const auto cells = [](const std::string& row) {
+    std::vector<std::string> c;
+    std::istringstream in(row.substr(1));
+    for (std::string x; std::getline(in, x, '|');) c.push_back(x.substr(1, x.size() - 2));
+    return c;
+  };
+  const auto header_at = readme.find("| scene | solver | horizon.h | runs | reached |", close);
+  ASSERT_NE(header_at, std::string::npos);
+  std::istringstream rows(readme.substr(header_at));
+  std::string header_line;
+  std::getline(rows, header_line);
+  const std::vector<std::string> header = cells(header_line);
+  std::istringstream t(slurp(d / "out" / "tables" / "by_solver.md"));
+  std::string table_header_line;
+  std::getline(t, table_header_line);
+  const std::vector<std::string> table_header = cells(table_header_line);
+  std::getline(t, table_header_line);  // |---|
+  std::map<std::string, std::vector<std::string>> table;  // by scene, solver, h
+  for (std::string l; std::getline(t, l) && l.rfind("| ", 0) == 0;) {
+    const auto c = cells(l);
+    table[c[0] + "/" + c[1] + "/" + c[2]] = c;
+  }
+  int compared = 0;
+  std::string l;
+  std::getline(rows, l);  // |---|
+  while (std::getline(rows, l) && l.rfind("| ", 0) == 0) {
+    const auto c = cells(l);
+    ASSERT_TRUE(table.count(c[0] + "/" + c[1] + "/" + c[2])) << l;
+    const auto& full = table[c[0] + "/" + c[1] + "/" + c[2]];
+    for (std::size_t k = 0; k < header.size(); ++k) {
+      const auto col = std::find(table_header.begin(), table_header.end(), header[k]) - table_header.begin();
+      ASSERT_LT(static_cast<std::size_t>(col), table_header.size()) << header[k];
+      EXPECT_EQ(c[k], full[static_cast<std::size_t>(col)]) << l << " column " << header[k];
+      ++compared;
+    }
+  }
+  EXPECT_EQ(compared, 8 * 7);
+  fs::remove_all(d);
+}
+
 // The README's scene by example is a scene: it reads, and every key of its solver object is one
 // the options take.
 TEST(Cli, TheReadmesSceneByExampleIsAValidScene) {
