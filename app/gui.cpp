@@ -20,13 +20,10 @@
 
 #include "app/cli.hpp"
 #include "app/commands.hpp"
-#include "app/gui_context.hpp"
-#include "app/gui_fields.hpp"
+#include "app/gui_app.hpp"
 #include "app/gui_script.hpp"
 #include "app/render_support.hpp"
-#include "app/run_job.hpp"
 #include "app/run_support.hpp"
-#include "app/video_export.hpp"
 #include "engine/mpc/simulate.hpp"
 #include "render/gl_api.hpp"
 #include "render/linking.hpp"
@@ -35,9 +32,8 @@
 #include "render/views.hpp"
 
 namespace egompc::app {
+namespace window {
 
-using namespace egompc::engine;
-using namespace egompc::render;
 namespace fs = std::filesystem;
 
 namespace {
@@ -50,13 +46,13 @@ Trace preview_of(const Scene& s) {
   return t;
 }
 
-// An action: {"action": "set", "field": "h", "value": 4}, {"action": "key", "key": "space"}, ...
-Json action(const std::string& what, Json args = Json::object()) {
+}  // namespace
+
+Json action(const std::string& what, Json args) {
   args["action"] = what;
   return args;
 }
 
-// The solver options the window shows for a solver type: the field-list prefix.
 std::string options_prefix(const SolverSpec& solver) {
   const auto kind = solver.kind();
   if (!kind) return "solver." + solver.type;
@@ -70,901 +66,586 @@ std::string options_prefix(const SolverSpec& solver) {
   }
 }
 
-class GuiApp {
-public:
-  GuiApp(GlfwContext& ctx, Scene scene, std::optional<Trace> trace, std::string out, int view_w, int view_h)
-      : ctx_(ctx), edit_(std::move(scene)), out_(std::move(out)), view_w_(view_w), view_h_(view_h) {
-    if (trace) {
-      trace_ = std::make_shared<Trace>(std::move(*trace));
-      edit_ = trace_->scene;
-    }
-    imgui_ = ImGui::CreateContext();
-    ImGui::SetCurrentContext(imgui_);
-    ImGui::GetIO().IniFilename = nullptr;
-    ImGui::StyleColorsLight();
-    if (fs::exists(default_font_path()))
-      ImGui::GetIO().Fonts->AddFontFromFileTTF(default_font_path(), 16.0f, nullptr, glyph_ranges());
-    ImGui_ImplGlfw_InitForOpenGL(ctx_.window(), true);
-    ImGui_ImplOpenGL3_Init("#version 330 core");
-    renderer_ = std::make_unique<Renderer>(ctx_);  // its own ImGui context, on the same GL context
-    ImGui::SetCurrentContext(imgui_);
-    glGenTextures(1, &view_tex_);
+GuiApp::GuiApp(GlfwContext& ctx, Scene scene, std::optional<Trace> trace, std::string out, int view_w, int view_h)
+    : ctx_(ctx), edit_(std::move(scene)), out_(std::move(out)), view_w_(view_w), view_h_(view_h) {
+  if (trace) {
+    trace_ = std::make_shared<Trace>(std::move(*trace));
+    edit_ = trace_->scene;
   }
+  imgui_ = ImGui::CreateContext();
+  ImGui::SetCurrentContext(imgui_);
+  ImGui::GetIO().IniFilename = nullptr;
+  ImGui::StyleColorsLight();
+  if (fs::exists(default_font_path()))
+    ImGui::GetIO().Fonts->AddFontFromFileTTF(default_font_path(), 16.0f, nullptr, glyph_ranges());
+  ImGui_ImplGlfw_InitForOpenGL(ctx_.window(), true);
+  ImGui_ImplOpenGL3_Init("#version 330 core");
+  renderer_ = std::make_unique<Renderer>(ctx_);  // its own ImGui context, on the same GL context
+  ImGui::SetCurrentContext(imgui_);
+  glGenTextures(1, &view_tex_);
+}
 
-  ~GuiApp() {
-    job_.reset();  // cancels and joins the run in progress
-    export_.reset();
-    ctx_.make_current();
-    glDeleteTextures(1, &view_tex_);
-    renderer_.reset();
-    ImGui::SetCurrentContext(imgui_);
-    ImGui_ImplOpenGL3_Shutdown();
-    ImGui_ImplGlfw_Shutdown();
-    ImGui::DestroyContext(imgui_);
-  }
+GuiApp::~GuiApp() {
+  job_.reset();  // cancels and joins the run in progress
+  export_.reset();
+  ctx_.make_current();
+  glDeleteTextures(1, &view_tex_);
+  renderer_.reset();
+  ImGui::SetCurrentContext(imgui_);
+  ImGui_ImplOpenGL3_Shutdown();
+  ImGui_ImplGlfw_Shutdown();
+  ImGui::DestroyContext(imgui_);
+}
 
-  // ------------------------------------------------------------ actions
-  // Widgets, keys, the mouse and the script all emit; apply_pending() applies, in order.
-  void emit(Json a) { pending_.push_back(std::move(a)); }
-  void emit_set(const std::string& field, Json value) {
-    emit(action("set", {{"field", field}, {"value", std::move(value)}}));
-  }
-  void apply_pending() {
-    while (!pending_.empty()) {
-      const Json a = std::move(pending_.front());
-      pending_.pop_front();
-      apply(a);
-    }
-  }
+void GuiApp::emit_set(const std::string& field, Json value) {
+  emit(action("set", {{"field", field}, {"value", std::move(value)}}));
+}
 
-  // The one place an action changes the window: a script's actions are checked whole before the
-  // window opens (app/gui_script.hpp), and the widgets emit only well-formed ones.
-  void apply(const Json& a) {
-    const std::string what = a.value("action", "");
-    const auto point = [&](const char* key) { return Eigen::Vector2d(a.at(key)[0].get<double>(), a.at(key)[1].get<double>()); };
-    if (what == "set") set_field(a.at("field").get<std::string>(), a.at("value"));
-    else if (what == "run") start_run();
-    else if (what == "cancel") job_->cancel();
-    else if (what == "key") press(a.at("key").get<std::string>());
-    else if (what == "step") set_step(a.at("value").get<int>());
-    else if (what == "iteration") set_iteration(a.at("value").get<int>());
-    else if (what == "click_map") click_map(a.at("x").get<double>(), a.at("y").get<double>());
-    else if (what == "locate") locate(a.at("x").get<double>(), a.at("y").get<double>(), a.value("slice", false));
-    else if (what == "drag_zone") drag_zone(a.at("zone").get<int>(), point("to"));
-    else if (what == "drag_vertex") drag_vertex(a.at("zone").get<int>(), a.at("vertex").get<int>(), point("to"));
-    else if (what == "set_zone") set_zone(a.at("zone").get<int>(), a.at("definition"));
-    else if (what == "add_zone") add_zone(a.at("definition"));
-    else if (what == "delete_zone") delete_zone(a.at("zone").get<int>());
-    else if (what == "export_png") export_frame(a.at("file").get<std::string>());
-    else if (what == "export_video") export_video(a.at("file").get<std::string>());
-    else if (what == "cancel_export") cancel_export();
-    else if (what == "save_scene") save_scene(a.at("file").get<std::string>());
-    else if (what == "save_trace") save_trace_to(a.at("file").get<std::string>());
-    else if (what == "screenshot") screenshot_file_ = a.at("file").get<std::string>();
-    else if (what == "quit") quit_ = true;
-    else if (what == "measure_fps")
-      measure_frames_ = a.value("frames", 60), measure_start_ = std::chrono::steady_clock::now(), measured_ = 0;
-    else message_ = "unknown action \"" + what + "\"";
+void GuiApp::apply_pending() {
+  while (!pending_.empty()) {
+    const Json a = std::move(pending_.front());
+    pending_.pop_front();
+    apply(a);
   }
+}
 
-  void start_run() {
-    if (job_->running()) return void(message_ = "a run is already going; Cancel it first");
-    if (!edit_.builtin_model())
-      return void(message_ = "not run: \"" + edit_.model.type + "\" is a model of your own; run the program that defines it");
-    try {
-      edit_.validate();
-    } catch (const InputError& e) {
-      return void(message_ = std::string("cannot run: ") + e.what());
-    }
-    job_->start(edit_);
-    message_ = "running " + edit_.name + " ...";
-  }
+void GuiApp::apply(const Json& a) {
+  const std::string what = a.value("action", "");
+  const auto point = [&](const char* key) { return Eigen::Vector2d(a.at(key)[0].get<double>(), a.at(key)[1].get<double>()); };
+  if (what == "set") set_field(a.at("field").get<std::string>(), a.at("value"));
+  else if (what == "run") start_run();
+  else if (what == "cancel") job_->cancel();
+  else if (what == "key") press(a.at("key").get<std::string>());
+  else if (what == "step") set_step(a.at("value").get<int>());
+  else if (what == "iteration") set_iteration(a.at("value").get<int>());
+  else if (what == "click_map") click_map(a.at("x").get<double>(), a.at("y").get<double>());
+  else if (what == "locate") locate(a.at("x").get<double>(), a.at("y").get<double>(), a.value("slice", false));
+  else if (what == "drag_zone") drag_zone(a.at("zone").get<int>(), point("to"));
+  else if (what == "drag_vertex") drag_vertex(a.at("zone").get<int>(), a.at("vertex").get<int>(), point("to"));
+  else if (what == "set_zone") set_zone(a.at("zone").get<int>(), a.at("definition"));
+  else if (what == "add_zone") add_zone(a.at("definition"));
+  else if (what == "delete_zone") delete_zone(a.at("zone").get<int>());
+  else if (what == "export_png") export_frame(a.at("file").get<std::string>());
+  else if (what == "export_video") export_video(a.at("file").get<std::string>());
+  else if (what == "cancel_export") cancel_export();
+  else if (what == "save_scene") save_scene(a.at("file").get<std::string>());
+  else if (what == "save_trace") save_trace_to(a.at("file").get<std::string>());
+  else if (what == "screenshot") screenshot_file_ = a.at("file").get<std::string>();
+  else if (what == "quit") quit_ = true;
+  else if (what == "measure_fps")
+    measure_frames_ = a.value("frames", 60), measure_start_ = std::chrono::steady_clock::now(), measured_ = 0;
+  else message_ = "unknown action \"" + what + "\"";
+}
 
-  void poll_run() {
-    auto outcome = job_->take();
-    if (!outcome) return;
-    if (!outcome->trace) return void(message_ = "run failed: " + outcome->error + " (the last good run is kept)");
-    const bool cancelled = outcome->trace->summary.status == RunStatus::Cancelled;
-    trace_ = std::make_shared<Trace>(std::move(*outcome->trace));
-    edited_ = false;
-    step_ = 0;
-    iteration_ = -1;
-    const auto& s = trace_->summary;
-    message_ = (cancelled ? "cancelled after " : to_string(s.status) + " after ") + std::to_string(s.steps) +
-               " steps, closed-loop cost " + format_number(std::round(s.closed_loop_cost * 100) / 100);
-    dirty_ = true;
+void GuiApp::start_run() {
+  if (job_->running()) return void(message_ = "a run is already going; Cancel it first");
+  if (!edit_.builtin_model())
+    return void(message_ = "not run: \"" + edit_.model.type + "\" is a model of your own; run the program that defines it");
+  try {
+    edit_.validate();
+  } catch (const InputError& e) {
+    return void(message_ = std::string("cannot run: ") + e.what());
   }
+  job_->start(edit_);
+  message_ = "running " + edit_.name + " ...";
+}
 
-  int steps() const { return trace_ && !edited_ ? static_cast<int>(trace_->steps.size()) : 0; }
-  int iterations() const {
-    if (steps() == 0) return 0;
-    return static_cast<int>(trace_->steps[static_cast<std::size_t>(step_)].solve.iterations.size());
-  }
-  void set_step(int k) {
-    step_ = std::clamp(k, 0, std::max(0, steps() - 1));
-    iteration_ = -1;
-    dirty_ = true;
-  }
-  void set_iteration(int i) {
-    iteration_ = std::clamp(i, -1, iterations() - 1);
-    dirty_ = true;
-  }
-  void scene_changed() {
-    edited_ = true;
-    dirty_ = true;
-  }
+void GuiApp::poll_run() {
+  auto outcome = job_->take();
+  if (!outcome) return;
+  if (!outcome->trace) return void(message_ = "run failed: " + outcome->error + " (the last good run is kept)");
+  const bool cancelled = outcome->trace->summary.status == RunStatus::Cancelled;
+  trace_ = std::make_shared<Trace>(std::move(*outcome->trace));
+  edited_ = false;
+  step_ = 0;
+  iteration_ = -1;
+  const auto& s = trace_->summary;
+  message_ = (cancelled ? "cancelled after " : to_string(s.status) + " after ") + std::to_string(s.steps) +
+             " steps, closed-loop cost " + format_number(std::round(s.closed_loop_cost * 100) / 100);
+  dirty_ = true;
+}
 
-  void press(const std::string& key) {
-    if (key == "space") playing_ = !playing_;
-    else if (key == "right") set_step(step_ + 1);
-    else if (key == "left") set_step(step_ - 1);
-    else if (key == "home") set_step(0);
-    else if (key == "end") set_step(steps() - 1);
-    else if (key == "ctrl+s") save_scene((fs::path(out_) / "scene.json").string());
-    else if (key == "ctrl+e") export_frame((fs::path(out_) / "frame.png").string());
-    else message_ = "unknown key \"" + key + "\"";
-  }
+int GuiApp::iterations() const {
+  if (steps() == 0) return 0;
+  return static_cast<int>(trace_->steps[static_cast<std::size_t>(step_)].solve.iterations.size());
+}
 
-  // "set FIELD VALUE": a field of the one list (app/gui_fields.hpp). An invalid value never
-  // replaces the last good scene.
-  void set_field(const std::string& field, const Json& v) {
-    try {
-      const bool scene = edit_field(field).scene;
-      set_edit_field(edit_, view_, field, v);
-      if (scene) scene_changed();
-      else dirty_ = true;
-    } catch (const std::exception& e) {
-      message_ = "not applied: " + std::string(e.what());
-    }
-  }
+void GuiApp::set_step(int k) {
+  step_ = std::clamp(k, 0, std::max(0, steps() - 1));
+  iteration_ = -1;
+  dirty_ = true;
+}
 
-  // A click on the map at world coordinates moves the goal there.
-  void click_map(double x, double y) {
-    try {
-      set_edit_field(edit_, view_, "goal", Json{x, y});
-      message_ = "goal moved to [" + format_number(std::round(x * 100) / 100) + ", " + format_number(std::round(y * 100) / 100) + "]; press Run";
-      scene_changed();
-    } catch (const InputError& e) {
-      message_ = std::string("goal not moved: ") + e.what();
-    }
-  }
+void GuiApp::set_iteration(int i) {
+  iteration_ = std::clamp(i, -1, iterations() - 1);
+  dirty_ = true;
+}
 
-  bool try_zone(std::size_t i, const Zone& z) {
-    Scene s = edit_;
-    s.zones[i] = z;
-    try {
-      s.validate();
-      edit_ = s;
-      scene_changed();
-      return true;
-    } catch (const InputError& e) {
-      message_ = std::string("not applied: ") + e.what();
-      return false;
-    }
+void GuiApp::scene_changed() {
+  edited_ = true;
+  dirty_ = true;
+}
+
+void GuiApp::press(const std::string& key) {
+  if (key == "space") playing_ = !playing_;
+  else if (key == "right") set_step(step_ + 1);
+  else if (key == "left") set_step(step_ - 1);
+  else if (key == "home") set_step(0);
+  else if (key == "end") set_step(steps() - 1);
+  else if (key == "ctrl+s") save_scene((fs::path(out_) / "scene.json").string());
+  else if (key == "ctrl+e") export_frame((fs::path(out_) / "frame.png").string());
+  else message_ = "unknown key \"" + key + "\"";
+}
+
+void GuiApp::set_field(const std::string& field, const Json& v) {
+  try {
+    const bool scene = edit_field(field).scene;
+    set_edit_field(edit_, view_, field, v);
+    if (scene) scene_changed();
+    else dirty_ = true;
+  } catch (const std::exception& e) {
+    message_ = "not applied: " + std::string(e.what());
   }
-  void set_zone(int i, const Json& definition) {
-    if (i < 0 || i >= static_cast<int>(edit_.zones.size())) return void(message_ = "no zone " + std::to_string(i));
-    try {
-      try_zone(static_cast<std::size_t>(i), zone_from_json(definition, "zone"));
-    } catch (const InputError& e) {
-      message_ = std::string("not applied: ") + e.what();
-    }
-  }
-  void add_zone(const Json& definition) {
-    try {
-      Scene s = edit_;
-      s.zones.push_back(zone_from_json(definition, "zone"));
-      s.validate();
-      edit_ = s;
-      if (edit_.cost.zone < 100) edit_.cost.zone = 1e4;  // eq. 17's weight of 1 changes nothing
-      scene_changed();
-    } catch (const InputError& e) {
-      message_ = std::string("zone not added: ") + e.what();
-    }
-  }
-  void delete_zone(int i) {
-    if (i < 0 || i >= static_cast<int>(edit_.zones.size())) return void(message_ = "no zone " + std::to_string(i));
-    edit_.zones.erase(edit_.zones.begin() + i);
+}
+
+void GuiApp::click_map(double x, double y) {
+  try {
+    set_edit_field(edit_, view_, "goal", Json{x, y});
+    message_ = "goal moved to [" + format_number(std::round(x * 100) / 100) + ", " + format_number(std::round(y * 100) / 100) + "]; press Run";
     scene_changed();
+  } catch (const InputError& e) {
+    message_ = std::string("goal not moved: ") + e.what();
   }
-  // Script: move zone i so that its centre is at `to` (the same path as a mouse drag).
-  void drag_zone(int i, const Eigen::Vector2d& to) {
-    if (i < 0 || i >= static_cast<int>(edit_.zones.size())) return void(message_ = "no zone " + std::to_string(i));
-    Zone z = edit_.zones[static_cast<std::size_t>(i)];
-    const Eigen::Vector2d c = z.shape == Zone::Shape::Box ? Eigen::Vector2d(0.5 * (z.lo + z.hi)) : z.center;
-    const Eigen::Vector2d d = to - c;
-    z.lo += d, z.hi += d, z.center += d;
-    for (auto& v : z.vertices) v += d;
-    try_zone(static_cast<std::size_t>(i), z);
-  }
-  // Script: move vertex k of polygon zone i to `to` (what dragging the vertex does).
-  void drag_vertex(int i, int k, const Eigen::Vector2d& to) {
-    if (i < 0 || i >= static_cast<int>(edit_.zones.size())) return void(message_ = "no zone " + std::to_string(i));
-    Zone z = edit_.zones[static_cast<std::size_t>(i)];
-    if (z.shape != Zone::Shape::Polygon || k < 0 || k >= static_cast<int>(z.vertices.size()))
-      return void(message_ = "zone " + std::to_string(i) + " has no vertex " + std::to_string(k));
-    z.vertices[static_cast<std::size_t>(k)] = to;
-    try_zone(static_cast<std::size_t>(i), z);
-  }
+}
 
-  bool ensure_out() {
-    try {
-      prepare_output_folder(out_, "--out");
-      return true;
-    } catch (const InputError& e) {
-      message_ = e.what();
-      return false;
-    }
-  }
-  void export_frame(const std::string& file) {
-    if (!ensure_out()) return;
-    refresh_view();
-    try {
-      write_png(frame_, file);
-      message_ = "wrote " + file;
-    } catch (const InputError& e) {
-      message_ = e.what();
-    }
-  }
-  void save_scene(const std::string& file) {
-    if (!ensure_out()) return;
-    try {
-      write_file_atomically(file, to_json(edit_).dump(2) + "\n");
-      message_ = "wrote " + file;
-    } catch (const InputError& e) {
-      message_ = e.what();
-    }
-  }
-  void save_trace_to(const std::string& file) {
-    if (!trace_) return void(message_ = "nothing to save: no run yet");
-    if (!ensure_out()) return;
-    try {
-      save_trace(*trace_, file);
-      message_ = "wrote " + file;
-    } catch (const InputError& e) {
-      message_ = e.what();
-    }
-  }
-  void export_video(const std::string& file) {
-    if (steps() == 0) return void(message_ = "nothing to export: run the scene first");
-    if (export_) return void(message_ = "an export is in progress: " + export_->file());
-    if (!ensure_out()) return;
-    try {
-      export_ = std::make_unique<VideoExport>(file, trace_, current_layout(), frame_spec(0, -1), view_w_, view_h_);
-      message_ = export_->status();
-    } catch (const InputError& e) {
-      message_ = e.what();
-    }
-  }
-  void advance_export() {
-    if (!export_) return;
-    try {
-      const bool complete = export_->advance(*renderer_);
-      message_ = export_->status();
-      if (!complete) return;
-    } catch (const InputError& e) {
-      message_ = e.what();
-    }
-    export_.reset();
-  }
-  void cancel_export() {
-    if (!export_) return;
-    message_ = "export cancelled: " + export_->file() + " not written";
-    export_.reset();  // removes the partial video
-  }
-
-  // Script: the window pixel where the map shows world point (x, y), printed for external drivers.
-  void locate(double x, double y, bool on_slice = false) {
-    const auto print = [&](const char* what, const ImVec2& q) {
-      std::printf("locate %s%g %g: window pixel %d %d\n", what, x, y, static_cast<int>(std::lround(view_origin_.x + q.x * view_scale_)),
-                  static_cast<int>(std::lround(view_origin_.y + q.y * view_scale_)));
-      std::fflush(stdout);
-    };
-    if (on_slice) {  // (x, y): coordinates of u_h on the first 2-D slice panel
-      for (const SliceRegion& s : hits_.slices)
-        if (s.dim_y >= 0) return print("slice ", s.axes.px(x, y));
-      return void(message_ = "the layout has no 2-D slice");
-    }
-    if (!hits_.map) return void(message_ = "the layout has no map");
-    print("", hits_.map->px(x, y));
-  }
-
-  // ------------------------------------------------------------ drawing
-  // The named layout; the dashboard's right side shows the layers ticked in the View section
-  // (and the convergence plot), two columns.
-  Layout current_layout() const {
-    Layout L = layout_by_name_or_file(view_.layout);
-    if (view_.layout != "dashboard") return L;
-    std::vector<Panel> right;
-    for (int k = 0; k < 4; ++k)
-      if (view_.show_layer[k]) {
-        Panel p;
-        p.view = View::Slice;
-        p.layer = kSliceLayers[k];
-        right.push_back(p);
-      }
-    Panel conv;
-    conv.view = View::Convergence;
-    right.push_back(conv);
-    // Keep the map and the controls; the slices and the convergence plot are laid out anew.
-    L.panels.erase(std::remove_if(L.panels.begin(), L.panels.end(),
-                                  [](const Panel& p) { return p.view == View::Slice || p.view == View::Convergence; }),
-                   L.panels.end());
-    const int rows = (static_cast<int>(right.size()) + 1) / 2;
-    for (std::size_t i = 0; i < right.size(); ++i) {
-      Panel p = right[i];
-      p.x = 0.36f + 0.32f * static_cast<float>(i % 2);
-      p.w = 0.32f;
-      p.y = static_cast<float>(i / 2) / rows;
-      p.h = 1.0f / rows;
-      L.panels.push_back(p);
-    }
-    return L;
-  }
-
-  FrameSpec frame_spec(int step, int iteration) const {
-    FrameSpec f;
-    f.step = step;
-    f.iteration = iteration;
-    f.dim_x = view_.dim_x;
-    f.dim_y = view_.dim_y;
-    f.colormap = view_.colormap;
-    f.ei_scale = view_.ei_scale;
-    f.partial_samples = view_.partial_samples;
-    return f;
-  }
-
-  void refresh_view() {
-    const Trace& shown = shown_trace();
-    try {
-      const int d = shown.scene.decision_dim();
-      if (d > 1 && (view_.dim_x >= d || view_.dim_y >= d || view_.dim_x == view_.dim_y)) view_.dim_x = 0, view_.dim_y = 1;
-      frame_ = render_frame(*renderer_, current_layout(), shown, frame_spec(step_, iteration_), view_w_, view_h_, nullptr, &hits_);
-      plans_ = hits_.map ? plan_paths(shown, hits_.step) : std::vector<PlanPath>{};  // the hover's plans on the map
-    } catch (const std::exception& e) {
-      message_ = std::string("cannot draw: ") + e.what();
-    }
-    ImGui::SetCurrentContext(imgui_);
-    upload_texture(view_tex_, frame_);
-    dirty_ = false;
-  }
-
-  void draw_ui() {
-    const ImGuiViewport* vp = ImGui::GetMainViewport();
-    const float side = 330.0f, bottom = 92.0f;
-    ImGui::SetNextWindowPos(vp->Pos);
-    ImGui::SetNextWindowSize({side, vp->Size.y});
-    ImGui::Begin("egompc", nullptr, ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoResize | ImGuiWindowFlags_NoCollapse);
-    scene_editor();
-    ImGui::End();
-
-    ImGui::SetNextWindowPos({vp->Pos.x + side, vp->Pos.y});
-    ImGui::SetNextWindowSize({vp->Size.x - side, vp->Size.y - bottom});
-    ImGui::Begin("view", nullptr, ImGuiWindowFlags_NoDecoration | ImGuiWindowFlags_NoMove);
-    const ImVec2 avail = ImGui::GetContentRegionAvail();
-    const float scale = std::min(avail.x / view_w_, avail.y / view_h_);
-    const ImVec2 size{view_w_ * scale, view_h_ * scale};
-    const ImVec2 origin = ImGui::GetCursorScreenPos();
-    view_origin_ = origin;
-    view_scale_ = scale;
-    ImGui::Image(reinterpret_cast<ImTextureID>(static_cast<std::intptr_t>(view_tex_)), size);
-    const ImVec2 m = ImGui::GetMousePos();
-    const float fx = (m.x - origin.x) / scale, fy = (m.y - origin.y) / scale;
-    if (ImGui::IsItemHovered() && drag_.kind == Drag::None) hover(fx, fy);
-    if (ImGui::IsItemClicked(ImGuiMouseButton_Left)) press_map(fx, fy);
-    if (drag_.kind != Drag::None && ImGui::IsMouseDown(ImGuiMouseButton_Left)) drag_map(fx, fy);
-    if (drag_.kind != Drag::None && ImGui::IsMouseReleased(ImGuiMouseButton_Left)) release_map(fx, fy);
-    ImGui::End();
-
-    ImGui::SetNextWindowPos({vp->Pos.x + side, vp->Pos.y + vp->Size.y - bottom});
-    ImGui::SetNextWindowSize({vp->Size.x - side, bottom});
-    ImGui::Begin("timeline", nullptr, ImGuiWindowFlags_NoDecoration | ImGuiWindowFlags_NoMove);
-    timeline();
-    ImGui::End();
-  }
-
-  // The link between the decision space and the map: a point on a slice is a plan, drawn as its
-  // predicted path on the map; a plan's path under the mouse on the map marks its coordinates on
-  // every slice (render/linking.hpp). Drawn over the frame's image, so the frame is not redrawn.
-  void hover(float fx, float fy) {
-    const Trace& shown = shown_trace();
-    const auto h = hover_at(shown, hits_, plans_, fx, fy);
-    if (!h) return;
-    draw_hover(*ImGui::GetWindowDrawList(), hits_, *h, view_origin_, view_scale_);
-    std::string u;
-    for (Eigen::Index j = 0; j < h->u.size() && j < 8; ++j) u += (j ? ", " : "") + format_value("%.3g", h->u[j]);
-    if (h->u.size() > 8) u += ", ...";
-    const char* kinds[] = {"plan evaluated", "EI point", "plan applied"};
-    const std::string what = h->plan < 0 ? "plan at this point of the slice"
-                                         : kinds[std::clamp(plans_[static_cast<std::size_t>(h->plan)].kind, 0, 2)];
-    ImGui::SetTooltip("%s\nu_h = [%s]\ncost %s", what.c_str(), u.c_str(),
-                      std::isfinite(h->cost) ? format_value("%.6g", h->cost).c_str() : "(a user's cost: not in the trace)");
-  }
-
-  // Frame pixel -> world point on the map panel (none outside it); px_per_m: its scale.
-  std::optional<Eigen::Vector2d> frame_to_world(float fx, float fy, double* px_per_m = nullptr) {
-    const auto& m = hits_.map;  // the map (or plans) panel as the frame on screen drew it
-    if (!m || !m->contains(fx, fy)) return std::nullopt;
-    if (px_per_m) *px_per_m = m->area.w / (m->x1 - m->x0);
-    return m->data(fx, fy);
-  }
-  // The run on screen, or (before a run, or after an edit) a preview of the edited scene; by
-  // reference, since this is asked on every redraw and mouse move.
-  const Trace& shown_trace() {
-    if (trace_ && !edited_) return *trace_;
-    preview_ = preview_of(edit_);
-    return preview_;
-  }
-
-  // Press on the map: on a box corner, a disk's rim or a polygon's vertex, reshape; inside a
-  // zone, move it; elsewhere, the release moves the goal. The drag emits set_zone actions.
-  void press_map(float fx, float fy) {
-    double scale = 1.0;
-    const auto w = frame_to_world(fx, fy, &scale);
-    if (!w) return;
-    const double grab = 8.0 / scale;  // 8 pixels, in metres
-    drag_ = Drag{};
-    drag_.from = *w;
-    for (int i = static_cast<int>(edit_.zones.size()) - 1; i >= 0 && drag_.kind == Drag::None; --i) {
-      const Zone& z = edit_.zones[static_cast<std::size_t>(i)];
-      if (z.shape == Zone::Shape::Box) {
-        const Eigen::Vector2d c[4] = {z.lo, {z.hi.x(), z.lo.y()}, z.hi, {z.lo.x(), z.hi.y()}};
-        for (int k = 0; k < 4; ++k)
-          if ((c[k] - *w).norm() < grab) drag_.kind = Drag::Corner, drag_.corner = k;
-      } else if (z.shape == Zone::Shape::Disk && std::abs((z.center - *w).norm() - z.radius) < grab) {
-        drag_.kind = Drag::Radius;
-      } else if (z.shape == Zone::Shape::Polygon) {
-        for (std::size_t k = 0; k < z.vertices.size(); ++k)
-          if ((z.vertices[k] - *w).norm() < grab) drag_.kind = Drag::Vertex, drag_.corner = static_cast<int>(k);
-      }
-      if (drag_.kind == Drag::None && z.contains(*w)) drag_.kind = Drag::Move;
-      if (drag_.kind != Drag::None) drag_.zone = i, drag_.original = z;
-    }
-    if (drag_.kind == Drag::None) drag_.kind = Drag::Goal;
-  }
-  void drag_map(float fx, float fy) {
-    const auto w = frame_to_world(fx, fy);
-    if (!w || drag_.kind == Drag::Goal) return;
-    Zone z = drag_.original;
-    const Eigen::Vector2d d = *w - drag_.from;
-    if (drag_.kind == Drag::Move) {
-      z.lo += d, z.hi += d, z.center += d;
-      for (auto& v : z.vertices) v += d;
-    } else if (drag_.kind == Drag::Radius) {
-      z.radius = std::max(0.1, (*w - z.center).norm());
-    } else if (drag_.kind == Drag::Vertex) {  // the dragged vertex follows the mouse
-      z.vertices[static_cast<std::size_t>(drag_.corner)] = *w;
-    } else {  // the dragged corner follows the mouse, the opposite one stays
-      const Eigen::Vector2d opposite = drag_.corner == 0 ? z.hi : drag_.corner == 1 ? Eigen::Vector2d(z.lo.x(), z.hi.y())
-                                       : drag_.corner == 2 ? z.lo : Eigen::Vector2d(z.hi.x(), z.lo.y());
-      z.lo = opposite.cwiseMin(*w);
-      z.hi = opposite.cwiseMax(*w);
-    }
-    // An invalid shape (over the start, say) is refused when applied.
-    emit(action("set_zone", {{"zone", drag_.zone}, {"definition", to_json(z)}}));
-  }
-  void release_map(float fx, float fy) {
-    const auto w = frame_to_world(fx, fy);
-    if (drag_.kind == Drag::Goal && w) emit(action("click_map", {{"x", w->x()}, {"y", w->y()}}));
-    drag_ = Drag{};
-  }
-
-  // A trace of a user's own model: what it is, read-only. Its model and cost live in the
-  // program that made it, so the window can show and export it but not re-run it.
-  void user_problem_panel() {
-    if (!trace_) return;
-    const TraceInfo& info = trace_->info;
-    if (ImGui::CollapsingHeader("Problem (your own model)", ImGuiTreeNodeFlags_DefaultOpen)) {
-      ImGui::TextWrapped("model \"%s\", cost \"%s\"", info.model.c_str(), info.cost.c_str());
-      for (std::size_t i = 0; i < info.states.size() && i < static_cast<std::size_t>(edit_.start.size()); ++i)
-        ImGui::Text("start %s = %.3f %s", info.states[i].name.c_str(), edit_.start[static_cast<Eigen::Index>(i)],
-                    info.states[i].unit.c_str());
-      for (std::size_t j = 0; j < info.controls.size(); ++j)
-        ImGui::Text("%s in [%.3f, %.3f] %s", info.controls[j].name.c_str(), edit_.controls.lo[static_cast<Eigen::Index>(j)],
-                    edit_.controls.hi[static_cast<Eigen::Index>(j)], info.controls[j].unit.c_str());
-      ImGui::Text("h = %d, delta = %.3f s, %zu zone(s)", edit_.horizon.h, edit_.horizon.delta, edit_.zones.size());
-      ImGui::TextWrapped("View and export only: to re-run it, run the program that defines the model.");
-    }
-  }
-
-  // A combo over `names`; emits `field` = the chosen name.
-  void combo(const char* label, const std::string& field, const std::vector<std::string>& names, const std::string& current,
-             const std::vector<std::string>& shown = {}) {
-    int k = static_cast<int>(std::find(names.begin(), names.end(), current) - names.begin());
-    const auto& labels = shown.empty() ? names : shown;
-    if (ImGui::BeginCombo(label, k < static_cast<int>(labels.size()) ? labels[static_cast<std::size_t>(k)].c_str() : current.c_str())) {
-      for (std::size_t i = 0; i < names.size(); ++i)
-        if (ImGui::Selectable(labels[i].c_str(), static_cast<int>(i) == k)) emit_set(field, names[i]);
-      ImGui::EndCombo();
-    }
-  }
-
-  // The rows of the options' field lists under `prefix` ("solver.mppi", ...): one widget a field,
-  // by the type of its value, emitting `set` with the field's name. Nested lists (kriging, ars)
-  // are tree nodes.
-  void option_rows(const std::string& prefix, const Json& scene_json) {
-    const Json* at = &scene_json;
-    for (std::size_t a = 0, b; a < prefix.size(); a = b + 1) {
-      b = std::min(prefix.find('.', a), prefix.size());
-      if (!at->contains(prefix.substr(a, b - a))) return;  // a solver of the user's own: no options here
-      at = &at->at(prefix.substr(a, b - a));
-    }
-    std::vector<std::string> nested;
-    for (const EditField& f : edit_fields()) {
-      if (f.name.rfind(prefix + ".", 0) != 0) continue;
-      const std::string key = f.name.substr(prefix.size() + 1);
-      if (key.find('.') != std::string::npos) {
-        const std::string sub = key.substr(0, key.find('.'));
-        if (std::find(nested.begin(), nested.end(), sub) == nested.end()) nested.push_back(sub);
-        continue;
-      }
-      const Json& v = at->at(key);
-      ImGui::PushID(f.name.c_str());
-      if (!f.choices.empty()) {
-        combo(key.c_str(), f.name, f.choices, v.get<std::string>());
-      } else if (v.is_boolean()) {
-        bool b = v.get<bool>();
-        if (ImGui::Checkbox(key.c_str(), &b)) emit_set(f.name, b);
-      } else if (v.is_number_integer()) {
-        int k = v.get<int>();
-        if (ImGui::InputInt(key.c_str(), &k, 1, 10, ImGuiInputTextFlags_EnterReturnsTrue)) emit_set(f.name, k);
-      } else if (v.is_number()) {
-        double x = v.get<double>();
-        if (ImGui::InputDouble(key.c_str(), &x, 0.0, 0.0, "%g", ImGuiInputTextFlags_EnterReturnsTrue)) emit_set(f.name, x);
-      }
-      if (ImGui::IsItemHovered()) ImGui::SetTooltip("%s", f.help.c_str());
-      ImGui::PopID();
-    }
-    for (const std::string& sub : nested)
-      if (ImGui::TreeNode(sub.c_str())) {
-        option_rows(prefix + "." + sub, scene_json);
-        ImGui::TreePop();
-      }
-  }
-
-  void scene_editor() {
-    ImGui::PushItemWidth(-118.0f);  // room for the labels
-    ImGui::TextWrapped("%s", edit_.name.empty() ? "(unnamed scene)" : edit_.name.c_str());
-    if (!edit_.builtin_model()) {
-      user_problem_panel();
-    } else {
-      vehicle_and_goal();
-      horizon_and_solver();
-      zones();
-      ImGui::Separator();
-      if (!job_->running()) {
-        if (ImGui::Button(trace_ ? "Re-run" : "Run", {140, 0})) emit(action("run"));
-      } else {
-        const float frac = static_cast<float>(job_->progress()) / std::max(1, edit_.stop.max_steps);
-        ImGui::ProgressBar(frac, {140, 0}, (std::to_string(job_->progress()) + " steps").c_str());
-        ImGui::SameLine();
-        if (ImGui::Button("Cancel")) emit(action("cancel"));
-      }
-    }
-    view_section();
-    export_section();
-    ImGui::Separator();
-    ImGui::TextWrapped("%s", message_.c_str());
-    ImGui::PopItemWidth();
-  }
-
-  void vehicle_and_goal() {
-    if (!ImGui::CollapsingHeader("Vehicle and goal", ImGuiTreeNodeFlags_DefaultOpen)) return;
-    double st[3] = {edit_.start[0], edit_.start[1], edit_.start[2]};
-    if (ImGui::InputScalarN("start x,y,\u03B8", ImGuiDataType_Double, st, 3, nullptr, nullptr, "%.3f"))
-      emit_set("start", Json{st[0], st[1], st[2]});
-    double g[2] = {edit_.goal.x(), edit_.goal.y()};
-    if (ImGui::InputScalarN("goal (or click)", ImGuiDataType_Double, g, 2, nullptr, nullptr, "%.2f")) emit_set("goal", Json{g[0], g[1]});
-    Json lo = vector_to_json(edit_.controls.lo), hi = vector_to_json(edit_.controls.hi);
-    double l0 = edit_.controls.lo[0], h0 = edit_.controls.hi[0];
-    if (ImGui::InputDouble("\u03C9 lower", &l0, 0.1, 0.5, "%.3f")) lo[0] = l0, emit_set("lower", lo);
-    if (ImGui::InputDouble("\u03C9 upper", &h0, 0.1, 0.5, "%.3f")) hi[0] = h0, emit_set("upper", hi);
-  }
-
-  void horizon_and_solver() {
-    if (!ImGui::CollapsingHeader("Horizon and solver", ImGuiTreeNodeFlags_DefaultOpen)) return;
-    int h = edit_.horizon.h;
-    if (ImGui::InputInt("h (steps)", &h)) emit_set("h", h);
-    double delta = edit_.horizon.delta;
-    if (ImGui::InputDouble("delta (s)", &delta, 0.05, 0.25, "%.3f")) emit_set("delta", delta);
-    combo("solver", "solver", solver_types(), edit_.solver.type);  // the scene reader's list
-    combo("EGO mode", "mode", {"paper", "ml"}, edit_.solver.mode);
-    int iters = edit_.solver.ego.iterations;
-    if (ImGui::InputInt("EI iterations", &iters)) emit_set("iterations", iters);
-    int seed = static_cast<int>(edit_.seed);
-    if (ImGui::InputInt("seed", &seed) && seed >= 0) emit_set("seed", seed);
-    bool warm = edit_.solver.warm_start;
-    if (ImGui::Checkbox("warm start", &warm)) emit_set("solver.warm_start", warm);
-    const std::string prefix = options_prefix(edit_.solver);
-    ImGui::SetNextItemOpen(true, ImGuiCond_Once);
-    if (ImGui::TreeNode("options", "%s options", prefix.c_str())) {  // from the options' field lists
-      option_rows(prefix, to_json(edit_));
-      ImGui::TreePop();
-    }
-  }
-
-  void zones() {
-    if (!ImGui::CollapsingHeader("Zones", ImGuiTreeNodeFlags_DefaultOpen)) return;
-    for (std::size_t i = 0; i < edit_.zones.size(); ++i) {
-      const Zone& z = edit_.zones[i];
-      const int zi = static_cast<int>(i);
-      ImGui::PushID(zi);
-      if (ImGui::SmallButton("delete")) emit(action("delete_zone", {{"zone", zi}}));
-      ImGui::SameLine();
-      if (z.shape == Zone::Shape::Box) {
-        double lo[2] = {z.lo.x(), z.lo.y()}, hi[2] = {z.hi.x(), z.hi.y()};
-        ImGui::TextUnformatted("box");
-        const bool a = ImGui::InputScalarN("min x,y", ImGuiDataType_Double, lo, 2, nullptr, nullptr, "%.2f");
-        const bool b = ImGui::InputScalarN("max x,y", ImGuiDataType_Double, hi, 2, nullptr, nullptr, "%.2f");
-        if (a || b) {
-          Zone nz = z;
-          nz.lo = {lo[0], lo[1]};
-          nz.hi = {hi[0], hi[1]};
-          emit(action("set_zone", {{"zone", zi}, {"definition", to_json(nz)}}));
-        }
-      } else if (z.shape == Zone::Shape::Disk) {
-        double c[3] = {z.center.x(), z.center.y(), z.radius};
-        ImGui::TextUnformatted("disk");
-        if (ImGui::InputScalarN("x, y, r", ImGuiDataType_Double, c, 3, nullptr, nullptr, "%.2f")) {
-          Zone nz = z;
-          nz.center = {c[0], c[1]};
-          nz.radius = c[2];
-          emit(action("set_zone", {{"zone", zi}, {"definition", to_json(nz)}}));
-        }
-      } else {
-        ImGui::Text("polygon, %zu vertices", z.vertices.size());
-      }
-      ImGui::PopID();
-    }
-    if (ImGui::Button("add a box zone")) {
-      Zone z;
-      z.lo = {edit_.goal.x() - 6, edit_.goal.y() - 8};
-      z.hi = {edit_.goal.x() - 3, edit_.goal.y() - 5};
-      emit(action("add_zone", {{"definition", to_json(z)}}));
-    }
-    ImGui::SameLine();
-    if (ImGui::Button("add a disk")) {
-      Zone z;
-      z.shape = Zone::Shape::Disk;
-      z.center = 0.5 * (edit_.goal + Eigen::Vector2d(edit_.start[0], edit_.start[1]));
-      z.radius = 2.0;
-      emit(action("add_zone", {{"definition", to_json(z)}}));
-    }
-  }
-
-  void view_section() {
-    if (!ImGui::CollapsingHeader("View", ImGuiTreeNodeFlags_DefaultOpen)) return;
-    const int d = edit_.decision_dim();
-    int dx = view_.dim_x, dy = view_.dim_y;
-    const bool mx = ImGui::SliderInt("slice x (u_h)", &dx, 0, std::max(0, d - 1));
-    const bool my = d > 1 && ImGui::SliderInt("slice y (u_h)", &dy, 0, d - 1);
-    if ((mx || my) && dx != dy) emit_set("dims", Json{dx, dy});
-    combo("layout", "layout", layout_names(), view_.layout);  // the one list of render/layout.hpp
-    if (view_.layout == "dashboard") {
-      ImGui::TextUnformatted("slices:");
-      const char* labels[4] = {"mean", "std", "true cost", "EI"};
-      for (int k = 0; k < 4; ++k) {
-        ImGui::SameLine();
-        bool show[4];
-        std::copy(std::begin(view_.show_layer), std::end(view_.show_layer), show);
-        if (ImGui::Checkbox(labels[k], &show[k])) {
-          Json layers = Json::array();
-          for (int j = 0; j < 4; ++j)
-            if (show[j]) layers.push_back(to_string(kSliceLayers[j]));
-          emit_set("layers", layers);
-        }
-      }
-    }
-    combo("colormap", "colormap", {"", "viridis", "magma", "diverging"}, view_.colormap, {"default", "viridis", "magma", "diverging"});
-    combo("EI scale", "ei_scale", {"auto", "linear", "log"}, view_.ei_scale);
-    // Partial dependence: the slices averaged over samples of the other coordinates (0: exact slices).
-    bool pd = view_.partial_samples > 0;
-    if (ImGui::Checkbox("partial dependence", &pd)) emit_set("partial_samples", pd ? 64 : 0);
-    if (pd) {
-      ImGui::SameLine();
-      ImGui::SetNextItemWidth(90);
-      int n = view_.partial_samples;
-      if (ImGui::InputInt("samples", &n, 16, 64, ImGuiInputTextFlags_EnterReturnsTrue))
-        emit_set("partial_samples", std::clamp(n, 1, kMaxPartialSamples));
-    }
-  }
-
-  void export_section() {
-    if (!ImGui::CollapsingHeader("Export", ImGuiTreeNodeFlags_DefaultOpen)) return;
-    const auto file = [&](const char* name) { return Json{{"file", (fs::path(out_) / name).string()}}; };
-    ImGui::TextDisabled("into %s/", out_.c_str());
-    if (ImGui::Button("frame PNG (Ctrl+E)")) emit(action("key", {{"key", "ctrl+e"}}));
-    if (export_) {  // on a line of its own: the bar and its button
-      ImGui::ProgressBar(static_cast<float>(export_->done()) / static_cast<float>(std::max(1, export_->total())), {120, 0});
-      ImGui::SameLine();
-      if (ImGui::Button("cancel export")) emit(action("cancel_export"));
-    } else {
-      ImGui::SameLine();
-      if (ImGui::Button("run MP4")) emit(action("export_video", file("run.mp4")));
-      ImGui::SameLine();
-      if (ImGui::Button("GIF")) emit(action("export_video", file("run.gif")));
-    }
-    if (ImGui::Button("scene JSON (Ctrl+S)")) emit(action("key", {{"key", "ctrl+s"}}));
-    ImGui::SameLine();
-    if (ImGui::Button("trace JSON")) emit(action("save_trace", file("trace.jsonl")));
-  }
-
-  void timeline() {
-    if (ImGui::Button(playing_ ? "Pause" : "Play")) emit(action("key", {{"key", "space"}}));
-    ImGui::SameLine();
-    ImGui::SetNextItemWidth(140);
-    float speed = static_cast<float>(view_.play_speed);
-    if (ImGui::SliderFloat("steps/s", &speed, 0.5f, 20.0f, "%.1f")) emit_set("play_speed", speed);
-    ImGui::SameLine();
-    ImGui::TextDisabled("space: play   left/right: step   Home/End   Ctrl+S   Ctrl+E");
-    int k = step_;
-    ImGui::SetNextItemWidth(-1);
-    if (ImGui::SliderInt("##step", &k, 0, std::max(0, steps() - 1), steps() ? "step %d" : "no run yet"))
-      emit(action("step", {{"value", k}}));
-    // Counted from 1, as in the frame's header.
-    int it = (iteration_ < 0 ? iterations() - 1 : iteration_) + 1;
-    ImGui::SetNextItemWidth(-1);
-    const std::string fmt = iterations() ? "EGO iteration %d of " + std::to_string(iterations()) : std::string("no EGO iterations");
-    if (ImGui::SliderInt("##iteration", &it, 1, std::max(1, iterations()), fmt.c_str())) emit(action("iteration", {{"value", it - 1}}));
-  }
-
-  void handle_keys() {
-    const ImGuiIO& io = ImGui::GetIO();
-    if (io.WantTextInput) return;
-    const auto key = [&](const char* k) { emit(action("key", {{"key", k}})); };
-    if (ImGui::IsKeyPressed(GLFW_KEY_SPACE)) key("space");
-    if (ImGui::IsKeyPressed(GLFW_KEY_RIGHT)) key("right");
-    if (ImGui::IsKeyPressed(GLFW_KEY_LEFT)) key("left");
-    if (ImGui::IsKeyPressed(GLFW_KEY_HOME)) key("home");
-    if (ImGui::IsKeyPressed(GLFW_KEY_END)) key("end");
-    if (io.KeyCtrl && ImGui::IsKeyPressed(GLFW_KEY_S)) key("ctrl+s");
-    if (io.KeyCtrl && ImGui::IsKeyPressed(GLFW_KEY_E)) key("ctrl+e");
-  }
-
-  // ------------------------------------------------------------ script and main loop
-  // One action per frame, emitted like a widget's; "sleep" and "wait" (until the run in progress
-  // ends) hold the script. Returns true when the script is done.
-  bool script_step() {
-    if (script_pos_ >= script_.size()) return !export_;
-    const Json& a = script_[script_pos_];
-    const std::string what = a.value("action", "");
-    // An export_video holds the script until the video is written, but for the actions that
-    // watch the window live meanwhile (sleep, screenshot) and cancel_export.
-    if (export_ && what != "sleep" && what != "screenshot" && what != "cancel_export") return false;
-    if (what == "sleep") {  // keep the window live (for an external driver such as xdotool)
-      if (sleep_until_ == std::chrono::steady_clock::time_point{})
-        sleep_until_ = std::chrono::steady_clock::now() + std::chrono::milliseconds(static_cast<int>(1000 * a.value("seconds", 1.0)));
-      if (std::chrono::steady_clock::now() < sleep_until_) return false;
-      sleep_until_ = {};
-      ++script_pos_;
-      return false;
-    }
-    if (what == "wait") {
-      if (job_->running() || job_->pending()) return false;
-      ++script_pos_;
-      return false;
-    }
-    ++script_pos_;
-    emit(a);
+bool GuiApp::try_zone(std::size_t i, const Zone& z) {
+  Scene s = edit_;
+  s.zones[i] = z;
+  try {
+    s.validate();
+    edit_ = s;
+    scene_changed();
+    return true;
+  } catch (const InputError& e) {
+    message_ = std::string("not applied: ") + e.what();
     return false;
   }
+}
 
-  void write_screenshot(const std::string& file) {
+void GuiApp::set_zone(int i, const Json& definition) {
+  if (i < 0 || i >= static_cast<int>(edit_.zones.size())) return void(message_ = "no zone " + std::to_string(i));
+  try {
+    try_zone(static_cast<std::size_t>(i), zone_from_json(definition, "zone"));
+  } catch (const InputError& e) {
+    message_ = std::string("not applied: ") + e.what();
+  }
+}
+
+void GuiApp::add_zone(const Json& definition) {
+  try {
+    Scene s = edit_;
+    s.zones.push_back(zone_from_json(definition, "zone"));
+    s.validate();
+    edit_ = s;
+    if (edit_.cost.zone < 100) edit_.cost.zone = 1e4;  // eq. 17's weight of 1 changes nothing
+    scene_changed();
+  } catch (const InputError& e) {
+    message_ = std::string("zone not added: ") + e.what();
+  }
+}
+
+void GuiApp::delete_zone(int i) {
+  if (i < 0 || i >= static_cast<int>(edit_.zones.size())) return void(message_ = "no zone " + std::to_string(i));
+  edit_.zones.erase(edit_.zones.begin() + i);
+  scene_changed();
+}
+
+void GuiApp::drag_zone(int i, const Eigen::Vector2d& to) {
+  if (i < 0 || i >= static_cast<int>(edit_.zones.size())) return void(message_ = "no zone " + std::to_string(i));
+  Zone z = edit_.zones[static_cast<std::size_t>(i)];
+  const Eigen::Vector2d c = z.shape == Zone::Shape::Box ? Eigen::Vector2d(0.5 * (z.lo + z.hi)) : z.center;
+  const Eigen::Vector2d d = to - c;
+  z.lo += d, z.hi += d, z.center += d;
+  for (auto& v : z.vertices) v += d;
+  try_zone(static_cast<std::size_t>(i), z);
+}
+
+void GuiApp::drag_vertex(int i, int k, const Eigen::Vector2d& to) {
+  if (i < 0 || i >= static_cast<int>(edit_.zones.size())) return void(message_ = "no zone " + std::to_string(i));
+  Zone z = edit_.zones[static_cast<std::size_t>(i)];
+  if (z.shape != Zone::Shape::Polygon || k < 0 || k >= static_cast<int>(z.vertices.size()))
+    return void(message_ = "zone " + std::to_string(i) + " has no vertex " + std::to_string(k));
+  z.vertices[static_cast<std::size_t>(k)] = to;
+  try_zone(static_cast<std::size_t>(i), z);
+}
+
+bool GuiApp::ensure_out() {
+  try {
+    prepare_output_folder(out_, "--out");
+    return true;
+  } catch (const InputError& e) {
+    message_ = e.what();
+    return false;
+  }
+}
+
+void GuiApp::export_frame(const std::string& file) {
+  if (!ensure_out()) return;
+  refresh_view();
+  try {
+    write_png(frame_, file);
+    message_ = "wrote " + file;
+  } catch (const InputError& e) {
+    message_ = e.what();
+  }
+}
+
+void GuiApp::save_scene(const std::string& file) {
+  if (!ensure_out()) return;
+  try {
+    write_file_atomically(file, to_json(edit_).dump(2) + "\n");
+    message_ = "wrote " + file;
+  } catch (const InputError& e) {
+    message_ = e.what();
+  }
+}
+
+void GuiApp::save_trace_to(const std::string& file) {
+  if (!trace_) return void(message_ = "nothing to save: no run yet");
+  if (!ensure_out()) return;
+  try {
+    save_trace(*trace_, file);
+    message_ = "wrote " + file;
+  } catch (const InputError& e) {
+    message_ = e.what();
+  }
+}
+
+void GuiApp::export_video(const std::string& file) {
+  if (steps() == 0) return void(message_ = "nothing to export: run the scene first");
+  if (export_) return void(message_ = "an export is in progress: " + export_->file());
+  if (!ensure_out()) return;
+  try {
+    export_ = std::make_unique<VideoExport>(file, trace_, current_layout(), frame_spec(0, -1), view_w_, view_h_);
+    message_ = export_->status();
+  } catch (const InputError& e) {
+    message_ = e.what();
+  }
+}
+
+void GuiApp::advance_export() {
+  if (!export_) return;
+  try {
+    const bool complete = export_->advance(*renderer_);
+    message_ = export_->status();
+    if (!complete) return;
+  } catch (const InputError& e) {
+    message_ = e.what();
+  }
+  export_.reset();
+}
+
+void GuiApp::cancel_export() {
+  if (!export_) return;
+  message_ = "export cancelled: " + export_->file() + " not written";
+  export_.reset();  // removes the partial video
+}
+
+void GuiApp::locate(double x, double y, bool on_slice) {
+  const auto print = [&](const char* what, const ImVec2& q) {
+    std::printf("locate %s%g %g: window pixel %d %d\n", what, x, y, static_cast<int>(std::lround(view_origin_.x + q.x * view_scale_)),
+                static_cast<int>(std::lround(view_origin_.y + q.y * view_scale_)));
+    std::fflush(stdout);
+  };
+  if (on_slice) {  // (x, y): coordinates of u_h on the first 2-D slice panel
+    for (const SliceRegion& s : hits_.slices)
+      if (s.dim_y >= 0) return print("slice ", s.axes.px(x, y));
+    return void(message_ = "the layout has no 2-D slice");
+  }
+  if (!hits_.map) return void(message_ = "the layout has no map");
+  print("", hits_.map->px(x, y));
+}
+
+Layout GuiApp::current_layout() const {
+  Layout L = layout_by_name_or_file(view_.layout);
+  if (view_.layout != "dashboard") return L;
+  std::vector<Panel> right;
+  for (int k = 0; k < 4; ++k)
+    if (view_.show_layer[k]) {
+      Panel p;
+      p.view = View::Slice;
+      p.layer = kSliceLayers[k];
+      right.push_back(p);
+    }
+  Panel conv;
+  conv.view = View::Convergence;
+  right.push_back(conv);
+  // Keep the map and the controls; the slices and the convergence plot are laid out anew.
+  L.panels.erase(std::remove_if(L.panels.begin(), L.panels.end(),
+                                [](const Panel& p) { return p.view == View::Slice || p.view == View::Convergence; }),
+                 L.panels.end());
+  const int rows = (static_cast<int>(right.size()) + 1) / 2;
+  for (std::size_t i = 0; i < right.size(); ++i) {
+    Panel p = right[i];
+    p.x = 0.36f + 0.32f * static_cast<float>(i % 2);
+    p.w = 0.32f;
+    p.y = static_cast<float>(i / 2) / rows;
+    p.h = 1.0f / rows;
+    L.panels.push_back(p);
+  }
+  return L;
+}
+
+FrameSpec GuiApp::frame_spec(int step, int iteration) const {
+  FrameSpec f;
+  f.step = step;
+  f.iteration = iteration;
+  f.dim_x = view_.dim_x;
+  f.dim_y = view_.dim_y;
+  f.colormap = view_.colormap;
+  f.ei_scale = view_.ei_scale;
+  f.partial_samples = view_.partial_samples;
+  return f;
+}
+
+void GuiApp::refresh_view() {
+  const Trace& shown = shown_trace();
+  try {
+    const int d = shown.scene.decision_dim();
+    if (d > 1 && (view_.dim_x >= d || view_.dim_y >= d || view_.dim_x == view_.dim_y)) view_.dim_x = 0, view_.dim_y = 1;
+    frame_ = render_frame(*renderer_, current_layout(), shown, frame_spec(step_, iteration_), view_w_, view_h_, nullptr, &hits_);
+    plans_ = hits_.map ? plan_paths(shown, hits_.step) : std::vector<PlanPath>{};  // the hover's plans on the map
+  } catch (const std::exception& e) {
+    message_ = std::string("cannot draw: ") + e.what();
+  }
+  ImGui::SetCurrentContext(imgui_);
+  upload_texture(view_tex_, frame_);
+  dirty_ = false;
+}
+
+void GuiApp::draw_ui() {
+  const ImGuiViewport* vp = ImGui::GetMainViewport();
+  const float side = 330.0f, bottom = 92.0f;
+  ImGui::SetNextWindowPos(vp->Pos);
+  ImGui::SetNextWindowSize({side, vp->Size.y});
+  ImGui::Begin("egompc", nullptr, ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoResize | ImGuiWindowFlags_NoCollapse);
+  scene_editor();
+  ImGui::End();
+
+  ImGui::SetNextWindowPos({vp->Pos.x + side, vp->Pos.y});
+  ImGui::SetNextWindowSize({vp->Size.x - side, vp->Size.y - bottom});
+  ImGui::Begin("view", nullptr, ImGuiWindowFlags_NoDecoration | ImGuiWindowFlags_NoMove);
+  const ImVec2 avail = ImGui::GetContentRegionAvail();
+  const float scale = std::min(avail.x / view_w_, avail.y / view_h_);
+  const ImVec2 size{view_w_ * scale, view_h_ * scale};
+  const ImVec2 origin = ImGui::GetCursorScreenPos();
+  view_origin_ = origin;
+  view_scale_ = scale;
+  ImGui::Image(reinterpret_cast<ImTextureID>(static_cast<std::intptr_t>(view_tex_)), size);
+  const ImVec2 m = ImGui::GetMousePos();
+  const float fx = (m.x - origin.x) / scale, fy = (m.y - origin.y) / scale;
+  if (ImGui::IsItemHovered() && drag_.kind == Drag::None) hover(fx, fy);
+  if (ImGui::IsItemClicked(ImGuiMouseButton_Left)) press_map(fx, fy);
+  if (drag_.kind != Drag::None && ImGui::IsMouseDown(ImGuiMouseButton_Left)) drag_map(fx, fy);
+  if (drag_.kind != Drag::None && ImGui::IsMouseReleased(ImGuiMouseButton_Left)) release_map(fx, fy);
+  ImGui::End();
+
+  ImGui::SetNextWindowPos({vp->Pos.x + side, vp->Pos.y + vp->Size.y - bottom});
+  ImGui::SetNextWindowSize({vp->Size.x - side, bottom});
+  ImGui::Begin("timeline", nullptr, ImGuiWindowFlags_NoDecoration | ImGuiWindowFlags_NoMove);
+  timeline();
+  ImGui::End();
+}
+
+void GuiApp::hover(float fx, float fy) {
+  const Trace& shown = shown_trace();
+  const auto h = hover_at(shown, hits_, plans_, fx, fy);
+  if (!h) return;
+  draw_hover(*ImGui::GetWindowDrawList(), hits_, *h, view_origin_, view_scale_);
+  std::string u;
+  for (Eigen::Index j = 0; j < h->u.size() && j < 8; ++j) u += (j ? ", " : "") + format_value("%.3g", h->u[j]);
+  if (h->u.size() > 8) u += ", ...";
+  const char* kinds[] = {"plan evaluated", "EI point", "plan applied"};
+  const std::string what = h->plan < 0 ? "plan at this point of the slice"
+                                       : kinds[std::clamp(plans_[static_cast<std::size_t>(h->plan)].kind, 0, 2)];
+  ImGui::SetTooltip("%s\nu_h = [%s]\ncost %s", what.c_str(), u.c_str(),
+                    std::isfinite(h->cost) ? format_value("%.6g", h->cost).c_str() : "(a user's cost: not in the trace)");
+}
+
+std::optional<Eigen::Vector2d> GuiApp::frame_to_world(float fx, float fy, double* px_per_m) {
+  const auto& m = hits_.map;  // the map (or plans) panel as the frame on screen drew it
+  if (!m || !m->contains(fx, fy)) return std::nullopt;
+  if (px_per_m) *px_per_m = m->area.w / (m->x1 - m->x0);
+  return m->data(fx, fy);
+}
+
+const Trace& GuiApp::shown_trace() {
+  if (trace_ && !edited_) return *trace_;
+  preview_ = preview_of(edit_);
+  return preview_;
+}
+
+void GuiApp::press_map(float fx, float fy) {
+  double scale = 1.0;
+  const auto w = frame_to_world(fx, fy, &scale);
+  if (!w) return;
+  const double grab = 8.0 / scale;  // 8 pixels, in metres
+  drag_ = Drag{};
+  drag_.from = *w;
+  for (int i = static_cast<int>(edit_.zones.size()) - 1; i >= 0 && drag_.kind == Drag::None; --i) {
+    const Zone& z = edit_.zones[static_cast<std::size_t>(i)];
+    if (z.shape == Zone::Shape::Box) {
+      const Eigen::Vector2d c[4] = {z.lo, {z.hi.x(), z.lo.y()}, z.hi, {z.lo.x(), z.hi.y()}};
+      for (int k = 0; k < 4; ++k)
+        if ((c[k] - *w).norm() < grab) drag_.kind = Drag::Corner, drag_.corner = k;
+    } else if (z.shape == Zone::Shape::Disk && std::abs((z.center - *w).norm() - z.radius) < grab) {
+      drag_.kind = Drag::Radius;
+    } else if (z.shape == Zone::Shape::Polygon) {
+      for (std::size_t k = 0; k < z.vertices.size(); ++k)
+        if ((z.vertices[k] - *w).norm() < grab) drag_.kind = Drag::Vertex, drag_.corner = static_cast<int>(k);
+    }
+    if (drag_.kind == Drag::None && z.contains(*w)) drag_.kind = Drag::Move;
+    if (drag_.kind != Drag::None) drag_.zone = i, drag_.original = z;
+  }
+  if (drag_.kind == Drag::None) drag_.kind = Drag::Goal;
+}
+
+void GuiApp::drag_map(float fx, float fy) {
+  const auto w = frame_to_world(fx, fy);
+  if (!w || drag_.kind == Drag::Goal) return;
+  Zone z = drag_.original;
+  const Eigen::Vector2d d = *w - drag_.from;
+  if (drag_.kind == Drag::Move) {
+    z.lo += d, z.hi += d, z.center += d;
+    for (auto& v : z.vertices) v += d;
+  } else if (drag_.kind == Drag::Radius) {
+    z.radius = std::max(0.1, (*w - z.center).norm());
+  } else if (drag_.kind == Drag::Vertex) {  // the dragged vertex follows the mouse
+    z.vertices[static_cast<std::size_t>(drag_.corner)] = *w;
+  } else {  // the dragged corner follows the mouse, the opposite one stays
+    const Eigen::Vector2d opposite = drag_.corner == 0 ? z.hi : drag_.corner == 1 ? Eigen::Vector2d(z.lo.x(), z.hi.y())
+                                     : drag_.corner == 2 ? z.lo : Eigen::Vector2d(z.hi.x(), z.lo.y());
+    z.lo = opposite.cwiseMin(*w);
+    z.hi = opposite.cwiseMax(*w);
+  }
+  // An invalid shape (over the start, say) is refused when applied.
+  emit(action("set_zone", {{"zone", drag_.zone}, {"definition", to_json(z)}}));
+}
+
+void GuiApp::release_map(float fx, float fy) {
+  const auto w = frame_to_world(fx, fy);
+  if (drag_.kind == Drag::Goal && w) emit(action("click_map", {{"x", w->x()}, {"y", w->y()}}));
+  drag_ = Drag{};
+}
+
+bool GuiApp::script_step() {
+  if (script_pos_ >= script_.size()) return !export_;
+  const Json& a = script_[script_pos_];
+  const std::string what = a.value("action", "");
+  // An export_video holds the script until the video is written, but for the actions that
+  // watch the window live meanwhile (sleep, screenshot) and cancel_export.
+  if (export_ && what != "sleep" && what != "screenshot" && what != "cancel_export") return false;
+  if (what == "sleep") {  // keep the window live (for an external driver such as xdotool)
+    if (sleep_until_ == std::chrono::steady_clock::time_point{})
+      sleep_until_ = std::chrono::steady_clock::now() + std::chrono::milliseconds(static_cast<int>(1000 * a.value("seconds", 1.0)));
+    if (std::chrono::steady_clock::now() < sleep_until_) return false;
+    sleep_until_ = {};
+    ++script_pos_;
+    return false;
+  }
+  if (what == "wait") {
+    if (job_->running() || job_->pending()) return false;
+    ++script_pos_;
+    return false;
+  }
+  ++script_pos_;
+  emit(a);
+  return false;
+}
+
+void GuiApp::write_screenshot(const std::string& file) {
+  int w = 0, h = 0;
+  glfwGetFramebufferSize(ctx_.window(), &w, &h);
+  glReadBuffer(GL_BACK);
+  Image img = read_back(w, h);
+  for (std::size_t i = 3; i < img.rgba.size(); i += 4) img.rgba[i] = 255;
+  try {
+    write_png(img, file);
+  } catch (const InputError& e) {
+    message_ = e.what();
+  }
+}
+
+int GuiApp::run(const Json& script, const std::string& screenshot_at_end) {
+  script_ = script.is_array() ? script : Json::array();
+  dirty_ = true;
+  auto last = std::chrono::steady_clock::now();
+  double play_acc = 0.0;
+  int frames_after_script = 0;
+  while (!glfwWindowShouldClose(ctx_.window()) && !quit_) {
+    glfwPollEvents();
+    poll_run();
+    const auto now = std::chrono::steady_clock::now();
+    const double dt = std::chrono::duration<double>(now - last).count();
+    last = now;
+    if (playing_ && steps() > 0) {
+      play_acc += dt * view_.play_speed;
+      while (play_acc >= 1.0) {
+        play_acc -= 1.0;
+        set_step(step_ + 1 >= steps() ? 0 : step_ + 1);
+      }
+    }
+    const bool script_done = measure_frames_ > 0 ? false : script_step();
+    apply_pending();  // the script's action, and what the widgets emitted last frame
+    if (measure_frames_ > 0) {  // the worst case: the dashboard redrawn every frame, at the next step
+      set_step(steps() ? (step_ + 1) % steps() : 0);
+      if (++measured_ == measure_frames_) {
+        const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - measure_start_).count();
+        std::printf("gui: %d frames, dashboard %dx%d redrawn every frame, window %s: %.1f frames/s\n", measured_, view_w_,
+                    view_h_, ctx_.renderer().c_str(), measured_ / s);
+        std::fflush(stdout);
+        measure_frames_ = 0;
+      }
+    }
+    advance_export();
+    if (dirty_) refresh_view();
+    ImGui::SetCurrentContext(imgui_);
+    ImGui_ImplOpenGL3_NewFrame();
+    ImGui_ImplGlfw_NewFrame();
+    ImGui::NewFrame();
+    draw_ui();
+    handle_keys();
+    ImGui::Render();
     int w = 0, h = 0;
     glfwGetFramebufferSize(ctx_.window(), &w, &h);
-    glReadBuffer(GL_BACK);
-    Image img = read_back(w, h);
-    for (std::size_t i = 3; i < img.rgba.size(); i += 4) img.rgba[i] = 255;
-    try {
-      write_png(img, file);
-    } catch (const InputError& e) {
-      message_ = e.what();
+    glBindFramebuffer(GL_FRAMEBUFFER, 0);
+    glViewport(0, 0, w, h);
+    glClearColor(0.93f, 0.94f, 0.96f, 1.0f);
+    glClear(GL_COLOR_BUFFER_BIT);
+    ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
+    if (!screenshot_file_.empty()) {
+      write_screenshot(screenshot_file_);
+      screenshot_file_.clear();
     }
-  }
-
-  int run(const Json& script, const std::string& screenshot_at_end) {
-    script_ = script.is_array() ? script : Json::array();
-    dirty_ = true;
-    auto last = std::chrono::steady_clock::now();
-    double play_acc = 0.0;
-    int frames_after_script = 0;
-    while (!glfwWindowShouldClose(ctx_.window()) && !quit_) {
-      glfwPollEvents();
-      poll_run();
-      const auto now = std::chrono::steady_clock::now();
-      const double dt = std::chrono::duration<double>(now - last).count();
-      last = now;
-      if (playing_ && steps() > 0) {
-        play_acc += dt * view_.play_speed;
-        while (play_acc >= 1.0) {
-          play_acc -= 1.0;
-          set_step(step_ + 1 >= steps() ? 0 : step_ + 1);
-        }
-      }
-      const bool script_done = measure_frames_ > 0 ? false : script_step();
-      apply_pending();  // the script's action, and what the widgets emitted last frame
-      if (measure_frames_ > 0) {  // the worst case: the dashboard redrawn every frame, at the next step
-        set_step(steps() ? (step_ + 1) % steps() : 0);
-        if (++measured_ == measure_frames_) {
-          const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - measure_start_).count();
-          std::printf("gui: %d frames, dashboard %dx%d redrawn every frame, window %s: %.1f frames/s\n", measured_, view_w_,
-                      view_h_, ctx_.renderer().c_str(), measured_ / s);
-          std::fflush(stdout);
-          measure_frames_ = 0;
-        }
-      }
-      advance_export();
-      if (dirty_) refresh_view();
-      ImGui::SetCurrentContext(imgui_);
-      ImGui_ImplOpenGL3_NewFrame();
-      ImGui_ImplGlfw_NewFrame();
-      ImGui::NewFrame();
-      draw_ui();
-      handle_keys();
-      ImGui::Render();
-      int w = 0, h = 0;
-      glfwGetFramebufferSize(ctx_.window(), &w, &h);
-      glBindFramebuffer(GL_FRAMEBUFFER, 0);
-      glViewport(0, 0, w, h);
-      glClearColor(0.93f, 0.94f, 0.96f, 1.0f);
-      glClear(GL_COLOR_BUFFER_BIT);
-      ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
-      if (!screenshot_file_.empty()) {
-        write_screenshot(screenshot_file_);
-        screenshot_file_.clear();
-      }
-      if (script_done && !script_.empty() && pending_.empty() && ++frames_after_script > 2) {
-        if (!screenshot_at_end.empty()) write_screenshot(screenshot_at_end);
-        break;  // a scripted session ends when its script does
-      }
-      glfwSwapBuffers(ctx_.window());
-      if (script_.empty() && !job_->running() && !playing_ && !export_ && pending_.empty())
-        glfwWaitEventsTimeout(0.05);  // idle: do not spin
+    if (script_done && !script_.empty() && pending_.empty() && ++frames_after_script > 2) {
+      if (!screenshot_at_end.empty()) write_screenshot(screenshot_at_end);
+      break;  // a scripted session ends when its script does
     }
-    if (script_.empty() && !screenshot_at_end.empty()) write_screenshot(screenshot_at_end);
-    return 0;
+    glfwSwapBuffers(ctx_.window());
+    if (script_.empty() && !job_->running() && !playing_ && !export_ && pending_.empty())
+      glfwWaitEventsTimeout(0.05);  // idle: do not spin
   }
+  if (script_.empty() && !screenshot_at_end.empty()) write_screenshot(screenshot_at_end);
+  return 0;
+}
 
-private:
-  GlfwContext& ctx_;
-  Scene edit_;                    // the scene being edited
-  std::shared_ptr<Trace> trace_;  // the last run (or the trace opened)
-  bool edited_ = false;           // the scene changed since that run
-  Trace preview_;
-  ViewSettings view_;             // what the view shows (app/gui_fields.hpp)
-  std::string out_;
-  int view_w_, view_h_;
-  ImGuiContext* imgui_ = nullptr;
-  std::unique_ptr<Renderer> renderer_;
-  unsigned view_tex_ = 0;
-  Image frame_;                   // the frame on screen
-  bool dirty_ = true;
-  int step_ = 0, iteration_ = -1;
-  FrameHits hits_;                // where the frame on screen shows what (hover)
-  std::vector<PlanPath> plans_;   // the shown step's plans on the map
-  struct Drag {                   // a mouse drag on the map in progress
-    enum Kind { None, Goal, Move, Corner, Radius, Vertex } kind = None;
-    int zone = -1, corner = 0;    // corner: a box's corner (0..3) or a polygon's vertex
-    Eigen::Vector2d from{0, 0};
-    Zone original;
-  } drag_;
-  bool playing_ = false;
-  std::string message_ = "edit the scene, then Run";
-  std::unique_ptr<RunJob> job_ = std::make_unique<RunJob>();
-  std::unique_ptr<VideoExport> export_;
-  std::deque<Json> pending_;      // actions emitted, applied at the start of the next frame
-  Json script_ = Json::array();
-  std::size_t script_pos_ = 0;
-  std::string screenshot_file_;
-  bool quit_ = false;
-  int measure_frames_ = 0, measured_ = 0;
-  ImVec2 view_origin_{0, 0};
-  float view_scale_ = 1.0f;
-  std::chrono::steady_clock::time_point sleep_until_{};
-  std::chrono::steady_clock::time_point measure_start_;
-};
+}  // namespace window
 
-}  // namespace
+using namespace egompc::engine;
+using namespace egompc::render;
+using window::GuiApp;
+
+namespace {
 
 // The fields a script's "set" takes, from the one list, for --help.
 std::string script_fields_text() {
@@ -977,6 +658,8 @@ std::string script_fields_text() {
   }
   return s + line + "\n  and every solver option as solver.NAME.KEY (see 'egompc options'), e.g. solver.ego.trust_region.";
 }
+
+}  // namespace
 
 int gui_command(int argc, char** argv, int first) {
   Args args("egompc gui [SCENE.json | TRACE.json] [flags]",
