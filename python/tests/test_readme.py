@@ -7,23 +7,7 @@ import numpy as np
 
 import egompc
 from conftest import SOURCE, egompc_cli
-
-
-class MyModel:
-    def name(self):
-        return "double_integrator_readme"
-
-    def states(self):
-        return [("px", "m"), ("py", "m"), ("vx", "m/s"), ("vy", "m/s")]
-
-    def controls(self):
-        return [("ax", "m/s^2"), ("ay", "m/s^2")]
-
-    def planar(self):
-        return (0, 1, -1)
-
-    def derivative(self, x, u):
-        return np.array([x[2], x[3], u[0], u[1]])
+from test_user_model import PointMass as MyModel  # a double integrator
 
 
 class MyCost:
