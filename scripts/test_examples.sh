@@ -17,6 +17,9 @@ cmake --build "$work/build" -j "$(nproc)" > "$work/build.log" || { cat "$work/bu
 cd "$work"
 ./build/hello | tee hello.txt
 grep -q '^goal_reached after' hello.txt
+# The README says what hello prints: that line, to the letter.
+said=$(grep -o 'It prints `[^`]*`' "$src/README.md" | head -1 | sed 's/^It prints `//; s/`$//')
+test -n "$said" && grep -qxF "$said" hello.txt || { echo "the README says hello prints \"$said\"; it printed: $(cat hello.txt)"; exit 1; }
 test -s hello_trace.jsonl
 ./build/bicycle_disks "$work/bicycle.mp4" | tee bicycle.txt
 grep -q '^goal_reached after' bicycle.txt
