@@ -52,7 +52,7 @@ struct OptionField {
 template <class T>
 using OptionFields = std::vector<OptionField<T>>;
 
-// "int", "number", "bool", "string" or "one of": what the window's row and the table show.
+// "int", "number", "bool" or "choice" (a string or enum of named values): for help texts.
 template <class T>
 const char* option_kind(const OptionField<T>& f) {
   switch (f.member.index()) {
