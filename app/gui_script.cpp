@@ -1,12 +1,10 @@
 #include "app/gui_script.hpp"
 
 #include <map>
-#include <set>
 #include <vector>
 
 #include "app/gui_fields.hpp"
 #include "engine/io/error.hpp"
-#include "engine/mpc/model.hpp"
 #include "engine/mpc/scene.hpp"
 
 namespace egompc::app {
