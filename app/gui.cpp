@@ -397,14 +397,9 @@ Layout GuiApp::current_layout() const {
 }
 
 FrameSpec GuiApp::frame_spec(int step, int iteration) const {
-  FrameSpec f;
+  FrameSpec f = view_.frame;
   f.step = step;
   f.iteration = iteration;
-  f.dim_x = view_.dim_x;
-  f.dim_y = view_.dim_y;
-  f.colormap = view_.colormap;
-  f.ei_scale = view_.ei_scale;
-  f.partial_samples = view_.partial_samples;
   return f;
 }
 
@@ -412,7 +407,8 @@ void GuiApp::refresh_view() {
   const Trace& shown = shown_trace();
   try {
     const int d = shown.scene.decision_dim();
-    if (d > 1 && (view_.dim_x >= d || view_.dim_y >= d || view_.dim_x == view_.dim_y)) view_.dim_x = 0, view_.dim_y = 1;
+    FrameSpec& f = view_.frame;
+    if (d > 1 && (f.dim_x >= d || f.dim_y >= d || f.dim_x == f.dim_y)) f.dim_x = 0, f.dim_y = 1;
     frame_ = render_frame(*renderer_, current_layout(), shown, frame_spec(step_, iteration_), view_w_, view_h_, nullptr, &hits_);
     plans_ = hits_.map ? plan_paths(shown, hits_.step) : std::vector<PlanPath>{};  // the hover's plans on the map
   } catch (const std::exception& e) {

@@ -109,6 +109,9 @@ void add_option_fields(std::vector<EditField>& out, const std::string& prefix, c
 }
 
 std::vector<EditField> make_fields() {
+  // The named values of four fields: their setters check against these, the window's combos list them.
+  const std::vector<std::string> modes{"paper", "ml"}, colormaps{"", "viridis", "magma", "diverging"},
+      ei_scales{"auto", "linear", "log"};
   std::vector<EditField> f;
   f.push_back(scene_field("goal", "[x, y], m (also a click on the map)", Json{20, 20}, [](Scene& s, const Json& v, const std::string& p) {
     const Eigen::VectorXd g = vector_of(v, p, 2, 2);
@@ -134,11 +137,13 @@ std::vector<EditField> make_fields() {
   f.push_back(scene_field("solver", "the solver: ego, random, mppi, ...", "mppi", [](Scene& s, const Json& v, const std::string& p) {
     s.solver.type = choice_of(v, p, solver_types());
   }));
+  f.back().choices = solver_types();
   f.push_back(scene_field("mode", "EGO's preset, paper or ml (its options reset to the preset's)", "ml",
-                          [](Scene& s, const Json& v, const std::string& p) {
-                            s.solver.mode = choice_of(v, p, {"paper", "ml"});
+                          [modes](Scene& s, const Json& v, const std::string& p) {
+                            s.solver.mode = choice_of(v, p, modes);
                             s.solver.ego = ego_preset(s.solver.mode);
                           }));
+  f.back().choices = modes;
   f.push_back(scene_field("iterations", "EI iterations, 0 to 10,000 (the same as solver.ego.iterations)", 4,
                           [](Scene& s, const Json& v, const std::string& p) {
                             s.solver.ego.iterations = static_cast<int>(integer_of(v, p, 0, 10000));
@@ -162,8 +167,8 @@ std::vector<EditField> make_fields() {
                          [](ViewSettings& w, const Json& v, const std::string& p) {
                            if (!v.is_array() || v.size() != 2)
                              throw InputError(p, "expected [i, j], two coordinates of u_h in [0, 63], got " + describe_json(v));
-                           w.dim_x = static_cast<int>(integer_of(v[0], p + "[0]", 0, 63));
-                           w.dim_y = static_cast<int>(integer_of(v[1], p + "[1]", 0, 63));
+                           w.frame.dim_x = static_cast<int>(integer_of(v[0], p + "[0]", 0, 63));
+                           w.frame.dim_y = static_cast<int>(integer_of(v[1], p + "[1]", 0, 63));
                          }));
   f.push_back(view_field("layout", "a layout's name (dashboard, surrogate, map, plans, kriging, matrix) or a layout file",
                          "surrogate", [](ViewSettings& w, const Json& v, const std::string& p) {
@@ -184,15 +189,17 @@ std::vector<EditField> make_fields() {
                            std::copy(std::begin(show), std::end(show), w.show_layer);
                          }));
   f.push_back(view_field("colormap", "\"\" (each layer's own), viridis, magma or diverging", "magma",
-                         [](ViewSettings& w, const Json& v, const std::string& p) {
-                           w.colormap = choice_of(v, p, {"", "viridis", "magma", "diverging"});
+                         [colormaps](ViewSettings& w, const Json& v, const std::string& p) {
+                           w.frame.colormap = choice_of(v, p, colormaps);
                          }));
-  f.push_back(view_field("ei_scale", "auto, linear or log", "log", [](ViewSettings& w, const Json& v, const std::string& p) {
-    w.ei_scale = choice_of(v, p, {"auto", "linear", "log"});
+  f.back().choices = colormaps;
+  f.push_back(view_field("ei_scale", "auto, linear or log", "log", [ei_scales](ViewSettings& w, const Json& v, const std::string& p) {
+    w.frame.ei_scale = choice_of(v, p, ei_scales);
   }));
+  f.back().choices = ei_scales;
   f.push_back(view_field("partial_samples", "0 (exact slices) or samples of partial dependence, to 1024", 64,
                          [](ViewSettings& w, const Json& v, const std::string& p) {
-                           w.partial_samples = static_cast<int>(integer_of(v, p, 0, render::kMaxPartialSamples));
+                           w.frame.partial_samples = static_cast<int>(integer_of(v, p, 0, render::kMaxPartialSamples));
                          }));
   f.push_back(view_field("play_speed", "steps per second of Play, 0.5 to 20", 8.0, [](ViewSettings& w, const Json& v, const std::string& p) {
     const double x = json_number(v, p);

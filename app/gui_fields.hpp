@@ -10,18 +10,18 @@
 
 #include "engine/io/json_io.hpp"
 #include "engine/mpc/scene.hpp"
+#include "render/frame.hpp"
 
 namespace egompc::app {
 
-// What the window shows, besides the scene: the slice coordinates, the layout and its layers,
-// colours, and how fast Play steps.
+// What the window shows, besides the scene: the layout and its layers, how the frame draws the
+// slices, and how fast Play steps.
 struct ViewSettings {
-  int dim_x = 0, dim_y = 1;
   std::string layout = "dashboard";
   bool show_layer[4] = {true, true, false, true};  // render::kSliceLayers: mean, std, truth, EI
-  std::string colormap;                            // "": each layer's default
-  std::string ei_scale = "auto";
-  int partial_samples = 0;                         // 0: exact slices
+  // The slices' two coordinates, colormap, EI scale and partial dependence, as every frame
+  // takes them (the step and iteration are the timeline's, set per frame).
+  render::FrameSpec frame;
   double play_speed = 4.0;                         // steps per second
   bool operator==(const ViewSettings&) const = default;
 };
@@ -31,7 +31,7 @@ struct EditField {
   std::string help;     // the value it takes
   bool scene = true;    // false: a view setting, applied without a re-run
   engine::Json example;  // a valid value unlike the default scene's (for the help and the tests)
-  std::vector<std::string> choices;  // a field of named values: its names (the window's combo)
+  std::vector<std::string> choices;  // a field of named values: the names its setter takes (the window's combo)
   // Checks `value` (InputError naming `path`, what was expected and what was found) and sets it.
   // Scene fields leave the scene's cross-field validate() to the caller.
   std::function<void(engine::Scene&, ViewSettings&, const engine::Json& value, const std::string& path)> apply;

@@ -128,8 +128,8 @@ void GuiApp::horizon_and_solver() {
   if (ImGui::InputInt("h (steps)", &h)) emit_set("h", h);
   double delta = edit_.horizon.delta;
   if (ImGui::InputDouble("delta (s)", &delta, 0.05, 0.25, "%.3f")) emit_set("delta", delta);
-  combo("solver", "solver", solver_types(), edit_.solver.type);  // the scene reader's list
-  combo("EGO mode", "mode", {"paper", "ml"}, edit_.solver.mode);
+  combo("solver", "solver", edit_field("solver").choices, edit_.solver.type);  // the scene reader's list
+  combo("EGO mode", "mode", edit_field("mode").choices, edit_.solver.mode);
   int iters = edit_.solver.ego.iterations;
   if (ImGui::InputInt("EI iterations", &iters)) emit_set("iterations", iters);
   int seed = static_cast<int>(edit_.seed);
@@ -196,7 +196,7 @@ void GuiApp::zones() {
 void GuiApp::view_section() {
   if (!ImGui::CollapsingHeader("View", ImGuiTreeNodeFlags_DefaultOpen)) return;
   const int d = edit_.decision_dim();
-  int dx = view_.dim_x, dy = view_.dim_y;
+  int dx = view_.frame.dim_x, dy = view_.frame.dim_y;
   const bool mx = ImGui::SliderInt("slice x (u_h)", &dx, 0, std::max(0, d - 1));
   const bool my = d > 1 && ImGui::SliderInt("slice y (u_h)", &dy, 0, d - 1);
   if ((mx || my) && dx != dy) emit_set("dims", Json{dx, dy});
@@ -216,15 +216,17 @@ void GuiApp::view_section() {
       }
     }
   }
-  combo("colormap", "colormap", {"", "viridis", "magma", "diverging"}, view_.colormap, {"default", "viridis", "magma", "diverging"});
-  combo("EI scale", "ei_scale", {"auto", "linear", "log"}, view_.ei_scale);
+  std::vector<std::string> colormap_labels = edit_field("colormap").choices;
+  colormap_labels.front() = "default";  // "": each layer's own
+  combo("colormap", "colormap", edit_field("colormap").choices, view_.frame.colormap, colormap_labels);
+  combo("EI scale", "ei_scale", edit_field("ei_scale").choices, view_.frame.ei_scale);
   // Partial dependence: the slices averaged over samples of the other coordinates (0: exact slices).
-  bool pd = view_.partial_samples > 0;
+  bool pd = view_.frame.partial_samples > 0;
   if (ImGui::Checkbox("partial dependence", &pd)) emit_set("partial_samples", pd ? 64 : 0);
   if (pd) {
     ImGui::SameLine();
     ImGui::SetNextItemWidth(90);
-    int n = view_.partial_samples;
+    int n = view_.frame.partial_samples;
     if (ImGui::InputInt("samples", &n, 16, 64, ImGuiInputTextFlags_EnterReturnsTrue))
       emit_set("partial_samples", std::clamp(n, 1, kMaxPartialSamples));
   }

@@ -19,6 +19,7 @@ struct FrameSpec {
   std::string colormap;  // "" = viridis for mean, std and truth, magma for EI; or "viridis", "magma", "diverging"
   std::string ei_scale = "auto";  // "auto", "linear" or "log" (ei_on_log_scale)
   int partial_samples = 0;  // > 0: slices and the matrix as partial dependence (SliceSpec::partial_samples)
+  bool operator==(const FrameSpec&) const = default;
 };
 
 // What a drawn frame shows where: its map (or plans) panel and its slice panels, with the step

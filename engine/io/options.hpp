@@ -22,8 +22,8 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 // The values a numeric option may take: [lo, hi], open at lo or hi when lo_open or hi_open. `zero_means`
 // (when set) allows 0 outside that range too, and says what 0 stands for ("10 d").
 struct OptionRange {
-  double lo = -std::numeric_limits<double>::infinity();
-  double hi = std::numeric_limits<double>::infinity();
+  double lo = -kInf;
+  double hi = kInf;
   bool lo_open = false;
   bool hi_open = false;
   const char* zero_means = nullptr;
@@ -107,9 +107,9 @@ Json option_fields_to_json(const T& o, const OptionFields<T>& fields) {
 // Checks one number against its range; the message names `path`, the range and the value.
 inline void check_option_range(double x, bool integer, const OptionRange& r, const std::string& path) {
   if (r.zero_means && x == 0.0) return;
-  if (integer) {
-    if (x >= r.lo && x <= r.hi) return;
+  if (integer) {  // "must be in [lo, hi], got x", as every integer option's message was
     require_in_range(static_cast<int>(x), static_cast<int>(r.lo), static_cast<int>(r.hi), path);
+    return;
   }
   if (r.lo_open && !(x > r.lo)) throw InputError(path, "must be > " + format_number(r.lo) + ", got " + format_number(x));
   if (!r.lo_open && !(x >= r.lo)) throw InputError(path, "must be >= " + format_number(r.lo) + ", got " + format_number(x));

@@ -59,6 +59,30 @@ fs::path fresh_dir(const std::string& name) {
 
 const std::string kScenes = std::string(EGOMPC_SOURCE_DIR) + "/scenes/";
 
+std::string readme_text() { return slurp(fs::path(EGOMPC_SOURCE_DIR) / "README.md"); }
+
+// The body of the first fenced code block (``` ... ```) that opens at or after `from` in `text`;
+// "" when there is none.
+std::string code_block_after(const std::string& text, std::size_t from) {
+  const auto fence = text.find("```", from);
+  if (fence == std::string::npos) return "";
+  const auto body = text.find('\n', fence);
+  const auto close = text.find("```", body);
+  return body == std::string::npos || close == std::string::npos ? "" : text.substr(body + 1, close - body - 1);
+}
+
+// The lines of `text`, each occurrence of `from` (when not empty) replaced by `to`.
+std::vector<std::string> lines_of(const std::string& text, const std::string& from = "", const std::string& to = "") {
+  std::vector<std::string> out;
+  std::istringstream in(text);
+  for (std::string l; std::getline(in, l);) {
+    if (!from.empty())
+      for (auto at = l.find(from); at != std::string::npos; at = l.find(from, at + to.size())) l.replace(at, from.size(), to);
+    out.push_back(l);
+  }
+  return out;
+}
+
 // This machine's name as egompc's temporary file names carry it (".tmp.NAME.HOST.PID").
 std::string temp_host() {
   char host[256] = {0};
@@ -853,24 +877,14 @@ TEST(Cli, RenderTakesTheEiScaleAndRefusesAnUnknownOne) {
 // The README cannot go stale on the main job: its sample summary is what the command prints,
 // the wall times aside (the step-time line is compared from its evaluation count on).
 TEST(Cli, TheReadmesSampleOfTheMainJobIsWhatTheCommandPrints) {
-  const std::string readme = slurp(fs::path(EGOMPC_SOURCE_DIR) / "README.md");
+  const std::string readme = readme_text();
   const auto intro = readme.find("prints a summary like this one");
   ASSERT_NE(intro, std::string::npos);
-  const auto open = readme.find("```\n", intro), close = readme.find("```", open + 4);
-  ASSERT_NE(open, std::string::npos);
-  ASSERT_NE(close, std::string::npos);
-  std::vector<std::string> sample, printed;
-  std::istringstream a(readme.substr(open + 4, close - open - 4));
-  for (std::string l; std::getline(a, l);) sample.push_back(l);
+  const std::vector<std::string> sample = lines_of(code_block_after(readme, intro));
   const fs::path d = fresh_dir("readme_main_job");
   const Result r = egompc("run " + kScenes + "fig8.json --out " + (d / "out" / "fig8").string());
   ASSERT_EQ(r.code, 0) << r.out;
-  std::istringstream b(r.stdout_);
-  for (std::string l; std::getline(b, l);) {
-    for (auto at = l.find((d / "out").string()); at != std::string::npos; at = l.find((d / "out").string()))
-      l.replace(at, (d / "out").string().size(), "out");
-    printed.push_back(l);
-  }
+  const std::vector<std::string> printed = lines_of(r.stdout_, (d / "out").string(), "out");
   ASSERT_EQ(printed.size(), sample.size()) << r.stdout_;
   for (std::size_t i = 0; i < sample.size(); ++i) {
     if (sample[i].rfind("step time", 0) == 0) {
@@ -885,7 +899,7 @@ TEST(Cli, TheReadmesSampleOfTheMainJobIsWhatTheCommandPrints) {
 
 // The README's option tables are what `egompc options` prints from the options' field lists.
 TEST(Cli, TheReadmesOptionTablesAreWhatEgompcOptionsPrints) {
-  const std::string readme = slurp(fs::path(EGOMPC_SOURCE_DIR) / "README.md");
+  const std::string readme = readme_text();
   const std::string begin = "<!-- egompc options: begin -->\n", end = "\n<!-- egompc options: end -->";
   const auto a = readme.find(begin), b = readme.find(end);
   ASSERT_NE(a, std::string::npos);
@@ -903,20 +917,19 @@ TEST(Cli, TheReadmesOptionTablesAreWhatEgompcOptionsPrints) {
 // The README's smallest program is examples/hello/main.cpp (which CTest builds against the
 // installed package and runs), its opening comment aside.
 TEST(Cli, TheReadmesCppExampleIsTheOneTheTestsBuild) {
-  const std::string readme = slurp(fs::path(EGOMPC_SOURCE_DIR) / "README.md");
+  const std::string readme = readme_text();
   const auto open = readme.find("```cpp\n");
   ASSERT_NE(open, std::string::npos);
-  const auto close = readme.find("```\n", open + 7);
   std::string program = slurp(fs::path(EGOMPC_SOURCE_DIR) / "examples" / "hello" / "main.cpp");
   while (program.rfind("//", 0) == 0) program.erase(0, program.find('\n') + 1);
-  EXPECT_EQ(readme.substr(open + 7, close - open - 7), program);
+  EXPECT_EQ(code_block_after(readme, open), program);
 }
 
 // Every flag the README's command synopses name is one the command takes: each line of a code
 // block that starts "egompc COMMAND" (and "egompc bench KIND") is checked against that
 // command's --help.
 TEST(Cli, EveryFlagInTheReadmesSynopsesIsInTheCommandsHelp) {
-  const std::string readme = slurp(fs::path(EGOMPC_SOURCE_DIR) / "README.md");
+  const std::string readme = readme_text();
   std::map<std::string, std::string> help;
   int checked = 0;
   bool in_block = false;
@@ -961,26 +974,18 @@ TEST(Cli, EveryFlagInTheReadmesSynopsesIsInTheCommandsHelp) {
 // wall time aside; the list of files up to its "..."), and the README's table rows are rows of
 // the table it writes, column by column.
 TEST(Cli, TheReadmesSweepExampleIsTheSpecFileAndWhatTheSweepPrintsAndWrites) {
-  const std::string readme = slurp(fs::path(EGOMPC_SOURCE_DIR) / "README.md");
+  const std::string readme = readme_text();
   const std::string spec = slurp(fs::path(EGOMPC_SOURCE_DIR) / "scenes" / "sweeps" / "solvers_zone.json");
   EXPECT_NE(readme.find("```json\n" + spec + "```\n"), std::string::npos) << "the README shows scenes/sweeps/solvers_zone.json";
   const auto cmd = readme.find("egompc sweep scenes/sweeps/solvers_zone.json --jobs 2");
   ASSERT_NE(cmd, std::string::npos);
-  const auto open = readme.find("```\n", readme.find("```\n", cmd) + 4), close = readme.find("```\n", open + 4);
-  std::vector<std::string> sample;
-  std::istringstream a(readme.substr(open + 4, close - open - 4));
-  for (std::string l; std::getline(a, l);) sample.push_back(l);
+  const auto close = readme.find("```\n", cmd) + 4;  // the end of the command's block; the output's is next
+  const std::vector<std::string> sample = lines_of(code_block_after(readme, close));
   ASSERT_EQ(sample.size(), 3u);
   const fs::path d = fresh_dir("readme_sweep");
   const Result r = egompc("sweep " + kScenes + "sweeps/solvers_zone.json --jobs 2 --out " + (d / "out").string());
   ASSERT_EQ(r.code, 0) << r.out;
-  std::vector<std::string> printed;
-  std::istringstream b(r.stdout_);
-  for (std::string l; std::getline(b, l);) {
-    for (auto at = l.find((d / "out").string()); at != std::string::npos; at = l.find((d / "out").string()))
-      l.replace(at, (d / "out").string().size(), "out/sweeps/solvers_zone");
-    printed.push_back(l);
-  }
+  const std::vector<std::string> printed = lines_of(r.stdout_, (d / "out").string(), "out/sweeps/solvers_zone");
   ASSERT_EQ(printed.size(), 3u) << r.stdout_;
   const auto time_aside = [](const std::string& l) { return l.substr(0, l.find(" in ", l.find("failed"))) + l.substr(l.find(" s, ")); };
   EXPECT_EQ(time_aside(printed[0]), time_aside(sample[0]));
@@ -1030,13 +1035,12 @@ TEST(Cli, TheReadmesSweepExampleIsTheSpecFileAndWhatTheSweepPrintsAndWrites) {
 // The README's scene by example is a scene: it reads, and every key of its solver object is one
 // the options take.
 TEST(Cli, TheReadmesSceneByExampleIsAValidScene) {
-  const std::string readme = slurp(fs::path(EGOMPC_SOURCE_DIR) / "README.md");
+  const std::string readme = readme_text();
   const auto intro = readme.find("The schema, by example");
   ASSERT_NE(intro, std::string::npos);
-  const auto open = readme.find("```json\n", intro), close = readme.find("```\n", open + 8);
   const fs::path d = fresh_dir("readme_scene");
   fs::create_directories(d);
-  std::ofstream(d / "scene.json") << readme.substr(open + 8, close - open - 8);
+  std::ofstream(d / "scene.json") << code_block_after(readme, intro);
   const Result r = egompc("run " + (d / "scene.json").string() + " --out " + (d / "out").string());
   EXPECT_EQ(r.code, 0) << r.out;
   EXPECT_NE(r.stdout_.find("scene            fig8 (seed 1, solver ego-paper)"), std::string::npos) << r.stdout_;
