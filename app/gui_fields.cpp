@@ -91,12 +91,7 @@ void add_option_fields(std::vector<EditField>& out, const std::string& prefix, c
     std::string help = std::string(option_kind(f)) + ", " + option_range_text(f) + ": " + f.help;
     EditField e = scene_field(name, help, example_value(defaults, f), [name](Scene& s, const Json& v, const std::string& p) {
       Json j = to_json(s);
-      Json* at = &j;
-      for (std::size_t a = 0, b; a < name.size(); a = b + 1) {
-        b = std::min(name.find('.', a), name.size());
-        at = &(*at)[name.substr(a, b - a)];
-      }
-      *at = v;
+      j[scene_json_pointer(name)] = v;
       try {
         s = scene_from_json(j, !s.builtin_model());
       } catch (const InputError& e) {  // "[3].value: solver.ego.trust_region: must be >= 0, got -1"
@@ -210,6 +205,12 @@ std::vector<EditField> make_fields() {
 }
 
 }  // namespace
+
+Json::json_pointer scene_json_pointer(const std::string& name) {
+  std::string p = "/" + name;
+  std::replace(p.begin(), p.end(), '.', '/');
+  return Json::json_pointer(p);
+}
 
 const std::vector<EditField>& edit_fields() {
   static const std::vector<EditField> fields = make_fields();

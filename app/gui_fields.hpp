@@ -38,6 +38,8 @@ struct EditField {
 };
 
 const std::vector<EditField>& edit_fields();
+// Where a dotted field name sits in a scene's JSON: "solver.ego.trust_region" -> /solver/ego/trust_region.
+engine::Json::json_pointer scene_json_pointer(const std::string& name);
 // The field named `name`, or InputError naming `path` with the nearest name.
 const EditField& edit_field(const std::string& name, const std::string& path = "field");
 // Sets field `name` to `value` in the scene or the view; for a scene field, the scene is then

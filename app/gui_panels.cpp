@@ -44,12 +44,9 @@ void GuiApp::combo(const char* label, const std::string& field, const std::vecto
 }
 
 void GuiApp::option_rows(const std::string& prefix, const Json& scene_json) {
-  const Json* at = &scene_json;
-  for (std::size_t a = 0, b; a < prefix.size(); a = b + 1) {
-    b = std::min(prefix.find('.', a), prefix.size());
-    if (!at->contains(prefix.substr(a, b - a))) return;  // a solver of the user's own: no options here
-    at = &at->at(prefix.substr(a, b - a));
-  }
+  const Json::json_pointer where = scene_json_pointer(prefix);
+  if (!scene_json.contains(where)) return;  // a solver of the user's own: no options here
+  const Json* at = &scene_json.at(where);
   std::vector<std::string> nested;
   for (const EditField& f : edit_fields()) {
     if (f.name.rfind(prefix + ".", 0) != 0) continue;
