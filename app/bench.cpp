@@ -319,7 +319,7 @@ int bench_table1(int argc, char** argv, int first) {
 void scale_budget(Scene& s, double k) {
   const int d = s.decision_dim();
   EgoOptions& e = s.solver.ego;
-  const int n0 = e.initial_points_for(d), B = n0 + e.iterations;
+  const int n0 = e.initial_points_for(d), B = e.evaluations_for(d);
   const int target = std::max(3, static_cast<int>(std::lround(k * B)));
   const int n0_new = std::clamp(static_cast<int>(std::lround(static_cast<double>(target) * n0 / B)), 2, target - 1);
   e.initial_points = n0_new;

@@ -97,7 +97,7 @@ public:
   }
   std::string name() const override { return name_; }
   int evaluations_for(int d) const override {
-    return std::max(2, o_.evaluations > 0 ? o_.evaluations : budget_.initial_points_for(d) + budget_.iterations);
+    return std::max(2, o_.evaluations > 0 ? o_.evaluations : budget_.evaluations_for(d));
   }
   SolveResult minimize(const Objective& f, const Box& box, Rng& rng, const WarmStart& warm) const override {
     return minimize_(f, box, o_, evaluations_for(box.dim()), rng, warm);

@@ -17,7 +17,9 @@ const OptionFields<EgoOptions>& ego_option_fields() {
   using O = EgoOptions;
   static const OptionFields<O> fields = {
       {"initial_points", &O::initial_points, {2, 1e4, false, false, "10 d"}, "n0, the Latin-hypercube design (Jones et al. 1998; paper: 10 m h)"},
-      {"iterations", &O::iterations, {0, 1e4}, "n_max, EI iterations (paper: 10)"},
+      {"max_initial_points", &O::max_initial_points, {2, 1e4, false, false, "no cap"},
+       "> 0, with initial_points 0: the design is 10 d points but at most this many; the points saved go to EI iterations (ours)"},
+      {"iterations", &O::iterations, {0, 1e4}, "n_max, EI iterations (paper: 10), plus any points max_initial_points saves"},
       {"maximin_candidates", &O::maximin_candidates, {1, 1000}, "> 1: the best of that many Latin hypercubes by maximin (ours)"},
       {"log_ei", &O::log_ei, {}, "ARS maximizes log EI: the same argmax as EI, without flat zeros (ours)"},
       {"ars_start_points", &O::ars_start_points, {1, 1000}, "ARS starts from this many best design points, and uniform draws"},
@@ -28,7 +30,11 @@ const OptionFields<EgoOptions>& ego_option_fields() {
        "> 0: each iteration searches within this many half-ranges of the best point; 0: the whole box (ours)"},
       {"duplicate_tolerance", &O::duplicate_tolerance, {0, kInf}, "an EI point this close (scaled units) to a design point is skipped"},
       {"incremental_update", &O::incremental_update, {}, "fixed length-scales: grow the Cholesky factor in O(n^2) per point"},
-      {"refit_every", &O::refit_every, {1, 1e4}, "ml: refit at iterations 1, 1 + k, ...; between, grow the factor (ours)"},
+      {"refit_every", &O::refit_every, {1, 1e4, false, false, "max(2, n_max / 10)"},
+       "ml: refit at iterations 1, 1 + k, ...; between, grow the factor (ours)"},
+      {"trust_region_failures", &O::trust_region_failures, {1, 1e4, false, false, "fixed"},
+       "> 0: after this many iterations in a row without improvement the trust region halves (TuRBO's rule; ours)"},
+      {"trust_region_min", &O::trust_region_min, {0, kInf, true}, "the smallest trust region halving reaches, half-ranges"},
       {"time_budget_ms", &O::time_budget_ms, {0, 3.6e6}, "> 0: anytime stop after this wall time with the best so far"},
   };
   return fields;
@@ -77,7 +83,15 @@ EgoOptions ml_ego_options() {
   o.kriging.ml_starts = 1;
   o.kriging.ml_warm_evaluations = 20;
   o.kriging.ml_relative_tolerance = 1e-6;
-  o.refit_every = 2;
+  // Long horizons (README, "How time grows with d"): the design stops at 80 points and the rest
+  // of the budget goes to EI iterations, refit about ten times a solve (every second iteration
+  // up to n_max = 29); the trust region halves after three iterations in a row without
+  // improvement; the nugget is estimated with the length-scales.
+  o.max_initial_points = 80;
+  o.refit_every = 0;
+  o.trust_region_failures = 3;
+  o.trust_region_min = 0.05;
+  o.kriging.estimate_nugget = true;
   return o;
 }
 
@@ -360,7 +374,8 @@ SolveResult ego_run(const Objective& objective, const BatchedObjective* batched,
 
   SolveResult res;
   res.solver = "ego";
-  History hist(objective, d, n0 + static_cast<int>(warm.points.rows()) + options.iterations);
+  const int n_max = options.iterations_for(d);
+  History hist(objective, d, n0 + static_cast<int>(warm.points.rows()) + n_max);
 
   // Steps 1-2: initial design (Latin hypercube), with any warm-start points in it.
   auto t_obj = Clock::now();
@@ -387,7 +402,12 @@ SolveResult ego_run(const Objective& objective, const BatchedObjective* batched,
   ArsOptions ars_options = options.ars;
   ars_options.evaluations = options.ei_evaluations_for(d);
   int points_in_model = 0;
-  for (int i = 1; i <= options.iterations; ++i) {
+  const int refit_interval = options.refit_interval_for(d);
+  // The trust region in use: it halves after trust_region_failures iterations in a row that do
+  // not improve on the best point (never below trust_region_min).
+  double trust_region = options.trust_region;
+  int failures = 0;
+  for (int i = 1; i <= n_max; ++i) {
     if (out_of_time()) {
       res.hit_time_budget = true;
       break;
@@ -396,7 +416,7 @@ SolveResult ego_run(const Objective& objective, const BatchedObjective* batched,
     it.iteration = i;
     // Step 5: fit (or, with fixed length-scales, grow the factor by the points added since).
     auto t = Clock::now();
-    const bool refit = fixed ? !options.incremental_update : (i - 1) % options.refit_every == 0;
+    const bool refit = fixed ? !options.incremental_update : (i - 1) % refit_interval == 0;
     if (i == 1 || refit) {
       const KrigingHyper seed = (i == 1) ? warm.hyper : model.hyper();
       model = fit_kriging(hist.X(), hist.y(), box, options.kriging, seed);
@@ -423,7 +443,7 @@ SolveResult ego_run(const Objective& objective, const BatchedObjective* batched,
                       });
     Eigen::MatrixXd starts(ns, d);
     for (int k = 0; k < ns; ++k) starts.row(k) = hist.X().row(order[static_cast<std::size_t>(k)]);
-    it.exploit = i > options.iterations - options.exploit_last;
+    it.exploit = i > n_max - options.exploit_last;
     PredictWorkspace ws;
     Eigen::VectorXd mean, var;
     const BatchObjective criterion =
@@ -436,7 +456,7 @@ SolveResult ego_run(const Objective& objective, const BatchedObjective* batched,
             f = -f;
           })
                          : BatchObjective([&](const Eigen::MatrixXd& Xq, Eigen::ArrayXd& f) { f = -ei(Xq); });
-    const Box search = ego_search_box(box, starts.row(0).transpose(), options.trust_region);
+    const Box search = ego_search_box(box, starts.row(0).transpose(), trust_region);
     if (options.trust_region > 0.0) {  // recorded, so that a view draws the box that was searched
       it.search_lo = search.lo;
       it.search_hi = search.hi;
@@ -454,10 +474,19 @@ SolveResult ego_run(const Objective& objective, const BatchedObjective* batched,
     const Eigen::MatrixXd s_old = box.to_scaled(hist.X());
     const double nearest = (s_old.rowwise() - s_new.row(0)).rowwise().norm().minCoeff();
     t = Clock::now();
+    const double best_before = hist.y()[order[0]];
+    bool improved = false;
     if (nearest <= options.duplicate_tolerance) {
       it.skipped = true;
     } else {
-      hist.evaluate(ars.x, i);
+      improved = hist.evaluate(ars.x, i) < best_before;
+    }
+    if (options.trust_region > 0.0 && options.trust_region_failures > 0) {
+      failures = improved ? 0 : failures + 1;
+      if (failures == options.trust_region_failures) {
+        trust_region = std::max(0.5 * trust_region, std::min(options.trust_region_min, options.trust_region));
+        failures = 0;
+      }
     }
     it.objective_ms = ms_since(t);
     res.fit_ms += it.fit_ms;

@@ -27,7 +27,9 @@ using BatchedObjective = std::function<Eigen::VectorXd(const Eigen::MatrixXd& X)
 
 struct EgoOptions {
   int initial_points = 0;          // n0; 0 means 10 * d (Jones et al. 1998; paper: 10 * m * h)
-  int iterations = 10;             // n_max, EI iterations (paper: 10)
+  int max_initial_points = 0;      // > 0, with initial_points = 0: the design is 10 d points but at most this many, and
+                                   // the points it saves go to EI iterations, so the budget stays 10 d + iterations (ours)
+  int iterations = 10;             // n_max, EI iterations (paper: 10), before any points max_initial_points adds
   int maximin_candidates = 1;      // > 1: best of that many Latin hypercubes by maximin (ours)
   bool log_ei = true;              // ARS maximizes log EI: same argmax as EI, no flat zeros (ours)
   int ars_start_points = 1;        // ARS starts from this many best design points (and uniform draws)
@@ -39,12 +41,26 @@ struct EgoOptions {
   double duplicate_tolerance = 1e-8;  // an EI point this close (scaled units) to a design point is skipped
   bool incremental_update = true;  // fixed length-scales: grow the Cholesky factor in O(n^2) per point
   int refit_every = 1;             // ML length-scales: refit at iterations 1, 1 + k, 1 + 2k, ...; between,
-                                   // grow the factor with the last fit's hyper-parameters (O(n^2) per point) (ours)
+                                   // grow the factor with the last fit's hyper-parameters (O(n^2) per point);
+                                   // 0: k = max(2, n_max / 10), about ten fits a solve (ours)
+  int trust_region_failures = 0;   // > 0, with trust_region > 0: after this many iterations in a row that do not
+                                   // improve on the best point, the trust region halves, down to trust_region_min
+                                   // (the failure rule of TuRBO, Eriksson et al. 2019); 0: fixed (ours)
+  double trust_region_min = 0.05;  // the smallest trust region halving reaches, half-ranges
   double time_budget_ms = 0.0;     // > 0: anytime stop after this wall time, returning the best so far
   KrigingOptions kriging;          // paper: squared exponential, zero trend, unit length-scale
   ArsOptions ars;                  // paper: fixed budget of EI evaluations (we use 1000)
 
-  int initial_points_for(int d) const { return initial_points > 0 ? initial_points : 10 * d; }
+  int initial_points_for(int d) const {
+    if (initial_points > 0) return initial_points;
+    return max_initial_points > 0 ? std::min(10 * d, max_initial_points) : 10 * d;
+  }
+  // n_max at dimension d: iterations, plus the design points max_initial_points saved.
+  int iterations_for(int d) const { return iterations + (initial_points > 0 ? 0 : 10 * d - initial_points_for(d)); }
+  // The budget, n0 + n_max: every solver compared with EGO gets this many evaluations.
+  int evaluations_for(int d) const { return initial_points_for(d) + iterations_for(d); }
+  // Iterations between two ML fits (refit_every, or its rule when 0).
+  int refit_interval_for(int d) const { return refit_every > 0 ? refit_every : std::max(2, iterations_for(d) / 10); }
   int ei_evaluations_for(int d) const {
     return ei_evaluations_per_dimension > 0 ? std::min(ars.evaluations, ei_evaluations_per_dimension * d) : ars.evaluations;
   }
@@ -58,9 +74,11 @@ const OptionFields<EgoOptions>& ego_option_fields();
 
 // The paper's method as printed: SE correlation with unit length-scale, simple Kriging.
 EgoOptions paper_ego_options();
-// Ours: Matern 5/2, ordinary Kriging, anisotropic length-scales by maximum likelihood, a
-// nugget of 1e-6, the EI search kept within a quarter of each half-range of the best point
-// (trust_region = 0.25), and the last two iterations spent on the Kriging mean's minimizer.
+// Ours: Matern 5/2, ordinary Kriging, anisotropic length-scales and the nugget by maximum
+// likelihood, the EI search kept within a quarter of each half-range of the best point
+// (trust_region = 0.25, halved after three iterations in a row without improvement), the last
+// two iterations spent on the Kriging mean's minimizer, and a design of at most 80 points (the
+// budget 10 d + 10 stays: above d = 8 the rest goes to EI iterations).
 EgoOptions ml_ego_options();
 
 // What one EI iteration did, with enough to rebuild its Kriging model exactly.
@@ -147,7 +165,7 @@ class EgoSolver : public Solver {
 public:
   explicit EgoSolver(EgoOptions options) : options_(std::move(options)) { options_.validate(); }
   std::string name() const override { return "ego"; }
-  int evaluations_for(int d) const override { return options_.initial_points_for(d) + options_.iterations; }
+  int evaluations_for(int d) const override { return options_.evaluations_for(d); }
   SolveResult minimize(const Objective& f, const Box& box, Rng& rng, const WarmStart& warm) const override {
     return ego_minimize(f, box, options_, rng, warm);
   }
@@ -162,7 +180,7 @@ class RandomSearchSolver : public Solver {
 public:
   explicit RandomSearchSolver(EgoOptions budget_of) : budget_(std::move(budget_of)) { budget_.validate(); }
   std::string name() const override { return "random"; }
-  int evaluations_for(int d) const override { return budget_.initial_points_for(d) + budget_.iterations; }
+  int evaluations_for(int d) const override { return budget_.evaluations_for(d); }
   SolveResult minimize(const Objective& f, const Box& box, Rng& rng, const WarmStart& warm) const override {
     return random_search_minimize(f, box, evaluations_for(box.dim()), rng, warm);
   }

@@ -170,7 +170,8 @@ TEST(Render, SlicesCarryTheTrustRegionEachIterationSearchedIn) {
   Rng rng(3);
   const Trace ml = simulate(s, rng);
   const Box box = s.decision_box();
-  for (int k = 0; k < 10; k += 3) {
+  int points = 0;
+  for (int k = 0; k < 10; ++k) {
     SliceSpec spec;
     spec.iteration = k;
     spec.resolution = 8;
@@ -179,9 +180,15 @@ TEST(Render, SlicesCarryTheTrustRegionEachIterationSearchedIn) {
     ASSERT_EQ(g.search_lo.size(), box.dim()) << k;
     const Eigen::ArrayXd width = (g.search_hi - g.search_lo).array();
     EXPECT_TRUE((width > 0.0).all() && (width <= 0.25 * (box.hi - box.lo).array() + 1e-12).all()) << k;
+    if (ml.steps[0].solve.iterations[static_cast<std::size_t>(k)].skipped) {
+      EXPECT_EQ(g.x_next.size(), 0) << "a skipped point (a duplicate) is not drawn, " << k;
+      continue;
+    }
     ASSERT_GT(g.x_next.size(), 0) << k;
     EXPECT_TRUE(((g.x_next - g.search_lo).array() >= 0.0).all() && ((g.search_hi - g.x_next).array() >= 0.0).all()) << k;
+    ++points;
   }
+  EXPECT_GE(points, 5) << "most iterations evaluate their point";
   SliceSpec spec;
   spec.resolution = 8;
   EXPECT_EQ(compute_slice(fig8_trace(), spec).search_lo.size(), 0);

@@ -273,3 +273,79 @@ TEST(Ego, TheTrustRegionHalvesTheMlGapOnTheSevenStepUavProblem) {
   EXPECT_LT(median(with), 0.4);
   EXPECT_LT(median(with), 0.8 * median(without));
 }
+
+TEST(Ego, AtMostEightyDesignPointsAndTheRestOfTheBudgetOnEiIterations) {
+  // ml mode at d = 10: the design stops at max_initial_points = 80 and the 20 points it saves
+  // go to EI iterations, so the budget is the paper's 10 d + 10 = 110; below d = 8 nothing changes.
+  const EgoOptions o = ml_ego_options();
+  EXPECT_EQ(o.initial_points_for(7), 70);
+  EXPECT_EQ(o.iterations_for(7), 10);
+  EXPECT_EQ(o.initial_points_for(10), 80);
+  EXPECT_EQ(o.iterations_for(10), 30);
+  EXPECT_EQ(o.evaluations_for(10), 110);
+  EXPECT_EQ(paper_ego_options().evaluations_for(10), 110);
+  EXPECT_EQ(EgoSolver(o).evaluations_for(10), 110);
+  EXPECT_EQ(RandomSearchSolver(o).evaluations_for(10), 110) << "the baselines get the same budget";
+  EgoOptions fixed = o;
+  fixed.initial_points = 100;  // an explicit design is not capped, and adds nothing to n_max
+  EXPECT_EQ(fixed.initial_points_for(10), 100);
+  EXPECT_EQ(fixed.iterations_for(10), 10);
+
+  const TestProblem p = uav_problem(10);
+  Rng rng(5);
+  const SolveResult r = ego_minimize(p.f, p.box, o, rng);
+  ASSERT_EQ(r.iterations.size(), 30u);
+  EXPECT_EQ(std::count(r.origin.begin(), r.origin.end(), 0), 80);
+  int skipped = 0;
+  for (const auto& it : r.iterations) skipped += it.skipped;
+  EXPECT_EQ(r.evaluations, 110 - skipped);
+  // The last exploit_last of the 30 minimize the mean; refits come every max(2, 30 / 10) = 3.
+  for (int k = 1; k <= 30; ++k) {
+    const EgoIteration& it = r.iterations[static_cast<std::size_t>(k - 1)];
+    EXPECT_EQ(it.exploit, k > 30 - o.exploit_last) << k;
+    EXPECT_EQ(it.refit, (k - 1) % 3 == 0) << k;
+  }
+  EXPECT_EQ(o.refit_interval_for(3), 2);
+  EXPECT_EQ(o.refit_interval_for(15), 8);
+}
+
+TEST(Ego, TheTrustRegionHalvesAfterThreeIterationsInARowWithoutImprovement) {
+  // Replays the rule from the history: an iteration improves when its point is below every
+  // earlier value; after trust_region_failures failures in a row the region halves (never below
+  // trust_region_min). Each recorded search box must be the region so predicted, around the
+  // best point so far; the run must halve at least once for the check to mean anything.
+  const TestProblem p = uav_problem(12);
+  const EgoOptions o = ml_ego_options();
+  ASSERT_EQ(o.trust_region_failures, 3);
+  int halvings = 0;
+  for (int s = 1; s <= 2; ++s) {
+    Rng rng(s);
+    const SolveResult r = ego_minimize(p.f, p.box, o, rng);
+    double tr = o.trust_region;
+    int failures = 0, row = 0;
+    while (r.origin[static_cast<std::size_t>(row)] == 0) ++row;  // the first EI point
+    for (const EgoIteration& it : r.iterations) {
+      Eigen::Index best;
+      const double best_before = r.y.head(it.design_size).minCoeff(&best);
+      const Box region = ego_search_box(p.box, r.X.row(best).transpose(), tr);
+      ASSERT_EQ(it.search_lo, region.lo) << "iteration " << it.iteration << ", seed " << s;
+      ASSERT_EQ(it.search_hi, region.hi) << "iteration " << it.iteration << ", seed " << s;
+      bool improved = false;
+      if (!it.skipped) improved = r.y[row++] < best_before;
+      failures = improved ? 0 : failures + 1;
+      if (failures == o.trust_region_failures) {
+        const double next = std::max(0.5 * tr, o.trust_region_min);
+        halvings += next < tr;
+        tr = next;
+        failures = 0;
+      }
+    }
+  }
+  EXPECT_GE(halvings, 1);
+  // With the rule off, every box has the same half-width where the box does not clip it.
+  EgoOptions off = o;
+  off.trust_region_failures = 0;
+  Rng rng(1);
+  for (const EgoIteration& it : ego_minimize(p.f, p.box, off, rng).iterations)
+    EXPECT_NEAR((it.search_hi - it.search_lo).maxCoeff(), 2.0 * o.trust_region, 1e-12);
+}
