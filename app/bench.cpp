@@ -119,9 +119,10 @@ int bench_ego(int argc, char** argv, int first) {
             "uav2-D for two inputs (turn rate and speed) and d = 2, 4, ..., 20; their minima are\n"
             "recomputed by 'egompc bench reference'.\n"
             "Modes: paper (SE, unit length-scale, simple Kriging, EI over the whole box) and ml\n"
-            "(ours: Matern 5/2, ordinary Kriging, ML length-scales, EI within a trust region of\n"
-            "the best point, the last two iterations on the mean); random is random search with\n"
-            "EGO's budget.",
+            "(ours: Matern 5/2, ordinary Kriging, ML length-scales and nugget, EI within a trust\n"
+            "region of the best point that halves after three iterations without improvement,\n"
+            "the last two iterations on the mean, a design of at most 80 points with the rest of\n"
+            "the budget on EI iterations); random is random search with EGO's budget.",
             {{"--seeds", "N", "seeds per problem and mode (default 20)"},
              {"--problems", "LIST", "comma-separated: branin, hartmann6, uavD (D = 1..20), uav2-D (D = 2, 4, ..., 20); default branin,hartmann6,uav1,...,uav7"},
              {"--modes", "LIST", "comma-separated among paper,ml,random (default paper,ml)"},

@@ -30,7 +30,7 @@ const OptionFields<EgoOptions>& ego_option_fields() {
        "> 0: each iteration searches within this many half-ranges of the best point; 0: the whole box (ours)"},
       {"duplicate_tolerance", &O::duplicate_tolerance, {0, kInf}, "an EI point this close (scaled units) to a design point is skipped"},
       {"incremental_update", &O::incremental_update, {}, "fixed length-scales: grow the Cholesky factor in O(n^2) per point"},
-      {"refit_every", &O::refit_every, {1, 1e4, false, false, "max(2, n_max / 10)"},
+      {"refit_every", &O::refit_every, {1, 1e4, false, false, "max(2, n_max / 5)"},
        "ml: refit at iterations 1, 1 + k, ...; between, grow the factor (ours)"},
       {"trust_region_failures", &O::trust_region_failures, {1, 1e4, false, false, "fixed"},
        "> 0: after this many iterations in a row without improvement the trust region halves (TuRBO's rule; ours)"},
@@ -84,8 +84,8 @@ EgoOptions ml_ego_options() {
   o.kriging.ml_warm_evaluations = 20;
   o.kriging.ml_relative_tolerance = 1e-6;
   // Long horizons (README, "How time grows with d"): the design stops at 80 points and the rest
-  // of the budget goes to EI iterations, refit about ten times a solve (every second iteration
-  // up to n_max = 29); the trust region halves after three iterations in a row without
+  // of the budget goes to EI iterations, refit about five times a solve (every second iteration
+  // up to n_max = 14); the trust region halves after three iterations in a row without
   // improvement; the nugget is estimated with the length-scales.
   o.max_initial_points = 80;
   o.refit_every = 0;

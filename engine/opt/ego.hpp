@@ -42,7 +42,7 @@ struct EgoOptions {
   bool incremental_update = true;  // fixed length-scales: grow the Cholesky factor in O(n^2) per point
   int refit_every = 1;             // ML length-scales: refit at iterations 1, 1 + k, 1 + 2k, ...; between,
                                    // grow the factor with the last fit's hyper-parameters (O(n^2) per point);
-                                   // 0: k = max(2, n_max / 10), about ten fits a solve (ours)
+                                   // 0: k = max(2, n_max / 5), about five fits a solve (ours)
   int trust_region_failures = 0;   // > 0, with trust_region > 0: after this many iterations in a row that do not
                                    // improve on the best point, the trust region halves, down to trust_region_min
                                    // (the failure rule of TuRBO, Eriksson et al. 2019); 0: fixed (ours)
@@ -60,7 +60,7 @@ struct EgoOptions {
   // The budget, n0 + n_max: every solver compared with EGO gets this many evaluations.
   int evaluations_for(int d) const { return initial_points_for(d) + iterations_for(d); }
   // Iterations between two ML fits (refit_every, or its rule when 0).
-  int refit_interval_for(int d) const { return refit_every > 0 ? refit_every : std::max(2, iterations_for(d) / 10); }
+  int refit_interval_for(int d) const { return refit_every > 0 ? refit_every : std::max(2, iterations_for(d) / 5); }
   int ei_evaluations_for(int d) const {
     return ei_evaluations_per_dimension > 0 ? std::min(ars.evaluations, ei_evaluations_per_dimension * d) : ars.evaluations;
   }

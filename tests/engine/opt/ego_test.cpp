@@ -299,14 +299,14 @@ TEST(Ego, AtMostEightyDesignPointsAndTheRestOfTheBudgetOnEiIterations) {
   int skipped = 0;
   for (const auto& it : r.iterations) skipped += it.skipped;
   EXPECT_EQ(r.evaluations, 110 - skipped);
-  // The last exploit_last of the 30 minimize the mean; refits come every max(2, 30 / 10) = 3.
+  // The last exploit_last of the 30 minimize the mean; refits come every max(2, 30 / 5) = 6.
   for (int k = 1; k <= 30; ++k) {
     const EgoIteration& it = r.iterations[static_cast<std::size_t>(k - 1)];
     EXPECT_EQ(it.exploit, k > 30 - o.exploit_last) << k;
-    EXPECT_EQ(it.refit, (k - 1) % 3 == 0) << k;
+    EXPECT_EQ(it.refit, (k - 1) % 6 == 0) << k;
   }
   EXPECT_EQ(o.refit_interval_for(3), 2);
-  EXPECT_EQ(o.refit_interval_for(15), 8);
+  EXPECT_EQ(o.refit_interval_for(15), 16);
 }
 
 TEST(Ego, TheTrustRegionHalvesAfterThreeIterationsInARowWithoutImprovement) {
