@@ -190,6 +190,30 @@ TEST(Cli, BenchQualityComparesSolversAtBudgetsAndModelledEvaluationCosts) {
   EXPECT_EQ(egompc("bench quality --warm sometimes").code, 2);
 }
 
+// ml mode caps its design at 80 points and gives the rest of 10 d + 10 to EI iterations: at
+// d = 10 its budget, and every other solver's, is still 110, and 55 at half of it.
+TEST(Cli, BenchQualityKeepsTheBudgetOfAnMlSolveWhoseDesignIsCapped) {
+  const fs::path d = fresh_dir("capped");
+  fs::create_directories(d);
+  nlohmann::json scene = nlohmann::json::parse(slurp(fs::path(kScenes) / "long_h10.json"));
+  scene["stop"]["max_steps"] = 2;
+  std::ofstream(d / "long_h10.json") << scene.dump(1);
+  const Result r = egompc("bench quality --seeds 1 --scenes " + d.string() +
+                          " --only long_h10 --solvers ego-ml,random --budgets 0.5,1 --warm no --json");
+  ASSERT_EQ(r.code, 0) << r.out;
+  const auto rows = nlohmann::json::parse(r.stdout_);
+  ASSERT_EQ(rows.size(), 4u);
+  for (const auto& row : rows) {
+    const int budget = row["budget_factor"] == 1.0 ? 110 : 55;
+    EXPECT_EQ(row["budget"], budget) << row.dump();
+    if (row["solver"] == "random") EXPECT_EQ(row["evaluations_per_step_median"], budget) << row.dump();
+    // EGO skips an EI point that repeats a design point: a few evaluations fewer, never more.
+    if (row["solver"] == "ego-ml") EXPECT_GE(row["evaluations_per_step_median"].get<double>(), budget - 5) << row.dump();
+    EXPECT_LE(row["evaluations_per_step_median"].get<double>(), budget) << row.dump();
+  }
+  fs::remove_all(d);
+}
+
 TEST(Cli, BenchQualityFindsWhereEachSolverIsFastestFromSavedRowsAndDrawsTheCrossover) {
   const fs::path d = fresh_dir("crossover");
   fs::create_directories(d);
