@@ -83,7 +83,7 @@ EgoOptions ml_ego_options() {
   o.kriging.ml_starts = 1;
   o.kriging.ml_warm_evaluations = 20;
   o.kriging.ml_relative_tolerance = 1e-6;
-  // Long horizons (README, "How time grows with d"): the design stops at 80 points and the rest
+  // Long horizons (README, "Why ml mode stops its design at 80 points"): the design stops at 80 points and the rest
   // of the budget goes to EI iterations, refit about five times a solve (every second iteration
   // up to n_max = 14); the trust region halves after three iterations in a row without
   // improvement; the nugget is estimated with the length-scales.
