@@ -20,6 +20,7 @@
 #include "app/crossover.hpp"
 #include "app/run_support.hpp"
 #include "app/table.hpp"
+#include "engine/opt/baseline_solvers.hpp"
 #include "engine/opt/ego.hpp"
 #include "engine/mpc/simulate.hpp"
 #include "engine/io/statistics.hpp"
@@ -81,6 +82,7 @@ void draw_scaling_figure(const Json& rows, const std::vector<std::string>& modes
       BandSeries t, g;
       t.label = g.label = mode + (family == "uav" ? " mode, one input (uavD)" : " mode, two inputs (uav2-D)");
       if (mode == "random") t.label = g.label = std::string("random search") + (family == "uav" ? ", one input" : ", two inputs");
+      if (mode == "bobyqa") t.label = g.label = std::string("BOBYQA") + (family == "uav" ? ", one input" : ", two inputs");
       for (const auto& r : rows) {
         const std::string name = r.at("problem").get<std::string>();
         const bool two = name.rfind("uav2-", 0) == 0, one = !two && name.rfind("uav", 0) == 0;
@@ -122,10 +124,12 @@ int bench_ego(int argc, char** argv, int first) {
             "(ours: Matern 5/2, ordinary Kriging, ML length-scales and nugget, EI within a trust\n"
             "region of the best point that halves after three iterations without improvement,\n"
             "the last two iterations on the mean, a design of at most 80 points with the rest of\n"
-            "the budget on EI iterations); random is random search with EGO's budget.",
+            "the budget on EI iterations); random is random search with EGO's budget; bobyqa is\n"
+            "NLopt's BOBYQA (Powell 2009: quadratic models in a trust region; the subplex solver\n"
+            "with algorithm bobyqa) from one uniform draw, with EGO's budget.",
             {{"--seeds", "N", "seeds per problem and mode (default 20)"},
              {"--problems", "LIST", "comma-separated: branin, hartmann6, uavD (D = 1..20), uav2-D (D = 2, 4, ..., 20); default branin,hartmann6,uav1,...,uav7"},
-             {"--modes", "LIST", "comma-separated among paper,ml,random (default paper,ml)"},
+             {"--modes", "LIST", "comma-separated among paper,ml,random,bobyqa (default paper,ml)"},
              {"--figure", "FILE", "also draw how time and gap grow with d over the UAV problems, log-log (.png, .pdf or .svg)"},
              {"--ml-options", "JSON", "ml mode's EGO options changed, as a scene's solver.ego object, e.g. '{\"refit_every\": 1}'"},
              {"--json", "", "print the rows as a JSON array instead of a table"}},
@@ -147,8 +151,8 @@ int bench_ego(int argc, char** argv, int first) {
       args.has("--problems") ? split_list(args.value("--problems")) : all_problem_names();
   const std::vector<std::string> modes = split_list(args.value("--modes", "paper,ml"));
   for (const auto& m : modes)
-    if (m != "paper" && m != "ml" && m != "random")
-      throw UsageError("--modes", "unknown mode \"" + m + "\"; expected some of paper, ml, random");
+    if (m != "paper" && m != "ml" && m != "random" && m != "bobyqa")
+      throw UsageError("--modes", "unknown mode \"" + m + "\"; expected some of paper, ml, random, bobyqa");
   std::vector<TestProblem> resolved;
   for (const auto& p : problems) resolved.push_back(problem_by_name(p));  // validate all before any work
 
@@ -161,8 +165,21 @@ int bench_ego(int argc, char** argv, int first) {
       std::vector<double> ms, gap, fit, search, obj, evals;
       for (int s = 1; s <= seeds; ++s) {
         Rng rng(static_cast<std::uint64_t>(s));
-        const SolveResult r = mode == "random" ? RandomSearchSolver(o).minimize(p.f, p.box, rng, {})
-                                               : EgoSolver(o).minimize(p.f, p.box, rng, {});
+        SolveResult r;
+        if (mode == "random") {
+          r = RandomSearchSolver(o).minimize(p.f, p.box, rng, {});
+        } else if (mode == "bobyqa") {
+          // One start, drawn uniformly from the box by the seed: the local search's nominal plan.
+          SubplexOptions local;
+          local.algorithm = "bobyqa";
+          local.starts = 1;
+          WarmStart from;
+          from.points.resize(1, p.box.dim());
+          for (int j = 0; j < p.box.dim(); ++j) from.points(0, j) = rng.uniform(p.box.lo[j], p.box.hi[j]);
+          r = subplex_minimize(p.f, p.box, local, o.evaluations_for(p.box.dim()), rng, from);
+        } else {
+          r = EgoSolver(o).minimize(p.f, p.box, rng, {});
+        }
         ms.push_back(r.elapsed_ms);
         gap.push_back(r.y_best - p.minimum);
         fit.push_back(r.fit_ms);

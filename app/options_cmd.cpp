@@ -56,7 +56,7 @@ std::string options_markdown() {
                     {{"default", CemOptions{}}});
   table<GradientOptions>(out, "solver.gradient", "gradient NMPC (`GradientOptions`)", gradient_option_fields(),
                          {{"default", GradientOptions{}}});
-  table<SubplexOptions>(out, "solver.subplex", "multistart Subplex (`SubplexOptions`)", subplex_option_fields(),
+  table<SubplexOptions>(out, "solver.subplex", "multistart Subplex or BOBYQA (`SubplexOptions`)", subplex_option_fields(),
                         {{"default", SubplexOptions{}}});
   table<ReferenceOptions>(out, "solver.reference", "the `reference`, `grid` and `multistart` solvers (`ReferenceOptions`)",
                           reference_option_fields(), {{"default", ReferenceOptions{}}});

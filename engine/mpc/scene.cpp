@@ -152,8 +152,10 @@ const std::vector<std::string>& solver_types() {
 
 std::vector<std::string> solver_names() {
   std::vector<std::string> out{"ego", "ego-paper", "ego-ml"};
-  for (const auto& t : solver_types())
+  for (const auto& t : solver_types()) {
     if (t != "ego") out.push_back(t);
+    if (t == "subplex") out.push_back("bobyqa");  // the local search with algorithm "bobyqa"
+  }
   return out;
 }
 
@@ -171,6 +173,11 @@ void set_solver_by_name(Scene& scene, const std::string& name, const std::string
     scene.solver.ego = ego_preset(scene.solver.mode);
     return;
   }
+  if (name == "bobyqa") {
+    scene.solver.type = "subplex";
+    scene.solver.subplex.algorithm = "bobyqa";
+    return;
+  }
   const auto& types = solver_types();
   if (std::find(types.begin(), types.end(), name) != types.end()) {
     scene.solver.type = name;
@@ -182,6 +189,7 @@ void set_solver_by_name(Scene& scene, const std::string& name, const std::string
 }
 
 std::string solver_label(const SolverSpec& s) {
+  if (s.kind() == SolverKind::Subplex && s.subplex.algorithm == "bobyqa") return "bobyqa";
   return s.kind() == SolverKind::Ego ? "ego-" + s.mode : s.type;
 }
 

@@ -62,14 +62,15 @@ struct SolverSpec {
 // list them.
 const std::vector<std::string>& solver_types();
 // The names `--solver` and sweep specs take: "ego" (the scene's own mode), "ego-paper" and
-// "ego-ml" (that preset), or any other solver type.
+// "ego-ml" (that preset), "bobyqa" (the subplex solver with algorithm "bobyqa"), or any other
+// solver type.
 std::vector<std::string> solver_names();
 // The same, as text for --help: "ego, ego-paper, ego-ml, random, ... or reference".
 std::string solver_names_text();
 // Sets the scene's solver by one of solver_names(); a preset replaces the EGO options. InputError
 // naming `field` for another name.
 void set_solver_by_name(struct Scene&, const std::string& name, const std::string& field);
-// The name a run's solver is reported by: "ego-paper", "ego-ml" or the type.
+// The name a run's solver is reported by: "ego-paper", "ego-ml", "bobyqa" or the type.
 std::string solver_label(const SolverSpec&);
 // The solver a spec names (its options validated); InputError for an unknown type.
 std::unique_ptr<Solver> make_solver(const SolverSpec&);

@@ -80,6 +80,9 @@ const OptionFields<GradientOptions>& gradient_option_fields() {
 const OptionFields<SubplexOptions>& subplex_option_fields() {
   using O = SubplexOptions;
   static const OptionFields<O> fields = with_budget<O>({
+      {"algorithm", &O::algorithm, {},
+       "NLopt's LN_SBPLX (Subplex, Rowan 1990) or LN_BOBYQA (quadratic models in a trust region, Powell 2009)",
+       {"subplex", "bobyqa"}},
       {"starts", &O::starts, {1, 1e4}, "the nominal plan, then Latin-hypercube points, sharing the budget"},
       {"xtol_rel", &O::xtol_rel, {0, kInf, true}, "stop when steps shrink below this (relative)"},
   });
@@ -354,9 +357,12 @@ void nlopt_run(nlopt_algorithm alg, Budget& b, const Box& box, const Eigen::Vect
   nlopt_set_min_objective(nd.opt, nlopt_f, &nd);
   nlopt_set_maxeval(nd.opt, std::max(1, maxeval));
   nlopt_set_xtol_rel(nd.opt, xtol);
-  if (alg == NLOPT_LN_SBPLX) {
+  if (alg == NLOPT_LN_SBPLX || alg == NLOPT_LN_BOBYQA) {
+    // Subplex: a twentieth of each range. BOBYQA: its first trust-region radius, a quarter of
+    // each range (its first 2 d + 1 points lie that far from the start along each axis).
+    const double fraction = alg == NLOPT_LN_SBPLX ? 0.05 : 0.25;
     std::vector<double> steps(d);
-    for (unsigned i = 0; i < d; ++i) steps[i] = 0.05 * (box.hi[i] - box.lo[i]);
+    for (unsigned i = 0; i < d; ++i) steps[i] = fraction * (box.hi[i] - box.lo[i]);
     nlopt_set_initial_step(nd.opt, steps.data());
   }
   std::vector<double> x(x0.data(), x0.data() + d);
@@ -387,7 +393,8 @@ SolveResult subplex_minimize(const Objective& f, const Box& box, const SubplexOp
   for (int s = 0; s < starts && b.can(); ++s) {
     const Eigen::VectorXd x0 = s == 0 ? nominal_plan(box, warm) : Eigen::VectorXd(lhs.row(s - 1).transpose());
     // The budget left is shared among the starts left.
-    nlopt_run(NLOPT_LN_SBPLX, b, box, x0, b.left() / (starts - s), o.xtol_rel, 0.0, s);
+    nlopt_run(o.algorithm == "bobyqa" ? NLOPT_LN_BOBYQA : NLOPT_LN_SBPLX, b, box, x0, b.left() / (starts - s),
+              o.xtol_rel, 0.0, s);
   }
   return b.finish();
 }

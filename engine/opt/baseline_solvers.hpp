@@ -9,7 +9,8 @@
 //             to the best elite_fraction of each round; the best sample is returned.
 //   gradient  Gradient NMPC: NLopt's SLSQP (or L-BFGS) from the nominal plan, with forward-
 //             difference gradients whose d evaluations count against the budget.
-//   subplex   Derivative-free local search (NLopt's Subplex) from the nominal plan and Latin-
+//   subplex   Derivative-free local search (NLopt's Subplex, or with algorithm "bobyqa" Powell's
+//             BOBYQA: quadratic models in a trust region) from the nominal plan and Latin-
 //             hypercube starts, the budget split among them.
 //
 // The nominal plan is the warm start's first point (the previous u_h* shifted, when the scene
@@ -57,6 +58,7 @@ struct GradientOptions {
 
 struct SubplexOptions {
   int evaluations = 0;
+  std::string algorithm = "subplex";  // "subplex" or "bobyqa" (NLopt LN_SBPLX; LN_BOBYQA, Powell 2009)
   int starts = 4;                  // the nominal plan, then Latin-hypercube points
   double xtol_rel = 1e-8;
   double time_budget_ms = 0.0;

@@ -94,6 +94,48 @@ TEST(BaselineSolvers, TheWarmPlanIsWhereTheyStart) {
   }
 }
 
+TEST(BaselineSolvers, BobyqaKeepsTheBudgetAndItsQuadraticModelsBeatSubplexOnACoupledBowl) {
+  // The local search with algorithm "bobyqa": the same budget accounting and starts as Subplex,
+  // and on a coupled quadratic, which its quadratic models learn, far closer to the minimum than
+  // Subplex with the same 60 evaluations (one start from the centre each).
+  SubplexOptions bobyqa, subplex;
+  bobyqa.algorithm = "bobyqa";
+  bobyqa.starts = subplex.starts = 1;
+  bobyqa.xtol_rel = subplex.xtol_rel = 1e-12;
+  for (int budget : {2, 7, 60, 600}) {
+    Bowl bowl;
+    Rng rng(1);
+    const SolveResult r = subplex_minimize(std::cref(bowl), kBox, bobyqa, budget, rng, {});
+    EXPECT_EQ(r.evaluations, bowl.calls);
+    EXPECT_LE(r.evaluations, budget);
+    ASSERT_EQ(r.X.rows(), r.evaluations);
+    for (Eigen::Index i = 0; i < r.X.rows(); ++i) EXPECT_TRUE(kBox.contains(r.X.row(i).transpose())) << i;
+    EXPECT_EQ(r.X.row(0), kBox.center().transpose()) << "it starts from the nominal plan";
+  }
+  // A coupled bowl (condition number 51: the sum of the offsets weighs 50 times more), where a
+  // search along subspaces of the coordinates, as Subplex's, zigzags.
+  const Objective coupled = [](const Eigen::VectorXd& x) {
+    const Eigen::VectorXd e = x - kCentre;
+    return e.squaredNorm() + 10.0 * e.sum() * e.sum();
+  };
+  Rng ra(4), rb(4), rc(4);
+  const SolveResult x = subplex_minimize(coupled, kBox, bobyqa, 60, ra, {});
+  const SolveResult y = subplex_minimize(coupled, kBox, bobyqa, 60, rb, {});
+  const SolveResult z = subplex_minimize(coupled, kBox, subplex, 60, rc, {});
+  EXPECT_EQ(x.X, y.X) << "deterministic";
+  // Measured: 3.0e-4 against Subplex's 0.23.
+  EXPECT_LT(x.y_best, 1e-3);
+  EXPECT_LT(x.y_best, 0.01 * z.y_best) << "Subplex reached " << z.y_best;
+  // The option is read from a scene and checked there.
+  EXPECT_EQ(subplex_options_from_json(Json{{"algorithm", "bobyqa"}}, "solver.subplex").algorithm, "bobyqa");
+  try {
+    subplex_options_from_json(Json{{"algorithm", "cobyla"}}, "solver.subplex");
+    ADD_FAILURE() << "an unknown algorithm was accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("solver.subplex.algorithm"), std::string::npos) << e.what();
+  }
+}
+
 TEST(BaselineSolvers, MppiReturnsTheWeightedMeanOfItsSamples) {
   Bowl bowl;
   Rng rng(5);
@@ -155,9 +197,10 @@ TEST(BaselineSolvers, ATimeBudgetStopsThemEarlyWithTheBestSoFar) {
 
 TEST(BaselineSolvers, SceneOptionsAreValidatedWithTheirPathAndEachRunsAClosedLoop) {
   Scene s = load_scene((std::filesystem::path(EGOMPC_SOURCE_DIR) / "scenes" / "fig2_500ms.json").string());
-  for (const std::string type : {"mppi", "cem", "gradient", "subplex"}) {
-    s.solver.type = type;
+  for (const std::string type : {"mppi", "cem", "gradient", "subplex", "bobyqa"}) {
+    set_solver_by_name(s, type, "solver");
     s.solver.warm_start = true;
+    EXPECT_EQ(solver_label(s.solver), type);
     Rng rng(1);
     const Trace t = simulate(s, rng);
     EXPECT_EQ(t.summary.status, RunStatus::GoalReached) << type;
@@ -165,7 +208,7 @@ TEST(BaselineSolvers, SceneOptionsAreValidatedWithTheirPathAndEachRunsAClosedLoo
     EXPECT_EQ(budget, 10 * s.decision_dim() + 10) << "EGO's budget by default";
     for (const auto& st : t.steps) {
       EXPECT_LE(st.solve.evaluations, budget) << type;
-      EXPECT_EQ(st.solve.solver, type);
+      EXPECT_EQ(st.solve.solver, type == "bobyqa" ? "subplex" : type) << "BOBYQA is the subplex solver's other algorithm";
     }
     // Through the trace and back.
     const Trace back = trace_from_json(to_json(t));
@@ -231,15 +274,9 @@ TEST(BaselineSolvers, TheReferenceFindsAPlanAtLeastAsGoodAsAnySolversFromTheSame
       ref_scene.solver.type = "reference";
       Rng ref_rng(1);
       const double ref = ref_scene.make_solver()->minimize(f, box, ref_rng, {}).y_best;
-      for (const std::string solver : {"ego-paper", "ego-ml", "random", "mppi", "cem", "gradient", "subplex"}) {
+      for (const std::string solver : {"ego-paper", "ego-ml", "random", "mppi", "cem", "gradient", "subplex", "bobyqa"}) {
         Scene s = scene;
-        if (solver.rfind("ego-", 0) == 0) {
-          s.solver.type = "ego";
-          s.solver.mode = solver.substr(4);
-          s.solver.ego = ego_preset(s.solver.mode);
-        } else {
-          s.solver.type = solver;
-        }
+        set_solver_by_name(s, solver, "solver");
         for (std::uint64_t seed : {1, 2}) {
           Rng rng(seed);
           const double other = s.make_solver()->minimize(f, box, rng, {}).y_best;
