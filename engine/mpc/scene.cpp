@@ -150,11 +150,33 @@ const std::vector<std::string>& solver_types() {
   return types;
 }
 
+namespace {
+// The names that set a solver type and some of its options at once, each listed after its type.
+struct SolverAlias {
+  std::string name;
+  std::string type;
+  void (*set)(SolverSpec&);            // the type is set first
+  bool (*is)(const SolverSpec&);       // a spec of that type that runs report by this name
+};
+const std::vector<SolverAlias>& solver_aliases() {
+  static const std::vector<SolverAlias> aliases{
+      {"ego-paper", "ego", [](SolverSpec& s) { s.mode = "paper", s.ego = ego_preset("paper"); },
+       [](const SolverSpec& s) { return s.mode == "paper"; }},
+      {"ego-ml", "ego", [](SolverSpec& s) { s.mode = "ml", s.ego = ego_preset("ml"); },
+       [](const SolverSpec& s) { return s.mode == "ml"; }},
+      {"bobyqa", "subplex", [](SolverSpec& s) { s.subplex.algorithm = "bobyqa"; },
+       [](const SolverSpec& s) { return s.subplex.algorithm == "bobyqa"; }},
+  };
+  return aliases;
+}
+}  // namespace
+
 std::vector<std::string> solver_names() {
-  std::vector<std::string> out{"ego", "ego-paper", "ego-ml"};
+  std::vector<std::string> out;
   for (const auto& t : solver_types()) {
-    if (t != "ego") out.push_back(t);
-    if (t == "subplex") out.push_back("bobyqa");  // the local search with algorithm "bobyqa"
+    out.push_back(t);
+    for (const SolverAlias& a : solver_aliases())
+      if (a.type == t) out.push_back(a.name);
   }
   return out;
 }
@@ -167,17 +189,12 @@ std::string solver_names_text() {
 }
 
 void set_solver_by_name(Scene& scene, const std::string& name, const std::string& field) {
-  if (name == "ego-paper" || name == "ego-ml") {
-    scene.solver.type = "ego";
-    scene.solver.mode = name.substr(4);
-    scene.solver.ego = ego_preset(scene.solver.mode);
-    return;
-  }
-  if (name == "bobyqa") {
-    scene.solver.type = "subplex";
-    scene.solver.subplex.algorithm = "bobyqa";
-    return;
-  }
+  for (const SolverAlias& a : solver_aliases())
+    if (a.name == name) {
+      scene.solver.type = a.type;
+      a.set(scene.solver);
+      return;
+    }
   const auto& types = solver_types();
   if (std::find(types.begin(), types.end(), name) != types.end()) {
     scene.solver.type = name;
@@ -189,8 +206,9 @@ void set_solver_by_name(Scene& scene, const std::string& name, const std::string
 }
 
 std::string solver_label(const SolverSpec& s) {
-  if (s.kind() == SolverKind::Subplex && s.subplex.algorithm == "bobyqa") return "bobyqa";
-  return s.kind() == SolverKind::Ego ? "ego-" + s.mode : s.type;
+  for (const SolverAlias& a : solver_aliases())
+    if (a.type == s.type && a.is(s)) return a.name;
+  return s.type;
 }
 
 std::unique_ptr<Solver> make_solver(const SolverSpec& solver) {
