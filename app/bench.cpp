@@ -173,9 +173,10 @@ int bench_ego(int argc, char** argv, int first) {
           SubplexOptions local;
           local.algorithm = "bobyqa";
           local.starts = 1;
+          Eigen::VectorXd x0;
+          p.box.draw_uniform(rng, x0);
           WarmStart from;
-          from.points.resize(1, p.box.dim());
-          for (int j = 0; j < p.box.dim(); ++j) from.points(0, j) = rng.uniform(p.box.lo[j], p.box.hi[j]);
+          from.points = x0.transpose();
           r = subplex_minimize(p.f, p.box, local, o.evaluations_for(p.box.dim()), rng, from);
         } else {
           r = EgoSolver(o).minimize(p.f, p.box, rng, {});

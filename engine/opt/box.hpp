@@ -5,6 +5,8 @@
 #include <Eigen/Dense>
 #include <string>
 
+#include "engine/io/rng.hpp"
+
 namespace egompc::engine {
 
 struct Box {
@@ -33,6 +35,11 @@ struct Box {
   Eigen::MatrixXd to_scaled(const Eigen::MatrixXd& X) const;
   Eigen::MatrixXd from_scaled(const Eigen::MatrixXd& S) const;
   Eigen::VectorXd clamp(const Eigen::VectorXd& x) const { return x.cwiseMax(lo).cwiseMin(hi); }
+  // x (resized to d) drawn uniformly from the box, one draw of `rng` per coordinate in order.
+  void draw_uniform(Rng& rng, Eigen::VectorXd& x) const {
+    x.resize(dim());
+    for (int j = 0; j < dim(); ++j) x[j] = rng.uniform(lo[j], hi[j]);
+  }
 };
 
 // The box of a horizon: `per_step` repeated `times` times (eq. 5: u_h = [u(t); ...; u(t + T - delta)]).

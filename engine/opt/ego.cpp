@@ -535,9 +535,9 @@ SolveResult random_search_minimize(const Objective& objective, const Box& box, i
   const int draws = std::max(1, evaluations - static_cast<int>(warm.points.rows()));
   History hist(objective, d, draws + static_cast<int>(warm.points.rows()));
   for (Eigen::Index i = 0; i < warm.points.rows(); ++i) hist.evaluate(box.clamp(warm.points.row(i).transpose()), -1);
-  Eigen::VectorXd x(d);
+  Eigen::VectorXd x;
   for (int k = 0; k < draws; ++k) {
-    for (int j = 0; j < d; ++j) x[j] = rng.uniform(box.lo[j], box.hi[j]);
+    box.draw_uniform(rng, x);
     hist.evaluate(x, 0);
   }
   hist.move_into(res);

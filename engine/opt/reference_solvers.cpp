@@ -174,9 +174,9 @@ SolveResult multistart_minimize(const Objective& f, const Box& box, const Refere
   auto screen = [&](const Eigen::VectorXd& x) { screened.emplace_back(t(x), x); };
   for (Eigen::Index i = 0; i < warm.points.rows(); ++i) screen(box.clamp(warm.points.row(i).transpose()));
   for (const auto& x : piecewise_constant_plans(box)) screen(x);
-  Eigen::VectorXd x(box.dim());
+  Eigen::VectorXd x;
   for (int k = 0; k < o.screen_points; ++k) {
-    for (int j = 0; j < box.dim(); ++j) x[j] = rng.uniform(box.lo[j], box.hi[j]);
+    box.draw_uniform(rng, x);
     screen(x);
   }
   const Eigen::MatrixXd S = latin_hypercube(o.starts, box, rng);
