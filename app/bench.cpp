@@ -318,16 +318,18 @@ int bench_table1(int argc, char** argv, int first) {
     std::printf("%s\n", j.dump(2).c_str());
     return 0;
   }
-  Table table({"h x delta", "d", "steps", "runs", "mean_ms", "std_ms", "paper_mean", "paper_std", "speedup",
-               "cost_ratio", "time_to_goal_s", "reached", "closest_m"});
+  Table table({"h x delta", "d", "steps", "runs", "mean_ms", "std_ms", "median_ms", "paper_mean", "paper_std", "speedup",
+               "x_median", "cost_ratio", "time_to_goal_s", "reached", "closest_m"});
   for (const auto& r : rows)
     table.add({std::to_string(r.h) + " x " + std::to_string(r.delta_ms), std::to_string(r.h), std::to_string(r.step_ms.size()),
-               std::to_string(r.runs), fixed(r.mean_ms, 3), fixed(r.std_ms, 3), fixed(r.paper_mean_ms, 0),
-               fixed(r.paper_std_ms, 0), fixed(r.speedup, 1), fixed(r.cost_ratio, 5),
+               std::to_string(r.runs), fixed(r.mean_ms, 3), fixed(r.std_ms, 3), fixed(r.median_ms, 3),
+               fixed(r.paper_mean_ms, 0), fixed(r.paper_std_ms, 0), fixed(r.speedup, 1),
+               fixed(r.paper_mean_ms / r.median_ms, 1), fixed(r.cost_ratio, 5),
                std::isfinite(r.time_to_goal_median_s) ? fixed(r.time_to_goal_median_s, 2) : "-",
                std::to_string(r.reached) + "/" + std::to_string(r.runs), fixed(r.closest_approach_median_m, 3)});
   table.print(stdout);
   std::printf("\nms per NMPC step (EGO, paper mode) on this machine; paper: C++ on a 2.2 GHz Intel CPU (2012).\n"
+              "speedup: the paper's mean / our mean; x_median: the paper's mean / our median step.\n"
               "cost_ratio: median closed-loop cost of these runs / that of the reference-solver MPC; reached: runs\n"
               "that came within the stop radius; closest_m: median least distance to the goal over the flown path.\n");
   return 0;

@@ -87,6 +87,7 @@ Json to_json(const Table1Row& r) {
               {"paper_mean_ms", r.paper_mean_ms},
               {"paper_std_ms", r.paper_std_ms},
               {"speedup", r.speedup},
+              {"speedup_median", r.paper_mean_ms / r.median_ms},
               {"cost_ratio", std::isfinite(r.cost_ratio) ? Json(r.cost_ratio) : Json(nullptr)},
               {"time_to_goal_median_s", std::isfinite(r.time_to_goal_median_s) ? Json(r.time_to_goal_median_s) : Json(nullptr)},
               {"reached", r.reached},

@@ -5,7 +5,7 @@
 #include <numbers>
 
 #include "engine/gp/fixed_order.hpp"
-#include "engine/gp/vector_math.hpp"
+#include "engine/gp/kernels.hpp"
 
 namespace egompc::engine {
 
@@ -32,7 +32,9 @@ double log_ei_h(double w, double scale) {
   double c = 0.0;
   for (int k = depth; k >= 2; --k) c = k / (x + c);
   c = 1.0 / (x + c);
-  return -0.5 * x * x - kLogSqrt2Pi + std::log(scale * c / (x + c));
+  // Our log, as the batched kernel (kernels_impl.inc) uses, so the two agree to the bit here.
+  const double arg = scale * c / (x + c);
+  return -0.5 * x * x - kLogSqrt2Pi + (arg > 0.0 ? fixed::log_positive(arg) : -std::numeric_limits<double>::infinity());
 }
 
 Eigen::ArrayXd expected_improvement(const Eigen::ArrayXd& mean, const Eigen::ArrayXd& sd, double y_min) {
@@ -49,34 +51,11 @@ Eigen::ArrayXd expected_improvement(const Eigen::ArrayXd& mean, const Eigen::Arr
 }
 
 void log_expected_improvement(const Eigen::ArrayXd& mean, const Eigen::ArrayXd& sd, double y_min, Eigen::ArrayXd& out) {
-  const Eigen::Index n = mean.size();
-  out.resize(n);
-  // The common case, sd > 0 and w > -5, with our exp and our log (fixed_order.hpp: Eigen's
-  // vectorized log, with FMA in a -march=native build, differs in the last bit from the portable
-  // build's); the rest, point by point. erfc has no vectorized form here and stays a loop.
-  const Eigen::ArrayXd w = (y_min - mean) / sd;
-  Eigen::ArrayXd cdf(n);
-  for (Eigen::Index i = 0; i < n; ++i) cdf[i] = w[i] > -5.0 ? 0.5 * std::erfc(-w[i] / std::numbers::sqrt2) : 0.0;
-  Eigen::ArrayXd pdf(n);
-  Eigen::Index i = 0;
-  for (; i + 8 <= n; i += 8) {
-    const Vec8d wi = load8(w.data() + i);
-    store8(pdf.data() + i, kInvSqrt2Pi * exp_nonpositive(-0.5 * wi * wi));
-  }
-  for (; i < n; ++i) pdf[i] = normal_pdf(w[i]);
-  for (Eigen::Index k = 0; k < n; ++k) {
-    const double v = sd[k] * (w[k] * cdf[k] + pdf[k]);
-    out[k] = v > 0.0 ? fixed::log_positive(v) : -std::numeric_limits<double>::infinity();  // v <= 0: overwritten below
-  }
-  for (Eigen::Index k = 0; k < n; ++k) {
-    if (sd[k] > 0.0 && w[k] > -5.0) continue;  // NaN w (sd = 0) falls through too
-    const double imp = y_min - mean[k];
-    if (!(sd[k] > 0.0)) {
-      out[k] = imp > 0.0 ? std::log(imp) : -std::numeric_limits<double>::infinity();
-    } else {
-      out[k] = log_ei_h(w[k], sd[k]);
-    }
-  }
+  // Eight candidates at a time in the kernel copy for this CPU (kernels.hpp), with our exp and
+  // our log (fixed_order.hpp), so that the value of a candidate depends neither on the CPU nor
+  // on its place in the batch.
+  out.resize(mean.size());
+  kernels::active().log_ei(mean.data(), sd.data(), mean.size(), y_min, out.data());
 }
 
 Eigen::ArrayXd log_expected_improvement(const Eigen::ArrayXd& mean, const Eigen::ArrayXd& sd, double y_min) {

@@ -49,6 +49,31 @@ static inline double log_positive(double x) {
   return de * kLn2Hi + (2.0 * s * p + de * kLn2Lo);
 }
 
+// log_positive of eight values, lane by lane the same operations, so the same bits. Lanes that
+// are not finite and > 0 give unspecified values (the caller selects them away).
+static inline Vec8d log_positive8(Vec8d x) {
+  Vec8l bits;
+  std::memcpy(&bits, &x, sizeof bits);
+  const Vec8l subnormal = (bits >> 52) == 0;
+  x = subnormal ? x * 0x1p54 : x;
+  std::memcpy(&bits, &x, sizeof bits);
+  Vec8l e = subnormal ? Vec8l{} - 54 : Vec8l{};
+  e += (bits >> 52) - 1022;
+  bits = (bits & 0x000fffffffffffffLL) | 0x3fe0000000000000LL;  // m in [0.5, 1)
+  Vec8d m;
+  std::memcpy(&m, &bits, sizeof m);
+  const Vec8l small = m < 0.70710678118654752440;
+  m = small ? m * 2.0 : m;
+  e = small ? e - 1 : e;
+  const Vec8d s = (m - 1.0) / (m + 1.0);
+  const Vec8d s2 = s * s;
+  Vec8d p = Vec8d{} + 1.0 / 23.0;
+  for (int k = 21; k >= 1; k -= 2) p = p * s2 + 1.0 / k;
+  constexpr double kLn2Hi = 0.693145751953125, kLn2Lo = 1.42860682030941723212e-6;
+  const Vec8d de = __builtin_convertvector(e, Vec8d);
+  return de * kLn2Hi + (2.0 * s * p + de * kLn2Lo);
+}
+
 // exp(x) of any finite x, from the fixed-order exp of vector_math.hpp (1/exp(-x) for x > 0).
 // For log length-scales and log nuggets, |x| < 700.
 static inline double exp_any(double x) {

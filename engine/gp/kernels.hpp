@@ -1,7 +1,7 @@
 // The hot loops of Kriging (the cross-correlations and quadratic forms of a prediction batch,
-// and the concentrated likelihood with its gradient), compiled three times, for the x86-64
-// baseline, x86-64-v3 (AVX2, FMA) and x86-64-v4 (AVX-512), and chosen once at run time by what
-// the CPU supports. This is how the library uses wide vectors without compiling anything else
+// log EI over the batch, and the concentrated likelihood with its gradient), compiled three
+// times, for the x86-64 baseline, x86-64-v3 (AVX2, FMA) and x86-64-v4 (AVX-512), and chosen
+// once at run time by what the CPU supports. This is how the library uses wide vectors without compiling anything else
 // with -march: the interface is raw pointers only, and each copy keeps its own Eigen in its own
 // namespace (kernels_impl.inc), so no object crosses between code built for different
 // instruction sets. EGOMPC_KERNELS=baseline|x86-64-v3|x86-64-v4 forces a copy.
@@ -22,6 +22,9 @@ using CrossFn = void (*)(const double* zq, long qp, long d, const double* Z, lon
 using FormsFn = void (*)(const double* C, long ldc, long q, const double* alpha, const double* L, long n,
                          const double* u, double* scratch, double* w, double* s, double* t);
 constexpr long kFormsScratchPerPoint = 25;
+// out[0..q) = log EI at predictions mean[0..q), sd[0..q) for the best value y_min
+// (expected_improvement.hpp: -inf where EI is exactly 0).
+using LogEiFn = void (*)(const double* mean, const double* sd, long q, double y_min, double* out);
 
 // The concentrated negative log-likelihood of standardized data ys at the scaled inputs S
 // (n x d, column-major), as a function of theta = [log length-scales (d), log nugget if
@@ -44,6 +47,7 @@ struct Table {
   const char* name;               // "baseline", "x86-64-v3", "x86-64-v4"
   CrossFn cross;
   FormsFn forms;
+  LogEiFn log_ei;
   LikelihoodCreateFn likelihood_create;
   LikelihoodEvalFn likelihood_eval;
   LikelihoodDestroyFn likelihood_destroy;

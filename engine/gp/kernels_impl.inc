@@ -25,6 +25,10 @@ inline V sqrt8(V x) {
   return r;
 }
 
+// Two passes: the squared distances of the whole batch into C, then the correlations over C as
+// one contiguous array, four chunks at a time, so that the long dependency chains of four
+// exps overlap (a paper-mode solve 1 to 7% faster at d = 3 to 7, bench ego, four interleaved
+// pairs; every value goes through the same operations, so the same bits).
 void cross(const double* zq, long qp, long d, const double* Z, long n, bool se, double* C) {
   for (long j = 0; j < n; ++j) {
     for (long q0 = 0; q0 < qp; q0 += kChunk) {
@@ -34,16 +38,25 @@ void cross(const double* zq, long qp, long d, const double* Z, long n, bool se, 
         diff = load8(zq + k * qp + q0) - Z[j + k * n];
         acc += diff * diff;
       }
-      double* out = C + j * qp + q0;
-      if (se) {
-        store8(out, exp_nonpositive(-0.5 * acc));  // eq. 9
-      } else {
-        const V r = sqrt8(5.0 * acc);              // Matern 5/2
-        const V e = exp_nonpositive(-r);
-        store8(out, (1.0 + r + r * r / 3.0) * e);
-      }
+      store8(C + j * qp + q0, acc);
     }
   }
+  auto correlate = [se](V q) {
+    if (se) return exp_nonpositive(-0.5 * q);  // eq. 9
+    const V r = sqrt8(5.0 * q);                 // Matern 5/2
+    const V e = exp_nonpositive(-r);
+    return (1.0 + r + r * r / 3.0) * e;
+  };
+  const long total = qp * n;
+  long i = 0;
+  for (; i + 4 * kChunk <= total; i += 4 * kChunk) {
+    const V q0 = load8(C + i), q1 = load8(C + i + kChunk), q2 = load8(C + i + 2 * kChunk), q3 = load8(C + i + 3 * kChunk);
+    store8(C + i, correlate(q0));
+    store8(C + i + kChunk, correlate(q1));
+    store8(C + i + 2 * kChunk, correlate(q2));
+    store8(C + i + 3 * kChunk, correlate(q3));
+  }
+  for (; i < total; i += kChunk) store8(C + i, correlate(load8(C + i)));
 }
 
 // A batch's prediction needs, for each query with cross-correlations c, the mean's w = alpha' c
@@ -117,6 +130,56 @@ void forms(const double* C, long ldc, long q, const double* alpha, const double*
   long q0 = 0;
   for (; q0 + 3 * kChunk <= q; q0 += 3 * kChunk) forms_group<3>(C, ldc, q0, alpha, L, inv_diag, n, u, scratch, w, s, t);
   for (; q0 < q; q0 += kChunk) forms_group<1>(C, ldc, q0, alpha, L, inv_diag, n, u, scratch, w, s, t);
+}
+
+// ---------------------------------------------------------------- log EI
+// log EI (expected_improvement.hpp) of q predictions, eight at a time: w = (y_min - mean) / sd,
+// log(sd (w Phi(w) + phi(w))) for sd > 0 and w > -5, and for w <= -5 the continued fraction of
+// the Mills ratio, evaluated on all lanes at once with each lane stopping at its own depth.
+// Every lane runs the same operations as expected_improvement.cpp's scalar log_ei_h, whatever
+// its place in the batch. Phi is the C library's erfc, one lane at a time.
+void log_ei(const double* mean, const double* sd, long q, double y_min, double* out) {
+  constexpr double kInvSqrt2Pi = 0.3989422804014327, kLogSqrt2Pi = 0.9189385332046728;
+  constexpr double kSqrt2 = 1.4142135623730951, kInf = std::numeric_limits<double>::infinity();
+  for (long i0 = 0; i0 < q; i0 += kChunk) {
+    const long len = q - i0 < kChunk ? q - i0 : kChunk;
+    const V m = fixed::load_partial(mean + i0, len), s = fixed::load_partial(sd + i0, len);
+    const V imp = y_min - m;
+    const V w = imp / s;
+    V cdf = V{};
+    for (long l = 0; l < len; ++l) cdf[l] = w[l] > -5.0 ? 0.5 * std::erfc(-w[l] / kSqrt2) : 0.0;
+    const V pdf = kInvSqrt2Pi * exp_nonpositive(-0.5 * w * w);
+    const V v = s * (w * cdf + pdf);
+    V r = v > 0.0 ? fixed::log_positive8(v > 0.0 ? v : V{} + 1.0) : V{} - kInf;
+    const Vec8l positive = s > 0.0;
+    const Vec8l common = positive & (w > -5.0);
+    bool rest = false;
+    for (long l = 0; l < len; ++l) rest = rest || !common[l];
+    if (rest) {
+      // w <= -5: h = phi(x) c / (x + c), x = -w, c = 1/(x + 2/(x + 3/(x + ...))) from depth 8 + 400/x^2 down
+      const Vec8l tail = positive & ~common;
+      const V x = tail ? -w : V{} + 5.0;
+      const Vec8l depth = 8 + __builtin_convertvector(400.0 / (x * x), Vec8l);
+      long deepest = 2;
+      for (long l = 0; l < len; ++l)
+        if (tail[l] && depth[l] > deepest) deepest = depth[l];
+      V c = V{};
+      for (long k = deepest; k >= 2; --k) {
+        const V next = static_cast<double>(k) / (x + c);
+        c = k <= depth ? next : c;
+      }
+      c = 1.0 / (x + c);
+      const V arg = s * c / (x + c);
+      const V log_arg = arg > 0.0 ? fixed::log_positive8(arg > 0.0 ? arg : V{} + 1.0) : V{} - kInf;
+      const V far = -0.5 * x * x - kLogSqrt2Pi + log_arg;
+      for (long l = 0; l < len; ++l) {
+        if (common[l]) continue;
+        if (tail[l]) r[l] = far[l];
+        else r[l] = imp[l] > 0.0 ? fixed::log_positive(imp[l]) : -kInf;  // sd = 0: log of the plain improvement
+      }
+    }
+    fixed::store_partial(out + i0, r, len);
+  }
 }
 
 // ---------------------------------------------------------------- likelihood
@@ -224,6 +287,6 @@ double likelihood_eval(void* p, const double* theta, double* grad) {
 }  // namespace
 
 extern const Table table;
-const Table table = {EGOMPC_KERNEL_NAME, cross, forms, likelihood_create, likelihood_eval, likelihood_destroy};
+const Table table = {EGOMPC_KERNEL_NAME, cross, forms, log_ei, likelihood_create, likelihood_eval, likelihood_destroy};
 
 }  // namespace egompc::engine::kernels::EGOMPC_KERNEL_NS

@@ -41,6 +41,20 @@ TEST(FixedOrder, LogIsWithinTwoUlpOfTheLibraryLog) {
   EXPECT_LE(worst, 2.0);
 }
 
+TEST(FixedOrder, EightLaneLogGivesTheScalarLogsBits) {
+  Rng rng(8);
+  std::vector<double> xs = {0.5, 0.70710678118654752, 0.7071067811865476, 1.0, 1.0 + 1e-15, 2.0, 1e-310, 4.9e-324,
+                            2.2250738585072014e-308, 1.7e308};
+  for (int i = 0; i < 40000; ++i) xs.push_back(std::exp(rng.uniform(-740, 709)));
+  while (xs.size() % 8 != 0) xs.push_back(3.0);
+  long differ = 0;
+  for (std::size_t i = 0; i < xs.size(); i += 8) {
+    const Vec8d v = fixed::log_positive8(load8(xs.data() + i));
+    for (int l = 0; l < 8; ++l) differ += v[l] != fixed::log_positive(xs[i + static_cast<std::size_t>(l)]);
+  }
+  EXPECT_EQ(differ, 0) << "of " << xs.size();
+}
+
 TEST(FixedOrder, ExpOfAnySignIsWithinTwoUlp) {
   for (double x : {-700.0, -20.0, -1.0, -1e-9, 0.0, 1e-9, 0.7, 3.9, 20.0, 700.0})
     EXPECT_LE(ulps(fixed::exp_any(x), std::exp(x)), 2.0) << x;

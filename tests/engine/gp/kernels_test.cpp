@@ -5,9 +5,12 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Dense>
+#include <algorithm>
 #include <cmath>
+#include <limits>
 #include <vector>
 
+#include "engine/gp/expected_improvement.hpp"
 #include "engine/io/rng.hpp"
 
 using namespace egompc::engine;
@@ -65,6 +68,51 @@ TEST(Kernels, EveryCopyGivesTheSamePredictionBits) {
       EXPECT_TRUE((C.array() == C0.array()).all()) << k->name;
       EXPECT_TRUE((w.array() == w0.array()).all() && (s.array() == s0.array()).all() && (t.array() == t0.array()).all())
           << k->name;
+    }
+  }
+}
+
+// Candidates on both sides of the w = -5 switch, far in the tail, at zero variance, and in every
+// position of batches of several sizes: every copy gives the same bits, a candidate's value does
+// not depend on its batch, the tail is the scalar log_ei_h's, and the rest is log EI.
+TEST(Kernels, EveryCopyGivesTheSameLogEiBitsWhateverTheBatch) {
+  Rng rng(21);
+  const double y_min = 1.5;
+  std::vector<double> mean, sd;
+  for (int i = 0; i < 203; ++i) {
+    const double s = i % 17 == 0 ? 0.0 : std::exp(rng.uniform(-8, 2));
+    const double w = i % 5 == 0 ? rng.uniform(-60, -5) : rng.uniform(-7, 4);  // w = (y_min - mean) / sd
+    sd.push_back(s);
+    mean.push_back(s > 0 ? y_min - w * s : y_min + rng.uniform(-1, 1));
+  }
+  mean.push_back(y_min + 1e6);  // w of about -1e8 at sd 0.01
+  sd.push_back(0.01);
+  const long q = static_cast<long>(mean.size());
+  std::vector<double> ref(static_cast<std::size_t>(q));
+  kernels::by_name("baseline")->log_ei(mean.data(), sd.data(), q, y_min, ref.data());
+  for (long i = 0; i < q; ++i) {
+    const double s = sd[static_cast<std::size_t>(i)], imp = y_min - mean[static_cast<std::size_t>(i)];
+    const double got = ref[static_cast<std::size_t>(i)];
+    if (!(s > 0)) {
+      if (imp > 0) EXPECT_DOUBLE_EQ(got, std::log(imp)) << i;
+      else EXPECT_EQ(got, -std::numeric_limits<double>::infinity()) << i;
+    } else if (imp / s <= -5.0) {
+      EXPECT_EQ(got, log_ei_h(imp / s, s)) << i;  // the same operations, so the same bits
+    } else {
+      const double expect = std::log(s * ei_h(imp / s));
+      EXPECT_NEAR(got, expect, 1e-13 * (1 + std::abs(expect))) << i;
+    }
+  }
+  for (const auto* k : available()) {
+    for (long batch : {1L, 7L, 8L, 20L, 24L, 203L}) {
+      std::vector<double> out(static_cast<std::size_t>(q));
+      for (long i0 = 0; i0 < q; i0 += batch) {
+        const long len = std::min(batch, q - i0);
+        k->log_ei(mean.data() + i0, sd.data() + i0, len, y_min, out.data() + i0);
+      }
+      long differ = 0;
+      for (long i = 0; i < q; ++i) differ += out[static_cast<std::size_t>(i)] != ref[static_cast<std::size_t>(i)];
+      EXPECT_EQ(differ, 0) << k->name << ", batches of " << batch;
     }
   }
 }
