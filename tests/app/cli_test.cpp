@@ -192,6 +192,28 @@ TEST(Cli, BenchQualityComparesSolversAtBudgetsAndModelledEvaluationCosts) {
 
 // ml mode caps its design at 80 points and gives the rest of 10 d + 10 to EI iterations: at
 // d = 10 its budget, and every other solver's, is still 110, and 55 at half of it.
+// Table 1's ten rows, each from the first --steps steps of its scene's runs, beside the paper's
+// figures: the speed-ups are the paper's mean over ours, of the mean and of the median step.
+TEST(Cli, BenchTable1GivesTenRowsWithBothSpeedUps) {
+  const Result r = egompc("bench table1 --steps 3 --no-reference --scenes " + kScenes + " --json");
+  ASSERT_EQ(r.code, 0) << r.out;
+  const auto rows = nlohmann::json::parse(r.stdout_);
+  ASSERT_EQ(rows.size(), 10u);
+  EXPECT_EQ(rows[6]["h"], 5);
+  EXPECT_EQ(rows[6]["delta_ms"], 200);
+  EXPECT_EQ(rows[6]["paper_mean_ms"], 92.0);
+  for (const auto& row : rows) {
+    EXPECT_EQ(row["steps"], 3) << row.dump();
+    EXPECT_EQ(row["runs"], 1) << row.dump();  // every run is longer than three steps
+    const double mean = row["mean_ms"], median = row["median_ms"], paper = row["paper_mean_ms"];
+    ASSERT_GT(mean, 0.0) << row.dump();
+    ASSERT_GT(median, 0.0) << row.dump();
+    EXPECT_DOUBLE_EQ(row["speedup"].get<double>(), paper / mean) << row.dump();
+    EXPECT_DOUBLE_EQ(row["speedup_median"].get<double>(), paper / median) << row.dump();
+    EXPECT_TRUE(row["cost_ratio"].is_null()) << row.dump();
+  }
+}
+
 TEST(Cli, BenchQualityKeepsTheBudgetOfAnMlSolveWhoseDesignIsCapped) {
   const fs::path d = fresh_dir("capped");
   fs::create_directories(d);
