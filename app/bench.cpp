@@ -302,8 +302,9 @@ int bench_table1(int argc, char** argv, int first) {
             "The ten configurations of the paper's Table 1 (guidance to [15, 25], omega in [-1, 1], EGO\n"
             "in paper mode): mean, standard deviation and median of the wall time per NMPC step over\n"
             "--steps steps (runs with seeds 1, 2, ... until that many steps are collected), beside the\n"
-            "paper's figures and the speed-ups (the paper's mean over our mean, and over our median); and the closed-loop cost of those runs (median) as a\n"
-            "ratio to the MPC that the reference solver's optimum of each step gives.",
+            "paper's figures and the speed-ups (the paper's mean over our mean, and over our median);\n"
+            "and the closed-loop cost of those runs (median) as a ratio to the MPC that the reference\n"
+            "solver's optimum of each step gives.",
             {{"--steps", "N", "NMPC steps per configuration (default 200, as in the paper)"},
              {"--scenes", "DIR", "folder of the table1_*.json scenes (default scenes)"},
              {"--no-reference", "", "skip the reference-solver runs (no cost_ratio)"},
