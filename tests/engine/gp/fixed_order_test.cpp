@@ -8,6 +8,7 @@
 #include <Eigen/Dense>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <limits>
 #include <vector>
 
@@ -91,6 +92,26 @@ TEST(FixedOrder, CholeskySolvesAndInverseAgreeWithEigen) {
       for (long i = 0; i < n; ++i)
         for (long j = 0; j < n; ++j) expected[c] += 0.5 * full(i, j) * (Z(i, c) - Z(j, c)) * (Z(i, c) - Z(j, c));
     EXPECT_LT((sums - expected).norm(), 1e-10 * (1 + expected.norm())) << n;
+  }
+}
+
+// The AVX-512 copy's Cholesky factor and inverse (several chunks side by side, the last chunk
+// ending at n) give the same bits as the one-chunk forms, at every size around the chunk
+// boundaries, here compiled for whatever this test binary targets.
+TEST(FixedOrder, WideCholeskyAndInverseGiveTheNarrowOnesBits) {
+  Rng rng(12);
+  for (long n : {1L, 2L, 5L, 7L, 8L, 9L, 15L, 16L, 17L, 23L, 24L, 31L, 32L, 33L, 40L, 47L, 55L, 64L, 75L, 80L, 97L}) {
+    const Eigen::MatrixXd A = random_spd(n, rng);
+    std::vector<double> L1(n * n, 7.0), L2(n * n, -7.0), T1(n * n), T2(n * n), R1(n * n, 0.0), R2(n * n, 0.0);
+    ASSERT_TRUE(fixed::cholesky_narrow(A.data(), n, 1e-9, 1e-12, L1.data())) << n;
+    ASSERT_TRUE(fixed::cholesky_wide(A.data(), n, 1e-9, 1e-12, L2.data())) << n;
+    EXPECT_EQ(std::memcmp(L1.data(), L2.data(), sizeof(double) * static_cast<std::size_t>(n * n)), 0) << "L, n = " << n;
+    fixed::inverse_from_cholesky_narrow(L1.data(), n, T1.data(), R1.data());
+    fixed::inverse_from_cholesky_wide(L1.data(), n, T2.data(), R2.data());
+    EXPECT_EQ(std::memcmp(T1.data(), T2.data(), sizeof(double) * static_cast<std::size_t>(n * n)), 0) << "T, n = " << n;
+    EXPECT_EQ(std::memcmp(R1.data(), R2.data(), sizeof(double) * static_cast<std::size_t>(n * n)), 0) << "R^-1, n = " << n;
+    // and refuse the same pivots
+    EXPECT_EQ(fixed::cholesky_narrow(A.data(), n, 0.0, 0.9, L1.data()), fixed::cholesky_wide(A.data(), n, 0.0, 0.9, L2.data()));
   }
 }
 
