@@ -31,8 +31,8 @@ namespace {
 const Table* choose() {
   if (const char* forced = std::getenv("EGOMPC_KERNELS"))
     if (const Table* t = by_name(forced)) return t;
-  // Not x86-64-v3 unless forced: its eight-lane vectors spill on AVX2's 16 registers, and it
-  // measured 1.4 times slower than the baseline copy (README, "A library you can link").
+  // Not x86-64-v3 unless forced: GCC lowers its eight-lane vectors through the stack on AVX2,
+  // and it measured 1.4 times slower than the baseline copy (README, "A library you can link").
   if (const Table* t = by_name("x86-64-v4")) return t;
   return &baseline::table;
 }
