@@ -51,26 +51,24 @@ static inline double log_positive(double x) {
 
 // log_positive of eight values, lane by lane the same operations, so the same bits. Lanes that
 // are not finite and > 0 give unspecified values (the caller selects them away).
-static inline Vec8d log_positive8(Vec8d x) {
-  Vec8l bits;
-  std::memcpy(&bits, &x, sizeof bits);
+[[gnu::always_inline]] static inline Vec8d log_positive8(Vec8d x) {
+  Vec8l bits = bits_of(x);
   const Vec8l subnormal = (bits >> 52) == 0;
-  x = subnormal ? x * 0x1p54 : x;
-  std::memcpy(&bits, &x, sizeof bits);
-  Vec8l e = subnormal ? Vec8l{} - 54 : Vec8l{};
+  x = select(subnormal, x * 0x1p54, x);
+  bits = bits_of(x);
+  Vec8l e = select(subnormal, Vec8l{} - 54, Vec8l{});
   e += (bits >> 52) - 1022;
   bits = (bits & 0x000fffffffffffffLL) | 0x3fe0000000000000LL;  // m in [0.5, 1)
-  Vec8d m;
-  std::memcpy(&m, &bits, sizeof m);
+  Vec8d m = from_bits(bits);
   const Vec8l small = m < 0.70710678118654752440;
-  m = small ? m * 2.0 : m;
-  e = small ? e - 1 : e;
+  m = select(small, m * 2.0, m);
+  e = select(small, e - 1, e);
   const Vec8d s = (m - 1.0) / (m + 1.0);
   const Vec8d s2 = s * s;
   Vec8d p = Vec8d{} + 1.0 / 23.0;
   for (int k = 21; k >= 1; k -= 2) p = p * s2 + 1.0 / k;
   constexpr double kLn2Hi = 0.693145751953125, kLn2Lo = 1.42860682030941723212e-6;
-  const Vec8d de = __builtin_convertvector(e, Vec8d);
+  const Vec8d de = to_double(e);
   return de * kLn2Hi + (2.0 * s * p + de * kLn2Lo);
 }
 
@@ -103,7 +101,7 @@ static inline void correlate(double* q, long count, bool squared_exponential, do
     double buf[8] = {0, 0, 0, 0, 0, 0, 0, 0};
     std::memcpy(buf, q + i0, static_cast<std::size_t>(len) * sizeof(double));
     Vec8d v = load8(buf);
-    v = v < 0.0 ? Vec8d{} : v;
+    v = select(v < 0.0, Vec8d{}, v);
     if (squared_exponential) {
       store8(buf, exp_nonpositive(-0.5 * v));
     } else {
@@ -238,15 +236,20 @@ static inline void inverse_from_cholesky_narrow(const double* L, long n, double*
   }
 }
 
-// The same three with up to four chunks of eight side by side, for AVX-512, whose 32 registers
-// hold them: each chunk's sum is a chain of dependent subtractions, so one chunk at a time
-// waits on the adder's latency. Every lane runs the same operations as above, in the same
+// The same three with up to four chunks of eight side by side where AVX-512's 32 registers
+// hold them (one elsewhere): each chunk's sum is a chain of dependent subtractions, so one
+// chunk at a time waits on the adder's latency. Every lane runs the same operations as above, in the same
 // order, with two changes that cannot move a bit: a chunk that would be partial is replaced by
 // the full chunk that ends at n (its rows computed again, to the same values), and a lane's
 // sum may start earlier than its own first nonzero term, adding exact zeros to +0, which stay
 // +0 (tests/engine/gp/fixed_order_test.cpp compares them to the bit). Measured on the
-// likelihood's sizes (n = 75, Zen 4): Cholesky 28.6 -> 10.3 us, R^-1 18.7 -> 13.3 us; on
-// SSE2 and AVX2 the wide forms were slower (register spills), so those copies keep the above.
+// likelihood's sizes (n = 75, Zen 4): Cholesky 28.6 -> 10.3 us, R^-1 18.7 -> 13.3 us with
+// AVX-512; with one chunk, for AVX2, Cholesky 23.8 -> 10.7 us (no partial chunk to gather).
+#if defined(__AVX512F__)
+constexpr int kMaxChunks = 4;
+#else
+constexpr int kMaxChunks = 1;  // four chunks are 8 to 16 registers here: slower, measured
+#endif
 template <int G>
 static inline void cholesky_chunks(const double* A, long n, long j, long i0, double* L) {
   Vec8d acc[G];
@@ -264,8 +267,10 @@ static inline bool cholesky_wide(const double* A, long n, double added, double p
     for (long i = 0; i < j; ++i) lj[i] = 0.0;
     if (n - j >= 8) {
       long i0 = j;
-      for (; i0 + 32 <= n; i0 += 32) cholesky_chunks<4>(A, n, j, i0, L);
-      for (; i0 + 16 <= n; i0 += 16) cholesky_chunks<2>(A, n, j, i0, L);
+      if constexpr (kMaxChunks >= 4) {
+        for (; i0 + 32 <= n; i0 += 32) cholesky_chunks<4>(A, n, j, i0, L);
+        for (; i0 + 16 <= n; i0 += 16) cholesky_chunks<2>(A, n, j, i0, L);
+      }
       for (; i0 + 8 <= n; i0 += 8) cholesky_chunks<1>(A, n, j, i0, L);
       if (i0 < n) cholesky_chunks<1>(A, n, j, n - 8, L);  // the last rows again, in the chunk that ends at n
     } else {
@@ -304,8 +309,10 @@ static inline void inverse_transposed_wide(const double* L, long n, double* T) {
   if (n < 8) return inverse_transposed_narrow(L, n, T);
   for (long i = 0; i < n * n; ++i) T[i] = 0.0;
   long c0 = 0;
-  for (; c0 + 32 <= n; c0 += 32) inverse_block<4>(L, n, c0, T);
-  for (; c0 + 16 <= n; c0 += 16) inverse_block<2>(L, n, c0, T);
+  if constexpr (kMaxChunks >= 4) {
+    for (; c0 + 32 <= n; c0 += 32) inverse_block<4>(L, n, c0, T);
+    for (; c0 + 16 <= n; c0 += 16) inverse_block<2>(L, n, c0, T);
+  }
   for (; c0 + 8 <= n; c0 += 8) inverse_block<1>(L, n, c0, T);
   if (c0 < n) inverse_block<1>(L, n, n - 8, T);  // the last columns again, from row n - 8
 }
@@ -325,8 +332,10 @@ static inline void inverse_from_cholesky_wide(const double* L, long n, double* T
   for (long j = 0; j < n; ++j) {
     if (n - j >= 8) {
       long i0 = j;
-      for (; i0 + 32 <= n; i0 += 32) inverse_chunks<4>(T, n, j, i0, Rinv);
-      for (; i0 + 16 <= n; i0 += 16) inverse_chunks<2>(T, n, j, i0, Rinv);
+      if constexpr (kMaxChunks >= 4) {
+        for (; i0 + 32 <= n; i0 += 32) inverse_chunks<4>(T, n, j, i0, Rinv);
+        for (; i0 + 16 <= n; i0 += 16) inverse_chunks<2>(T, n, j, i0, Rinv);
+      }
       for (; i0 + 8 <= n; i0 += 8) inverse_chunks<1>(T, n, j, i0, Rinv);
       if (i0 < n) inverse_chunks<1>(T, n, j, n - 8, Rinv);
     } else {
@@ -338,7 +347,6 @@ static inline void inverse_from_cholesky_wide(const double* L, long n, double* T
   }
 }
 
-#if defined(__AVX512F__)
 static inline bool cholesky(const double* A, long n, double added, double pivot_floor, double* L) {
   return cholesky_wide(A, n, added, pivot_floor, L);
 }
@@ -346,15 +354,6 @@ static inline void inverse_transposed(const double* L, long n, double* T) { inve
 static inline void inverse_from_cholesky(const double* L, long n, double* T, double* Rinv) {
   inverse_from_cholesky_wide(L, n, T, Rinv);
 }
-#else
-static inline bool cholesky(const double* A, long n, double added, double pivot_floor, double* L) {
-  return cholesky_narrow(A, n, added, pivot_floor, L);
-}
-static inline void inverse_transposed(const double* L, long n, double* T) { inverse_transposed_narrow(L, n, T); }
-static inline void inverse_from_cholesky(const double* L, long n, double* T, double* Rinv) {
-  inverse_from_cholesky_narrow(L, n, T, Rinv);
-}
-#endif
 
 // Sum over i > j of M(i, j) (Z(i, c) - Z(j, c))^2 for each column c of Z (n x d), M's lower
 // triangle given: the likelihood gradient's sum_ij M_ij (z_ic - z_jc)^2 / 2 for a symmetric M

@@ -31,9 +31,8 @@ namespace {
 const Table* choose() {
   if (const char* forced = std::getenv("EGOMPC_KERNELS"))
     if (const Table* t = by_name(forced)) return t;
-  // Not x86-64-v3 unless forced: GCC lowers its eight-lane vectors through the stack on AVX2,
-  // and it measured 1.4 times slower than the baseline copy (README, "A library you can link").
-  if (const Table* t = by_name("x86-64-v4")) return t;
+  for (const char* name : {"x86-64-v4", "x86-64-v3"})
+    if (const Table* t = by_name(name)) return t;
   return &baseline::table;
 }
 }  // namespace

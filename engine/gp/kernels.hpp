@@ -53,8 +53,7 @@ struct Table {
   LikelihoodDestroyFn likelihood_destroy;
 };
 
-// The copy in use: x86-64-v4 where the CPU has AVX-512, else the baseline (the x86-64-v3 copy is
-// slower than the baseline today, README), unless EGOMPC_KERNELS names another.
+// The copy in use: the widest the CPU supports, unless EGOMPC_KERNELS names another.
 const Table& active();
 // A copy by name, or nullptr when this CPU or build cannot run it (for tests and benchmarks).
 const Table* by_name(const char* name);

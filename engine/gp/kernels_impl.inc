@@ -150,7 +150,7 @@ void log_ei(const double* mean, const double* sd, long q, double y_min, double* 
     for (long l = 0; l < len; ++l) cdf[l] = w[l] > -5.0 ? 0.5 * std::erfc(-w[l] / kSqrt2) : 0.0;
     const V pdf = kInvSqrt2Pi * exp_nonpositive(-0.5 * w * w);
     const V v = s * (w * cdf + pdf);
-    V r = v > 0.0 ? fixed::log_positive8(v > 0.0 ? v : V{} + 1.0) : V{} - kInf;
+    V r = select(v > 0.0, fixed::log_positive8(select(v > 0.0, v, V{} + 1.0)), V{} - kInf);
     const Vec8l positive = s > 0.0;
     const Vec8l common = positive & (w > -5.0);
     bool rest = false;
@@ -158,19 +158,19 @@ void log_ei(const double* mean, const double* sd, long q, double y_min, double* 
     if (rest) {
       // w <= -5: h = phi(x) c / (x + c), x = -w, c = 1/(x + 2/(x + 3/(x + ...))) from depth 8 + 400/x^2 down
       const Vec8l tail = positive & ~common;
-      const V x = tail ? -w : V{} + 5.0;
-      const Vec8l depth = 8 + __builtin_convertvector(400.0 / (x * x), Vec8l);
+      const V x = select(tail, -w, V{} + 5.0);
+      const Vec8l depth = 8 + to_int64(400.0 / (x * x));
       long deepest = 2;
       for (long l = 0; l < len; ++l)
         if (tail[l] && depth[l] > deepest) deepest = depth[l];
       V c = V{};
       for (long k = deepest; k >= 2; --k) {
         const V next = static_cast<double>(k) / (x + c);
-        c = k <= depth ? next : c;
+        c = select(k <= depth, next, c);
       }
       c = 1.0 / (x + c);
       const V arg = s * c / (x + c);
-      const V log_arg = arg > 0.0 ? fixed::log_positive8(arg > 0.0 ? arg : V{} + 1.0) : V{} - kInf;
+      const V log_arg = select(arg > 0.0, fixed::log_positive8(select(arg > 0.0, arg, V{} + 1.0)), V{} - kInf);
       const V far = -0.5 * x * x - kLogSqrt2Pi + log_arg;
       for (long l = 0; l < len; ++l) {
         if (common[l]) continue;

@@ -17,22 +17,188 @@
 
 namespace egompc::engine {
 
+// Eight lanes of double (Vec8d) and of int64 (Vec8l, also the masks of comparisons). With
+// AVX-512 they are GCC vector types, one register each. Elsewhere GCC 12 lowers a 64-byte
+// vector through the stack after most operations, which made the AVX2 and SSE2 copies of the
+// kernels 8 to 14 times slower than the AVX-512 one; there they are structs of two (AVX) or
+// four (SSE2, other targets) native vectors with the same operators, lane by lane the same
+// operations, so the same bits. Code that uses them writes select(mask, a, b) for a lane-wise
+// choice and to_double / to_int64 for conversions, which both forms provide.
+#if defined(__AVX512F__)
 using Vec8d = double __attribute__((vector_size(64)));
 using Vec8l = std::int64_t __attribute__((vector_size(64)));
+static inline Vec8d select(Vec8l m, Vec8d a, Vec8d b) { return m ? a : b; }
+static inline Vec8l select(Vec8l m, Vec8l a, Vec8l b) { return m ? a : b; }
+static inline Vec8d to_double(Vec8l v) { return __builtin_convertvector(v, Vec8d); }
+static inline Vec8l to_int64(Vec8d v) { return __builtin_convertvector(v, Vec8l); }
+#else
+// In an unnamed namespace: each kernel copy, compiled for its own instruction set, has its own
+// types and operators, and no symbol of them is shared between copies (or with the library).
+namespace {
+namespace lanes8 {
+#if defined(__AVX__)
+constexpr int kWidth = 4;
+#else
+constexpr int kWidth = 2;
+#endif
+constexpr int kParts = 8 / kWidth;
+using Hd = double __attribute__((vector_size(8 * kWidth)));
+using Hl = std::int64_t __attribute__((vector_size(8 * kWidth)));
+template <class V, class E>
+struct LaneRef {  // v[i] = x on a lane
+  V& v;
+  int i;
+  LaneRef& operator=(E x) {
+    v.h[i / kWidth][i % kWidth] = x;
+    return *this;
+  }
+  operator E() const { return v.h[i / kWidth][i % kWidth]; }
+};
+}  // namespace lanes8
 
+struct Vec8l {
+  lanes8::Hl h[lanes8::kParts];
+  std::int64_t operator[](int i) const { return h[i / lanes8::kWidth][i % lanes8::kWidth]; }
+  lanes8::LaneRef<Vec8l, std::int64_t> operator[](int i) { return {*this, i}; }
+};
+struct Vec8d {
+  lanes8::Hd h[lanes8::kParts];
+  double operator[](int i) const { return h[i / lanes8::kWidth][i % lanes8::kWidth]; }
+  lanes8::LaneRef<Vec8d, double> operator[](int i) { return {*this, i}; }
+};
+
+#define EGOMPC_LANES8_BINARY(T, S, OP)                                                  \
+  static inline T operator OP(T a, T b) {                                               \
+    T r;                                                                                \
+    for (int p = 0; p < lanes8::kParts; ++p) r.h[p] = a.h[p] OP b.h[p];                 \
+    return r;                                                                           \
+  }                                                                                     \
+  static inline T operator OP(T a, S b) {                                               \
+    T r;                                                                                \
+    for (int p = 0; p < lanes8::kParts; ++p) r.h[p] = a.h[p] OP b;                      \
+    return r;                                                                           \
+  }                                                                                     \
+  static inline T operator OP(S a, T b) {                                               \
+    T r;                                                                                \
+    for (int p = 0; p < lanes8::kParts; ++p) r.h[p] = a OP b.h[p];                      \
+    return r;                                                                           \
+  }                                                                                     \
+  static inline T& operator OP##=(T& a, T b) { return a = a OP b; }                     \
+  static inline T& operator OP##=(T& a, S b) { return a = a OP b; }
+#define EGOMPC_LANES8_COMPARE(T, S, OP)                                                 \
+  static inline Vec8l operator OP(T a, T b) {                                           \
+    Vec8l r;                                                                            \
+    for (int p = 0; p < lanes8::kParts; ++p) r.h[p] = a.h[p] OP b.h[p];                 \
+    return r;                                                                           \
+  }                                                                                     \
+  static inline Vec8l operator OP(T a, S b) {                                           \
+    Vec8l r;                                                                            \
+    for (int p = 0; p < lanes8::kParts; ++p) r.h[p] = a.h[p] OP b;                      \
+    return r;                                                                           \
+  }                                                                                     \
+  static inline Vec8l operator OP(S a, T b) {                                           \
+    Vec8l r;                                                                            \
+    for (int p = 0; p < lanes8::kParts; ++p) r.h[p] = a OP b.h[p];                      \
+    return r;                                                                           \
+  }
+EGOMPC_LANES8_BINARY(Vec8d, double, +)
+EGOMPC_LANES8_BINARY(Vec8d, double, -)
+EGOMPC_LANES8_BINARY(Vec8d, double, *)
+EGOMPC_LANES8_BINARY(Vec8d, double, /)
+EGOMPC_LANES8_BINARY(Vec8l, std::int64_t, +)
+EGOMPC_LANES8_BINARY(Vec8l, std::int64_t, -)
+EGOMPC_LANES8_BINARY(Vec8l, std::int64_t, &)
+EGOMPC_LANES8_BINARY(Vec8l, std::int64_t, |)
+EGOMPC_LANES8_COMPARE(Vec8d, double, <)
+EGOMPC_LANES8_COMPARE(Vec8d, double, >)
+EGOMPC_LANES8_COMPARE(Vec8d, double, <=)
+EGOMPC_LANES8_COMPARE(Vec8d, double, >=)
+EGOMPC_LANES8_COMPARE(Vec8l, std::int64_t, ==)
+EGOMPC_LANES8_COMPARE(Vec8l, std::int64_t, <)
+EGOMPC_LANES8_COMPARE(Vec8l, std::int64_t, >)
+EGOMPC_LANES8_COMPARE(Vec8l, std::int64_t, <=)
+#undef EGOMPC_LANES8_BINARY
+#undef EGOMPC_LANES8_COMPARE
+static inline Vec8d operator-(Vec8d a) {
+  Vec8d r;
+  for (int p = 0; p < lanes8::kParts; ++p) r.h[p] = -a.h[p];
+  return r;
+}
+static inline Vec8l operator~(Vec8l a) {
+  Vec8l r;
+  for (int p = 0; p < lanes8::kParts; ++p) r.h[p] = ~a.h[p];
+  return r;
+}
+static inline Vec8l operator>>(Vec8l a, int k) {
+  Vec8l r;
+  for (int p = 0; p < lanes8::kParts; ++p) r.h[p] = a.h[p] >> k;
+  return r;
+}
+static inline Vec8l operator<<(Vec8l a, int k) {
+  Vec8l r;
+  for (int p = 0; p < lanes8::kParts; ++p) r.h[p] = a.h[p] << k;
+  return r;
+}
+static inline Vec8d select(Vec8l m, Vec8d a, Vec8d b) {
+  Vec8d r;
+  for (int p = 0; p < lanes8::kParts; ++p) r.h[p] = m.h[p] ? a.h[p] : b.h[p];
+  return r;
+}
+static inline Vec8l select(Vec8l m, Vec8l a, Vec8l b) {
+  Vec8l r;
+  for (int p = 0; p < lanes8::kParts; ++p) r.h[p] = m.h[p] ? a.h[p] : b.h[p];
+  return r;
+}
+static inline Vec8d to_double(Vec8l v) {
+  Vec8d r;
+  for (int p = 0; p < lanes8::kParts; ++p) r.h[p] = __builtin_convertvector(v.h[p], lanes8::Hd);
+  return r;
+}
+static inline Vec8l to_int64(Vec8d v) {
+  Vec8l r;
+  for (int p = 0; p < lanes8::kParts; ++p) r.h[p] = __builtin_convertvector(v.h[p], lanes8::Hl);
+  return r;
+}
+}  // namespace
+#endif
+
+#if defined(__AVX512F__)
 static inline Vec8d load8(const double* p) {
   Vec8d v;
   std::memcpy(&v, p, sizeof v);
   return v;
 }
 static inline void store8(double* p, Vec8d v) { std::memcpy(p, &v, sizeof v); }
+static inline Vec8l bits_of(Vec8d v) { return reinterpret_cast<Vec8l>(v); }
+static inline Vec8d from_bits(Vec8l v) { return reinterpret_cast<Vec8d>(v); }
+#else
+// Part by part: one 64-byte copy went through the stack and stalled the reloads.
+static inline Vec8d load8(const double* p) {
+  Vec8d v;
+  for (int q = 0; q < lanes8::kParts; ++q) std::memcpy(&v.h[q], p + q * lanes8::kWidth, sizeof v.h[q]);
+  return v;
+}
+static inline void store8(double* p, Vec8d v) {
+  for (int q = 0; q < lanes8::kParts; ++q) std::memcpy(p + q * lanes8::kWidth, &v.h[q], sizeof v.h[q]);
+}
+static inline Vec8l bits_of(Vec8d v) {
+  Vec8l r;
+  for (int q = 0; q < lanes8::kParts; ++q) r.h[q] = reinterpret_cast<lanes8::Hl>(v.h[q]);
+  return r;
+}
+static inline Vec8d from_bits(Vec8l v) {
+  Vec8d r;
+  for (int q = 0; q < lanes8::kParts; ++q) r.h[q] = reinterpret_cast<lanes8::Hd>(v.h[q]);
+  return r;
+}
+#endif
 
-static inline Vec8d exp_nonpositive(Vec8d x) {
+[[gnu::always_inline]] static inline Vec8d exp_nonpositive(Vec8d x) {
   constexpr double kLowest = -708.0;
   constexpr double kRound = 0x1.8p52;  // adding it rounds to an integer held in the low bits
   constexpr double kLog2e = 1.4426950408889634;
   constexpr double kLn2Hi = 0.693145751953125, kLn2Lo = 1.42860682030941723212e-6;
-  x = x < kLowest ? Vec8d{} + kLowest : x;
+  x = select(x < kLowest, Vec8d{} + kLowest, x);
   const Vec8d t = x * kLog2e + kRound;
   const Vec8d n = t - kRound;
   const Vec8d g = (x - n * kLn2Hi) - n * kLn2Lo;
@@ -45,14 +211,11 @@ static inline Vec8d exp_nonpositive(Vec8d x) {
   Vec8d p = Vec8d{} + kPoly[0];
   for (int k = 1; k < 12; ++k) p = p * g + kPoly[k];
   // 2^n: n sits in the low bits of t; move it, biased, into the exponent field.
-  Vec8l bits;
-  std::memcpy(&bits, &t, sizeof t);
+  const Vec8l bits = bits_of(t);
   std::int64_t round_bits;
   std::memcpy(&round_bits, &kRound, sizeof round_bits);
   const Vec8l e = (bits - round_bits + 1023) << 52;
-  Vec8d scale;
-  std::memcpy(&scale, &e, sizeof scale);
-  return p * scale;
+  return p * from_bits(e);
 }
 
 }  // namespace egompc::engine

@@ -23,7 +23,8 @@ TEST(VectorMath, ExpOfNonPositiveArgumentsIsWithinTwoUlpOfStdExp) {
 }
 
 TEST(VectorMath, ExpIsExactAtZeroAndPowersOfTwoAndFlooredFarOut) {
-  Vec8d x = {0.0, -0.0, -std::log(2.0), -10.0 * std::log(2.0), -1e-300, -708.0, -750.0, -1e6};
+  const double xs[8] = {0.0, -0.0, -std::log(2.0), -10.0 * std::log(2.0), -1e-300, -708.0, -750.0, -1e6};
+  const Vec8d x = load8(xs);
   const Vec8d y = exp_nonpositive(x);
   EXPECT_EQ(y[0], 1.0);
   EXPECT_EQ(y[1], 1.0);
