@@ -20,7 +20,7 @@ namespace egompc::engine {
 // Eight lanes of double (Vec8d) and of int64 (Vec8l, also the masks of comparisons). With
 // AVX-512 they are GCC vector types, one register each. Elsewhere GCC 12 lowers a 64-byte
 // vector through the stack after most operations, which made the AVX2 and SSE2 copies of the
-// kernels 8 to 14 times slower than the AVX-512 one; there they are structs of two (AVX) or
+// kernels 4 to 18 times slower than the AVX-512 one (README); there they are structs of two (AVX) or
 // four (SSE2, other targets) native vectors with the same operators, lane by lane the same
 // operations, so the same bits. Code that uses them writes select(mask, a, b) for a lane-wise
 // choice and to_double / to_int64 for conversions, which both forms provide.
