@@ -27,6 +27,16 @@ add_executable(egompc_engine_tests
 target_link_libraries(egompc_engine_tests PRIVATE egompc_engine egompc_flags GTest::gtest_main)
 target_compile_definitions(egompc_engine_tests PRIVATE EGOMPC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(egompc_engine_tests DISCOVERY_TIMEOUT 60)
+# The numerical tests again with each narrower kernel copy forced (the rest of the suite runs
+# the widest the CPU has): the AVX2 and SSE2 copies build their eight lanes from native vectors
+# (engine/gp/vector_math.hpp), and must give what the AVX-512 one gives. A copy the CPU cannot
+# run falls back to the widest.
+foreach(copy baseline x86-64-v3)
+  add_test(NAME Engine.NumericsWithTheKernelCopy.${copy}
+           COMMAND egompc_engine_tests --gtest_brief=1
+                   --gtest_filter=Kernels*:FixedOrder*:VectorMath*:Kriging*:ExpectedImprovement*:Ego*:AdaptiveRandomSearch*)
+  set_tests_properties(Engine.NumericsWithTheKernelCopy.${copy} PROPERTIES ENVIRONMENT EGOMPC_KERNELS=${copy})
+endforeach()
 
 add_executable(egompc_render_tests render/render_test.cpp)
 target_link_libraries(egompc_render_tests PRIVATE egompc_render egompc_flags GTest::gtest_main)
