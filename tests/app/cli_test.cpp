@@ -228,9 +228,13 @@ TEST(Cli, BenchQualityKeepsTheBudgetOfAnMlSolveWhoseDesignIsCapped) {
   for (const auto& row : rows) {
     const int budget = row["budget_factor"] == 1.0 ? 110 : 55;
     EXPECT_EQ(row["budget"], budget) << row.dump();
-    if (row["solver"] == "random") EXPECT_EQ(row["evaluations_per_step_median"], budget) << row.dump();
+    if (row["solver"] == "random") {
+      EXPECT_EQ(row["evaluations_per_step_median"], budget) << row.dump();
+    }
     // EGO skips an EI point that repeats a design point: a few evaluations fewer, never more.
-    if (row["solver"] == "ego-ml") EXPECT_GE(row["evaluations_per_step_median"].get<double>(), budget - 5) << row.dump();
+    if (row["solver"] == "ego-ml") {
+      EXPECT_GE(row["evaluations_per_step_median"].get<double>(), budget - 5) << row.dump();
+    }
     EXPECT_LE(row["evaluations_per_step_median"].get<double>(), budget) << row.dump();
   }
   fs::remove_all(d);

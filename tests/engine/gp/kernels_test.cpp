@@ -94,8 +94,11 @@ TEST(Kernels, EveryCopyGivesTheSameLogEiBitsWhateverTheBatch) {
     const double s = sd[static_cast<std::size_t>(i)], imp = y_min - mean[static_cast<std::size_t>(i)];
     const double got = ref[static_cast<std::size_t>(i)];
     if (!(s > 0)) {
-      if (imp > 0) EXPECT_DOUBLE_EQ(got, std::log(imp)) << i;
-      else EXPECT_EQ(got, -std::numeric_limits<double>::infinity()) << i;
+      if (imp > 0) {
+        EXPECT_DOUBLE_EQ(got, std::log(imp)) << i;
+      } else {
+        EXPECT_EQ(got, -std::numeric_limits<double>::infinity()) << i;
+      }
     } else if (imp / s <= -5.0) {
       EXPECT_EQ(got, log_ei_h(imp / s, s)) << i;  // the same operations, so the same bits
     } else {

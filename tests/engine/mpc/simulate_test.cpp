@@ -186,8 +186,9 @@ TEST(Simulate, TheTurningRadiusRuleLetsNearOptimalPlansArriveAndRanksTheReferenc
     e.stop.tolerance_rule = "step";
     e.stop.max_steps = 60;
     const Trace loiter = run(e, seed);
-    if (loiter.summary.status == RunStatus::MaxSteps)
+    if (loiter.summary.status == RunStatus::MaxSteps) {
       EXPECT_GT(loiter.summary.closed_loop_cost, t.summary.closed_loop_cost) << "seed " << seed;
+    }
   }
   s.stop.tolerance_rule = "step";
   s.stop.max_steps = 60;
