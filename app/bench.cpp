@@ -325,7 +325,7 @@ int bench_table1(int argc, char** argv, int first) {
     table.add({std::to_string(r.h) + " x " + std::to_string(r.delta_ms), std::to_string(r.h), std::to_string(r.step_ms.size()),
                std::to_string(r.runs), fixed(r.mean_ms, 3), fixed(r.std_ms, 3), fixed(r.median_ms, 3),
                fixed(r.paper_mean_ms, 0), fixed(r.paper_std_ms, 0), fixed(r.speedup, 1),
-               fixed(r.paper_mean_ms / r.median_ms, 1), fixed(r.cost_ratio, 5),
+               fixed(r.speedup_median, 1), fixed(r.cost_ratio, 5),
                std::isfinite(r.time_to_goal_median_s) ? fixed(r.time_to_goal_median_s, 2) : "-",
                std::to_string(r.reached) + "/" + std::to_string(r.runs), fixed(r.closest_approach_median_m, 3)});
   table.print(stdout);

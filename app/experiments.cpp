@@ -66,6 +66,7 @@ std::vector<Table1Row> compute_table1(const std::string& dir, int want, bool wit
     row.std_ms = stddev(row.step_ms);
     row.median_ms = median(row.step_ms);
     row.speedup = p.mean_ms / row.mean_ms;
+    row.speedup_median = p.mean_ms / row.median_ms;
     row.cost_ratio = with_reference ? median(costs) / run_reference(scene).summary.closed_loop_cost : std::nan("");
     row.time_to_goal_median_s = ttg.empty() ? std::nan("") : median(ttg);
     row.reached = static_cast<int>(ttg.size());
@@ -87,7 +88,7 @@ Json to_json(const Table1Row& r) {
               {"paper_mean_ms", r.paper_mean_ms},
               {"paper_std_ms", r.paper_std_ms},
               {"speedup", r.speedup},
-              {"speedup_median", r.paper_mean_ms / r.median_ms},
+              {"speedup_median", r.speedup_median},
               {"cost_ratio", std::isfinite(r.cost_ratio) ? Json(r.cost_ratio) : Json(nullptr)},
               {"time_to_goal_median_s", std::isfinite(r.time_to_goal_median_s) ? Json(r.time_to_goal_median_s) : Json(nullptr)},
               {"reached", r.reached},

@@ -37,6 +37,7 @@ struct Table1Row {
   int h = 0, delta_ms = 0, runs = 0;
   std::vector<double> step_ms;
   double mean_ms = 0, std_ms = 0, median_ms = 0, paper_mean_ms = 0, paper_std_ms = 0, speedup = 0;
+  double speedup_median = 0;  // the paper's mean / our median
   double cost_ratio = 0, time_to_goal_median_s = 0;
   int reached = 0;                      // runs that reached the goal
   double closest_approach_median_m = 0; // least distance to the goal over each run's flown path

@@ -159,6 +159,17 @@ static inline void sqdist_lower(const double* Z, long n, long d, double* Q) {
   }
 }
 
+// Column j of a Cholesky factor after its subtractions: false unless the squared pivot
+// lj[j] + added exceeds the floor; else L_jj = its root and the rows below divided by it.
+static inline bool finish_cholesky_column(double* lj, long j, long n, double added, double pivot_floor) {
+  const double pivot = lj[j] + added;
+  if (!(pivot > pivot_floor)) return false;
+  const double djj = __builtin_sqrt(pivot);
+  lj[j] = djj;
+  for (long i = j + 1; i < n; ++i) lj[i] /= djj;
+  return true;
+}
+
 // Lower Cholesky factor L of A + added I from the lower triangle of A (left-looking: column j
 // of L is column j of A minus the earlier columns' contributions, k ascending, eight rows at a
 // time in registers). Returns false unless every squared pivot exceeds `pivot_floor` (the
@@ -173,11 +184,7 @@ static inline bool cholesky_narrow(const double* A, long n, double added, double
       for (long k = 0; k < j; ++k) acc -= load_partial(L + k * n + i0, len) * L[k * n + j];
       store_partial(lj + i0, acc, len);
     }
-    const double pivot = lj[j] + added;
-    if (!(pivot > pivot_floor)) return false;
-    const double djj = __builtin_sqrt(pivot);
-    lj[j] = djj;
-    for (long i = j + 1; i < n; ++i) lj[i] /= djj;
+    if (!finish_cholesky_column(lj, j, n, added, pivot_floor)) return false;
   }
   return true;
 }
@@ -279,11 +286,7 @@ static inline bool cholesky_wide(const double* A, long n, double added, double p
       for (long k = 0; k < j; ++k) acc -= load_partial(L + k * n + j, len) * L[k * n + j];
       store_partial(lj + j, acc, len);
     }
-    const double pivot = lj[j] + added;
-    if (!(pivot > pivot_floor)) return false;
-    const double djj = __builtin_sqrt(pivot);
-    lj[j] = djj;
-    for (long i = j + 1; i < n; ++i) lj[i] /= djj;
+    if (!finish_cholesky_column(lj, j, n, added, pivot_floor)) return false;
   }
   return true;
 }
@@ -347,6 +350,9 @@ static inline void inverse_from_cholesky_wide(const double* L, long n, double* T
   }
 }
 
+// What the rest of the code calls: the chunked forms. The one-chunk forms above define the order
+// of operations; the chunked ones are tested against them to the bit, and fall back on them
+// below eight rows (inverse_transposed).
 static inline bool cholesky(const double* A, long n, double added, double pivot_floor, double* L) {
   return cholesky_wide(A, n, added, pivot_floor, L);
 }

@@ -150,7 +150,8 @@ void log_ei(const double* mean, const double* sd, long q, double y_min, double* 
     for (long l = 0; l < len; ++l) cdf[l] = w[l] > -5.0 ? 0.5 * std::erfc(-w[l] / kSqrt2) : 0.0;
     const V pdf = kInvSqrt2Pi * exp_nonpositive(-0.5 * w * w);
     const V v = s * (w * cdf + pdf);
-    V r = select(v > 0.0, fixed::log_positive8(select(v > 0.0, v, V{} + 1.0)), V{} - kInf);
+    const Vec8l v_positive = v > 0.0;
+    V r = select(v_positive, fixed::log_positive8(select(v_positive, v, V{} + 1.0)), V{} - kInf);
     const Vec8l positive = s > 0.0;
     const Vec8l common = positive & (w > -5.0);
     bool rest = false;
@@ -170,7 +171,8 @@ void log_ei(const double* mean, const double* sd, long q, double y_min, double* 
       }
       c = 1.0 / (x + c);
       const V arg = s * c / (x + c);
-      const V log_arg = select(arg > 0.0, fixed::log_positive8(select(arg > 0.0, arg, V{} + 1.0)), V{} - kInf);
+      const Vec8l arg_positive = arg > 0.0;
+      const V log_arg = select(arg_positive, fixed::log_positive8(select(arg_positive, arg, V{} + 1.0)), V{} - kInf);
       const V far = -0.5 * x * x - kLogSqrt2Pi + log_arg;
       for (long l = 0; l < len; ++l) {
         if (common[l]) continue;

@@ -67,40 +67,29 @@ struct Vec8d {
   lanes8::LaneRef<Vec8d, double> operator[](int i) { return {*this, i}; }
 };
 
-#define EGOMPC_LANES8_BINARY(T, S, OP)                                                  \
-  static inline T operator OP(T a, T b) {                                               \
-    T r;                                                                                \
+// a OP b lane by lane, for two vectors or a vector and a scalar on either side; R is the
+// result's type (T itself, or Vec8l for a comparison).
+#define EGOMPC_LANES8_ELEMENTWISE(R, T, S, OP)                                          \
+  static inline R operator OP(T a, T b) {                                               \
+    R r;                                                                                \
     for (int p = 0; p < lanes8::kParts; ++p) r.h[p] = a.h[p] OP b.h[p];                 \
     return r;                                                                           \
   }                                                                                     \
-  static inline T operator OP(T a, S b) {                                               \
-    T r;                                                                                \
+  static inline R operator OP(T a, S b) {                                               \
+    R r;                                                                                \
     for (int p = 0; p < lanes8::kParts; ++p) r.h[p] = a.h[p] OP b;                      \
     return r;                                                                           \
   }                                                                                     \
-  static inline T operator OP(S a, T b) {                                               \
-    T r;                                                                                \
-    for (int p = 0; p < lanes8::kParts; ++p) r.h[p] = a OP b.h[p];                      \
-    return r;                                                                           \
-  }                                                                                     \
-  static inline T& operator OP##=(T& a, T b) { return a = a OP b; }                     \
-  static inline T& operator OP##=(T& a, S b) { return a = a OP b; }
-#define EGOMPC_LANES8_COMPARE(T, S, OP)                                                 \
-  static inline Vec8l operator OP(T a, T b) {                                           \
-    Vec8l r;                                                                            \
-    for (int p = 0; p < lanes8::kParts; ++p) r.h[p] = a.h[p] OP b.h[p];                 \
-    return r;                                                                           \
-  }                                                                                     \
-  static inline Vec8l operator OP(T a, S b) {                                           \
-    Vec8l r;                                                                            \
-    for (int p = 0; p < lanes8::kParts; ++p) r.h[p] = a.h[p] OP b;                      \
-    return r;                                                                           \
-  }                                                                                     \
-  static inline Vec8l operator OP(S a, T b) {                                           \
-    Vec8l r;                                                                            \
+  static inline R operator OP(S a, T b) {                                               \
+    R r;                                                                                \
     for (int p = 0; p < lanes8::kParts; ++p) r.h[p] = a OP b.h[p];                      \
     return r;                                                                           \
   }
+#define EGOMPC_LANES8_BINARY(T, S, OP)                                                  \
+  EGOMPC_LANES8_ELEMENTWISE(T, T, S, OP)                                                \
+  static inline T& operator OP##=(T& a, T b) { return a = a OP b; }                     \
+  static inline T& operator OP##=(T& a, S b) { return a = a OP b; }
+#define EGOMPC_LANES8_COMPARE(T, S, OP) EGOMPC_LANES8_ELEMENTWISE(Vec8l, T, S, OP)
 EGOMPC_LANES8_BINARY(Vec8d, double, +)
 EGOMPC_LANES8_BINARY(Vec8d, double, -)
 EGOMPC_LANES8_BINARY(Vec8d, double, *)
@@ -117,6 +106,7 @@ EGOMPC_LANES8_COMPARE(Vec8l, std::int64_t, ==)
 EGOMPC_LANES8_COMPARE(Vec8l, std::int64_t, <)
 EGOMPC_LANES8_COMPARE(Vec8l, std::int64_t, >)
 EGOMPC_LANES8_COMPARE(Vec8l, std::int64_t, <=)
+#undef EGOMPC_LANES8_ELEMENTWISE
 #undef EGOMPC_LANES8_BINARY
 #undef EGOMPC_LANES8_COMPARE
 static inline Vec8d operator-(Vec8d a) {
