@@ -36,6 +36,8 @@ const OptionFields<EgoOptions>& ego_option_fields() {
        "> 0: after this many iterations in a row without improvement the trust region halves (TuRBO's rule; ours)"},
       {"trust_region_min", &O::trust_region_min, {0, kInf, true}, "the smallest trust region halving reaches, half-ranges"},
       {"time_budget_ms", &O::time_budget_ms, {0, 3.6e6}, "> 0: anytime stop after this wall time with the best so far"},
+      {"warm_start_hyper", &O::warm_start_hyper, {},
+       "warm start: the first ML fit starts from the last step's hyper-parameters; false: a cold fit (ours)"},
   };
   return fields;
 }
@@ -92,6 +94,10 @@ EgoOptions ml_ego_options() {
   o.trust_region_failures = 3;
   o.trust_region_min = 0.05;
   o.kriging.estimate_nugget = true;
+  // A warm-started solve fits cold (README, "ml mode against paper mode on the zone scenes"):
+  // when a zone enters the horizon, the likelihood's best basin moves from long length-scales
+  // to short ones, and a warm fit of 20 evaluations from the last step's stays in the old one.
+  o.warm_start_hyper = false;
   return o;
 }
 
@@ -418,7 +424,7 @@ SolveResult ego_run(const Objective& objective, const BatchedObjective* batched,
     auto t = Clock::now();
     const bool refit = fixed ? !options.incremental_update : (i - 1) % refit_interval == 0;
     if (i == 1 || refit) {
-      const KrigingHyper seed = (i == 1) ? warm.hyper : model.hyper();
+      const KrigingHyper seed = (i > 1) ? model.hyper() : options.warm_start_hyper ? warm.hyper : KrigingHyper{};
       model = fit_kriging(hist.X(), hist.y(), box, options.kriging, seed);
       it.refit = true;
       it.likelihood_evaluations = model.likelihood_evaluations;

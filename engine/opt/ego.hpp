@@ -48,6 +48,8 @@ struct EgoOptions {
                                    // (the failure rule of TuRBO, Eriksson et al. 2019); 0: fixed (ours)
   double trust_region_min = 0.05;  // the smallest trust region halving reaches, half-ranges
   double time_budget_ms = 0.0;     // > 0: anytime stop after this wall time, returning the best so far
+  bool warm_start_hyper = true;    // warm-started solves: the first ML fit starts from the last step's hyper-parameters
+                                   // (one start of ml_warm_evaluations); false: it is a cold fit, as in a cold solve (ours)
   KrigingOptions kriging;          // paper: squared exponential, zero trend, unit length-scale
   ArsOptions ars;                  // paper: fixed budget of EI evaluations (we use 1000)
 
@@ -77,8 +79,9 @@ EgoOptions paper_ego_options();
 // Ours: Matern 5/2, ordinary Kriging, anisotropic length-scales and the nugget by maximum
 // likelihood, the EI search kept within a quarter of each half-range of the best point
 // (trust_region = 0.25, halved after three iterations in a row without improvement), the last
-// two iterations spent on the Kriging mean's minimizer, and a design of at most 80 points (the
-// budget 10 d + 10 stays: above d = 8 the rest goes to EI iterations).
+// two iterations spent on the Kriging mean's minimizer, a design of at most 80 points (the
+// budget 10 d + 10 stays: above d = 8 the rest goes to EI iterations), and a cold first fit in
+// warm-started solves too (warm_start_hyper = false).
 EgoOptions ml_ego_options();
 
 // What one EI iteration did, with enough to rebuild its Kriging model exactly.
@@ -130,7 +133,7 @@ SolveResult solve_result_from_json(const Json&, const std::string& path = "resul
 // Beyond the paper: what the previous NMPC step knew.
 struct WarmStart {
   Eigen::MatrixXd points;          // initial points (e.g. the previous u_h* shifted), one a row: part of the design and the budget
-  KrigingHyper hyper;              // seeds the first ML fit (empty length-scales: cold)
+  KrigingHyper hyper;              // seeds the first ML fit if EgoOptions::warm_start_hyper (empty length-scales: cold)
 };
 
 SolveResult ego_minimize(const Objective& objective, const Box& box, const EgoOptions& options, Rng& rng,

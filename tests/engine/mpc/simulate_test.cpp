@@ -149,6 +149,34 @@ TEST(Simulate, TheZoneScenesSeparateSolvers) {
   EXPECT_GT(t.summary.min_clearance, 0.0);
 }
 
+TEST(Simulate, MlModeWarmStartedFitsColdAndSoGoesAroundTheDisk) {
+  // Seed 4, warm-started: at step 6 the disk enters the horizon. A first fit started from the
+  // last step's length-scales (about 20, the smooth cost's) stays in that basin of the
+  // likelihood, no plan evaluated avoids the disk, and the run enters it. The cold fit finds
+  // the short length-scales the jump calls for, and the run goes around.
+  Scene disk = scene_named("zone_disk_on_line");
+  disk.solver.mode = "ml";
+  disk.solver.ego = ml_ego_options();
+  disk.solver.warm_start = true;
+  ASSERT_FALSE(disk.solver.ego.warm_start_hyper);
+  const Trace cold = run(disk, 4);
+  EXPECT_EQ(cold.summary.status, RunStatus::GoalReached);
+  ASSERT_GT(cold.steps.size(), 6u);
+  const EgoIteration& first = cold.steps[6].solve.iterations.front();
+  EXPECT_LT(first.length_scales.maxCoeff(), 5.0) << "the cold fit at the step the disk appears";
+
+  disk.solver.ego.warm_start_hyper = true;
+  const Trace warm = run(disk, 4);
+  EXPECT_EQ(warm.summary.status, RunStatus::ZoneEntered);
+  ASSERT_GT(warm.steps.size(), 6u);
+  EXPECT_GT(warm.steps[6].solve.iterations.front().length_scales.minCoeff(), 10.0) << "the warm fit stays long";
+  // Until the disk appears both fly all but straight at it (the straight line meets its centre).
+  for (std::size_t k = 0; k < 6; ++k) {
+    EXPECT_LT(std::abs(cold.steps[k].control[0]), 0.1) << "step " << k;
+    EXPECT_LT(std::abs(warm.steps[k].control[0]), 0.1) << "step " << k;
+  }
+}
+
 TEST(Simulate, TheClosestApproachTellsALoiteringRunFromOneThatArrives) {
   const Trace reached = run(scene_named("fig2_500ms"), 1);
   ASSERT_EQ(reached.summary.status, RunStatus::GoalReached);

@@ -95,6 +95,35 @@ TEST(Ego, HistoryRecordsTheBudgetAndWhereEachPointCameFrom) {
   EXPECT_EQ(p.f(r.x_best), r.y_best);
 }
 
+TEST(Ego, TheWarmStartsHyperParametersSeedTheFirstFitOnlyWhenAsked) {
+  const TestProblem p = uav_problem(3);
+  WarmStart warm;
+  warm.points = Eigen::MatrixXd::Zero(1, 3);
+  WarmStart warm_hyper = warm;
+  warm_hyper.hyper.length_scales = Eigen::Vector3d(0.3, 0.4, 0.5);
+  warm_hyper.hyper.nugget = 1e-4;
+  auto solve = [&](const EgoOptions& o, const WarmStart& w) {
+    Rng rng(5);
+    return ego_minimize(p.f, p.box, o, rng, w);
+  };
+  // ml mode: a cold first fit, the same solve as with no hyper-parameters at all.
+  EgoOptions o = ml_ego_options();
+  ASSERT_FALSE(o.warm_start_hyper);
+  const SolveResult cold = solve(o, warm_hyper);
+  const SolveResult none = solve(o, warm);
+  EXPECT_TRUE(cold.X == none.X);
+  EXPECT_TRUE(cold.iterations.front().length_scales == none.iterations.front().length_scales);
+  // Asked to: one start from the given length-scales, at most ml_warm_evaluations of the likelihood.
+  o.warm_start_hyper = true;
+  const SolveResult seeded = solve(o, warm_hyper);
+  EXPECT_LE(seeded.iterations.front().likelihood_evaluations, o.kriging.ml_warm_evaluations);
+  EXPECT_GT(cold.iterations.front().likelihood_evaluations, o.kriging.ml_warm_evaluations)
+      << "a cold fit runs up to ml_max_evaluations";
+  EXPECT_FALSE(seeded.iterations.front().length_scales == cold.iterations.front().length_scales);
+  // Without hyper-parameters in the warm start the option changes nothing.
+  EXPECT_TRUE(solve(o, warm).X == none.X);
+}
+
 TEST(Ego, SameSeedSameHistoryBitForBit) {
   const TestProblem p = hartmann6_problem();
   for (const EgoOptions& o : {paper_ego_options(), ml_ego_options()}) {
