@@ -96,7 +96,7 @@ EgoOptions ml_ego_options() {
   o.kriging.estimate_nugget = true;
   // A warm-started solve fits cold (README, "ml mode against paper mode on the zone scenes"):
   // when a zone enters the horizon, the likelihood's best basin moves from long length-scales
-  // to short ones, and a warm fit of 20 evaluations from the last step's stays in the old one.
+  // to short ones, and a warm fit of 20 evaluations from the last step's goes to the long ones.
   o.warm_start_hyper = false;
   return o;
 }

@@ -151,9 +151,9 @@ TEST(Simulate, TheZoneScenesSeparateSolvers) {
 
 TEST(Simulate, MlModeWarmStartedFitsColdAndSoGoesAroundTheDisk) {
   // Seed 4, warm-started: at step 6 the disk enters the horizon. A first fit started from the
-  // last step's length-scales (about 20, the smooth cost's) stays in that basin of the
-  // likelihood, no plan evaluated avoids the disk, and the run enters it. The cold fit finds
-  // the short length-scales the jump calls for, and the run goes around.
+  // last step's length-scales (7 to 19) goes to the long ones of the smooth cost (over 20), no
+  // plan evaluated avoids the disk, and the run enters it. The cold fit finds the short
+  // length-scales the jump calls for, and the run goes around.
   Scene disk = scene_named("zone_disk_on_line");
   disk.solver.mode = "ml";
   disk.solver.ego = ml_ego_options();
