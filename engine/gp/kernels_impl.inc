@@ -138,6 +138,13 @@ void forms(const double* C, long ldc, long q, const double* alpha, const double*
 // the Mills ratio, evaluated on all lanes at once with each lane stopping at its own depth.
 // Every lane runs the same operations as expected_improvement.cpp's scalar log_ei_h, whatever
 // its place in the batch. Phi is the C library's erfc, one lane at a time.
+// log v where v > 0, -inf elsewhere (log_positive8 sees 1 in those lanes).
+static inline V log_or_minus_inf(V v) {
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+  const Vec8l positive = v > 0.0;
+  return select(positive, fixed::log_positive8(select(positive, v, V{} + 1.0)), V{} - kInf);
+}
+
 void log_ei(const double* mean, const double* sd, long q, double y_min, double* out) {
   constexpr double kInvSqrt2Pi = 0.3989422804014327, kLogSqrt2Pi = 0.9189385332046728;
   constexpr double kSqrt2 = 1.4142135623730951, kInf = std::numeric_limits<double>::infinity();
@@ -150,8 +157,7 @@ void log_ei(const double* mean, const double* sd, long q, double y_min, double* 
     for (long l = 0; l < len; ++l) cdf[l] = w[l] > -5.0 ? 0.5 * std::erfc(-w[l] / kSqrt2) : 0.0;
     const V pdf = kInvSqrt2Pi * exp_nonpositive(-0.5 * w * w);
     const V v = s * (w * cdf + pdf);
-    const Vec8l v_positive = v > 0.0;
-    V r = select(v_positive, fixed::log_positive8(select(v_positive, v, V{} + 1.0)), V{} - kInf);
+    V r = log_or_minus_inf(v);
     const Vec8l positive = s > 0.0;
     const Vec8l common = positive & (w > -5.0);
     bool rest = false;
@@ -171,9 +177,7 @@ void log_ei(const double* mean, const double* sd, long q, double y_min, double* 
       }
       c = 1.0 / (x + c);
       const V arg = s * c / (x + c);
-      const Vec8l arg_positive = arg > 0.0;
-      const V log_arg = select(arg_positive, fixed::log_positive8(select(arg_positive, arg, V{} + 1.0)), V{} - kInf);
-      const V far = -0.5 * x * x - kLogSqrt2Pi + log_arg;
+      const V far = -0.5 * x * x - kLogSqrt2Pi + log_or_minus_inf(arg);
       for (long l = 0; l < len; ++l) {
         if (common[l]) continue;
         if (tail[l]) r[l] = far[l];

@@ -27,8 +27,10 @@ namespace egompc::engine {
 #if defined(__AVX512F__)
 using Vec8d = double __attribute__((vector_size(64)));
 using Vec8l = std::int64_t __attribute__((vector_size(64)));
-static inline Vec8d select(Vec8l m, Vec8d a, Vec8d b) { return m ? a : b; }
-static inline Vec8l select(Vec8l m, Vec8l a, Vec8l b) { return m ? a : b; }
+template <class V>  // Vec8d or Vec8l
+static inline V select(Vec8l m, V a, V b) {
+  return m ? a : b;
+}
 static inline Vec8d to_double(Vec8l v) { return __builtin_convertvector(v, Vec8d); }
 static inline Vec8l to_int64(Vec8d v) { return __builtin_convertvector(v, Vec8l); }
 #else
@@ -90,6 +92,19 @@ struct Vec8d {
   static inline T& operator OP##=(T& a, T b) { return a = a OP b; }                     \
   static inline T& operator OP##=(T& a, S b) { return a = a OP b; }
 #define EGOMPC_LANES8_COMPARE(T, S, OP) EGOMPC_LANES8_ELEMENTWISE(Vec8l, T, S, OP)
+// OP a, or a OP k for a shift by k, lane by lane.
+#define EGOMPC_LANES8_UNARY(T, OP)                                                      \
+  static inline T operator OP(T a) {                                                    \
+    T r;                                                                                \
+    for (int p = 0; p < lanes8::kParts; ++p) r.h[p] = OP a.h[p];                        \
+    return r;                                                                           \
+  }
+#define EGOMPC_LANES8_SHIFT(OP)                                                         \
+  static inline Vec8l operator OP(Vec8l a, int k) {                                     \
+    Vec8l r;                                                                            \
+    for (int p = 0; p < lanes8::kParts; ++p) r.h[p] = a.h[p] OP k;                      \
+    return r;                                                                           \
+  }
 EGOMPC_LANES8_BINARY(Vec8d, double, +)
 EGOMPC_LANES8_BINARY(Vec8d, double, -)
 EGOMPC_LANES8_BINARY(Vec8d, double, *)
@@ -106,36 +121,18 @@ EGOMPC_LANES8_COMPARE(Vec8l, std::int64_t, ==)
 EGOMPC_LANES8_COMPARE(Vec8l, std::int64_t, <)
 EGOMPC_LANES8_COMPARE(Vec8l, std::int64_t, >)
 EGOMPC_LANES8_COMPARE(Vec8l, std::int64_t, <=)
+EGOMPC_LANES8_UNARY(Vec8d, -)
+EGOMPC_LANES8_UNARY(Vec8l, ~)
+EGOMPC_LANES8_SHIFT(>>)
+EGOMPC_LANES8_SHIFT(<<)
 #undef EGOMPC_LANES8_ELEMENTWISE
 #undef EGOMPC_LANES8_BINARY
 #undef EGOMPC_LANES8_COMPARE
-static inline Vec8d operator-(Vec8d a) {
-  Vec8d r;
-  for (int p = 0; p < lanes8::kParts; ++p) r.h[p] = -a.h[p];
-  return r;
-}
-static inline Vec8l operator~(Vec8l a) {
-  Vec8l r;
-  for (int p = 0; p < lanes8::kParts; ++p) r.h[p] = ~a.h[p];
-  return r;
-}
-static inline Vec8l operator>>(Vec8l a, int k) {
-  Vec8l r;
-  for (int p = 0; p < lanes8::kParts; ++p) r.h[p] = a.h[p] >> k;
-  return r;
-}
-static inline Vec8l operator<<(Vec8l a, int k) {
-  Vec8l r;
-  for (int p = 0; p < lanes8::kParts; ++p) r.h[p] = a.h[p] << k;
-  return r;
-}
-static inline Vec8d select(Vec8l m, Vec8d a, Vec8d b) {
-  Vec8d r;
-  for (int p = 0; p < lanes8::kParts; ++p) r.h[p] = m.h[p] ? a.h[p] : b.h[p];
-  return r;
-}
-static inline Vec8l select(Vec8l m, Vec8l a, Vec8l b) {
-  Vec8l r;
+#undef EGOMPC_LANES8_UNARY
+#undef EGOMPC_LANES8_SHIFT
+template <class V>  // Vec8d or Vec8l
+static inline V select(Vec8l m, V a, V b) {
+  V r;
   for (int p = 0; p < lanes8::kParts; ++p) r.h[p] = m.h[p] ? a.h[p] : b.h[p];
   return r;
 }
