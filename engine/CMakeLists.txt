@@ -13,6 +13,7 @@ add_library(egompc_engine STATIC
   io/json_io.cpp
   io/options.cpp
   mpc/cost.cpp
+  mpc/geodesic.cpp
   mpc/model.cpp
   mpc/problem.cpp
   mpc/scene.cpp

@@ -13,6 +13,7 @@ add_executable(egompc_engine_tests
   engine/io/json_io_test.cpp
   engine/io/rng_test.cpp
   engine/mpc/cost_test.cpp
+  engine/mpc/geodesic_test.cpp
   engine/mpc/model_test.cpp
   engine/mpc/problem_test.cpp
   engine/mpc/scene_test.cpp

@@ -1,8 +1,14 @@
 #include "engine/mpc/cost.hpp"
 
+#include <cmath>
+
 #include "engine/io/error.hpp"
 
 namespace egompc::engine {
+
+namespace {
+double square(double v) { return v * v; }
+}  // namespace
 
 Eigen::Vector2d Prediction::position(int k) const {
   const PlanarIndices ix = model->planar();
@@ -49,13 +55,27 @@ GoalCost::GoalCost(const Eigen::Vector2d& goal, const CostWeights& weights, std:
   if (weights_.control.size() != control_dim)
     throw InputError("cost.control_weights", "expected " + std::to_string(control_dim) + " values, got " +
                                                  std::to_string(weights_.control.size()));
+  if (weights_.metric == CostWeights::Metric::Geodesic) {
+    if (!(weights_.geodesic_clearance >= 0.0) || !std::isfinite(weights_.geodesic_clearance))
+      throw InputError("cost.geodesic_clearance", "must be finite and >= 0, got " +
+                                                      format_number(weights_.geodesic_clearance));
+    field_ = std::make_shared<GeodesicField>(goal_, zones_, weights_.zone_margin + weights_.geodesic_clearance,
+                                             weights_.geodesic_cell);
+  }
+}
+
+std::string to_string(CostWeights::Metric m) { return m == CostWeights::Metric::Geodesic ? "geodesic" : "euclidean"; }
+
+double GoalCost::goal_distance(const Eigen::Vector2d& p) const {
+  return field_ ? field_->distance(p) : (p - goal_).norm();
 }
 
 void GoalCost::evaluate(const Prediction& p, CostTerms& t) const {
   double distance = 0.0, control = 0.0, terminal = 0.0, zone = 0.0;
   t.zone_steps = 0;
   for (int k = 0; k < p.h; ++k) {
-    const double dist2 = (p.position(k + 1) - goal_).squaredNorm();
+    const Eigen::Vector2d pk = p.position(k + 1);
+    const double dist2 = field_ ? square(field_->distance(pk)) : (pk - goal_).squaredNorm();
     distance += weights_.distance * dist2;
     control += (weights_.control.array() * p.control(k).array().square()).sum();
     if (zone_hit(zones_, p, k, weights_.zone_margin)) {
@@ -71,7 +91,8 @@ double GoalCost::applied_step_cost(const Model& model, const StateVector&, const
                                    const StateVector& x_next, double, double, bool entered_zone) const {
   const PlanarIndices ix = model.planar();
   const Eigen::Vector2d p(x_next[ix.x], x_next[ix.y]);
-  return weights_.distance * (p - goal_).squaredNorm() + (weights_.control.array() * u.array().square()).sum() +
+  const double dist2 = field_ ? square(field_->distance(p)) : (p - goal_).squaredNorm();
+  return weights_.distance * dist2 + (weights_.control.array() * u.array().square()).sum() +
          (entered_zone ? weights_.zone : 0.0);
 }
 

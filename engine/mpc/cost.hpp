@@ -17,6 +17,7 @@
 #include <string>
 #include <vector>
 
+#include "engine/mpc/geodesic.hpp"
 #include "engine/mpc/model.hpp"
 #include "engine/mpc/zones.hpp"
 
@@ -80,9 +81,17 @@ struct CostWeights {
   double terminal = 0.0;          // w_T, extra weight on the last step (ours; V of eq. 3), >= 0
   double zone = 1.0;              // w_o (eq. 17: 1; the README says why scenes raise it)
   double zone_margin = 0.0;       // m, >= 0: a position closer than this to a zone counts as inside (ours)
+  // ||p - p_g|| in the distance and terminal terms: the straight line (eq. 16), or the shortest
+  // path round the zones, kept zone_margin + geodesic_clearance m from them (ours; GeodesicField).
+  enum class Metric { Euclidean, Geodesic };
+  Metric metric = Metric::Euclidean;
+  double geodesic_cell = 0.1;     // m, the geodesic grid's spacing, >= 1e-3 (and at most 4e6 nodes)
+  double geodesic_clearance = 0.0;  // m, >= 0
 };
+std::string to_string(CostWeights::Metric);
 
-// eq. 16 and 17: terms "distance", "control", "terminal", "zone".
+// eq. 16 and 17: terms "distance", "control", "terminal", "zone". With the geodesic metric,
+// ||p - p_g|| is GeodesicField::distance (built once, in the constructor).
 class GoalCost final : public Cost {
 public:
   // weights.control empty: all 1 for `control_dim` inputs.
@@ -96,10 +105,15 @@ public:
                            double time, double delta, bool entered_zone) const override;
   const Eigen::Vector2d& goal() const { return goal_; }
   const CostWeights& weights() const { return weights_; }
+  // The distance from p to the goal in the weights' metric.
+  double goal_distance(const Eigen::Vector2d& p) const;
+  // The geodesic field, when the metric is Geodesic (null otherwise).
+  const GeodesicField* geodesic() const { return field_.get(); }
 
 private:
   Eigen::Vector2d goal_;
   CostWeights weights_;
+  std::shared_ptr<const GeodesicField> field_;
   std::vector<Zone> zones_;
   bool check_substeps_;
 };

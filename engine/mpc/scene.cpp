@@ -266,6 +266,8 @@ void Scene::validate() const {
   require_finite(cost.zone, "cost.zone_weight");
   require_nonnegative(cost.zone_margin, "cost.zone_margin");
   require_finite(cost.zone_margin, "cost.zone_margin");
+  require_nonnegative(cost.geodesic_clearance, "cost.geodesic_clearance");
+  require_finite(cost.geodesic_clearance, "cost.geodesic_clearance");
   for (std::size_t i = 0; i < zones.size(); ++i) {
     const std::string p = "zones[" + std::to_string(i) + "]";
     zones[i].validate(p);
@@ -274,6 +276,8 @@ void Scene::validate() const {
     if (zones[i].contains(goal))
       throw InputError(p, "contains the goal [" + format_number(goal.x()) + ", " + format_number(goal.y()) + "]");
   }
+  if (cost.metric == CostWeights::Metric::Geodesic)
+    GeodesicField::check_size(goal, zones, cost.zone_margin + cost.geodesic_clearance, cost.geodesic_cell);
   const auto& types = solver_types();
   if (std::find(types.begin(), types.end(), solver.type) == types.end()) {
     std::string all;
@@ -346,6 +350,11 @@ Json to_json(const Scene& s) {
             {"zone_weight", s.cost.zone},
             {"zone_margin", s.cost.zone_margin}};
   if (s.cost.control.size() > 0) cost["control_weights"] = vector_to_json(s.cost.control);
+  if (s.cost.metric == CostWeights::Metric::Geodesic) {
+    cost["distance_metric"] = to_string(s.cost.metric);
+    cost["geodesic_cell"] = s.cost.geodesic_cell;
+    cost["geodesic_clearance"] = s.cost.geodesic_clearance;
+  }
   Json model{{"type", s.model.type}};
   if (s.model.kind() == ModelKind::Unicycle) model["speed"] = s.model.speed;
   return Json{{"name", s.name},
@@ -455,6 +464,11 @@ Scene scene_from_json(const Json& j, bool allow_custom_model) {
     cr.read("terminal_weight", s.cost.terminal);
     cr.read("zone_weight", s.cost.zone);
     cr.read("zone_margin", s.cost.zone_margin);
+    std::string metric = to_string(s.cost.metric);
+    cr.read_choice("distance_metric", metric, {"euclidean", "geodesic"});
+    s.cost.metric = metric == "geodesic" ? CostWeights::Metric::Geodesic : CostWeights::Metric::Euclidean;
+    cr.read("geodesic_cell", s.cost.geodesic_cell);
+    cr.read("geodesic_clearance", s.cost.geodesic_clearance);
     cr.finish();
   }
   if (const Json* zs = r.child("zones")) {

@@ -196,6 +196,41 @@ double clearance(const std::vector<Zone>& zones, const Eigen::Vector2d& p) {
   return c;
 }
 
+double segment_clearance(const std::vector<Zone>& zones, const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+  double c = std::numeric_limits<double>::infinity();
+  for (const auto& z : zones) {
+    switch (z.shape) {
+      case Zone::Shape::Disk: c = std::min(c, std::max(0.0, segment_distance(z.center, a, b) - z.radius)); break;
+      case Zone::Shape::Box:
+      case Zone::Shape::Polygon: {
+        const std::vector<Eigen::Vector2d> box{z.lo, {z.hi.x(), z.lo.y()}, z.hi, {z.lo.x(), z.hi.y()}};
+        const auto& v = z.shape == Zone::Shape::Box ? box : z.vertices;
+        if (z.contains(a) || z.contains(b)) return 0.0;
+        for (std::size_t i = 0, j = v.size() - 1; i < v.size(); j = i++) {
+          if (segments_meet(a, b, v[j], v[i])) return 0.0;
+          c = std::min({c, segment_distance(a, v[j], v[i]), segment_distance(b, v[j], v[i]),
+                        segment_distance(v[i], a, b)});
+        }
+        break;
+      }
+    }
+  }
+  return c;
+}
+
+std::pair<Eigen::Vector2d, Eigen::Vector2d> Zone::bounds() const {
+  switch (shape) {
+    case Shape::Box: return {lo, hi};
+    case Shape::Disk: return {center.array() - radius, center.array() + radius};
+    case Shape::Polygon: {
+      Eigen::Vector2d l = vertices.front(), u = vertices.front();
+      for (const auto& v : vertices) l = l.cwiseMin(v), u = u.cwiseMax(v);
+      return {l, u};
+    }
+  }
+  return {lo, hi};
+}
+
 bool inside_any(const std::vector<Zone>& zones, const Eigen::Vector2d& p) {
   for (const auto& z : zones)
     if (z.contains(p)) return true;

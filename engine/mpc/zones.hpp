@@ -27,6 +27,8 @@ struct Zone {
   // Distance to the boundary, negative inside (m).
   double signed_distance(const Eigen::Vector2d& p) const;
   void validate(const std::string& path) const;
+  // The smallest axis-aligned box holding the zone: {min corner, max corner} (m).
+  std::pair<Eigen::Vector2d, Eigen::Vector2d> bounds() const;
 };
 std::string to_string(Zone::Shape);
 Json to_json(const Zone&);
@@ -39,5 +41,8 @@ std::optional<std::pair<int, int>> self_intersection(const std::vector<Eigen::Ve
 // Smallest signed distance from p to any zone (+inf when there are none).
 double clearance(const std::vector<Zone>& zones, const Eigen::Vector2d& p);
 bool inside_any(const std::vector<Zone>& zones, const Eigen::Vector2d& p);
+// The smallest distance from the segment [a, b] to any zone, 0 when it enters one or crosses a
+// boundary (+inf without zones).
+double segment_clearance(const std::vector<Zone>& zones, const Eigen::Vector2d& a, const Eigen::Vector2d& b);
 
 }  // namespace egompc::engine

@@ -223,15 +223,15 @@ TEST(Simulate, TheTurningRadiusRuleLetsNearOptimalPlansArriveAndRanksTheReferenc
   EXPECT_EQ(run(s, 1).summary.status, RunStatus::MaxSteps) << "the reference itself circles under the step rule";
 }
 
-TEST(Simulate, TheUTrapCatchesTheReferenceWhileRandomSearchCanEscapeIt) {
+TEST(Simulate, TheMyopicUTrapCatchesTheReferenceWhileRandomSearchCanEscapeIt) {
   // The trap is the receding horizon's, not the optimizer's: the per-step reference flies into the
   // cup, and random search with EGO's budget gets round it on some seeds (scene description).
-  Scene s = scene_named("zone_u_trap");
+  Scene s = scene_named("teach_u_trap_myopic");
   s.solver.type = "reference";
   const Trace ref = run(s, 1);
   EXPECT_EQ(ref.summary.status, RunStatus::ZoneEntered);
   EXPECT_LT(ref.summary.steps, 25);
-  Scene r = scene_named("zone_u_trap");
+  Scene r = scene_named("teach_u_trap_myopic");
   r.solver.type = "random";
   int escaped = 0;
   for (std::uint64_t seed : {1, 2, 3}) {
@@ -243,4 +243,24 @@ TEST(Simulate, TheUTrapCatchesTheReferenceWhileRandomSearchCanEscapeIt) {
     }
   }
   EXPECT_GE(escaped, 1);
+}
+
+TEST(Simulate, WithTheGeodesicDistanceEgoGoesRoundTheUTrapThatCatchesItWithTheStraightLine) {
+  // The same trap, solver and seed; only the cost's distance to the goal differs (scene
+  // descriptions). ml mode, warm-started: the straight line pulls it into the cup, the shortest
+  // path round the zones does not.
+  for (const char* name : {"teach_u_trap_myopic", "zone_u_trap"}) {
+    Scene s = scene_named(name);
+    s.solver.mode = "ml";
+    s.solver.ego = ml_ego_options();
+    s.solver.warm_start = true;
+    const Trace t = run(s, 1);
+    if (std::string(name) == "zone_u_trap") {
+      EXPECT_EQ(t.summary.status, RunStatus::GoalReached) << name;
+      EXPECT_GT(t.summary.min_clearance, 0.0) << name;
+      EXPECT_LE(t.summary.steps, 40) << name;
+    } else {
+      EXPECT_EQ(t.summary.status, RunStatus::ZoneEntered) << name;
+    }
+  }
 }
