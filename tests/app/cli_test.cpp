@@ -553,8 +553,10 @@ TEST(Cli, FrameSetsAreReplacedWholeAndAKilledRenderLeavesNoFfmpegAndNoPartialFil
   for (const auto& e : fs::directory_iterator(d / "f"))
     EXPECT_NE(e.path().filename().string().rfind(".tmp.", 0), 0u) << e.path();
   // A video render killed mid-way takes its ffmpeg with it; the next render removes its temp file.
+  // Full-size frames here too: 200 small ones were sometimes drawn and encoded within the 1.5 s.
   if (have("ffmpeg")) {
-    kill_after("render " + trace + " --all --iterations --size 320x200 --resolution 8 --video " + (d / "v.mp4").string(),
+    kill_after("render " + trace + " --all --iterations --size 1280x720 --resolution 128 --video " +
+                   (d / "v.mp4").string(),
                1.5);
     ::usleep(300000);
     // ("[.]" so that the pattern does not match the shell that runs pgrep)
