@@ -1,5 +1,9 @@
 #include "render/map_parts.hpp"
 
+#include <memory>
+
+#include "engine/mpc/geodesic.hpp"
+
 namespace egompc::render::map_parts {
 
 using namespace egompc::engine;
@@ -39,6 +43,41 @@ void draw_zones(Plot& p, const std::vector<Zone>& zones) {
         break;
     }
   }
+}
+
+double draw_geodesic_levels(Plot& p, const Scene& s, double x0, double x1, double y0, double y1) {
+  if (s.cost.metric != CostWeights::Metric::Geodesic || !s.has_goal) return 0.0;
+  const double inflate = s.cost.zone_margin + s.cost.geodesic_clearance;
+  Json key = Json::array();
+  for (const auto& z : s.zones) key.push_back(to_json(z));
+  key.push_back({s.goal.x(), s.goal.y(), inflate, s.cost.geodesic_cell});
+  thread_local std::string cached_key;
+  thread_local std::unique_ptr<GeodesicField> field;
+  const std::string k = key.dump();
+  if (!field || k != cached_key) {
+    field = std::make_unique<GeodesicField>(s.goal, s.zones, inflate, s.cost.geodesic_cell);
+    cached_key = k;
+  }
+  const double span = std::max(x1 - x0, y1 - y0);
+  double spacing = 0.5;
+  for (double c : {0.5, 1.0, 2.0, 5.0, 10.0, 20.0, 50.0, 100.0}) {
+    spacing = c;
+    if (span / c <= 15.0) break;
+  }
+  constexpr int n = 160;
+  Eigen::VectorXd xs(n), ys(n);
+  for (int i = 0; i < n; ++i) {
+    xs[i] = x0 + (x1 - x0) * i / (n - 1);
+    ys[i] = y0 + (y1 - y0) * i / (n - 1);
+  }
+  Eigen::MatrixXd d(n, n);
+  double hi = 0.0;
+  for (int r = 0; r < n; ++r)
+    for (int c = 0; c < n; ++c) hi = std::max(hi, d(r, c) = field->distance({xs[c], ys[r]}));
+  std::vector<double> levels;
+  for (double v = spacing; v < hi && levels.size() < 200; v += spacing) levels.push_back(v);
+  p.contours(xs, ys, d, levels, kGeodesicLevels, 1.0f);
+  return spacing;
 }
 
 }  // namespace egompc::render::map_parts

@@ -21,5 +21,12 @@ std::string state_label(const engine::Trace& t, int i, const std::string& fallba
 // An arrow along the heading where the model has one, else a dot.
 void draw_vehicle(Plot& p, const engine::Trace& t, const Eigen::VectorXd& x, float length);
 void draw_zones(Plot& p, const std::vector<engine::Zone>& zones);
+// When the scene's cost measures the distance to the goal round the zones (cost.distance_metric
+// "geodesic"), its level lines over the plot's range [x0, x1] x [y0, y1], at a round spacing of
+// about a fifteenth of the range: the cost-to-go the horizon is scored by. Returns the spacing
+// (m), 0 when the scene's distance is the straight line. The field is built once per scene
+// (a cache of one per thread).
+inline constexpr ImU32 kGeodesicLevels = rgba(110, 110, 160, 150);
+double draw_geodesic_levels(Plot& p, const engine::Scene& s, double x0, double x1, double y0, double y1);
 
 }  // namespace egompc::render::map_parts

@@ -157,6 +157,7 @@ void draw_map(Renderer& r, Canvas dl, Rect rect, const Trace& t, int step, bool 
   p.set_range(x0, x1, y0, y1, true);
   if (map_out) *map_out = p.axis_map();
   p.axes(state_label(t, t.info.planar.x, "x (m)"), state_label(t, t.info.planar.y, "y (m)"));
+  const double levels = draw_geodesic_levels(p, s, x0, x1, y0, y1);
   draw_zones(p, s.zones);
   // The goal and the radius within which the run stops.
   if (s.has_goal) {
@@ -221,6 +222,9 @@ void draw_map(Renderer& r, Canvas dl, Rect rect, const Trace& t, int step, bool 
   }
   if (s.has_goal) legend.push_back({"goal", kGoal});
   if (!s.zones.empty()) legend.push_back({"forbidden zone", rgba(60, 170, 80)});
+  if (levels > 0)
+    legend.push_back({"distance round the zones, every " + format_number(levels) + " m", kGeodesicLevels,
+                      Marker::FilledCircle, true});
   p.legend(legend, false);
   if (plans_drawn > 0 && !weighted) p.colorbar(viridis(), cost_lo, cost_hi, "plan cost");
 }

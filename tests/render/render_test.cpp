@@ -13,6 +13,7 @@
 #include "render/canvas.hpp"
 #include "render/image.hpp"
 #include "render/linking.hpp"
+#include "render/map_parts.hpp"
 #include "render/plot.hpp"
 #include "render/slices.hpp"
 #include "render/frame.hpp"
@@ -702,4 +703,35 @@ TEST(Views, HoverReadsASlicePixelAsAPlanAndAMapPixelAsTheNearestEvaluatedPlan) {
   (void)render_frame(r, layout_by_name_or_file("matrix"), t, f, 1280, 720, nullptr, &mh);
   EXPECT_FALSE(mh.map.has_value());
   EXPECT_EQ(static_cast<int>(mh.slices.size()), d + d * (d - 1) / 2);
+}
+
+TEST(Views, TheMapDrawsTheGeodesicDistancesLevelLinesWhenTheCostUsesIt) {
+  // The same trace twice, its scene's distance the straight line and then the geodesic one: only
+  // the second map has the level lines' blue-grey, and more of it than a stray pixel or two.
+  Renderer r(context());
+  Trace geo = fig8_trace();
+  geo.scene.cost.metric = CostWeights::Metric::Geodesic;
+  const auto level_pixels = [&](const Trace& t) {
+    const Image img = render_frame(r, layout_by_name_or_file("map"), t, {}, 800, 600);
+    int n = 0;
+    for (int y = 0; y < img.height; ++y)
+      for (int x = 0; x < img.width; ++x) {
+        const std::uint8_t* p = img.pixel(x, y);
+        const int red = p[0], green = p[1], blue = p[2];
+        n += std::abs(red - green) <= 8 && blue - red >= 20 && blue - red <= 60 && red >= 120 && red <= 200;
+      }
+    return n;
+  };
+  const int plain = level_pixels(fig8_trace()), with_levels = level_pixels(geo);
+  EXPECT_GT(with_levels, plain + 1000) << plain << " against " << with_levels;
+  // The spacing is a round number, about a fifteenth of the range; none for the straight line.
+  double none = -1, spacing = -1;
+  (void)r.render(800, 600, [&](ImDrawList& dl) {
+    Plot p(r, dl, Rect{0, 0, 800, 600});
+    p.set_range(0, 30, 0, 30);
+    none = map_parts::draw_geodesic_levels(p, fig8_trace().scene, 0, 30, 0, 30);
+    spacing = map_parts::draw_geodesic_levels(p, geo.scene, 0, 30, 0, 30);
+  });
+  EXPECT_EQ(none, 0.0);
+  EXPECT_EQ(spacing, 2.0);
 }
