@@ -16,9 +16,7 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr int kNeighbours[8][2] = {{1, 0}, {-1, 0}, {0, 1}, {0, -1}, {1, 1}, {1, -1}, {-1, 1}, {-1, -1}};
 using Entry = std::pair<double, std::size_t>;  // distance, node
 using MinHeap = std::priority_queue<Entry, std::vector<Entry>, std::greater<>>;
-}  // namespace
 
-namespace {
 struct GridBox {
   Eigen::Vector2d lo, hi;
   double nx, ny;
@@ -36,6 +34,28 @@ GridBox grid_box(const Eigen::Vector2d& goal, const std::vector<Zone>& zones, do
   g.ny = std::ceil((g.hi.y() - g.lo.y()) / cell) + 1;
   return g;
 }
+
+// The zones' edges (a disk counts one): the build's line-of-sight tests cost this much each.
+double zone_edges(const std::vector<Zone>& zones) {
+  double e = 0;
+  for (const auto& z : zones)
+    e += z.shape == Zone::Shape::Polygon ? static_cast<double>(z.vertices.size()) : z.shape == Zone::Shape::Box ? 4 : 1;
+  return e;
+}
+
+// Whether the segment [a, b] keeps more than `margin` from every zone; a zone whose bounding box,
+// grown by the margin, misses the segment's is not tested.
+bool segment_clear(const std::vector<Zone>& zones, const std::vector<std::pair<Eigen::Vector2d, Eigen::Vector2d>>& bounds,
+                   const Eigen::Vector2d& a, const Eigen::Vector2d& b, double margin) {
+  const Eigen::Vector2d lo = a.cwiseMin(b), hi = a.cwiseMax(b);
+  for (std::size_t i = 0; i < zones.size(); ++i) {
+    const auto& [zl, zh] = bounds[i];
+    if (lo.x() > zh.x() + margin || hi.x() < zl.x() - margin || lo.y() > zh.y() + margin || hi.y() < zl.y() - margin)
+      continue;
+    if (zones[i].segment_clearance(a, b) <= margin) return false;
+  }
+  return true;
+}
 }  // namespace
 
 void GeodesicField::check_size(const Eigen::Vector2d& goal, const std::vector<Zone>& zones, double inflate,
@@ -49,17 +69,22 @@ void GeodesicField::check_size(const Eigen::Vector2d& goal, const std::vector<Zo
                      "a cell of " + format_number(cell) + " m gives " + format_number(g.nx) + " x " +
                          format_number(g.ny) + " nodes over the zones' and the goal's box, more than " +
                          std::to_string(kMaxGeodesicNodes) + ": expected a larger cell");
+  const double work = g.nx * g.ny * zone_edges(zones);
+  if (!(work <= kMaxGeodesicWork))
+    throw InputError("cost.geodesic_cell", "a cell of " + format_number(cell) + " m gives " +
+                                               format_number(g.nx * g.ny) + " nodes, times " +
+                                               format_number(zone_edges(zones)) + " zone edges: " + format_number(work) +
+                                               ", more than " + format_number(kMaxGeodesicWork) +
+                                               ": expected a larger cell or zones of fewer edges");
 }
 
 GeodesicField::GeodesicField(const Eigen::Vector2d& goal, const std::vector<Zone>& zones, double inflate, double cell)
     : goal_(goal), zones_(zones), inflate_(inflate), cell_(cell) {
   check_size(goal, zones, inflate, cell);
   const GridBox g = grid_box(goal, zones, inflate, cell);
-  const Eigen::Vector2d lo = g.lo;
-  const double nx = g.nx, ny = g.ny;
-  origin_ = lo;
-  cols_ = static_cast<int>(nx);
-  rows_ = static_cast<int>(ny);
+  origin_ = g.lo;
+  cols_ = static_cast<int>(g.nx);
+  rows_ = static_cast<int>(g.ny);
   const std::size_t n = static_cast<std::size_t>(cols_) * static_cast<std::size_t>(rows_);
   dist_.assign(n, kInf);
   free_.assign(n, 0);
@@ -71,8 +96,10 @@ GeodesicField::GeodesicField(const Eigen::Vector2d& goal, const std::vector<Zone
   std::vector<Eigen::Vector2d> corner(n, goal);
   std::vector<double> corner_dist(n, 0.0);
   std::vector<std::uint8_t> closed(n, 0);
+  bounds_.clear();
+  for (const auto& z : zones) bounds_.push_back(z.bounds());
   const auto sees = [&](const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
-    return segment_clearance(zones, a, b) > inflate;
+    return segment_clear(zones, bounds_, a, b, inflate);
   };
   MinHeap heap;
   {
@@ -100,7 +127,6 @@ GeodesicField::GeodesicField(const Eigen::Vector2d& goal, const std::vector<Zone
       const std::size_t m = index(a, b);
       if (closed[m] || !free_[m]) continue;
       const Eigen::Vector2d q = node(a, b);
-      double nd;
       Eigen::Vector2d c;
       double cd;
       if (sees(q, corner[k])) {
@@ -112,7 +138,7 @@ GeodesicField::GeodesicField(const Eigen::Vector2d& goal, const std::vector<Zone
       } else {
         continue;
       }
-      nd = cd + (q - c).norm();
+      const double nd = cd + (q - c).norm();
       if (nd < dist_[m]) {
         dist_[m] = nd;
         corner[m] = c;
@@ -178,7 +204,7 @@ double GeodesicField::distance(const Eigen::Vector2d& p) const {
   // Outside the grid: through the nearest point of the grid, or straight to the goal when the
   // segment is clear (both bound the shortest path from above; the second is it).
   const double via = grid_value(q) + (p - q).norm();
-  return segment_clearance(zones_, p, goal_) > inflate_ ? std::min(via, (p - goal_).norm()) : via;
+  return segment_clear(zones_, bounds_, p, goal_, inflate_) ? std::min(via, (p - goal_).norm()) : via;
 }
 
 }  // namespace egompc::engine

@@ -29,11 +29,13 @@ namespace egompc::engine {
 constexpr double kGeodesicPad = 10.0;              // m round the zones and the goal
 constexpr std::int64_t kMaxGeodesicNodes = 4'000'000;
 constexpr double kMinGeodesicCell = 1e-3;          // m
+constexpr double kMaxGeodesicWork = 2e8;           // nodes x zone edges (a polygon's vertices, a box's 4, a disk's 1)
 
 class GeodesicField {
 public:
-  // InputError (field cost.geodesic_cell) when the grid would exceed kMaxGeodesicNodes nodes or
-  // the cell is below kMinGeodesicCell.
+  // InputError (field cost.geodesic_cell) when the cell is below kMinGeodesicCell, the grid would
+  // exceed kMaxGeodesicNodes nodes, or its nodes times the zones' edges kMaxGeodesicWork (the
+  // build's line-of-sight tests: 0.16 s for zone_u_trap's 108,704 nodes x 8 edges).
   GeodesicField(const Eigen::Vector2d& goal, const std::vector<Zone>& zones, double inflate, double cell);
   // The constructor's checks, without building the grid.
   static void check_size(const Eigen::Vector2d& goal, const std::vector<Zone>& zones, double inflate, double cell);
@@ -55,6 +57,7 @@ private:
 
   Eigen::Vector2d goal_;
   std::vector<Zone> zones_;
+  std::vector<std::pair<Eigen::Vector2d, Eigen::Vector2d>> bounds_;  // each zone's bounding box
   double inflate_ = 0.0;
   Eigen::Vector2d origin_;
   double cell_ = 0.1;

@@ -1,6 +1,7 @@
 #include "engine/mpc/zones.hpp"
 
 #include <algorithm>
+#include <array>
 #include <optional>
 
 #include <cmath>
@@ -196,25 +197,24 @@ double clearance(const std::vector<Zone>& zones, const Eigen::Vector2d& p) {
   return c;
 }
 
+double Zone::segment_clearance(const Eigen::Vector2d& a, const Eigen::Vector2d& b) const {
+  if (shape == Shape::Disk) return std::max(0.0, segment_distance(center, a, b) - radius);
+  const std::array<Eigen::Vector2d, 4> corners{lo, Eigen::Vector2d(hi.x(), lo.y()), hi, Eigen::Vector2d(lo.x(), hi.y())};
+  const bool is_box = shape == Shape::Box;
+  const Eigen::Vector2d* v = is_box ? corners.data() : vertices.data();
+  const std::size_t n = is_box ? corners.size() : vertices.size();
+  if (contains(a) || contains(b)) return 0.0;
+  double c = std::numeric_limits<double>::infinity();
+  for (std::size_t i = 0, j = n - 1; i < n; j = i++) {
+    if (segments_meet(a, b, v[j], v[i])) return 0.0;
+    c = std::min({c, segment_distance(a, v[j], v[i]), segment_distance(b, v[j], v[i]), segment_distance(v[i], a, b)});
+  }
+  return c;
+}
+
 double segment_clearance(const std::vector<Zone>& zones, const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
   double c = std::numeric_limits<double>::infinity();
-  for (const auto& z : zones) {
-    switch (z.shape) {
-      case Zone::Shape::Disk: c = std::min(c, std::max(0.0, segment_distance(z.center, a, b) - z.radius)); break;
-      case Zone::Shape::Box:
-      case Zone::Shape::Polygon: {
-        const std::vector<Eigen::Vector2d> box{z.lo, {z.hi.x(), z.lo.y()}, z.hi, {z.lo.x(), z.hi.y()}};
-        const auto& v = z.shape == Zone::Shape::Box ? box : z.vertices;
-        if (z.contains(a) || z.contains(b)) return 0.0;
-        for (std::size_t i = 0, j = v.size() - 1; i < v.size(); j = i++) {
-          if (segments_meet(a, b, v[j], v[i])) return 0.0;
-          c = std::min({c, segment_distance(a, v[j], v[i]), segment_distance(b, v[j], v[i]),
-                        segment_distance(v[i], a, b)});
-        }
-        break;
-      }
-    }
-  }
+  for (const auto& z : zones) c = std::min(c, z.segment_clearance(a, b));
   return c;
 }
 

@@ -27,6 +27,8 @@ struct Zone {
   // Distance to the boundary, negative inside (m).
   double signed_distance(const Eigen::Vector2d& p) const;
   void validate(const std::string& path) const;
+  // The distance from the segment [a, b] to the zone, 0 when the segment enters it (m).
+  double segment_clearance(const Eigen::Vector2d& a, const Eigen::Vector2d& b) const;
   // The smallest axis-aligned box holding the zone: {min corner, max corner} (m).
   std::pair<Eigen::Vector2d, Eigen::Vector2d> bounds() const;
 };

@@ -112,6 +112,19 @@ TEST(Geodesic, TheGridsSizeIsBoundedAndNamed) {
   EXPECT_THROW(GeodesicField({0, 0}, {}, 0.0, 0.0), InputError);
   EXPECT_THROW(GeodesicField({0, 0}, {}, 0.0, std::nan("")), InputError);
   EXPECT_NO_THROW(GeodesicField::check_size({0, 0}, {box_zone(0, 0, 100, 100)}, 0.0, 0.1));
+  // A polygon of many edges: the line-of-sight tests' work is bounded too.
+  Zone round;
+  round.shape = Zone::Shape::Polygon;
+  for (int k = 0; k < 5000; ++k)
+    round.vertices.emplace_back(20 + 5 * std::cos(2 * M_PI * k / 5000), 20 + 5 * std::sin(2 * M_PI * k / 5000));
+  try {
+    GeodesicField::check_size({0, 0}, {round}, 0.0, 0.1);
+    FAIL() << "expected an InputError";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.path(), "cost.geodesic_cell");
+    EXPECT_NE(e.message().find("zone edges"), std::string::npos) << e.message();
+  }
+  EXPECT_NO_THROW(GeodesicField::check_size({0, 0}, {round}, 0.0, 1.0));
 }
 
 TEST(Geodesic, GoalCostUsesItInTheDistanceAndTerminalTermsAndTheScenesSayIt) {

@@ -85,6 +85,10 @@ TEST(Simulate, SameSceneAndSeedGiveByteIdenticalTraces) {
     EXPECT_EQ(a, b) << name;
     EXPECT_NE(a, to_json(run(scene_named(name), 8)).dump()) << name;
   }
+  // With the geodesic distance too (its grid is built anew for each run).
+  Scene trap = scene_named("zone_u_trap");
+  trap.stop.max_steps = 6;
+  EXPECT_EQ(to_json(run(trap, 7)).dump(), to_json(run(trap, 7)).dump());
 }
 
 TEST(Simulate, TraceRoundTripsAndRebuildsEachStepsKrigingModelExactly) {
