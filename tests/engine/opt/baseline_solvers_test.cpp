@@ -256,9 +256,10 @@ TEST(BaselineSolvers, EgoAndRandomSearchCountTheWarmPlanInTheirBudgetToo) {
 
 // The reference is the yardstick of every cost ratio: from the same state it must find a plan at
 // least as good as the best any solver finds. Zone scenes at h = 5 (d = 5, the multi-start
-// reference), at states along an EGO run, against every solver and two seeds each.
+// reference; the U trap with its geodesic distance), at states along an EGO run, against every
+// solver and two seeds each.
 TEST(BaselineSolvers, TheReferenceFindsAPlanAtLeastAsGoodAsAnySolversFromTheSameState) {
-  for (const std::string name : {"zone_wall_gap", "zone_disk_on_line"}) {
+  for (const std::string name : {"zone_wall_gap", "zone_disk_on_line", "zone_u_trap"}) {
     Scene scene = load_scene((std::filesystem::path(EGOMPC_SOURCE_DIR) / "scenes" / (name + ".json")).string());
     scene.horizon.h = 5;
     scene.stop.max_steps = 24;
