@@ -2,6 +2,7 @@
 
 #include <memory>
 
+#include "engine/io/error.hpp"
 #include "engine/mpc/geodesic.hpp"
 
 namespace egompc::render::map_parts {
@@ -55,7 +56,12 @@ double draw_geodesic_levels(Plot& p, const Scene& s, double x0, double x1, doubl
   thread_local std::unique_ptr<GeodesicField> field;
   const std::string k = key.dump();
   if (!field || k != cached_key) {
-    field = std::make_unique<GeodesicField>(s.goal, s.zones, inflate, s.cost.geodesic_cell);
+    try {
+      field = std::make_unique<GeodesicField>(s.goal, s.zones, inflate, s.cost.geodesic_cell);
+    } catch (const InputError&) {
+      field.reset();  // a grid beyond its bounds (a scene that was not validated): no level lines
+      return 0.0;
+    }
     cached_key = k;
   }
   const double span = std::max(x1 - x0, y1 - y0);

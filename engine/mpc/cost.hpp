@@ -85,7 +85,7 @@ struct CostWeights {
   // path round the zones, kept zone_margin + geodesic_clearance m from them (ours; GeodesicField).
   enum class Metric { Euclidean, Geodesic };
   Metric metric = Metric::Euclidean;
-  double geodesic_cell = 0.1;     // m, the geodesic grid's spacing, >= 1e-3 (and at most 4e6 nodes)
+  double geodesic_cell = 0.1;     // m, the geodesic grid's spacing, >= 1e-3 (GeodesicField's bounds)
   double geodesic_clearance = 0.0;  // m, >= 0
 };
 std::string to_string(CostWeights::Metric);

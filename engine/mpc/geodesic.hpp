@@ -12,7 +12,7 @@
 // see (the segment between them keeps more than `inflate` m from every zone, tested exactly, not
 // on the grid) takes that corner as its own, so in open space the distance is the straight
 // line's, to rounding. Zone-enclosed nodes then get the distance through the zone from the
-// nearest free node (8 neighbours), so the field is finite and continuous everywhere.
+// nearest free node (8 neighbours), so the field is finite everywhere and continuous over the grid.
 // distance(p) interpolates the four nodes round p bilinearly. Outside the box it is the straight
 // line when that keeps clear of the zones, else the distance to the box plus the field at the
 // nearest point of the box (an upper bound of the shortest path, the one approximation far out).
