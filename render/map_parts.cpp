@@ -49,20 +49,11 @@ void draw_zones(Plot& p, const std::vector<Zone>& zones) {
 double draw_geodesic_levels(Plot& p, const Scene& s, double x0, double x1, double y0, double y1) {
   if (s.cost.metric != CostWeights::Metric::Geodesic || !s.has_goal) return 0.0;
   const double inflate = s.cost.zone_margin + s.cost.geodesic_clearance;
-  Json key = Json::array();
-  for (const auto& z : s.zones) key.push_back(to_json(z));
-  key.push_back({s.goal.x(), s.goal.y(), inflate, s.cost.geodesic_cell});
-  thread_local std::string cached_key;
-  thread_local std::unique_ptr<GeodesicField> field;
-  const std::string k = key.dump();
-  if (!field || k != cached_key) {
-    try {
-      field = std::make_unique<GeodesicField>(s.goal, s.zones, inflate, s.cost.geodesic_cell);
-    } catch (const InputError&) {
-      field.reset();  // a grid beyond its bounds (a scene that was not validated): no level lines
-      return 0.0;
-    }
-    cached_key = k;
+  std::shared_ptr<const GeodesicField> field;  // built once for the trace's goal and zones (shared_geodesic_field)
+  try {
+    field = shared_geodesic_field(s.goal, s.zones, inflate, s.cost.geodesic_cell);
+  } catch (const InputError&) {
+    return 0.0;  // a grid beyond its bounds (a scene that was not validated): no level lines
   }
   const double span = std::max(x1 - x0, y1 - y0);
   double spacing = 0.5;

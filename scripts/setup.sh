@@ -54,7 +54,26 @@ else
   cmake --build --preset asan -j "$jobs" --target egompc_engine_tests egompc_fuzz
   export LSAN_OPTIONS="suppressions=$PWD/tests/lsan.supp:print_suppressions=0"
   export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"
-  ./build/asan/tests/egompc_engine_tests --gtest_brief=1
+  # The engine's tests in $jobs shards side by side (GoogleTest's sharding): each shard's
+  # summary, then a failure in any of them fails the run. Three closed-loop tests are left to
+  # the Release suite: they fly the reference solver (tens of thousands of evaluations a step)
+  # through the same model, cost and zone code that lighter tests run here, and took 344 s of
+  # the sanitized run's 765 s of CPU (measured with only the kernels at -O2).
+  asan_skip='Simulate.TheMyopicUTrapCatchesTheReference*:Simulate.TheTurningRadiusRuleLetsNearOptimalPlans*'
+  asan_skip+=':Simulate.EveryFig2ConfigurationReachesTheGoal'
+  shard_fail=0
+  for ((i = 0; i < jobs; i++)); do
+    GTEST_TOTAL_SHARDS=$jobs GTEST_SHARD_INDEX=$i ./build/asan/tests/egompc_engine_tests --gtest_brief=1 \
+      --gtest_filter="-$asan_skip" \
+      > "build/asan/engine_tests.shard$i.log" 2>&1 &
+    shard_pids[i]=$!
+  done
+  for ((i = 0; i < jobs; i++)); do
+    wait "${shard_pids[i]}" || shard_fail=1
+    echo "asan engine tests, shard $((i + 1)) of $jobs:"
+    cat "build/asan/engine_tests.shard$i.log"
+  done
+  [ "$shard_fail" = 0 ] || { echo "setup: the sanitizer run of the engine's tests failed" >&2; exit 1; }
   ./build/asan/tests/egompc_fuzz --iterations 5000 --seed "${EGOMPC_FUZZ_SEED:-1}" --save build/asan \
     scenes/*.json scenes/sweeps/*.json tests/data/traces/*.json tests/data/traces/*.jsonl tests/fuzz/corpus/*.json
   unset LSAN_OPTIONS UBSAN_OPTIONS

@@ -59,8 +59,8 @@ GoalCost::GoalCost(const Eigen::Vector2d& goal, const CostWeights& weights, std:
     if (!(weights_.geodesic_clearance >= 0.0) || !std::isfinite(weights_.geodesic_clearance))
       throw InputError("cost.geodesic_clearance", "must be finite and >= 0, got " +
                                                       format_number(weights_.geodesic_clearance));
-    field_ = std::make_shared<GeodesicField>(goal_, zones_, weights_.zone_margin + weights_.geodesic_clearance,
-                                             weights_.geodesic_cell);
+    field_ = shared_geodesic_field(goal_, zones_, weights_.zone_margin + weights_.geodesic_clearance,
+                                   weights_.geodesic_cell);
   }
 }
 

@@ -4,6 +4,8 @@
 #include <cmath>
 #include <functional>
 #include <limits>
+#include <list>
+#include <mutex>
 #include <queue>
 #include <string>
 
@@ -205,6 +207,48 @@ double GeodesicField::distance(const Eigen::Vector2d& p) const {
   // segment is clear (both bound the shortest path from above; the second is it).
   const double via = grid_value(q) + (p - q).norm();
   return segment_clear(zones_, bounds_, p, goal_, inflate_) ? std::min(via, (p - goal_).norm()) : via;
+}
+
+namespace {
+struct FieldCache {
+  std::mutex mutex;
+  std::list<std::pair<std::string, std::shared_ptr<const GeodesicField>>> entries;  // most recent first
+  long built = 0;
+};
+FieldCache& field_cache() {
+  static FieldCache cache;
+  return cache;
+}
+}  // namespace
+
+std::shared_ptr<const GeodesicField> shared_geodesic_field(const Eigen::Vector2d& goal, const std::vector<Zone>& zones,
+                                                           double inflate, double cell) {
+  Json key = Json::array();
+  for (const auto& z : zones) key.push_back(to_json(z));
+  key.push_back({goal.x(), goal.y(), inflate, cell});
+  const std::string k = key.dump();
+  FieldCache& c = field_cache();
+  {
+    const std::lock_guard<std::mutex> lock(c.mutex);
+    for (auto it = c.entries.begin(); it != c.entries.end(); ++it)
+      if (it->first == k) {
+        c.entries.splice(c.entries.begin(), c.entries, it);
+        return c.entries.front().second;
+      }
+  }
+  // Built outside the lock: two threads missing at once both build, and the second's is kept.
+  auto field = std::make_shared<const GeodesicField>(goal, zones, inflate, cell);
+  const std::lock_guard<std::mutex> lock(c.mutex);
+  ++c.built;
+  c.entries.emplace_front(k, field);
+  while (c.entries.size() > static_cast<std::size_t>(kGeodesicCacheEntries)) c.entries.pop_back();
+  return field;
+}
+
+long geodesic_fields_built() {
+  FieldCache& c = field_cache();
+  const std::lock_guard<std::mutex> lock(c.mutex);
+  return c.built;
 }
 
 }  // namespace egompc::engine

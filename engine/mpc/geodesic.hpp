@@ -20,6 +20,7 @@
 
 #include <Eigen/Dense>
 #include <cstdint>
+#include <memory>
 #include <vector>
 
 #include "engine/mpc/zones.hpp"
@@ -65,5 +66,15 @@ private:
   std::vector<double> dist_;
   std::vector<std::uint8_t> free_;
 };
+
+// The field for these arguments, built once and shared: the process keeps the last
+// kGeodesicCacheEntries fields built (at most 36 MB each, at kMaxGeodesicNodes), so the runs of a
+// sweep and the frames of a view that share a goal, zones and cell build it once. Thread-safe;
+// the key is exact (the zones' JSON, the doubles' bits). Throws as the constructor.
+constexpr int kGeodesicCacheEntries = 4;
+std::shared_ptr<const GeodesicField> shared_geodesic_field(const Eigen::Vector2d& goal, const std::vector<Zone>& zones,
+                                                           double inflate, double cell);
+// Fields built by shared_geodesic_field since the process started (a cache miss each): for tests.
+long geodesic_fields_built();
 
 }  // namespace egompc::engine

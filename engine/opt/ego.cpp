@@ -38,6 +38,10 @@ const OptionFields<EgoOptions>& ego_option_fields() {
       {"time_budget_ms", &O::time_budget_ms, {0, 3.6e6}, "> 0: anytime stop after this wall time with the best so far"},
       {"warm_start_hyper", &O::warm_start_hyper, {},
        "warm start: the first ML fit starts from the last step's hyper-parameters; false: a cold fit (ours)"},
+      {"warm_design_region", &O::warm_design_region, {0, kInf},
+       "> 0, warm start: part of the design lies within this many half-ranges of the last plan; 0: the whole box (ours)"},
+      {"warm_design_fraction", &O::warm_design_fraction, {0, 1, true},
+       "the share of the design warm_design_region draws round the last plan; the rest spans the box"},
   };
   return fields;
 }
@@ -364,6 +368,19 @@ Box ego_search_box(const Box& box, const Eigen::VectorXd& best, double trust_reg
 }
 
 namespace {
+// The n0 points of step 1: a Latin hypercube over the box; in a warm-started solve with
+// warm_design_region > 0, a share of them is a Latin hypercube round the first warm-start point.
+Eigen::MatrixXd initial_design(int n0, const Box& box, const EgoOptions& options, const WarmStart& warm, Rng& rng) {
+  if (!(options.warm_design_region > 0.0) || warm.points.rows() == 0)
+    return maximin_latin_hypercube(n0, box, options.maximin_candidates, rng);
+  const int local = std::clamp(static_cast<int>(std::lround(options.warm_design_fraction * n0)), 1, n0);
+  const Box near = ego_search_box(box, box.clamp(warm.points.row(0).transpose()), options.warm_design_region);
+  Eigen::MatrixXd U(n0, box.dim());
+  U.topRows(local) = maximin_latin_hypercube(local, near, options.maximin_candidates, rng);
+  if (local < n0) U.bottomRows(n0 - local) = maximin_latin_hypercube(n0 - local, box, options.maximin_candidates, rng);
+  return U;
+}
+
 // Algorithm 1 for either kind of objective: `batched`, when given, evaluates the whole initial
 // design in one call (the EI points, one at a time, go through `objective`).
 SolveResult ego_run(const Objective& objective, const BatchedObjective* batched, const Box& box,
@@ -385,7 +402,7 @@ SolveResult ego_run(const Objective& objective, const BatchedObjective* batched,
 
   // Steps 1-2: initial design (Latin hypercube), with any warm-start points in it.
   auto t_obj = Clock::now();
-  const Eigen::MatrixXd U0 = maximin_latin_hypercube(n0, box, options.maximin_candidates, rng);
+  const Eigen::MatrixXd U0 = initial_design(n0, box, options, warm, rng);
   if (batched) {
     Eigen::MatrixXd first(warm.points.rows() + n0, d);
     std::vector<int> origins;

@@ -50,6 +50,10 @@ struct EgoOptions {
   double time_budget_ms = 0.0;     // > 0: anytime stop after this wall time, returning the best so far
   bool warm_start_hyper = true;    // warm-started solves: the first ML fit starts from the last step's hyper-parameters
                                    // (one start of ml_warm_evaluations); false: it is a cold fit, as in a cold solve (ours)
+  double warm_design_region = 0.0; // > 0, in a warm-started solve: warm_design_fraction of the Latin hypercube is drawn
+                                   // within this many half-ranges of the first warm-start point, per coordinate (a
+                                   // local design round the last plan, as TuRBO's local models); 0: the whole box (ours)
+  double warm_design_fraction = 1.0;  // the share of the design warm_design_region draws locally; the rest spans the box
   KrigingOptions kriging;          // paper: squared exponential, zero trend, unit length-scale
   ArsOptions ars;                  // paper: fixed budget of EI evaluations (we use 1000)
 

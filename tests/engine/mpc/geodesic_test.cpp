@@ -179,3 +179,36 @@ TEST(Geodesic, GoalCostUsesItInTheDistanceAndTerminalTermsAndTheScenesSayIt) {
     EXPECT_EQ(e.path(), "cost.geodesic_clearance");
   }
 }
+
+TEST(Geodesic, CostsWithTheSameGoalZonesAndCellShareOneFieldBuiltOnce) {
+  const Scene s = load_scene(EGOMPC_SOURCE_DIR "/scenes/zone_u_trap.json");
+  ASSERT_EQ(s.cost.metric, CostWeights::Metric::Geodesic);
+  // A goal no other test uses, so the first cost below misses the process's cache.
+  const Eigen::Vector2d goal = s.goal + Eigen::Vector2d(0.0123, 0);
+  const long before = geodesic_fields_built();
+  const GoalCost a(goal, s.cost, s.zones, 1, false);
+  const GoalCost b(goal, s.cost, s.zones, 1, false);
+  EXPECT_EQ(geodesic_fields_built(), before + 1);
+  EXPECT_EQ(a.geodesic(), b.geodesic());  // the same field, not a copy
+  // The same as a field built on its own, to the bit.
+  const GeodesicField own(goal, s.zones, s.cost.zone_margin + s.cost.geodesic_clearance, s.cost.geodesic_cell);
+  ASSERT_EQ(own.cols(), a.geodesic()->cols());
+  ASSERT_EQ(own.rows(), a.geodesic()->rows());
+  for (int j = 0; j < own.rows(); j += 7)
+    for (int i = 0; i < own.cols(); i += 7) ASSERT_EQ(own.node_distance(i, j), a.geodesic()->node_distance(i, j));
+  // Any change of the key builds another: the cell, the clearance, a zone.
+  CostWeights finer = s.cost;
+  finer.geodesic_cell = 0.2;
+  const GoalCost c(goal, finer, s.zones, 1, false);
+  EXPECT_NE(c.geodesic(), a.geodesic());
+  std::vector<Zone> moved = s.zones;
+  ASSERT_EQ(moved[0].shape, Zone::Shape::Polygon);
+  for (auto& v : moved[0].vertices) v.x() += 0.5;
+  const GoalCost e(goal, s.cost, moved, 1, false);
+  EXPECT_NE(e.geodesic(), a.geodesic());
+  EXPECT_EQ(geodesic_fields_built(), before + 3);
+  // The cache keeps the last kGeodesicCacheEntries fields: a is still in it.
+  const GoalCost again(goal, s.cost, s.zones, 1, false);
+  EXPECT_EQ(again.geodesic(), a.geodesic());
+  EXPECT_EQ(geodesic_fields_built(), before + 3);
+}

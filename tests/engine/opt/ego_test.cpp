@@ -124,6 +124,65 @@ TEST(Ego, TheWarmStartsHyperParametersSeedTheFirstFitOnlyWhenAsked) {
   EXPECT_TRUE(solve(o, warm).X == none.X);
 }
 
+TEST(Ego, AWarmDesignRegionDrawsTheDesignRoundTheLastPlan) {
+  const TestProblem p = uav_problem(6);
+  const Box& box = p.box;
+  WarmStart warm;
+  warm.points = Eigen::MatrixXd(1, 6);
+  warm.points << 0.9, -0.9, 0.2, 0.0, -0.3, 1.0;  // on the box's edge in its last coordinate
+  auto solve = [&](const EgoOptions& o, const WarmStart& w) {
+    Rng rng(3);
+    return ego_minimize(p.f, box, o, rng, w);
+  };
+  EgoOptions o = ml_ego_options();
+  const int n0 = o.initial_points_for(6) - 1;  // the warm point is one of the design's points
+  auto design = [&](const SolveResult& r) { return r.X.middleRows(1, n0); };
+  // Within 0.25 half-ranges of the warm point, each coordinate, clipped to the box.
+  auto inside = [&](const Eigen::RowVectorXd& x) {
+    const Eigen::ArrayXd half = 0.25 * 0.5 * (box.hi - box.lo).array();
+    const Eigen::ArrayXd lo = (warm.points.row(0).transpose().array() - half).max(box.lo.array());
+    const Eigen::ArrayXd hi = (warm.points.row(0).transpose().array() + half).min(box.hi.array());
+    return (x.transpose().array() >= lo).all() && (x.transpose().array() <= hi).all();
+  };
+  const SolveResult plain = solve(o, warm);
+  o.warm_design_region = 0.25;
+  const SolveResult local = solve(o, warm);
+  o.warm_design_fraction = 0.5;
+  const SolveResult half = solve(o, warm);
+  ASSERT_EQ(plain.origin[1], 0);
+  ASSERT_EQ(local.evaluations, plain.evaluations);  // the same budget
+  int plain_in = 0, local_in = 0, half_in = 0;
+  for (int i = 0; i < n0; ++i) {
+    plain_in += inside(design(plain).row(i));
+    local_in += inside(design(local).row(i));
+    half_in += inside(design(half).row(i));
+  }
+  EXPECT_EQ(local_in, n0);
+  EXPECT_GE(half_in, n0 / 2);
+  EXPECT_LT(half_in, n0);        // the other half spans the box
+  EXPECT_LT(plain_in, n0 / 10);  // a box 0.25^6 of the whole holds few of a plain design's
+  // A Latin hypercube in the region: each coordinate's n0 values fall one in each of n0 equal
+  // slices of the region's side.
+  const Eigen::VectorXd half_range = 0.25 * 0.5 * (box.hi - box.lo);
+  const Eigen::VectorXd lo = (warm.points.row(0).transpose() - half_range).cwiseMax(box.lo);
+  const Eigen::VectorXd hi = (warm.points.row(0).transpose() + half_range).cwiseMin(box.hi);
+  for (int j = 0; j < 6; ++j) {
+    std::vector<int> slices(static_cast<std::size_t>(n0), 0);
+    for (int i = 0; i < n0; ++i) {
+      const double t = (design(local)(i, j) - lo[j]) / (hi[j] - lo[j]);
+      ++slices[static_cast<std::size_t>(std::min(n0 - 1, static_cast<int>(t * n0)))];
+    }
+    EXPECT_EQ(*std::max_element(slices.begin(), slices.end()), 1) << "coordinate " << j;
+  }
+  // Without a warm start the option changes nothing; bad values name the field.
+  EXPECT_TRUE(solve(o, {}).X == solve(ml_ego_options(), {}).X);
+  o.warm_design_fraction = 0.0;
+  EXPECT_NE(message_of([&] { o.validate(); }).find("ego.warm_design_fraction"), std::string::npos);
+  o.warm_design_fraction = 1.0;
+  o.warm_design_region = -1.0;
+  EXPECT_NE(message_of([&] { o.validate(); }).find("ego.warm_design_region"), std::string::npos);
+}
+
 TEST(Ego, SameSeedSameHistoryBitForBit) {
   const TestProblem p = hartmann6_problem();
   for (const EgoOptions& o : {paper_ego_options(), ml_ego_options()}) {
