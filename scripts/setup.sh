@@ -54,24 +54,29 @@ else
   cmake --build --preset asan -j "$jobs" --target egompc_engine_tests egompc_fuzz
   export LSAN_OPTIONS="suppressions=$PWD/tests/lsan.supp:print_suppressions=0"
   export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"
-  # The engine's tests in $jobs shards side by side (GoogleTest's sharding): each shard's
-  # summary, then a failure in any of them fails the run. Three closed-loop tests are left to
-  # the Release suite: they fly the reference solver (tens of thousands of evaluations a step)
-  # through the same model, cost and zone code that lighter tests run here, and took 344 s of
-  # the sanitized run's 765 s of CPU (measured with only the kernels at -O2).
+  # The engine's tests in two halves side by side, a filter each: the closed loops of
+  # Simulate.* but one, and the rest with that one (GoogleTest's own sharding dealt the heavy
+  # loops mostly to one shard: 135 s and 279 s). Each half's summary is printed, and a failure
+  # in either fails the run. Three closed-loop tests are left to the Release suite: they fly the
+  # reference solver (tens of thousands of evaluations a step) through the same model, cost and
+  # zone code that lighter tests run here, and took 344 s of the sanitized run's 765 s of CPU
+  # (measured with only the kernels at -O2).
   asan_skip='Simulate.TheMyopicUTrapCatchesTheReference*:Simulate.TheTurningRadiusRuleLetsNearOptimalPlans*'
   asan_skip+=':Simulate.EveryFig2ConfigurationReachesTheGoal'
+  moved='Simulate.WithTheGeodesicDistanceEgoGoesRoundTheUTrap*'
+  first=$(./build/asan/tests/egompc_engine_tests --gtest_list_tests --gtest_filter="Simulate.*-$asan_skip:$moved" |
+    awk '/^[^ ]/ { suite = $1 } /^  / { printf "%s%s%s", sep, suite, $1; sep = ":" }')
+  halves=("$first" "-$first:$asan_skip")
   shard_fail=0
-  for ((i = 0; i < jobs; i++)); do
-    GTEST_TOTAL_SHARDS=$jobs GTEST_SHARD_INDEX=$i ./build/asan/tests/egompc_engine_tests --gtest_brief=1 \
-      --gtest_filter="-$asan_skip" \
-      > "build/asan/engine_tests.shard$i.log" 2>&1 &
+  for i in 0 1; do
+    ./build/asan/tests/egompc_engine_tests --gtest_brief=1 --gtest_filter="${halves[i]}" \
+      > "build/asan/engine_tests.half$i.log" 2>&1 &
     shard_pids[i]=$!
   done
-  for ((i = 0; i < jobs; i++)); do
+  for i in 0 1; do
     wait "${shard_pids[i]}" || shard_fail=1
-    echo "asan engine tests, shard $((i + 1)) of $jobs:"
-    cat "build/asan/engine_tests.shard$i.log"
+    echo "asan engine tests, half $((i + 1)) of 2:"
+    cat "build/asan/engine_tests.half$i.log"
   done
   [ "$shard_fail" = 0 ] || { echo "setup: the sanitizer run of the engine's tests failed" >&2; exit 1; }
   ./build/asan/tests/egompc_fuzz --iterations 5000 --seed "${EGOMPC_FUZZ_SEED:-1}" --save build/asan \
