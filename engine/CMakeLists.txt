@@ -44,23 +44,23 @@ add_dependencies(egompc_engine egompc_commit)
 # none of their code is merged with code built for another instruction set.
 include(CheckCXXCompilerFlag)
 check_cxx_compiler_flag(-march=x86-64-v4 EGOMPC_HAVE_X86_64_V4)
-# Under the sanitizers (the asan preset's -O1) the kernels and the numerics that call them are
-# built at -O2: at -O1 their small vector helpers are not inlined, and the sanitized engine tests
-# spent most of their time there (twice as long as at -O2, which checks the same accesses).
-set(EGOMPC_KERNEL_OPT "")
-if(EGOMPC_SANITIZE)
-  set(EGOMPC_KERNEL_OPT "-O2;")
-  set_property(SOURCE gp/kriging.cpp gp/expected_improvement.cpp mpc/cost.cpp mpc/model.cpp mpc/zones.cpp
-               mpc/geodesic.cpp mpc/problem.cpp opt/adaptive_random_search.cpp opt/bounded_bfgs.cpp opt/ego.cpp
-               opt/baseline_solvers.cpp opt/reference_solvers.cpp APPEND PROPERTY COMPILE_OPTIONS -O2)
-endif()
-set_source_files_properties(gp/kernels_baseline.cpp PROPERTIES COMPILE_OPTIONS "${EGOMPC_KERNEL_OPT}-fno-math-errno")
+set_source_files_properties(gp/kernels_baseline.cpp PROPERTIES COMPILE_OPTIONS "-fno-math-errno")
 if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64" AND EGOMPC_HAVE_X86_64_V4)
   target_sources(egompc_engine PRIVATE gp/kernels_v3.cpp gp/kernels_v4.cpp)
   set_source_files_properties(gp/kernels.cpp PROPERTIES COMPILE_DEFINITIONS EGOMPC_KERNELS_X86_64)
   set_source_files_properties(gp/kernels_v3.cpp PROPERTIES COMPILE_OPTIONS
-    "${EGOMPC_KERNEL_OPT}-march=x86-64-v3;-mtune=generic;-fno-math-errno")
+    "-march=x86-64-v3;-mtune=generic;-fno-math-errno")
   # GCC 12 warns inside its own AVX-512 intrinsic headers (GCC PR 105593).
   set_source_files_properties(gp/kernels_v4.cpp PROPERTIES COMPILE_OPTIONS
-    "${EGOMPC_KERNEL_OPT}-march=x86-64-v4;-mtune=generic;-fno-math-errno;-Wno-maybe-uninitialized")
+    "-march=x86-64-v4;-mtune=generic;-fno-math-errno;-Wno-maybe-uninitialized")
+endif()
+# Under the sanitizers (the asan preset's -O1) the kernels and the numerics that call them are
+# built at -O2: at -O1 their small vector helpers are not inlined, and the sanitized engine tests
+# spent most of their time there (twice as long as at -O2, which checks the same accesses).
+# Appended after the kernels' own options, so the later -O2 wins.
+if(EGOMPC_SANITIZE)
+  set_property(SOURCE gp/kernels_baseline.cpp gp/kernels_v3.cpp gp/kernels_v4.cpp gp/kriging.cpp
+               gp/expected_improvement.cpp mpc/cost.cpp mpc/model.cpp mpc/zones.cpp mpc/geodesic.cpp mpc/problem.cpp
+               opt/adaptive_random_search.cpp opt/bounded_bfgs.cpp opt/ego.cpp opt/baseline_solvers.cpp
+               opt/reference_solvers.cpp APPEND PROPERTY COMPILE_OPTIONS -O2)
 endif()

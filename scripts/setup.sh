@@ -67,18 +67,18 @@ else
   first=$(./build/asan/tests/egompc_engine_tests --gtest_list_tests --gtest_filter="Simulate.*-$asan_skip:$moved" |
     awk '/^[^ ]/ { suite = $1 } /^  / { printf "%s%s%s", sep, suite, $1; sep = ":" }')
   halves=("$first" "-$first:$asan_skip")
-  shard_fail=0
+  half_fail=0
   for i in 0 1; do
     ./build/asan/tests/egompc_engine_tests --gtest_brief=1 --gtest_filter="${halves[i]}" \
       > "build/asan/engine_tests.half$i.log" 2>&1 &
-    shard_pids[i]=$!
+    half_pids[i]=$!
   done
   for i in 0 1; do
-    wait "${shard_pids[i]}" || shard_fail=1
+    wait "${half_pids[i]}" || half_fail=1
     echo "asan engine tests, half $((i + 1)) of 2:"
     cat "build/asan/engine_tests.half$i.log"
   done
-  [ "$shard_fail" = 0 ] || { echo "setup: the sanitizer run of the engine's tests failed" >&2; exit 1; }
+  [ "$half_fail" = 0 ] || { echo "setup: the sanitizer run of the engine's tests failed" >&2; exit 1; }
   ./build/asan/tests/egompc_fuzz --iterations 5000 --seed "${EGOMPC_FUZZ_SEED:-1}" --save build/asan \
     scenes/*.json scenes/sweeps/*.json tests/data/traces/*.json tests/data/traces/*.jsonl tests/fuzz/corpus/*.json
   unset LSAN_OPTIONS UBSAN_OPTIONS

@@ -206,9 +206,14 @@ TEST(Geodesic, CostsWithTheSameGoalZonesAndCellShareOneFieldBuiltOnce) {
   for (auto& v : moved[0].vertices) v.x() += 0.5;
   const GoalCost e(goal, s.cost, moved, 1, false);
   EXPECT_NE(e.geodesic(), a.geodesic());
-  EXPECT_EQ(geodesic_fields_built(), before + 3);
-  // The cache keeps the last kGeodesicCacheEntries fields: a is still in it.
+  CostWeights wider = s.cost;
+  wider.geodesic_clearance += 0.1;
+  const GoalCost w(goal, wider, s.zones, 1, false);
+  EXPECT_NE(w.geodesic(), a.geodesic());
+  EXPECT_EQ(geodesic_fields_built(), before + 4);
+  // The cache keeps the last kGeodesicCacheEntries (4) fields: a is still in it.
+  static_assert(kGeodesicCacheEntries == 4);
   const GoalCost again(goal, s.cost, s.zones, 1, false);
   EXPECT_EQ(again.geodesic(), a.geodesic());
-  EXPECT_EQ(geodesic_fields_built(), before + 3);
+  EXPECT_EQ(geodesic_fields_built(), before + 4);
 }

@@ -137,12 +137,12 @@ TEST(Ego, AWarmDesignRegionDrawsTheDesignRoundTheLastPlan) {
   EgoOptions o = ml_ego_options();
   const int n0 = o.initial_points_for(6) - 1;  // the warm point is one of the design's points
   auto design = [&](const SolveResult& r) { return r.X.middleRows(1, n0); };
-  // Within 0.25 half-ranges of the warm point, each coordinate, clipped to the box.
+  // The region: within 0.25 half-ranges of the warm point, each coordinate, clipped to the box.
+  const Eigen::VectorXd half_range = 0.25 * 0.5 * (box.hi - box.lo);
+  const Eigen::VectorXd lo = (warm.points.row(0).transpose() - half_range).cwiseMax(box.lo);
+  const Eigen::VectorXd hi = (warm.points.row(0).transpose() + half_range).cwiseMin(box.hi);
   auto inside = [&](const Eigen::RowVectorXd& x) {
-    const Eigen::ArrayXd half = 0.25 * 0.5 * (box.hi - box.lo).array();
-    const Eigen::ArrayXd lo = (warm.points.row(0).transpose().array() - half).max(box.lo.array());
-    const Eigen::ArrayXd hi = (warm.points.row(0).transpose().array() + half).min(box.hi.array());
-    return (x.transpose().array() >= lo).all() && (x.transpose().array() <= hi).all();
+    return (x.transpose().array() >= lo.array()).all() && (x.transpose().array() <= hi.array()).all();
   };
   const SolveResult plain = solve(o, warm);
   o.warm_design_region = 0.25;
@@ -163,9 +163,6 @@ TEST(Ego, AWarmDesignRegionDrawsTheDesignRoundTheLastPlan) {
   EXPECT_LT(plain_in, n0 / 10);  // a box 0.25^6 of the whole holds few of a plain design's
   // A Latin hypercube in the region: each coordinate's n0 values fall one in each of n0 equal
   // slices of the region's side.
-  const Eigen::VectorXd half_range = 0.25 * 0.5 * (box.hi - box.lo);
-  const Eigen::VectorXd lo = (warm.points.row(0).transpose() - half_range).cwiseMax(box.lo);
-  const Eigen::VectorXd hi = (warm.points.row(0).transpose() + half_range).cwiseMin(box.hi);
   for (int j = 0; j < 6; ++j) {
     std::vector<int> slices(static_cast<std::size_t>(n0), 0);
     for (int i = 0; i < n0; ++i) {
