@@ -42,6 +42,8 @@ const OptionFields<EgoOptions>& ego_option_fields() {
        "> 0, warm start: part of the design lies within this many half-ranges of the last plan; 0: the whole box (ours)"},
       {"warm_design_fraction", &O::warm_design_fraction, {0, 1, true},
        "the share of the design warm_design_region draws round the last plan; the rest spans the box"},
+      {"winsorize_quantile", &O::winsorize_quantile, {0, 1},
+       "in (0, 1): the model sees the values above this quantile of those so far capped at it (Ax's Winsorize; ours)"},
   };
   return fields;
 }
@@ -141,6 +143,7 @@ Json to_json(const SolveResult& r, bool with_timing) {
                        {"skipped", it.skipped},
                        {"ars_evaluations", it.ars_evaluations},
                        {"likelihood_evaluations", it.likelihood_evaluations}};
+    if (std::isfinite(it.y_cap)) ij["y_cap"] = it.y_cap;
     if (it.search_lo.size() != 0) {
       ij["search_lo"] = vector_to_json(it.search_lo);
       ij["search_hi"] = vector_to_json(it.search_hi);
@@ -213,6 +216,12 @@ SolveResult solve_result_from_json(const Json& j, const std::string& path) {
       ir.read("y_std", it.y_std);
       ir.read("log_likelihood", it.log_likelihood);
       ir.read("y_min", it.y_min);
+      if (const Json* c = ir.child("y_cap")) {
+        it.y_cap = json_number(*c, ir.path_of("y_cap"));
+        if (!std::isfinite(it.y_cap))
+          throw InputError(ir.path_of("y_cap"), "expected a finite number (absent: the values uncapped), got " +
+                                                    format_number(it.y_cap));
+      }
       ir.read("ei_max", it.ei_max);
       if (const Json* l = ir.child("log_ei_max"))
         it.log_ei_max = l->is_null() ? -std::numeric_limits<double>::infinity() : json_number(*l, ir.path_of("log_ei_max"));
@@ -367,6 +376,14 @@ Box ego_search_box(const Box& box, const Eigen::VectorXd& best, double trust_reg
   return Box((best - half).cwiseMax(box.lo), (best + half).cwiseMin(box.hi));
 }
 
+double winsorize_cap(const Eigen::VectorXd& y, double q) {
+  if (!(q > 0.0 && q < 1.0) || y.size() == 0) return std::numeric_limits<double>::infinity();
+  std::vector<double> v(y.data(), y.data() + y.size());
+  const auto rank = static_cast<std::ptrdiff_t>(std::floor(q * static_cast<double>(v.size() - 1)));
+  std::nth_element(v.begin(), v.begin() + rank, v.end());
+  return v[static_cast<std::size_t>(rank)];
+}
+
 namespace {
 // The n0 points of step 1: a Latin hypercube over the box; in a warm-started solve with
 // warm_design_region > 0, a share of them is a Latin hypercube round the first warm-start point.
@@ -425,6 +442,7 @@ SolveResult ego_run(const Objective& objective, const BatchedObjective* batched,
   ArsOptions ars_options = options.ars;
   ars_options.evaluations = options.ei_evaluations_for(d);
   int points_in_model = 0;
+  double y_cap = std::numeric_limits<double>::infinity();  // winsorize_quantile's cap, set at each fit
   const int refit_interval = options.refit_interval_for(d);
   // The trust region in use: it halves after trust_region_failures iterations in a row that do
   // not improve on the best point (never below trust_region_min).
@@ -442,13 +460,16 @@ SolveResult ego_run(const Objective& objective, const BatchedObjective* batched,
     const bool refit = fixed ? !options.incremental_update : (i - 1) % refit_interval == 0;
     if (i == 1 || refit) {
       const KrigingHyper seed = (i > 1) ? model.hyper() : options.warm_start_hyper ? warm.hyper : KrigingHyper{};
-      model = fit_kriging(hist.X(), hist.y(), box, options.kriging, seed);
+      y_cap = winsorize_cap(hist.y(), options.winsorize_quantile);
+      model = fit_kriging(hist.X(), hist.y().cwiseMin(y_cap), box, options.kriging, seed);
       it.refit = true;
       it.likelihood_evaluations = model.likelihood_evaluations;
     } else {
-      for (int k = points_in_model; k < hist.size(); ++k) add_point(model, hist.X().row(k).transpose(), hist.y()[k]);
+      for (int k = points_in_model; k < hist.size(); ++k)
+        add_point(model, hist.X().row(k).transpose(), std::min(hist.y()[k], y_cap));
       it.refit = false;
     }
+    it.y_cap = y_cap;
     points_in_model = hist.size();
     record_model(it, model);
     it.fit_ms = ms_since(t);
@@ -576,10 +597,10 @@ KrigingModel ego_model_at(const SolveResult& r, int k, const Box& box, const Kri
   int start = k;
   while (start > 0 && !r.iterations[static_cast<std::size_t>(start)].refit) --start;
   const EgoIteration& base = r.iterations[static_cast<std::size_t>(start)];
-  KrigingModel m = assemble_kriging(r.X.topRows(base.design_size), r.y.head(base.design_size), box, kriging,
-                                    {base.length_scales, base.nugget, base.jitter});
+  KrigingModel m = assemble_kriging(r.X.topRows(base.design_size), r.y.head(base.design_size).cwiseMin(base.y_cap), box,
+                                    kriging, {base.length_scales, base.nugget, base.jitter});
   const int target = r.iterations[static_cast<std::size_t>(k)].design_size;
-  for (int p = base.design_size; p < target; ++p) add_point(m, r.X.row(p).transpose(), r.y[p]);
+  for (int p = base.design_size; p < target; ++p) add_point(m, r.X.row(p).transpose(), std::min(r.y[p], base.y_cap));
   return m;
 }
 

@@ -8,6 +8,7 @@
 #include <Eigen/Dense>
 #include <algorithm>
 #include <functional>
+#include <limits>
 #include <memory>
 #include <string>
 #include <vector>
@@ -54,6 +55,11 @@ struct EgoOptions {
                                    // within this many half-ranges of the first warm-start point, per coordinate (a
                                    // local design round the last plan, as TuRBO's local models); 0: the whole box (ours)
   double warm_design_fraction = 1.0;  // the share of the design warm_design_region draws locally; the rest spans the box
+  double winsorize_quantile = 0.0; // in (0, 1): at each fit, the values above this quantile of those observed so far are
+                                   // capped at it for the Kriging model, and the points added until the next fit at the
+                                   // same cap (the Winsorize transform of Ax); the best value, EI's y_min, is unchanged.
+                                   // A zone's penalty then stands as a plateau, not a cliff the model rings round.
+                                   // 0 or 1: the values as observed (ours)
   KrigingOptions kriging;          // paper: squared exponential, zero trend, unit length-scale
   ArsOptions ars;                  // paper: fixed budget of EI evaluations (we use 1000)
 
@@ -98,6 +104,7 @@ struct EgoIteration {
   double jitter = 0.0;
   double sigma2 = 0.0, beta = 0.0, y_mean = 0.0, y_std = 1.0, log_likelihood = 0.0;  // diagnostics
   double y_min = 0.0;              // best value known when EI was maximized
+  double y_cap = std::numeric_limits<double>::infinity();  // the model saw min(y, y_cap) (winsorize_quantile); inf: y
   double ei_max = 0.0;             // EI at the chosen point (caller's units)
   double log_ei_max = 0.0;
   bool exploit = false;            // x_next minimizes the Kriging mean (EgoOptions::exploit_last), not -EI
@@ -151,6 +158,10 @@ SolveResult ego_minimize_batched(const BatchedObjective& objective, const Box& b
 // Where an EGO iteration searches its criterion: the whole box, or (trust_region > 0) the part
 // of it within trust_region half-ranges of `best`, the best design point so far.
 Box ego_search_box(const Box& box, const Eigen::VectorXd& best, double trust_region);
+
+// winsorize_quantile's cap on the values y (at least one): with q in (0, 1), the value of rank
+// floor(q (n - 1)) among the n sorted (so never below the smallest); otherwise +inf.
+double winsorize_cap(const Eigen::VectorXd& y, double q);
 
 // Uniform random sampling, `evaluations` points in all with the warm-start points among them; best kept.
 SolveResult random_search_minimize(const Objective& objective, const Box& box, int evaluations, Rng& rng,

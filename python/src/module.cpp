@@ -310,6 +310,8 @@ PYBIND11_MODULE(_egompc, m) {
       .def_readonly("sigma2", &EgoIteration::sigma2)
       .def_readonly("log_likelihood", &EgoIteration::log_likelihood)
       .def_readonly("y_min", &EgoIteration::y_min)
+      .def_readonly("y_cap", &EgoIteration::y_cap,
+                    "the cap on the values the model saw (options winsorize_quantile); inf: none")
       .def_readonly("ei_max", &EgoIteration::ei_max)
       .def_readonly("log_ei_max", &EgoIteration::log_ei_max)
       .def_readonly("exploit", &EgoIteration::exploit)

@@ -31,6 +31,19 @@ def test_result_has_the_history_and_per_iteration_record():
     assert r.y_best < 0.05
 
 
+def test_winsorizing_caps_what_the_model_sees_and_keeps_the_history():
+    def cliff(x):  # a zone's penalty on half the box
+        return sphere(x) + (1000.0 if x[0] > 0.5 else 0.0)
+
+    plain = egompc.ego_minimize(cliff, [-1, -1], [1, 1], seed=4, mode="ml")
+    capped = egompc.ego_minimize(cliff, [-1, -1], [1, 1], seed=4, mode="ml", options={"winsorize_quantile": 0.5})
+    assert all(it.y_cap == float("inf") for it in plain.iterations)
+    first = capped.iterations[0]
+    assert first.y_cap == np.sort(capped.y[: first.design_size])[(first.design_size - 1) // 2]
+    assert capped.y.max() > 1000 and capped.y_best == capped.y.min()  # the history is as observed
+    assert np.array_equal(capped.X[: first.design_size], plain.X[: first.design_size])  # the same design
+
+
 def test_same_seed_same_history_and_batched_gives_the_same_history():
     a = egompc.ego_minimize(sphere, [-1, -1], [1, 1], seed=5)
     b = egompc.ego_minimize(sphere, [-1, -1], [1, 1], seed=5)

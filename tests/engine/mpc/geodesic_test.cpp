@@ -74,8 +74,9 @@ TEST(Geodesic, RoundAWallTheDistanceIsThePathRoundItsCorner) {
     const Eigen::Vector2d a(-8 + 26 * rng.uniform(), -12 + 24 * rng.uniform());
     const Eigen::Vector2d b = a + 0.01 * Eigen::Vector2d(rng.uniform() - 0.5, rng.uniform() - 0.5);
     EXPECT_GE(f.distance(a), (a - goal).norm() - 2e-3) << a.transpose();
-    if (clearance({wall}, a) > 0.1)
+    if (clearance({wall}, a) > 0.1) {
       EXPECT_LE(std::abs(f.distance(a) - f.distance(b)), 1.5 * (a - b).norm() + 1e-9) << a.transpose();
+    }
   }
 }
 

@@ -200,7 +200,9 @@ TEST(Ego, SameSeedSameHistoryBitForBit) {
 
 TEST(Ego, EachIterationsModelRebuildsExactlyFromTheHistory) {
   const TestProblem p = uav_problem(2);
-  for (const EgoOptions& o : {paper_ego_options(), ml_ego_options()}) {
+  EgoOptions winsorized = ml_ego_options();
+  winsorized.winsorize_quantile = 0.5;  // the rebuild must cap the values as the solve did
+  for (const EgoOptions& o : {paper_ego_options(), ml_ego_options(), winsorized}) {
     Rng rng(3);
     const SolveResult r = ego_minimize(p.f, p.box, o, rng);
     // Through JSON too, as a renderer reading trace.json would.
@@ -214,6 +216,48 @@ TEST(Ego, EachIterationsModelRebuildsExactlyFromTheHistory) {
       EXPECT_EQ(ei(it.x_next.transpose())[0], it.ei_max) << "iteration " << k;
     }
   }
+}
+
+TEST(Ego, WinsorizingCapsTheValuesTheModelSeesNotTheHistory) {
+  // The cap: the value of rank floor(q (n - 1)) among the sorted values; off at 0 and 1.
+  Eigen::VectorXd v(5);
+  v << 5, 1, 4, 2, 3;
+  EXPECT_EQ(winsorize_cap(v, 0.5), 3.0);
+  EXPECT_EQ(winsorize_cap(v, 0.8), 4.0);
+  EXPECT_EQ(winsorize_cap(v, 0.1), 1.0);
+  EXPECT_EQ(winsorize_cap(v, 0.0), INFINITY);
+  EXPECT_EQ(winsorize_cap(v, 1.0), INFINITY);
+  // A cliff: a penalty of 1000 on half of Branin's box, as a zone adds to a plan's cost.
+  const TestProblem b = branin_problem();
+  const Objective cliff = [&](const Eigen::VectorXd& x) { return b.f(x) + (x[0] > 2.5 ? 1000.0 : 0.0); };
+  EgoOptions o = ml_ego_options();
+  o.iterations = 20;
+  o.refit_every = 5;
+  o.winsorize_quantile = 0.5;
+  Rng rng(4);
+  const SolveResult r = ego_minimize(cliff, b.box, o, rng);
+  ASSERT_EQ(r.iterations.size(), 20u);
+  EXPECT_GT(r.y.maxCoeff(), 1000.0);  // the history keeps the values as observed
+  double cap = 0.0;
+  for (int k = 0; k < 20; ++k) {
+    const EgoIteration& it = r.iterations[static_cast<std::size_t>(k)];
+    if (it.refit) cap = winsorize_cap(r.y.head(it.design_size), 0.5);  // a fit takes the median of the values so far
+    EXPECT_EQ(it.refit, k % 5 == 0) << "iteration " << k;
+    EXPECT_EQ(it.y_cap, cap) << "iteration " << k;  // points added between fits are capped alike
+    const KrigingModel m = ego_model_at(r, k, b.box, o.kriging);
+    EXPECT_TRUE(m.y == r.y.head(it.design_size).cwiseMin(cap)) << "iteration " << k;
+    EXPECT_EQ(it.y_min, r.y.head(it.design_size).minCoeff()) << "iteration " << k;  // EI's y_min is not capped
+  }
+  EXPECT_LT(cap, 1000.0);  // more than half the values are off the cliff's top
+  // Recorded in the JSON only when on; a bad value names the field.
+  EXPECT_TRUE(to_json(r)["iterations"][0].contains("y_cap"));
+  Rng rng2(4);
+  EXPECT_FALSE(to_json(ego_minimize(cliff, b.box, ml_ego_options(), rng2))["iterations"][0].contains("y_cap"));
+  Json bad = to_json(r);
+  bad["iterations"][3]["y_cap"] = "high";
+  EXPECT_NE(message_of([&] { solve_result_from_json(bad); }).find("iterations[3].y_cap"), std::string::npos);
+  o.winsorize_quantile = 1.5;
+  EXPECT_NE(message_of([&] { o.validate(); }).find("ego.winsorize_quantile"), std::string::npos);
 }
 
 TEST(Ego, TimeBudgetStopsEarlyAndReturnsTheBestSoFar) {
