@@ -40,11 +40,11 @@ double Cost::applied_step_cost(const Model& model, const StateVector& x, const C
 
 bool zone_hit(const std::vector<Zone>& zones, const Prediction& p, int k, double margin) {
   if (zones.empty()) return false;
-  if (clearance(zones, p.position(k + 1)) <= margin) return true;
+  if (within_margin(zones, p.position(k + 1), margin)) return true;
   if (p.substates.empty()) return false;
   const PlanarIndices ix = p.model->planar();
   for (const auto& s : p.substates[static_cast<std::size_t>(k)])
-    if (clearance(zones, {s[ix.x], s[ix.y]}) <= margin) return true;
+    if (within_margin(zones, {s[ix.x], s[ix.y]}, margin)) return true;
   return false;
 }
 

@@ -197,6 +197,21 @@ double clearance(const std::vector<Zone>& zones, const Eigen::Vector2d& p) {
   return c;
 }
 
+bool within_margin(const std::vector<Zone>& zones, const Eigen::Vector2d& p, double margin) {
+  for (const auto& z : zones) {
+    if (z.shape == Zone::Shape::Polygon) {
+      // The distance to a polygon is at least the distance to its bounds; the slack keeps a
+      // point whose distance rounds to the margin for the exact test.
+      const auto [lo, hi] = z.bounds();
+      const double reach = margin + 1e-9;
+      if (p.x() < lo.x() - reach || p.x() > hi.x() + reach || p.y() < lo.y() - reach || p.y() > hi.y() + reach)
+        continue;
+    }
+    if (z.signed_distance(p) <= margin) return true;
+  }
+  return false;
+}
+
 double Zone::segment_clearance(const Eigen::Vector2d& a, const Eigen::Vector2d& b) const {
   if (shape == Shape::Disk) return std::max(0.0, segment_distance(center, a, b) - radius);
   const std::array<Eigen::Vector2d, 4> corners{lo, Eigen::Vector2d(hi.x(), lo.y()), hi, Eigen::Vector2d(lo.x(), hi.y())};

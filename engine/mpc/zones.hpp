@@ -42,6 +42,9 @@ std::optional<std::pair<int, int>> self_intersection(const std::vector<Eigen::Ve
 
 // Smallest signed distance from p to any zone (+inf when there are none).
 double clearance(const std::vector<Zone>& zones, const Eigen::Vector2d& p);
+// clearance(zones, p) <= margin, the same answer sooner: a polygon whose bounds lie farther than
+// margin from p (by more than 1e-9 m) is not measured edge by edge.
+bool within_margin(const std::vector<Zone>& zones, const Eigen::Vector2d& p, double margin);
 bool inside_any(const std::vector<Zone>& zones, const Eigen::Vector2d& p);
 // The smallest distance from the segment [a, b] to any zone, 0 when it enters one or crosses a
 // boundary (+inf without zones).

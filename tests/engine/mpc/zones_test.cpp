@@ -49,3 +49,34 @@ TEST(Zones, JsonRoundTripAndValidation) {
                InputError);  // zero area
   EXPECT_THROW(zone_from_json(Json::parse(R"({"shape": "disk", "center": [0, 0]})"), "z"), InputError);
 }
+
+TEST(Zones, WithinMarginAnswersAsTheClearanceDoes) {
+  // A U of 8 vertices, a box and a disk; points over a square round them, on a grid fine
+  // enough to land within a hair of the margin, and margins from negative (deep inside) to 2 m.
+  Zone u;
+  u.shape = Zone::Shape::Polygon;
+  u.vertices = {{0, 0}, {6, 0}, {6, 6}, {4, 6}, {4, 2}, {2, 2}, {2, 6}, {0, 6}};
+  Zone box;
+  box.lo = {9, 1};
+  box.hi = {11, 3};
+  Zone disk;
+  disk.shape = Zone::Shape::Disk;
+  disk.center = {3, 10};
+  disk.radius = 1.5;
+  const std::vector<std::vector<Zone>> sets = {{u}, {u, box, disk}, {box}, {}};
+  int near = 0, far = 0;
+  for (const auto& zones : sets)
+    for (double margin : {-0.5, 0.0, 0.25, 1.0, 2.0})
+      for (double x = -3.0; x <= 14.0; x += 0.125)
+        for (double y = -3.0; y <= 13.0; y += 0.125) {
+          const Eigen::Vector2d p(x, y);
+          const bool expected = clearance(zones, p) <= margin;
+          EXPECT_EQ(within_margin(zones, p, margin), expected) << "p " << p.transpose() << " margin " << margin;
+          (expected ? near : far)++;
+        }
+  EXPECT_GT(near, 1000);  // both answers are exercised
+  EXPECT_GT(far, 1000);
+  // Exactly the margin away from the polygon's bounds, along an axis: the exact test decides.
+  EXPECT_TRUE(within_margin({u}, {-0.25, 3.0}, 0.25));
+  EXPECT_FALSE(within_margin({u}, {-0.25 - 1e-6, 3.0}, 0.25));
+}
