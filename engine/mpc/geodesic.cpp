@@ -91,7 +91,7 @@ GeodesicField::GeodesicField(const Eigen::Vector2d& goal, const std::vector<Zone
   dist_.assign(n, kInf);
   free_.assign(n, 0);
   for (int j = 0; j < rows_; ++j)
-    for (int i = 0; i < cols_; ++i) free_[index(i, j)] = clearance(zones, node(i, j)) > inflate ? 1 : 0;
+    for (int i = 0; i < cols_; ++i) free_[index(i, j)] = within_margin(zones, node(i, j), inflate) ? 0 : 1;
 
   // Pass 1: any-angle Dijkstra (Theta*) over the free nodes. Each node keeps the last corner of
   // its path (a node, or the goal itself) and that corner's distance.
