@@ -410,6 +410,9 @@ void Plot::legend(const std::vector<LegendEntry>& entries, bool top_right) {
       for (float a = x + 6; a < x + 26; a += 7) dl_.AddLine({a, cy}, {std::min(a + 4, x + 26), cy}, e.color, 2.0f);
     } else if (e.is_line) {
       dl_.AddLine({x + 6, cy}, {x + 26, cy}, e.color, 2.5f);
+    } else if (e.marker == Marker::Square) {
+      dl_.AddRectFilled({x + 12, cy - 4}, {x + 20, cy + 4}, e.color);
+      dl_.AddRect({x + 12, cy - 4}, {x + 20, cy + 4}, rgba(20, 20, 20));
     } else {
       const ImVec2 c{x + 16, cy};
       dl_.AddCircleFilled(c, 4.5f, e.color);

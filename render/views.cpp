@@ -21,6 +21,7 @@ namespace {
 const ImU32 kFlown = rgba(31, 94, 191), kFuture = rgba(150, 170, 200), kPredicted = rgba(230, 120, 20);
 const ImU32 kBound = rgba(200, 40, 40), kInitial = rgba(255, 255, 255), kEiPoint = rgba(255, 120, 30);
 const ImU32 kNext = rgba(230, 20, 60), kWarm = rgba(160, 160, 160);
+const ImU32 kPolish = rgba(120, 220, 255);  // the local search after the EI iterations (origin -2)
 
 std::string subscript(int k) {
   static const char* digits[] = {"\u2080", "\u2081", "\u2082", "\u2083", "\u2084",
@@ -418,6 +419,7 @@ void draw_slice(Renderer& r, Canvas dl, Rect rect, const Trace& t, const SliceGr
     const int o = g.origin[static_cast<std::size_t>(i)];
     const double px = g.points(i, g.dim_x), py = g.points(i, g.dim_y);
     if (o == 0) p.marker(px, py, Marker::Circle, kInitial, 3.5f);
+    else if (o == -2) p.marker(px, py, Marker::Square, kPolish, 3.0f);
     else if (o < 0) p.marker(px, py, Marker::Diamond, kWarm, 4.0f);
     else p.marker(px, py, Marker::FilledCircle, kEiPoint, 4.5f);
   }
@@ -617,7 +619,8 @@ void draw_slice_matrix(Renderer& r, Canvas dl, Rect rect, const Trace& t, const 
       p.axes("", "", false);
       for (Eigen::Index k = 0; k < g.points.rows(); ++k) {
         const int o = g.origin[static_cast<std::size_t>(k)];
-        p.marker(g.points(k, j), g.points(k, i), o > 0 ? Marker::FilledCircle : Marker::Circle, o > 0 ? kEiPoint : kInitial, o > 0 ? 2.8f : 2.2f);
+        if (o == -2) p.marker(g.points(k, j), g.points(k, i), Marker::Square, kPolish, 2.0f);
+        else p.marker(g.points(k, j), g.points(k, i), o > 0 ? Marker::FilledCircle : Marker::Circle, o > 0 ? kEiPoint : kInitial, o > 0 ? 2.8f : 2.2f);
       }
       if (g.x_next.size()) p.marker(g.x_next[j], g.x_next[i], Marker::Cross, kNext, 4.5f);
       p.marker(g.u_best[j], g.u_best[i], Marker::Star, kGoal, 5.0f);
@@ -664,7 +667,7 @@ void draw_convergence(Renderer& r, Canvas dl, Rect rect, const Trace& t, int ste
   // design down to the final best. When that range is tiny next to the values, the axis shows
   // the difference to a round offset instead of unreadable digits.
   int n0 = 0;
-  for (int o : s.origin) n0 += o <= 0;
+  for (int o : s.origin) n0 += o == 0 || o == -1;  // the design and the warm start (-2: the local search, last)
   const Eigen::Index from = std::clamp<Eigen::Index>(std::max(1, n0 / 5), 1, n) - 1;
   const double top = best[static_cast<std::size_t>(from)].y(), low = best.back().y();
   // A flat curve (no improvement after the first points) gets a window of 1% of its value, in
@@ -687,11 +690,18 @@ void draw_convergence(Renderer& r, Canvas dl, Rect rect, const Trace& t, int ste
     p.legend({{"best so far", kFlown, Marker::FilledCircle, true}}, true);
     return;
   }
+  bool polished = false;
   for (Eigen::Index i = 0; i < n; ++i) {
     const int o = s.origin[static_cast<std::size_t>(i)];
     if (o > 0) p.marker(static_cast<double>(i + 1), s.y[i] - offset, Marker::FilledCircle, o - 1 == iteration || iteration < 0 ? kNext : kEiPoint, 4.0f);
+    if (o == -2) {
+      polished = true;
+      if (s.y[i] - offset <= top - offset + pad) p.marker(static_cast<double>(i + 1), s.y[i] - offset, Marker::Square, kPolish, 2.5f);
+    }
   }
-  p.legend({{"best so far", kFlown, Marker::FilledCircle, true}, {"EI points", kEiPoint}}, true);
+  std::vector<Plot::LegendEntry> legend = {{"best so far", kFlown, Marker::FilledCircle, true}, {"EI points", kEiPoint}};
+  if (polished) legend.push_back({"local search", kPolish, Marker::Square});
+  p.legend(legend, true);
 }
 
 }  // namespace egompc::render

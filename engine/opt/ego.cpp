@@ -1,6 +1,10 @@
 #include "engine/opt/ego.hpp"
 
+#include <nlopt.h>
+
+#include <algorithm>
 #include <chrono>
+#include <exception>
 #include <cmath>
 #include <limits>
 #include <sstream>
@@ -44,6 +48,9 @@ const OptionFields<EgoOptions>& ego_option_fields() {
        "the share of the design warm_design_region draws round the last plan; the rest spans the box"},
       {"winsorize_quantile", &O::winsorize_quantile, {0, 1},
        "in (0, 1): the model sees the values above this quantile of those so far capped at it (Ax's Winsorize; ours)"},
+      {"polish_evaluations", &O::polish_evaluations, {0, 1e6},
+       "> 0: after the EI iterations, a Nelder-Mead search from the best point, this many evaluations of the budget (ours)"},
+      {"polish_step", &O::polish_step, {0, 1, true}, "the Nelder-Mead search's first steps, a fraction of each range"},
   };
   return fields;
 }
@@ -187,9 +194,10 @@ SolveResult solve_result_from_json(const Json& j, const std::string& path) {
     if (!o->is_array()) throw InputError(rd.path_of("origin"), "expected an array of integers, got " + describe_json(*o));
     for (std::size_t i = 0; i < o->size(); ++i) {
       const Json& v = (*o)[i];
-      if (!v.is_number_integer() || v.get<long long>() < -1 || v.get<long long>() > 1000000)
+      if (!v.is_number_integer() || v.get<long long>() < -2 || v.get<long long>() > 1000000)
         throw InputError(rd.path_of("origin") + "[" + std::to_string(i) + "]",
-                         "expected an integer >= -1 (-1 warm start, 0 initial design, k EI iteration k), got " +
+                         "expected an integer >= -2 (-2 local search, -1 warm start, 0 initial design, k EI iteration k), "
+                         "got " +
                              describe_json(v));
       r.origin.push_back(v.get<int>());
     }
@@ -398,6 +406,53 @@ Eigen::MatrixXd initial_design(int n0, const Box& box, const EgoOptions& options
   return U;
 }
 
+// polish_evaluations: Nelder-Mead (NLopt's LN_NELDERMEAD) from the best point so far, on the
+// objective itself. Each evaluation joins the history (origin -2); the search stops at the
+// count, at the time budget (then it returns true), or when NLopt's simplex converges (xtol_rel 1e-10).
+bool polish(History& hist, const Box& box, const EgoOptions& options, const std::function<bool()>& out_of_time) {
+  const unsigned d = static_cast<unsigned>(box.dim());
+  struct Data {
+    History* hist;
+    const std::function<bool()>* out_of_time;
+    int left;
+    nlopt_opt opt;
+    bool timed_out;
+    std::exception_ptr error;  // an exception must not unwind through NLopt's C frames
+  } data{&hist, &out_of_time, options.polish_evaluations, nlopt_create(NLOPT_LN_NELDERMEAD, d), false, nullptr};
+  auto f = [](unsigned n, const double* x, double*, void* p) -> double {
+    auto* q = static_cast<Data*>(p);
+    if (q->left <= 0 || (q->timed_out = (*q->out_of_time)())) {
+      nlopt_force_stop(q->opt);
+      return std::numeric_limits<double>::infinity();
+    }
+    --q->left;
+    try {
+      return q->hist->evaluate(Eigen::Map<const Eigen::VectorXd>(x, n), -2);
+    } catch (...) {
+      q->error = std::current_exception();
+      nlopt_force_stop(q->opt);
+      return std::numeric_limits<double>::infinity();
+    }
+  };
+  nlopt_set_lower_bounds(data.opt, box.lo.data());
+  nlopt_set_upper_bounds(data.opt, box.hi.data());
+  nlopt_set_min_objective(data.opt, f, &data);
+  nlopt_set_maxeval(data.opt, options.polish_evaluations + 1);  // the count above stops it first
+  nlopt_set_xtol_rel(data.opt, 1e-10);
+  std::vector<double> steps(d), x(d);
+  const int b = hist.best();
+  for (unsigned k = 0; k < d; ++k) {
+    steps[k] = options.polish_step * (box.hi[k] - box.lo[k]);
+    x[k] = std::clamp(hist.X()(b, k), box.lo[k], box.hi[k]);
+  }
+  nlopt_set_initial_step(data.opt, steps.data());
+  double fx = 0.0;
+  nlopt_optimize(data.opt, x.data(), &fx);  // its status is not needed: the history keeps every point
+  nlopt_destroy(data.opt);
+  if (data.error) std::rethrow_exception(data.error);
+  return data.timed_out;
+}
+
 // Algorithm 1 for either kind of objective: `batched`, when given, evaluates the whole initial
 // design in one call (the EI points, one at a time, go through `objective`).
 SolveResult ego_run(const Objective& objective, const BatchedObjective* batched, const Box& box,
@@ -415,7 +470,7 @@ SolveResult ego_run(const Objective& objective, const BatchedObjective* batched,
   SolveResult res;
   res.solver = "ego";
   const int n_max = options.iterations_for(d);
-  History hist(objective, d, n0 + static_cast<int>(warm.points.rows()) + n_max);
+  History hist(objective, d, n0 + static_cast<int>(warm.points.rows()) + n_max + options.polish_evaluations);
 
   // Steps 1-2: initial design (Latin hypercube), with any warm-start points in it.
   auto t_obj = Clock::now();
@@ -537,6 +592,12 @@ SolveResult ego_run(const Objective& objective, const BatchedObjective* batched,
     res.search_ms += it.search_ms;
     res.objective_ms += it.objective_ms;
     res.iterations.push_back(std::move(it));
+  }
+  // Beyond the paper: a local search from the best point (polish_evaluations > 0).
+  if (options.polish_evaluations > 0 && !res.hit_time_budget && !out_of_time()) {
+    const auto t = Clock::now();
+    res.hit_time_budget = polish(hist, box, options, out_of_time);
+    res.objective_ms += ms_since(t);
   }
   // Step 11: the best evaluated point.
   hist.move_into(res);

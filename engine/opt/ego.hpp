@@ -60,6 +60,11 @@ struct EgoOptions {
                                    // same cap (the Winsorize transform of Ax); the best value, EI's y_min, is unchanged.
                                    // A zone's penalty then stands as a plateau, not a cliff the model rings round.
                                    // 0 or 1: the values as observed (ours)
+  int polish_evaluations = 0;      // > 0: after the EI iterations, a local search on the objective (NLopt's Nelder-Mead,
+                                   // from the best point, its first simplex polish_step of each range) of this many
+                                   // evaluations, origin -2 in the history. Part of the budget evaluations_for(d): the
+                                   // solvers compared with EGO get them too (ours)
+  double polish_step = 0.01;       // the local search's first steps, a fraction of each range
   KrigingOptions kriging;          // paper: squared exponential, zero trend, unit length-scale
   ArsOptions ars;                  // paper: fixed budget of EI evaluations (we use 1000)
 
@@ -69,8 +74,8 @@ struct EgoOptions {
   }
   // n_max at dimension d: iterations, plus the design points max_initial_points saved.
   int iterations_for(int d) const { return iterations + (initial_points > 0 ? 0 : 10 * d - initial_points_for(d)); }
-  // The budget, n0 + n_max: every solver compared with EGO gets this many evaluations.
-  int evaluations_for(int d) const { return initial_points_for(d) + iterations_for(d); }
+  // The budget, n0 + n_max (+ polish_evaluations): every solver compared with EGO gets this many evaluations.
+  int evaluations_for(int d) const { return initial_points_for(d) + iterations_for(d) + polish_evaluations; }
   // Iterations between two ML fits (refit_every, or its rule when 0).
   int refit_interval_for(int d) const { return refit_every > 0 ? refit_every : std::max(2, iterations_for(d) / 5); }
   int ei_evaluations_for(int d) const {
@@ -119,7 +124,8 @@ struct EgoIteration {
 enum class SolveStatus { Completed, TimeBudget };
 std::string to_string(SolveStatus);
 
-// Points with origin: 0 = initial design, k >= 1 = chosen by EI iteration k, -1 = warm start.
+// Points with origin: 0 = initial design, k >= 1 = chosen by EI iteration k, -1 = warm start,
+// -2 = the local search after the EI iterations (EgoOptions::polish_evaluations).
 struct SolveResult {
   std::string solver;              // "ego", "random", ...
   Eigen::VectorXd x_best;          // best evaluated point (Algorithm 1, step 11)

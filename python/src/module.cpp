@@ -327,7 +327,7 @@ PYBIND11_MODULE(_egompc, m) {
       .def_readonly("y_best", &SolveResult::y_best)
       .def_readonly("X", &SolveResult::X)
       .def_readonly("y", &SolveResult::y)
-      .def_readonly("origin", &SolveResult::origin, "0 initial design, k EI iteration k, -1 warm start")
+      .def_readonly("origin", &SolveResult::origin, "0 initial design, k EI iteration k, -1 warm start, -2 the local search after the EI iterations (polish_evaluations)")
       .def_readonly("iterations", &SolveResult::iterations)
       .def_readonly("evaluations", &SolveResult::evaluations)
       .def_readonly("hit_time_budget", &SolveResult::hit_time_budget)

@@ -44,6 +44,18 @@ def test_winsorizing_caps_what_the_model_sees_and_keeps_the_history():
     assert np.array_equal(capped.X[: first.design_size], plain.X[: first.design_size])  # the same design
 
 
+def test_a_local_search_after_the_iterations_polishes_the_best_point():
+    plain = egompc.ego_minimize(sphere, [-1, -1, -1], [1, 1, 1], seed=2, mode="ml")
+    polished = egompc.ego_minimize(sphere, [-1, -1, -1], [1, 1, 1], seed=2, mode="ml",
+                                   options={"polish_evaluations": 40, "polish_step": 0.02})
+    n = len(plain.y)
+    assert np.array_equal(polished.X[:n], plain.X)  # the EI iterations are untouched
+    origin = np.array(polished.origin)
+    assert len(origin) == n + 40 and np.all(origin[n:] == -2) and np.all(origin[:n] >= -1)
+    assert np.array_equal(polished.X[n], plain.x_best)  # Nelder-Mead starts at the best point
+    assert polished.y_best < plain.y_best
+
+
 def test_same_seed_same_history_and_batched_gives_the_same_history():
     a = egompc.ego_minimize(sphere, [-1, -1], [1, 1], seed=5)
     b = egompc.ego_minimize(sphere, [-1, -1], [1, 1], seed=5)

@@ -57,7 +57,7 @@ TEST(Trace, EverySizeTheViewsUseIsCheckedWithItsPath) {
       {[](Json& t) {
          for (auto& o : t["steps"][0]["solve"]["origin"]) o = "a";
        },
-       "steps[0].solve.origin[0]: expected an integer >= -1"},
+       "steps[0].solve.origin[0]: expected an integer >= -2"},
       {[](Json& t) { t["steps"][0]["solve"]["y"].erase(0); }, "steps[0].solve: X, y and origin must have the same length"},
       {[](Json& t) { t["version"] = 7; }, "version: expected 1 or 2 in a trace that is one JSON document (version 3 is JSON Lines), got 7"},
       {[](Json& t) { t["final_state"] = {1.0}; }, "final_state: expected 3 values, got 1"},

@@ -260,6 +260,65 @@ TEST(Ego, WinsorizingCapsTheValuesTheModelSeesNotTheHistory) {
   EXPECT_NE(message_of([&] { o.validate(); }).find("ego.winsorize_quantile"), std::string::npos);
 }
 
+TEST(Ego, APolishSearchesLocallyFromTheBestPointAfterTheIterations) {
+  const TestProblem p = uav_problem(5);
+  EgoOptions o = ml_ego_options();
+  const int d = 5, B = o.evaluations_for(d);
+  o.polish_evaluations = 120;
+  EXPECT_EQ(o.evaluations_for(d), B + 120) << "the local search is part of the budget";
+  EXPECT_EQ(RandomSearchSolver(o).evaluations_for(d), B + 120) << "the baselines get the same budget";
+  Rng r1(3), r2(3);
+  const SolveResult plain = ego_minimize(p.f, p.box, ml_ego_options(), r1);
+  const SolveResult r = ego_minimize(p.f, p.box, o, r2);
+  const int n = static_cast<int>(plain.y.size());
+  // The EI iterations are untouched; the local search comes after them, from their best point.
+  ASSERT_EQ(r.iterations.size(), plain.iterations.size());
+  EXPECT_TRUE(r.X.topRows(n) == plain.X);
+  EXPECT_TRUE(r.y.head(n) == plain.y);
+  ASSERT_EQ(r.y.size(), n + 120);
+  for (int k = 0; k < static_cast<int>(r.y.size()); ++k) EXPECT_EQ(r.origin[static_cast<std::size_t>(k)] == -2, k >= n) << k;
+  EXPECT_TRUE(r.X.row(n).transpose() == plain.x_best) << "Nelder-Mead's first point is the best point so far";
+  EXPECT_LE((r.X.row(n + 1) - r.X.row(n)).cwiseAbs().maxCoeff(), o.polish_step * (p.box.hi - p.box.lo).maxCoeff() + 1e-12)
+      << "its first simplex is polish_step of each range";
+  for (int k = n; k < static_cast<int>(r.y.size()); ++k) {
+    EXPECT_TRUE(p.box.contains(r.X.row(k).transpose())) << k;
+    EXPECT_EQ(p.f(r.X.row(k).transpose()), r.y[k]) << k;
+  }
+  EXPECT_LT(r.y_best, plain.y_best) << "on a smooth problem the local search improves on EGO's best point";
+  EXPECT_EQ(r.y_best, r.y.minCoeff());
+  const KrigingModel last = ego_model_at(r, static_cast<int>(r.iterations.size()) - 1, p.box, o.kriging);
+  EXPECT_EQ(last.n(), r.iterations.back().design_size) << "no iteration's model holds the local search's points";
+  // Deterministic; the origins survive JSON; an origin below -2 names its index.
+  Rng r3(3);
+  EXPECT_EQ(to_json(ego_minimize(p.f, p.box, o, r3), false), to_json(r, false));
+  const SolveResult back = solve_result_from_json(to_json(r));
+  EXPECT_EQ(back.origin, r.origin);
+  Json bad = to_json(r);
+  bad["origin"][2] = -3;
+  EXPECT_NE(message_of([&] { solve_result_from_json(bad); }).find("origin[2]: expected an integer >= -2"), std::string::npos);
+  // The time budget stops it too.
+  const Objective slow = [&](const Eigen::VectorXd& x) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    return p.f(x);
+  };
+  EgoOptions q = paper_ego_options();
+  q.initial_points = 5;
+  q.iterations = 0;
+  q.polish_evaluations = 100000;
+  q.time_budget_ms = 40.0;
+  Rng r4(1);
+  const SolveResult timed = ego_minimize(slow, p.box, q, r4);
+  EXPECT_TRUE(timed.hit_time_budget);
+  EXPECT_GT(std::count(timed.origin.begin(), timed.origin.end(), -2), 0);
+  EXPECT_LT(timed.evaluations, 5 + 1000);
+  // Bounds.
+  o.polish_step = 0.0;
+  EXPECT_NE(message_of([&] { o.validate(); }).find("ego.polish_step"), std::string::npos);
+  o.polish_step = 0.01;
+  o.polish_evaluations = -1;
+  EXPECT_NE(message_of([&] { o.validate(); }).find("ego.polish_evaluations"), std::string::npos);
+}
+
 TEST(Ego, TimeBudgetStopsEarlyAndReturnsTheBestSoFar) {
   const TestProblem p = branin_problem();
   const Objective slow = [&](const Eigen::VectorXd& x) {
