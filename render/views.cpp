@@ -481,9 +481,22 @@ void draw_hyper_plot(Renderer& r, Canvas dl, Rect rect, const std::vector<HyperS
   if (std::isfinite(mark_x)) p.line({{mark_x, y0 - pad}, {mark_x, y1 + pad}}, rgba(90, 90, 90), 1.0f);
   std::vector<Plot::LegendEntry> legend;
   std::vector<std::string> absent;
+  // Past six length-scales (h >= 7 with one input) one legend row each would overflow the plot:
+  // they are drawn dark to light along viridis, under one row; sigma^2 is black, the nugget and
+  // the jitter keep their colours.
+  const std::size_t n_ls = series.size() >= 3 ? series.size() - 3 : 0;
+  const bool gradient = n_ls > 6;
+  const auto name = [](const std::string& label) {
+    const std::string prefix = "length-scale ";
+    return label.rfind(prefix, 0) == 0 ? label.substr(prefix.size()) : label;
+  };
+  bool any_ls = false;
   for (std::size_t k = 0; k < series.size(); ++k) {
     const auto& s = series[k];
-    const ImU32 c = okabe_ito(k);
+    const bool ls = gradient && k < n_ls;
+    const ImU32 c = ls ? viridis().at(0.85 * static_cast<double>(k) / static_cast<double>(n_ls - 1))
+                       : gradient ? (k == n_ls ? rgba(30, 30, 30) : okabe_ito(k - n_ls))  // sigma^2 black, off viridis
+                                  : okabe_ito(k);
     std::vector<Eigen::Vector2d> line;
     bool any = false;
     for (std::size_t i = 0; i <= s.x.size(); ++i) {
@@ -495,6 +508,14 @@ void draw_hyper_plot(Renderer& r, Canvas dl, Rect rect, const std::vector<HyperS
       p.line(line, c, 1.8f, k + 2 >= series.size());  // nugget and jitter dashed
       if (line.size() == 1) p.marker(line[0].x(), line[0].y(), Marker::FilledCircle, c, 3.0f);
       line.clear();
+    }
+    if (ls) {
+      if (any && !any_ls)
+        legend.push_back({"length-scales " + name(series[0].label) + " (dark) to " + name(series[n_ls - 1].label) + " (light)",
+                          viridis().at(0.4), Marker::FilledCircle, true});
+      any_ls = any_ls || any;
+      if (!any) absent.push_back(s.label);
+      continue;
     }
     if (any) legend.push_back({s.label, c, Marker::FilledCircle, true, k + 2 >= series.size()});
     else absent.push_back(s.label);

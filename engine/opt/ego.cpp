@@ -4,10 +4,12 @@
 
 #include <algorithm>
 #include <chrono>
-#include <exception>
 #include <cmath>
+#include <exception>
 #include <limits>
+#include <memory>
 #include <sstream>
+#include <stdexcept>
 
 #include "engine/io/error.hpp"
 #include "engine/gp/expected_improvement.hpp"
@@ -411,6 +413,8 @@ Eigen::MatrixXd initial_design(int n0, const Box& box, const EgoOptions& options
 // count, at the time budget (then it returns true), or when NLopt's simplex converges (xtol_rel 1e-10).
 bool polish(History& hist, const Box& box, const EgoOptions& options, const std::function<bool()>& out_of_time) {
   const unsigned d = static_cast<unsigned>(box.dim());
+  const std::unique_ptr<nlopt_opt_s, decltype(&nlopt_destroy)> opt(nlopt_create(NLOPT_LN_NELDERMEAD, d), &nlopt_destroy);
+  if (!opt) throw std::runtime_error("NLopt could not create its Nelder-Mead optimizer");
   struct Data {
     History* hist;
     const std::function<bool()>* out_of_time;
@@ -418,7 +422,7 @@ bool polish(History& hist, const Box& box, const EgoOptions& options, const std:
     nlopt_opt opt;
     bool timed_out;
     std::exception_ptr error;  // an exception must not unwind through NLopt's C frames
-  } data{&hist, &out_of_time, options.polish_evaluations, nlopt_create(NLOPT_LN_NELDERMEAD, d), false, nullptr};
+  } data{&hist, &out_of_time, options.polish_evaluations, opt.get(), false, nullptr};
   auto f = [](unsigned n, const double* x, double*, void* p) -> double {
     auto* q = static_cast<Data*>(p);
     if (q->left <= 0 || (q->timed_out = (*q->out_of_time)())) {
@@ -434,21 +438,20 @@ bool polish(History& hist, const Box& box, const EgoOptions& options, const std:
       return std::numeric_limits<double>::infinity();
     }
   };
-  nlopt_set_lower_bounds(data.opt, box.lo.data());
-  nlopt_set_upper_bounds(data.opt, box.hi.data());
-  nlopt_set_min_objective(data.opt, f, &data);
-  nlopt_set_maxeval(data.opt, options.polish_evaluations + 1);  // the count above stops it first
-  nlopt_set_xtol_rel(data.opt, 1e-10);
+  nlopt_set_lower_bounds(opt.get(), box.lo.data());
+  nlopt_set_upper_bounds(opt.get(), box.hi.data());
+  nlopt_set_min_objective(opt.get(), f, &data);
+  nlopt_set_maxeval(opt.get(), options.polish_evaluations + 1);  // the count above stops it first
+  nlopt_set_xtol_rel(opt.get(), 1e-10);
   std::vector<double> steps(d), x(d);
   const int b = hist.best();
   for (unsigned k = 0; k < d; ++k) {
     steps[k] = options.polish_step * (box.hi[k] - box.lo[k]);
     x[k] = std::clamp(hist.X()(b, k), box.lo[k], box.hi[k]);
   }
-  nlopt_set_initial_step(data.opt, steps.data());
+  nlopt_set_initial_step(opt.get(), steps.data());
   double fx = 0.0;
-  nlopt_optimize(data.opt, x.data(), &fx);  // its status is not needed: the history keeps every point
-  nlopt_destroy(data.opt);
+  nlopt_optimize(opt.get(), x.data(), &fx);  // its status is not needed: the history keeps every point
   if (data.error) std::rethrow_exception(data.error);
   return data.timed_out;
 }

@@ -493,6 +493,32 @@ TEST(Views, TheHyperParameterViewPlotsEachIterationsAndEachStepsLastValues) {
   }
 }
 
+TEST(Views, PastSixLengthScalesTheHyperParameterLegendGivesThemOneRow) {
+  Renderer r(context());
+  const auto dir = std::filesystem::temp_directory_path() / ("egompc_hyper_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  auto legend_of = [&](const Trace& t) {
+    write_vector((dir / "h.svg").string(), 640, 480, [&](Canvas c) { draw_hyperparameters(r, c, {0, 0, 640, 480}, t, 0, -1); });
+    return slurp_file(dir / "h.svg");
+  };
+  // d = 3: a row each.
+  const std::string few = legend_of(fig8_trace());
+  EXPECT_NE(few.find(">length-scale \u03c9\u2080</text>"), std::string::npos);
+  EXPECT_NE(few.find(">length-scale \u03c9\u2082</text>"), std::string::npos);
+  EXPECT_EQ(few.find("(dark) to"), std::string::npos);
+  // d = 10 (long_h10, one step): one row for the ten, dark to light, and sigma^2 keeps its own.
+  Scene s = load_scene((std::filesystem::path(EGOMPC_SOURCE_DIR) / "scenes" / "long_h10.json").string());
+  s.stop.max_steps = 1;
+  Rng rng(s.seed);
+  const Trace t = simulate(s, rng);
+  ASSERT_EQ(t.steps[0].solve.iterations.back().length_scales.size(), 10);
+  const std::string many = legend_of(t);
+  EXPECT_NE(many.find(">length-scales \u03c9\u2080 (dark) to \u03c9\u2089 (light)</text>"), std::string::npos);
+  EXPECT_EQ(many.find(">length-scale \u03c9"), std::string::npos) << "no row per length-scale";
+  EXPECT_NE(many.find(">\u03c3\u00b2</text>"), std::string::npos);
+  if (!HasFailure()) std::filesystem::remove_all(dir);
+}
+
 TEST(Views, TheSliceMatrixHoldsEveryPairAndA1DSliceAlongEachCoordinateThroughTheBestPlan) {
   const Trace& t = fig8_trace();
   const int d = t.scene.decision_dim();
