@@ -169,7 +169,10 @@ void Plot::axes(const std::string& xlabel, const std::string& ylabel, bool grid,
     dl_.AddLine({p.x, area_.bottom()}, {p.x, area_.bottom() + 5}, ink, 1.2f);
     const std::string s = log_x_ ? xlabels[i] : tick_label(v, sx);
     const ImVec2 ts = small->CalcTextSizeA(small->FontSize, FLT_MAX, 0, s.c_str());
-    dl_.AddText(small, small->FontSize, {p.x - ts.x / 2, area_.bottom() + 7}, ink, s.c_str());
+    // Compact plots sit side by side (the slice matrix): a label at an edge stays within its own
+    // plot's width rather than running into the next plot's.
+    const float tx = compact_ ? std::clamp(p.x - ts.x / 2, area_.x, std::max(area_.x, area_.right() - ts.x)) : p.x - ts.x / 2;
+    dl_.AddText(small, small->FontSize, {tx, area_.bottom() + 7}, ink, s.c_str());
   }
   for (std::size_t i = 0; i < (!compact_ || y_ticks_ ? yt.size() : 0); ++i) {
     const double v = yt[i];
@@ -178,7 +181,8 @@ void Plot::axes(const std::string& xlabel, const std::string& ylabel, bool grid,
     dl_.AddLine({area_.x - 5, p.y}, {area_.x, p.y}, ink, 1.2f);
     const std::string s = log_y_ ? ylabels[i] : tick_label(v, sy);
     const ImVec2 ts = small->CalcTextSizeA(small->FontSize, FLT_MAX, 0, s.c_str());
-    dl_.AddText(small, small->FontSize, {area_.x - 8 - ts.x, p.y - ts.y / 2}, ink, s.c_str());
+    const float ty = compact_ ? std::clamp(p.y - ts.y / 2, area_.y, std::max(area_.y, area_.bottom() - ts.y)) : p.y - ts.y / 2;
+    dl_.AddText(small, small->FontSize, {area_.x - 8 - ts.x, ty}, ink, s.c_str());
   }
   dl_.AddRect({area_.x, area_.y}, {area_.right(), area_.bottom()}, ink, 0.0f, 0, 1.2f);
   if (compact_) return;

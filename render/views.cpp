@@ -580,7 +580,12 @@ void draw_slice_matrix(Renderer& r, Canvas dl, Rect rect, const Trace& t, const 
               : " on every pair of u\u2095's coordinates, and the mean \u00b1 2\u03c3 along each (the others at u\u2095*)");
   dl.AddText(title, title->FontSize, {rect.x + 10, rect.y + 4}, rgba(10, 10, 10), heading.c_str());
   // The grid: room on the left and below for the coordinates' names, and a colour bar at the right.
-  const float top = rect.y + title->FontSize + 14, left = rect.x + 30, bottom = rect.bottom() - 22, right = rect.right() - 110;
+  // The first column and the last row carry the tick labels: their cells are wider (taller) by
+  // the labels' margin, so that every plot area has the same size (Plot::compact: 42 and 20
+  // pixels with labels, 3 without).
+  const float tick_w = 39.0f, tick_h = 17.0f;
+  const float top = rect.y + title->FontSize + 14, left = rect.x + 30 + tick_w, bottom = rect.bottom() - 22 - tick_h,
+              right = rect.right() - 110;
   const float cw = (right - left) / d, ch = (bottom - top) / d;
   // One colour scale for every pair.
   double vmin = std::numeric_limits<double>::infinity(), vmax = -vmin;
@@ -599,7 +604,8 @@ void draw_slice_matrix(Renderer& r, Canvas dl, Rect rect, const Trace& t, const 
     dl.AddText(small, small->FontSize, {rect.x + 4, top + ch * (i + 0.5f) - ts.y / 2}, rgba(30, 30, 30), name.c_str());
     dl.AddText(small, small->FontSize, {left + cw * (i + 0.5f) - ts.x / 2, rect.bottom() - small->FontSize - 2}, rgba(30, 30, 30), name.c_str());
     for (int j = 0; j <= i; ++j) {
-      const Rect cell{left + cw * j, top + ch * i, cw, ch};
+      const Rect cell{left + cw * j - (j == 0 ? tick_w : 0.0f), top + ch * i, cw + (j == 0 ? tick_w : 0.0f),
+                      ch + (i == d - 1 ? tick_h : 0.0f)};
       Plot p(r, dl, cell);
       p.compact(i == d - 1, j == 0);
       if (i == j) {  // the 1-D slice along coordinate i
@@ -648,7 +654,7 @@ void draw_slice_matrix(Renderer& r, Canvas dl, Rect rect, const Trace& t, const 
     }
   }
   // The colour bar, and what the diagonal shows, in the empty upper right.
-  Plot bar(r, dl, {right - 80, top, 190, std::min(bottom - top, 3 * ch)});  // its bar lands right of `right`
+  Plot bar(r, dl, {right - 80, top, 190, std::min(bottom - top, std::max(3 * ch, 180.0f))});  // its bar lands right of `right`
   bar.reserve_colorbar();
   bar.set_range(0, 1, 0, 1);
   bar.colorbar(cmap, vmin, vmax, log_ei ? "log EI" : layer == SliceLayer::Sd ? "\u03C3" : layer == SliceLayer::Ei ? "EI" : "cost");

@@ -566,6 +566,24 @@ TEST(Views, TheSliceMatrixHoldsEveryPairAndA1DSliceAlongEachCoordinateThroughThe
   f.resolution = 32;
   (void)render_frame(r, layout_by_name_or_file("matrix"), t, f, 800, 600, &grids);
   EXPECT_EQ(static_cast<int>(grids.size()), d + d * (d - 1) / 2);
+  // Every cell's plot area has the same size: the first column's and the last row's cells hold
+  // the tick labels outside their areas, and no area overlaps another.
+  std::vector<SliceRegion> regions;
+  const auto svg = std::filesystem::temp_directory_path() / ("egompc_matrix_" + std::to_string(::getpid()) + ".svg");
+  write_vector(svg.string(), 800, 600,
+               [&](Canvas c) { draw_slice_matrix(r, c, {0, 0, 800, 600}, t, m, SliceLayer::Mean, "", "auto", &regions); });
+  std::filesystem::remove(svg);
+  ASSERT_EQ(static_cast<int>(regions.size()), d + d * (d - 1) / 2);
+  for (const SliceRegion& a : regions) {
+    EXPECT_NEAR(a.axes.area.w, regions[0].axes.area.w, 1e-3);
+    EXPECT_NEAR(a.axes.area.h, regions[0].axes.area.h, 1e-3);
+    for (const SliceRegion& b : regions)
+      if (&a != &b) {
+        const bool apart = a.axes.area.right() <= b.axes.area.x || b.axes.area.right() <= a.axes.area.x ||
+                           a.axes.area.bottom() <= b.axes.area.y || b.axes.area.bottom() <= a.axes.area.y;
+        EXPECT_TRUE(apart) << a.dim_x << "," << a.dim_y << " overlaps " << b.dim_x << "," << b.dim_y;
+      }
+  }
 }
 
 TEST(Views, ThePlansViewColoursByCostFromTheCheapestToThe90thPercentile) {
