@@ -305,7 +305,7 @@ TEST(Ego, APolishSearchesLocallyFromTheBestPointAfterTheIterations) {
   q.initial_points = 5;
   q.iterations = 0;
   q.polish_evaluations = 100000;
-  q.time_budget_ms = 40.0;
+  q.time_budget_ms = 100.0;  // the 5 design points take about 5 ms: the search always starts
   Rng r4(1);
   const SolveResult timed = ego_minimize(slow, p.box, q, r4);
   EXPECT_TRUE(timed.hit_time_budget);
