@@ -24,6 +24,7 @@ add_library(egompc_engine STATIC
   opt/bounded_bfgs.cpp
   opt/box.cpp
   opt/ego.cpp
+  opt/nlopt_search.cpp
   opt/baseline_solvers.cpp
   opt/reference_solvers.cpp
   opt/test_problems.cpp

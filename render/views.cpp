@@ -723,7 +723,7 @@ void draw_convergence(Renderer& r, Canvas dl, Rect rect, const Trace& t, int ste
     if (o > 0) p.marker(static_cast<double>(i + 1), s.y[i] - offset, Marker::FilledCircle, o - 1 == iteration || iteration < 0 ? kNext : kEiPoint, 4.0f);
     if (o == -2) {
       polished = true;
-      if (s.y[i] - offset <= top - offset + pad) p.marker(static_cast<double>(i + 1), s.y[i] - offset, Marker::Square, kPolish, 2.5f);
+      p.marker(static_cast<double>(i + 1), s.y[i] - offset, Marker::Square, kPolish, 2.5f);  // clipped to the plot, as the EI points
     }
   }
   std::vector<Plot::LegendEntry> legend = {{"best so far", kFlown, Marker::FilledCircle, true}, {"EI points", kEiPoint}};

@@ -1,17 +1,16 @@
 #include "engine/opt/baseline_solvers.hpp"
 
-#include <nlopt.h>
-
 #include <algorithm>
 #include <chrono>
-#include <exception>
 #include <cmath>
 #include <limits>
 #include <numeric>
+#include <optional>
 #include <vector>
 
 #include "engine/gp/latin_hypercube.hpp"
 #include "engine/io/error.hpp"
+#include "engine/opt/nlopt_search.hpp"
 
 namespace egompc::engine {
 
@@ -302,74 +301,35 @@ SolveResult cem_minimize(const Objective& f, const Box& box, const CemOptions& o
 
 namespace {
 
-struct NloptData {
-  Budget* budget = nullptr;
-  const Box* box = nullptr;
-  double step = 0.0;  // forward-difference step, fraction of each range
-  int origin = 0;
-  nlopt_opt opt = nullptr;
-  std::exception_ptr error;  // an exception must not unwind through NLopt's C frames
-};
-
 // f and, when NLopt asks for it, the forward-difference gradient: 1 + d evaluations, all in
-// the budget; when they do not fit, NLopt is stopped and the best point so far stands.
-double nlopt_f(unsigned n, const double* x, double* grad, void* data) {
-  auto* nd = static_cast<NloptData*>(data);
-  Budget& b = *nd->budget;
-  const int need = grad ? 1 + static_cast<int>(n) : 1;
-  if (!b.can(need)) {
-    nlopt_force_stop(nd->opt);
-    return std::numeric_limits<double>::infinity();
-  }
-  try {
-    const Eigen::Map<const Eigen::VectorXd> xv(x, n);
-    const double f0 = b(xv, nd->origin);
-    if (grad) {
-      Eigen::VectorXd xp = xv;
-      for (unsigned i = 0; i < n; ++i) {
-        const double range = nd->box->hi[i] - nd->box->lo[i];
-        double h = nd->step * range;
-        if (xv[i] + h > nd->box->hi[i]) h = -h;  // stay inside the box at the upper bound
-        xp[i] = xv[i] + h;
-        grad[i] = (b(xp, nd->origin) - f0) / h;
-        xp[i] = xv[i];
-      }
-    }
-    return f0;
-  } catch (...) {
-    nd->error = std::current_exception();
-    nlopt_force_stop(nd->opt);
-    return std::numeric_limits<double>::infinity();
-  }
-}
-
-void nlopt_run(nlopt_algorithm alg, Budget& b, const Box& box, const Eigen::VectorXd& x0, int maxeval, double xtol,
+// the budget; when they do not fit, the search stops and the best point so far stands.
+void nlopt_run(NloptAlgorithm alg, Budget& b, const Box& box, const Eigen::VectorXd& x0, int maxeval, double xtol,
                double step, int origin) {
-  const unsigned d = static_cast<unsigned>(box.dim());
-  NloptData nd;
-  nd.budget = &b;
-  nd.box = &box;
-  nd.step = step;
-  nd.origin = origin;
-  nd.opt = nlopt_create(alg, d);
-  nlopt_set_lower_bounds(nd.opt, box.lo.data());
-  nlopt_set_upper_bounds(nd.opt, box.hi.data());
-  nlopt_set_min_objective(nd.opt, nlopt_f, &nd);
-  nlopt_set_maxeval(nd.opt, std::max(1, maxeval));
-  nlopt_set_xtol_rel(nd.opt, xtol);
-  if (alg == NLOPT_LN_SBPLX || alg == NLOPT_LN_BOBYQA) {
+  std::vector<double> steps;
+  if (alg == NloptAlgorithm::Subplex || alg == NloptAlgorithm::Bobyqa) {
     // Subplex: a twentieth of each range. BOBYQA: its first trust-region radius, a quarter of
     // each range (its first 2 d + 1 points lie that far from the start along each axis).
-    const double fraction = alg == NLOPT_LN_SBPLX ? 0.05 : 0.25;
-    std::vector<double> steps(d);
-    for (unsigned i = 0; i < d; ++i) steps[i] = fraction * (box.hi[i] - box.lo[i]);
-    nlopt_set_initial_step(nd.opt, steps.data());
+    const double fraction = alg == NloptAlgorithm::Subplex ? 0.05 : 0.25;
+    for (int i = 0; i < box.dim(); ++i) steps.push_back(fraction * (box.hi[i] - box.lo[i]));
   }
-  std::vector<double> x(x0.data(), x0.data() + d);
-  double fx = 0.0;
-  nlopt_optimize(nd.opt, x.data(), &fx);  // its status is not needed: the budget keeps every point
-  nlopt_destroy(nd.opt);
-  if (nd.error) std::rethrow_exception(nd.error);
+  nlopt_search(alg, box, x0, steps, maxeval, xtol,
+               [&](const Eigen::Map<const Eigen::VectorXd>& xv, double* grad) -> std::optional<double> {
+                 const Eigen::Index n = xv.size();
+                 if (!b.can(grad ? 1 + static_cast<int>(n) : 1)) return std::nullopt;
+                 const double f0 = b(xv, origin);
+                 if (grad) {
+                   Eigen::VectorXd xp = xv;
+                   for (Eigen::Index i = 0; i < n; ++i) {
+                     const double range = box.hi[i] - box.lo[i];
+                     double h = step * range;
+                     if (xv[i] + h > box.hi[i]) h = -h;  // stay inside the box at the upper bound
+                     xp[i] = xv[i] + h;
+                     grad[i] = (b(xp, origin) - f0) / h;
+                     xp[i] = xv[i];
+                   }
+                 }
+                 return f0;
+               });
 }
 
 }  // namespace
@@ -378,7 +338,7 @@ SolveResult gradient_minimize(const Objective& f, const Box& box, const Gradient
                               const WarmStart& warm) {
   o.validate();
   Budget b(f, box, budget, o.time_budget_ms, "gradient");
-  const nlopt_algorithm alg = o.algorithm == "lbfgs" ? NLOPT_LD_LBFGS : NLOPT_LD_SLSQP;
+  const NloptAlgorithm alg = o.algorithm == "lbfgs" ? NloptAlgorithm::Lbfgs : NloptAlgorithm::Slsqp;
   nlopt_run(alg, b, box, nominal_plan(box, warm), budget, o.xtol_rel, o.step, 0);
   if (b.used() == 0) b(nominal_plan(box, warm), 0);
   return b.finish();
@@ -393,7 +353,7 @@ SolveResult subplex_minimize(const Objective& f, const Box& box, const SubplexOp
   for (int s = 0; s < starts && b.can(); ++s) {
     const Eigen::VectorXd x0 = s == 0 ? nominal_plan(box, warm) : Eigen::VectorXd(lhs.row(s - 1).transpose());
     // The budget left is shared among the starts left.
-    nlopt_run(o.algorithm == "bobyqa" ? NLOPT_LN_BOBYQA : NLOPT_LN_SBPLX, b, box, x0, b.left() / (starts - s),
+    nlopt_run(o.algorithm == "bobyqa" ? NloptAlgorithm::Bobyqa : NloptAlgorithm::Subplex, b, box, x0, b.left() / (starts - s),
               o.xtol_rel, 0.0, s);
   }
   return b.finish();

@@ -1,19 +1,16 @@
 #include "engine/opt/ego.hpp"
 
-#include <nlopt.h>
-
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <exception>
 #include <limits>
-#include <memory>
+#include <optional>
 #include <sstream>
-#include <stdexcept>
 
 #include "engine/io/error.hpp"
 #include "engine/gp/expected_improvement.hpp"
 #include "engine/gp/latin_hypercube.hpp"
+#include "engine/opt/nlopt_search.hpp"
 
 namespace egompc::engine {
 
@@ -408,52 +405,23 @@ Eigen::MatrixXd initial_design(int n0, const Box& box, const EgoOptions& options
   return U;
 }
 
-// polish_evaluations: Nelder-Mead (NLopt's LN_NELDERMEAD) from the best point so far, on the
-// objective itself. Each evaluation joins the history (origin -2); the search stops at the
-// count, at the time budget (then it returns true), or when NLopt's simplex converges (xtol_rel 1e-10).
+// polish_evaluations: Nelder-Mead from the best point so far, on the objective itself. Each
+// evaluation joins the history (origin -2); the search stops at the count, at the time budget
+// (then it returns true), or when the simplex converges (xtol_rel 1e-10).
 bool polish(History& hist, const Box& box, const EgoOptions& options, const std::function<bool()>& out_of_time) {
-  const unsigned d = static_cast<unsigned>(box.dim());
-  const std::unique_ptr<nlopt_opt_s, decltype(&nlopt_destroy)> opt(nlopt_create(NLOPT_LN_NELDERMEAD, d), &nlopt_destroy);
-  if (!opt) throw std::runtime_error("NLopt could not create its Nelder-Mead optimizer");
-  struct Data {
-    History* hist;
-    const std::function<bool()>* out_of_time;
-    int left;
-    nlopt_opt opt;
-    bool timed_out;
-    std::exception_ptr error;  // an exception must not unwind through NLopt's C frames
-  } data{&hist, &out_of_time, options.polish_evaluations, opt.get(), false, nullptr};
-  auto f = [](unsigned n, const double* x, double*, void* p) -> double {
-    auto* q = static_cast<Data*>(p);
-    if (q->left <= 0 || (q->timed_out = (*q->out_of_time)())) {
-      nlopt_force_stop(q->opt);
-      return std::numeric_limits<double>::infinity();
-    }
-    --q->left;
-    try {
-      return q->hist->evaluate(Eigen::Map<const Eigen::VectorXd>(x, n), -2);
-    } catch (...) {
-      q->error = std::current_exception();
-      nlopt_force_stop(q->opt);
-      return std::numeric_limits<double>::infinity();
-    }
-  };
-  nlopt_set_lower_bounds(opt.get(), box.lo.data());
-  nlopt_set_upper_bounds(opt.get(), box.hi.data());
-  nlopt_set_min_objective(opt.get(), f, &data);
-  nlopt_set_maxeval(opt.get(), options.polish_evaluations + 1);  // the count above stops it first
-  nlopt_set_xtol_rel(opt.get(), 1e-10);
-  std::vector<double> steps(d), x(d);
-  const int b = hist.best();
-  for (unsigned k = 0; k < d; ++k) {
-    steps[k] = options.polish_step * (box.hi[k] - box.lo[k]);
-    x[k] = std::clamp(hist.X()(b, k), box.lo[k], box.hi[k]);
-  }
-  nlopt_set_initial_step(opt.get(), steps.data());
-  double fx = 0.0;
-  nlopt_optimize(opt.get(), x.data(), &fx);  // its status is not needed: the history keeps every point
-  if (data.error) std::rethrow_exception(data.error);
-  return data.timed_out;
+  const int d = box.dim();
+  std::vector<double> steps(static_cast<std::size_t>(d));
+  for (int k = 0; k < d; ++k) steps[static_cast<std::size_t>(k)] = options.polish_step * (box.hi[k] - box.lo[k]);
+  int left = options.polish_evaluations;
+  bool timed_out = false;
+  nlopt_search(NloptAlgorithm::NelderMead, box, hist.X().row(hist.best()).transpose(), steps,
+               options.polish_evaluations + 1,  // the count below stops it first
+               1e-10, [&](const Eigen::Map<const Eigen::VectorXd>& x, double*) -> std::optional<double> {
+                 if (left <= 0 || (timed_out = out_of_time())) return std::nullopt;
+                 --left;
+                 return hist.evaluate(x, -2);
+               });
+  return timed_out;
 }
 
 // Algorithm 1 for either kind of objective: `batched`, when given, evaluates the whole initial

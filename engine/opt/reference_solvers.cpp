@@ -1,15 +1,15 @@
 #include "engine/opt/reference_solvers.hpp"
 
-#include <nlopt.h>
-
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <optional>
 #include <vector>
 
 #include "engine/io/error.hpp"
 #include "engine/gp/latin_hypercube.hpp"
+#include "engine/opt/nlopt_search.hpp"
 
 namespace egompc::engine {
 
@@ -63,27 +63,12 @@ struct Tracker {
   }
 };
 
-double nlopt_objective(unsigned n, const double* x, double*, void* data) {
-  auto* t = static_cast<Tracker*>(data);
-  return (*t)(Eigen::Map<const Eigen::VectorXd>(x, n));
-}
-
 // Subplex from x0 inside the box; improvements are recorded by the tracker.
 void local_search(Tracker& t, const Box& box, const Eigen::VectorXd& x0, const ReferenceOptions& o) {
-  const unsigned d = static_cast<unsigned>(box.dim());
-  nlopt_opt opt = nlopt_create(NLOPT_LN_SBPLX, d);
-  nlopt_set_lower_bounds(opt, box.lo.data());
-  nlopt_set_upper_bounds(opt, box.hi.data());
-  nlopt_set_min_objective(opt, nlopt_objective, &t);
-  nlopt_set_maxeval(opt, o.evaluations_per_start);
-  nlopt_set_xtol_rel(opt, o.xtol_rel);
-  std::vector<double> steps(d);
-  for (unsigned i = 0; i < d; ++i) steps[i] = 0.05 * (box.hi[i] - box.lo[i]);
-  nlopt_set_initial_step(opt, steps.data());
-  std::vector<double> x(x0.data(), x0.data() + d);
-  double fx = 0.0;
-  nlopt_optimize(opt, x.data(), &fx);  // its status is not needed: the tracker holds the best point
-  nlopt_destroy(opt);
+  std::vector<double> steps(static_cast<std::size_t>(box.dim()));
+  for (int i = 0; i < box.dim(); ++i) steps[static_cast<std::size_t>(i)] = 0.05 * (box.hi[i] - box.lo[i]);
+  nlopt_search(NloptAlgorithm::Subplex, box, x0, steps, o.evaluations_per_start, o.xtol_rel,
+               [&](const Eigen::Map<const Eigen::VectorXd>& x, double*) -> std::optional<double> { return t(x); });
 }
 
 SolveResult finish(const Tracker& t, const std::string& name, Clock::time_point t0) {
