@@ -91,32 +91,60 @@ static inline double dot(const double* x, const double* y, long n) {
   return s;
 }
 
-// Correlations of `count` squared distances (each >= 0) in place: exp(-q/2) (squared
-// exponential, eq. 9) or Matern 5/2; if `derivative_factor` is non-null it also receives the
-// Matern likelihood-gradient factor 5/3 (1 + r) exp(-r), r = sqrt(5 q). Uses the same exp as
-// the prediction kernel, so a model's R and a query's r are computed alike.
-static inline void correlate(double* q, long count, bool squared_exponential, double* derivative_factor = nullptr) {
-  for (long i0 = 0; i0 < count; i0 += 8) {
+namespace detail {
+// One chunk of correlate() below; always inlined, so that correlate_run's four chunks overlap.
+template <bool kSquaredExponential, bool kFactor>
+[[gnu::always_inline]] static inline Vec8d correlate8(Vec8d v, Vec8d& factor) {
+  v = select(v < 0.0, Vec8d{}, v);
+  if constexpr (kSquaredExponential) {
+    return exp_nonpositive(-0.5 * v);
+  } else {
+    Vec8d r;
+    for (int k = 0; k < 8; ++k) r[k] = __builtin_sqrt(5.0 * v[k]);
+    const Vec8d e = exp_nonpositive(-r);
+    if constexpr (kFactor) factor = (5.0 / 3.0) * (1.0 + r) * e;
+    return (1.0 + r + r * r / 3.0) * e;
+  }
+}
+template <bool kSquaredExponential, bool kFactor>
+static inline void correlate_run(double* q, long count, double* factor) {
+  Vec8d f[4];
+  long i0 = 0;
+  for (; i0 + 32 <= count; i0 += 32) {  // four chunks at a time: four exps' chains side by side
+    const Vec8d c0 = correlate8<kSquaredExponential, kFactor>(load8(q + i0), f[0]);
+    const Vec8d c1 = correlate8<kSquaredExponential, kFactor>(load8(q + i0 + 8), f[1]);
+    const Vec8d c2 = correlate8<kSquaredExponential, kFactor>(load8(q + i0 + 16), f[2]);
+    const Vec8d c3 = correlate8<kSquaredExponential, kFactor>(load8(q + i0 + 24), f[3]);
+    store8(q + i0, c0);
+    store8(q + i0 + 8, c1);
+    store8(q + i0 + 16, c2);
+    store8(q + i0 + 24, c3);
+    if constexpr (kFactor)
+      for (int k = 0; k < 4; ++k) store8(factor + i0 + 8 * k, f[k]);
+  }
+  for (; i0 < count; i0 += 8) {
     const long len = count - i0 < 8 ? count - i0 : 8;
     double buf[8] = {0, 0, 0, 0, 0, 0, 0, 0};
     std::memcpy(buf, q + i0, static_cast<std::size_t>(len) * sizeof(double));
-    Vec8d v = load8(buf);
-    v = select(v < 0.0, Vec8d{}, v);
-    if (squared_exponential) {
-      store8(buf, exp_nonpositive(-0.5 * v));
-    } else {
-      Vec8d r;
-      for (int k = 0; k < 8; ++k) r[k] = __builtin_sqrt(5.0 * v[k]);
-      const Vec8d e = exp_nonpositive(-r);
-      store8(buf, (1.0 + r + r * r / 3.0) * e);
-      if (derivative_factor) {
-        double dbuf[8];
-        store8(dbuf, (5.0 / 3.0) * (1.0 + r) * e);
-        std::memcpy(derivative_factor + i0, dbuf, static_cast<std::size_t>(len) * sizeof(double));
-      }
-    }
+    store8(buf, correlate8<kSquaredExponential, kFactor>(load8(buf), f[0]));
     std::memcpy(q + i0, buf, static_cast<std::size_t>(len) * sizeof(double));
+    if constexpr (kFactor) {
+      store8(buf, f[0]);
+      std::memcpy(factor + i0, buf, static_cast<std::size_t>(len) * sizeof(double));
+    }
   }
+}
+}  // namespace detail
+
+// Correlations of `count` squared distances (each >= 0; a negative one counts as 0) in place:
+// exp(-q/2) (squared exponential, eq. 9) or Matern 5/2; if `derivative_factor` is non-null it
+// also receives the Matern likelihood-gradient factor 5/3 (1 + r) exp(-r), r = sqrt(5 q). Uses
+// the same exp as the prediction kernel, so a model's R and a query's r are computed alike.
+// Each value goes through the same operations wherever it sits, so the chunking changes no bit.
+static inline void correlate(double* q, long count, bool squared_exponential, double* derivative_factor = nullptr) {
+  if (squared_exponential) detail::correlate_run<true, false>(q, count, nullptr);
+  else if (derivative_factor) detail::correlate_run<false, true>(q, count, derivative_factor);
+  else detail::correlate_run<false, false>(q, count, nullptr);
 }
 
 // Loads and stores of len <= 8 values, the other lanes zero.

@@ -25,10 +25,37 @@ inline V sqrt8(V x) {
   return r;
 }
 
+// The correlation of squared scaled distances q: exp(-q/2) (squared exponential, eq. 9) or
+// Matern 5/2. Always inlined, so that the four calls of correlate_all's loop overlap (as a
+// called function, a lambda in an earlier release, each exp's chain of multiply-adds ran alone).
+template <bool kSquaredExponential>
+[[gnu::always_inline]] inline V correlate(V q) {
+  if constexpr (kSquaredExponential) {
+    return exp_nonpositive(-0.5 * q);
+  } else {
+    const V r = sqrt8(5.0 * q);
+    const V e = exp_nonpositive(-r);
+    return (1.0 + r + r * r / 3.0) * e;
+  }
+}
+
+// C[0..total) <- correlate(C), four chunks at a time so that the long dependency chains of
+// four exps overlap; every value goes through the same operations, so the same bits.
+template <bool kSquaredExponential>
+void correlate_all(double* C, long total) {
+  long i = 0;
+  for (; i + 4 * kChunk <= total; i += 4 * kChunk) {
+    const V q0 = load8(C + i), q1 = load8(C + i + kChunk), q2 = load8(C + i + 2 * kChunk), q3 = load8(C + i + 3 * kChunk);
+    store8(C + i, correlate<kSquaredExponential>(q0));
+    store8(C + i + kChunk, correlate<kSquaredExponential>(q1));
+    store8(C + i + 2 * kChunk, correlate<kSquaredExponential>(q2));
+    store8(C + i + 3 * kChunk, correlate<kSquaredExponential>(q3));
+  }
+  for (; i < total; i += kChunk) store8(C + i, correlate<kSquaredExponential>(load8(C + i)));
+}
+
 // Two passes: the squared distances of the whole batch into C, then the correlations over C as
-// one contiguous array, four chunks at a time, so that the long dependency chains of four
-// exps overlap (a paper-mode solve 1 to 7% faster at d = 3 to 7, bench ego, four interleaved
-// pairs; every value goes through the same operations, so the same bits).
+// one contiguous array (correlate_all).
 void cross(const double* zq, long qp, long d, const double* Z, long n, bool se, double* C) {
   for (long j = 0; j < n; ++j) {
     for (long q0 = 0; q0 < qp; q0 += kChunk) {
@@ -41,22 +68,8 @@ void cross(const double* zq, long qp, long d, const double* Z, long n, bool se, 
       store8(C + j * qp + q0, acc);
     }
   }
-  auto correlate = [se](V q) {
-    if (se) return exp_nonpositive(-0.5 * q);  // eq. 9
-    const V r = sqrt8(5.0 * q);                 // Matern 5/2
-    const V e = exp_nonpositive(-r);
-    return (1.0 + r + r * r / 3.0) * e;
-  };
-  const long total = qp * n;
-  long i = 0;
-  for (; i + 4 * kChunk <= total; i += 4 * kChunk) {
-    const V q0 = load8(C + i), q1 = load8(C + i + kChunk), q2 = load8(C + i + 2 * kChunk), q3 = load8(C + i + 3 * kChunk);
-    store8(C + i, correlate(q0));
-    store8(C + i + kChunk, correlate(q1));
-    store8(C + i + 2 * kChunk, correlate(q2));
-    store8(C + i + 3 * kChunk, correlate(q3));
-  }
-  for (; i < total; i += kChunk) store8(C + i, correlate(load8(C + i)));
+  if (se) correlate_all<true>(C, qp * n);
+  else correlate_all<false>(C, qp * n);
 }
 
 // A batch's prediction needs, for each query with cross-correlations c, the mean's w = alpha' c
@@ -120,15 +133,27 @@ void forms_group(const double* C, long ldc, long q0, const double* alpha, const 
   }
 }
 
-// Groups of 3 chunks, then single chunks (3 shared each load of L^-1 10% faster than 1 at n = 55
-// and 24 queries, an ARS batch of 20 padded, when the kernel multiplied by L^-1).
+// Groups of kFormsGroup chunks, then single chunks. A block of kRows rows holds kRows x kGroup
+// accumulators of 8 lanes: with AVX-512's 32 registers 18 fit (groups of 3, chosen when the
+// kernel multiplied by L^-1, 10% faster than 1 at n = 55 and 24 queries, an ARS batch of 20
+// padded; not measured since, there being no AVX-512 CPU where we now measure). With AVX2's 16
+// (two per accumulator) groups of 3 spilled, and groups of 1 were 5 to 10% faster per paper-mode
+// solve (bench ego and bench table1, three interleaved pairs), the SSE2 baseline too.
+#if defined(__AVX512F__)
+constexpr int kFormsGroup = 3;
+#else
+constexpr int kFormsGroup = 1;
+#endif
+
 void forms(const double* C, long ldc, long q, const double* alpha, const double* L, long n, const double* u,
            double* scratch, double* w, double* s, double* t) {
   // Multiplying by 1 / L_ii: a division in each row's dependency chain cost 10% of a search.
   double* inv_diag = scratch + 3 * kChunk * n;
   for (long i = 0; i < n; ++i) inv_diag[i] = 1.0 / L[i * n + i];
   long q0 = 0;
-  for (; q0 + 3 * kChunk <= q; q0 += 3 * kChunk) forms_group<3>(C, ldc, q0, alpha, L, inv_diag, n, u, scratch, w, s, t);
+  if constexpr (kFormsGroup > 1)
+    for (; q0 + kFormsGroup * kChunk <= q; q0 += kFormsGroup * kChunk)
+      forms_group<kFormsGroup>(C, ldc, q0, alpha, L, inv_diag, n, u, scratch, w, s, t);
   for (; q0 < q; q0 += kChunk) forms_group<1>(C, ldc, q0, alpha, L, inv_diag, n, u, scratch, w, s, t);
 }
 
