@@ -272,7 +272,7 @@ static inline void inverse_from_cholesky_narrow(const double* L, long n, double*
 }
 
 // The same three with up to four chunks of eight side by side where AVX-512's 32 registers
-// hold them (one elsewhere): each chunk's sum is a chain of dependent subtractions, so one
+// hold them (two elsewhere): each chunk's sum is a chain of dependent subtractions, so one
 // chunk at a time waits on the adder's latency. Every lane runs the same operations as above, in the same
 // order, with two changes that cannot move a bit: a chunk that would be partial is replaced by
 // the full chunk that ends at n (its rows computed again, to the same values), and a lane's
@@ -283,7 +283,9 @@ static inline void inverse_from_cholesky_narrow(const double* L, long n, double*
 #if defined(__AVX512F__)
 constexpr int kMaxChunks = 4;
 #else
-constexpr int kMaxChunks = 1;  // four chunks are 8 to 16 registers here: slower, measured
+// Four chunks are 8 to 16 registers here: slower, measured. Two, against one: an ml-mode solve
+// (bench ego, d = 7 and 15, three interleaved pairs, AVX2) 5 to 7% faster.
+constexpr int kMaxChunks = 2;
 #endif
 template <int G>
 static inline void cholesky_chunks(const double* A, long n, long j, long i0, double* L) {
@@ -302,10 +304,10 @@ static inline bool cholesky_wide(const double* A, long n, double added, double p
     for (long i = 0; i < j; ++i) lj[i] = 0.0;
     if (n - j >= 8) {
       long i0 = j;
-      if constexpr (kMaxChunks >= 4) {
+      if constexpr (kMaxChunks >= 4)
         for (; i0 + 32 <= n; i0 += 32) cholesky_chunks<4>(A, n, j, i0, L);
+      if constexpr (kMaxChunks >= 2)
         for (; i0 + 16 <= n; i0 += 16) cholesky_chunks<2>(A, n, j, i0, L);
-      }
       for (; i0 + 8 <= n; i0 += 8) cholesky_chunks<1>(A, n, j, i0, L);
       if (i0 < n) cholesky_chunks<1>(A, n, j, n - 8, L);  // the last rows again, in the chunk that ends at n
     } else {
@@ -340,10 +342,10 @@ static inline void inverse_transposed_wide(const double* L, long n, double* T) {
   if (n < 8) return inverse_transposed_narrow(L, n, T);
   for (long i = 0; i < n * n; ++i) T[i] = 0.0;
   long c0 = 0;
-  if constexpr (kMaxChunks >= 4) {
+  if constexpr (kMaxChunks >= 4)
     for (; c0 + 32 <= n; c0 += 32) inverse_block<4>(L, n, c0, T);
+  if constexpr (kMaxChunks >= 2)
     for (; c0 + 16 <= n; c0 += 16) inverse_block<2>(L, n, c0, T);
-  }
   for (; c0 + 8 <= n; c0 += 8) inverse_block<1>(L, n, c0, T);
   if (c0 < n) inverse_block<1>(L, n, n - 8, T);  // the last columns again, from row n - 8
 }
@@ -363,10 +365,10 @@ static inline void inverse_from_cholesky_wide(const double* L, long n, double* T
   for (long j = 0; j < n; ++j) {
     if (n - j >= 8) {
       long i0 = j;
-      if constexpr (kMaxChunks >= 4) {
+      if constexpr (kMaxChunks >= 4)
         for (; i0 + 32 <= n; i0 += 32) inverse_chunks<4>(T, n, j, i0, Rinv);
+      if constexpr (kMaxChunks >= 2)
         for (; i0 + 16 <= n; i0 += 16) inverse_chunks<2>(T, n, j, i0, Rinv);
-      }
       for (; i0 + 8 <= n; i0 += 8) inverse_chunks<1>(T, n, j, i0, Rinv);
       if (i0 < n) inverse_chunks<1>(T, n, j, n - 8, Rinv);
     } else {
