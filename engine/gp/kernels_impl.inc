@@ -56,17 +56,31 @@ void correlate_all(double* C, long total) {
 
 // Two passes: the squared distances of the whole batch into C, then the correlations over C as
 // one contiguous array (correlate_all).
+// Squared distances of kGroup chunks of queries to design point j, the sums over k side by
+// side (one chunk's sum alone is a chain of dependent additions that waits on the adder).
+template <int kGroup>
+[[gnu::always_inline]] inline void sqdist_group(const double* zq, long qp, long q0, long d, const double* Z, long n,
+                                                long j, double* C) {
+  V acc[kGroup];
+  for (int g = 0; g < kGroup; ++g) {
+    const V diff = load8(zq + q0 + g * kChunk) - Z[j];
+    acc[g] = diff * diff;
+  }
+  for (long k = 1; k < d; ++k) {
+    const double zjk = Z[j + k * n];
+    for (int g = 0; g < kGroup; ++g) {
+      const V diff = load8(zq + k * qp + q0 + g * kChunk) - zjk;
+      acc[g] += diff * diff;
+    }
+  }
+  for (int g = 0; g < kGroup; ++g) store8(C + j * qp + q0 + g * kChunk, acc[g]);
+}
+
 void cross(const double* zq, long qp, long d, const double* Z, long n, bool se, double* C) {
   for (long j = 0; j < n; ++j) {
-    for (long q0 = 0; q0 < qp; q0 += kChunk) {
-      V diff = load8(zq + q0) - Z[j];
-      V acc = diff * diff;
-      for (long k = 1; k < d; ++k) {
-        diff = load8(zq + k * qp + q0) - Z[j + k * n];
-        acc += diff * diff;
-      }
-      store8(C + j * qp + q0, acc);
-    }
+    long q0 = 0;
+    for (; q0 + 3 * kChunk <= qp; q0 += 3 * kChunk) sqdist_group<3>(zq, qp, q0, d, Z, n, j, C);
+    for (; q0 < qp; q0 += kChunk) sqdist_group<1>(zq, qp, q0, d, Z, n, j, C);
   }
   if (se) correlate_all<true>(C, qp * n);
   else correlate_all<false>(C, qp * n);
