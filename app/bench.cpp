@@ -11,6 +11,8 @@
 
 #include <chrono>
 #include <filesystem>
+#include <fstream>
+#include <thread>
 
 #include <unistd.h>
 
@@ -20,6 +22,7 @@
 #include "app/crossover.hpp"
 #include "app/run_support.hpp"
 #include "app/table.hpp"
+#include "engine/gp/kernels.hpp"
 #include "engine/opt/baseline_solvers.hpp"
 #include "engine/opt/ego.hpp"
 #include "engine/mpc/simulate.hpp"
@@ -37,6 +40,29 @@ namespace egompc::app {
 using namespace egompc::engine;
 
 namespace {
+
+// "machine: CPU (family F, model M), N CPUs, Kriging kernels COPY": printed under every timing
+// table, since a time means little without the CPU it was taken on and the kernel copy that
+// ran (engine/gp/kernels.hpp; one CPU with AVX-512 and one without differ by 2 to 3 x).
+std::string machine_line() {
+  std::string model = "unknown CPU", family, number;
+  std::ifstream info("/proc/cpuinfo");
+  for (std::string line; std::getline(info, line);) {
+    const auto colon = line.find(':');
+    if (colon == std::string::npos) {
+      if (line.empty() && model != "unknown CPU") break;  // the first processor's block is enough
+      continue;
+    }
+    std::string key = line.substr(0, colon), value = colon + 2 <= line.size() ? line.substr(colon + 2) : "";
+    while (!key.empty() && (key.back() == ' ' || key.back() == '\t')) key.pop_back();
+    if (key == "model name" && !value.empty()) model = value;
+    else if (key == "cpu family") family = value;
+    else if (key == "model") number = value;
+  }
+  if (!family.empty() && !number.empty()) model += " (family " + family + ", model " + number + ")";
+  return "machine: " + model + ", " + std::to_string(std::max(1u, std::thread::hardware_concurrency())) +
+         " CPUs, Kriging kernels " + engine::kernels::active().name;
+}
 
 std::vector<std::string> all_problem_names() {
   return {"branin", "hartmann6", "uav1", "uav2", "uav3", "uav4", "uav5", "uav6", "uav7"};
@@ -215,7 +241,8 @@ int bench_ego(int argc, char** argv, int first) {
   } else {
     table.print(stdout);
     std::printf("\ntimes: wall ms per full solve (fit = Kriging fits, search = EI maximization by ARS,\n"
-                "objective = cost evaluations); gap = best value found - known minimum; %d seeds.\n", seeds);
+                "objective = cost evaluations); gap = best value found - known minimum; %d seeds.\n%s\n", seeds,
+                machine_line().c_str());
   }
   if (!figure.empty()) draw_scaling_figure(rows, modes, seeds, figure);
   return 0;
@@ -332,7 +359,8 @@ int bench_table1(int argc, char** argv, int first) {
   std::printf("\nms per NMPC step (EGO, paper mode) on this machine; paper: C++ on a 2.2 GHz Intel CPU (2012).\n"
               "speedup: the paper's mean / our mean; x_median: the paper's mean / our median step.\n"
               "cost_ratio: median closed-loop cost of these runs / that of the reference-solver MPC; reached: runs\n"
-              "that came within the stop radius; closest_m: median least distance to the goal over the flown path.\n");
+              "that came within the stop radius; closest_m: median least distance to the goal over the flown path.\n"
+              "%s\n", machine_line().c_str());
   return 0;
 }
 
@@ -494,6 +522,7 @@ int bench_quality(int argc, char** argv, int first) {
                 "the reference-solver MPC; budget: multiple of EGO's n0 + n_max; step_ms: the solver's wall time per step\n"
                 "plus evaluations x eval_ms; warm: the previous u_h* shifted starts the next step.\n\n%s",
                 describe_crossover(crossover, target).c_str());
+    if (!args.has("--from")) std::printf("%s\n", machine_line().c_str());
   }
   if (!figure.empty()) {
     draw_crossover_figure(crossover, target, figure);
@@ -579,6 +608,7 @@ int bench_render(int argc, char** argv, int first) {
   }
   Json j{{"gl", ctx->name()},
          {"renderer", ctx->renderer()},
+         {"machine", machine_line()},
          {"frames", frames},
          {"repeats", repeats},
          {"dashboard_fps_median", median(fps)},
@@ -590,7 +620,7 @@ int bench_render(int argc, char** argv, int first) {
   if (args.has("--json")) {
     std::printf("%s\n", j.dump(2).c_str());
   } else {
-    std::printf("GL: %s (%s)\n", ctx->name().c_str(), ctx->renderer().c_str());
+    std::printf("GL: %s (%s)\n%s\n", ctx->name().c_str(), ctx->renderer().c_str(), machine_line().c_str());
     std::printf("dashboard 1280x720, 3 slices of 128x128: %.1f frames/s (median of %d x %d frames; min %.1f)\n",
                 median(fps), repeats, frames, *std::min_element(fps.begin(), fps.end()));
     std::printf("PNG encoding of one frame: %.1f ms (median)\n", median(png_ms));

@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <array>
 #include <cctype>
+#include <cstdlib>
 #include <map>
 #include <vector>
 #include <cstdio>
@@ -337,7 +338,7 @@ TEST(Cli, RenderWritesAnMp4WithOneFramePerStep) {
                        s.resize(std::fread(s.data(), 1, s.size(), p));
                        pclose(p);
                        return s;
-                     }()};
+                     }(), ""};
   EXPECT_EQ(probe.out, "h264,yuv420p," + std::to_string(trace["steps"].size()) + "\n");
   int files = 0;
   for ([[maybe_unused]] const auto& e : fs::directory_iterator(out)) ++files;
@@ -905,6 +906,14 @@ TEST(Cli, BenchEgoDrawsTheScalingFigureAndTakesMlOptions) {
   const std::string text = slurp(svg);
   EXPECT_NE(text.find(">Time per EGO solve</text>"), std::string::npos);
   EXPECT_NE(text.find(">ml mode, two inputs (uav2-D)</text>"), std::string::npos);
+  // Under the timing table, the machine it ran on and the kernel copy that ran.
+  EXPECT_NE(r.out.find("\nmachine: "), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find(" CPUs, Kriging kernels "), std::string::npos) << r.out;
+  ::setenv("EGOMPC_KERNELS", "baseline", 1);
+  const Result forced = egompc("bench ego --problems uav1 --seeds 1");
+  ::unsetenv("EGOMPC_KERNELS");
+  ASSERT_EQ(forced.code, 0) << forced.out;
+  EXPECT_NE(forced.out.find(" CPUs, Kriging kernels baseline\n"), std::string::npos) << forced.out;
   const Result bad = egompc("bench ego --problems uav1 --seeds 1 --ml-options '{\"refit_evry\": 3}'");
   EXPECT_EQ(bad.code, 2);
   EXPECT_NE(bad.out.find("refit_evry"), std::string::npos) << bad.out;
