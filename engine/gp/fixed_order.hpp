@@ -284,7 +284,7 @@ static inline void inverse_from_cholesky_narrow(const double* L, long n, double*
 constexpr int kMaxChunks = 4;
 #else
 // Four chunks are 8 to 16 registers here: slower, measured. Two, against one: an ml-mode solve
-// (bench ego, d = 7 and 15, three interleaved pairs, AVX2) 5 to 7% faster.
+// (bench ego, d = 7 and 15, three interleaved pairs, AVX2) 3 to 9% faster.
 constexpr int kMaxChunks = 2;
 #endif
 template <int G>
