@@ -43,7 +43,8 @@ namespace {
 
 // "machine: CPU (family F, model M), N CPUs, Kriging kernels COPY": printed under every timing
 // table, since a time means little without the CPU it was taken on and the kernel copy that
-// ran (engine/gp/kernels.hpp; one CPU with AVX-512 and one without differ by 2 to 3 x).
+// ran (engine/gp/kernels.hpp; the README's "Measured" has one solve 1.4 to 2.7 x slower on a
+// Zen 2 without AVX-512 than on a Zen 4 with it).
 std::string machine_line() {
   std::string model = "unknown CPU", family, number;
   std::ifstream info("/proc/cpuinfo");

@@ -54,8 +54,6 @@ void correlate_all(double* C, long total) {
   for (; i < total; i += kChunk) store8(C + i, correlate<kSquaredExponential>(load8(C + i)));
 }
 
-// Two passes: the squared distances of the whole batch into C, then the correlations over C as
-// one contiguous array (correlate_all).
 // Squared distances of kGroup chunks of queries to design point j, the sums over k side by
 // side (one chunk's sum alone is a chain of dependent additions that waits on the adder).
 template <int kGroup>
@@ -76,6 +74,8 @@ template <int kGroup>
   for (int g = 0; g < kGroup; ++g) store8(C + j * qp + q0 + g * kChunk, acc[g]);
 }
 
+// Two passes: the squared distances of the whole batch into C, then the correlations over C as
+// one contiguous array (correlate_all).
 void cross(const double* zq, long qp, long d, const double* Z, long n, bool se, double* C) {
   for (long j = 0; j < n; ++j) {
     long q0 = 0;
