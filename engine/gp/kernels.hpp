@@ -13,10 +13,10 @@
 namespace egompc::engine::kernels {
 
 // C (qp x n, column-major) = correlations between the rows of zq (qp x d, column-major, qp a
-// multiple of 8) and of Z (n x d, column-major): exp(-q/2) (squared exponential) or Matern 5/2.
+// multiple of the copy's query_multiple) and of Z (n x d, column-major): exp(-q/2) (squared exponential) or Matern 5/2.
 using CrossFn = void (*)(const double* zq, long qp, long d, const double* Z, long n, bool squared_exponential,
                          double* C);
-// For each of the q columns c of C' (q a multiple of 8): w = alpha' c, s = ||L^-1 c||^2,
+// For each of the q columns c of C' (q a multiple of query_multiple): w = alpha' c, s = ||L^-1 c||^2,
 // t = u' L^-1 c, with L lower triangular (n x n, column-major) and L^-1 c by forward
 // substitution. `scratch` holds at least 25 n doubles.
 using FormsFn = void (*)(const double* C, long ldc, long q, const double* alpha, const double* L, long n,
@@ -45,6 +45,7 @@ using LikelihoodDestroyFn = void (*)(void* workspace);
 
 struct Table {
   const char* name;               // "baseline", "x86-64-v3", "x86-64-v4"
+  long query_multiple;            // cross and forms take batches padded to a multiple of this: 8, or 4 with AVX
   CrossFn cross;
   FormsFn forms;
   LogEiFn log_ei;

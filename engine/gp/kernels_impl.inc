@@ -18,29 +18,49 @@ namespace {
 using V = Vec8d;
 constexpr long kChunk = 8;
 constexpr long kRows = 6;
+// With AVX (this copy one of x86-64-v3, v4) a batch may end in a half chunk of four queries,
+// computed with four-lane vectors (H): an ARS batch of 20 is 2.5 chunks, and its padding to 24
+// was a sixth of the prediction's work. The SSE2 copy pads to 8 (Table::query_multiple).
+#if defined(__AVX__)
+constexpr long kQueryMultiple = 4;
+#else
+constexpr long kQueryMultiple = 8;
+#endif
+using H = Vec4d;
+constexpr long kHalf = 4;
 
-inline V sqrt8(V x) {
-  V r;
-  for (int i = 0; i < 8; ++i) r[i] = __builtin_sqrt(x[i]);
+// Loads, stores and the lane count of V (eight lanes) and H (four).
+template <class T> inline T load_v(const double* p);
+template <> inline V load_v<V>(const double* p) { return load8(p); }
+template <> inline H load_v<H>(const double* p) { return load4(p); }
+inline void store_v(double* p, V v) { store8(p, v); }
+inline void store_v(double* p, H v) { store4(p, v); }
+template <class T> constexpr int kLanes = static_cast<int>(sizeof(T) / sizeof(double));
+
+template <class T>
+inline T sqrt_v(T x) {
+  T r = x;
+  for (int i = 0; i < kLanes<T>; ++i) r[i] = __builtin_sqrt(x[i]);
   return r;
 }
 
 // The correlation of squared scaled distances q: exp(-q/2) (squared exponential, eq. 9) or
 // Matern 5/2. Always inlined, so that the four calls of correlate_all's loop overlap (as a
 // called function, a lambda in an earlier release, each exp's chain of multiply-adds ran alone).
-template <bool kSquaredExponential>
-[[gnu::always_inline]] inline V correlate(V q) {
+template <bool kSquaredExponential, class T = V>
+[[gnu::always_inline]] inline T correlate(T q) {
   if constexpr (kSquaredExponential) {
     return exp_nonpositive(-0.5 * q);
   } else {
-    const V r = sqrt8(5.0 * q);
-    const V e = exp_nonpositive(-r);
+    const T r = sqrt_v(5.0 * q);
+    const T e = exp_nonpositive(-r);
     return (1.0 + r + r * r / 3.0) * e;
   }
 }
 
 // C[0..total) <- correlate(C), four chunks at a time so that the long dependency chains of
-// four exps overlap; every value goes through the same operations, so the same bits.
+// four exps overlap, and a last half chunk; every value goes through the same operations, so
+// the same bits. total is a multiple of kQueryMultiple.
 template <bool kSquaredExponential>
 void correlate_all(double* C, long total) {
   long i = 0;
@@ -51,27 +71,29 @@ void correlate_all(double* C, long total) {
     store8(C + i + 2 * kChunk, correlate<kSquaredExponential>(q2));
     store8(C + i + 3 * kChunk, correlate<kSquaredExponential>(q3));
   }
-  for (; i < total; i += kChunk) store8(C + i, correlate<kSquaredExponential>(load8(C + i)));
+  for (; i + kChunk <= total; i += kChunk) store8(C + i, correlate<kSquaredExponential>(load8(C + i)));
+  if constexpr (kQueryMultiple < kChunk)
+    if (i < total) store4(C + i, correlate<kSquaredExponential, H>(load4(C + i)));
 }
 
 // Squared distances of kGroup chunks of queries to design point j, the sums over k side by
 // side (one chunk's sum alone is a chain of dependent additions that waits on the adder).
-template <int kGroup>
+template <int kGroup, class T = V>
 [[gnu::always_inline]] inline void sqdist_group(const double* zq, long qp, long q0, long d, const double* Z, long n,
                                                 long j, double* C) {
-  V acc[kGroup];
+  T acc[kGroup];
   for (int g = 0; g < kGroup; ++g) {
-    const V diff = load8(zq + q0 + g * kChunk) - Z[j];
+    const T diff = load_v<T>(zq + q0 + g * kChunk) - Z[j];
     acc[g] = diff * diff;
   }
   for (long k = 1; k < d; ++k) {
     const double zjk = Z[j + k * n];
     for (int g = 0; g < kGroup; ++g) {
-      const V diff = load8(zq + k * qp + q0 + g * kChunk) - zjk;
+      const T diff = load_v<T>(zq + k * qp + q0 + g * kChunk) - zjk;
       acc[g] += diff * diff;
     }
   }
-  for (int g = 0; g < kGroup; ++g) store8(C + j * qp + q0 + g * kChunk, acc[g]);
+  for (int g = 0; g < kGroup; ++g) store_v(C + j * qp + q0 + g * kChunk, acc[g]);
 }
 
 // Two passes: the squared distances of the whole batch into C, then the correlations over C as
@@ -80,7 +102,9 @@ void cross(const double* zq, long qp, long d, const double* Z, long n, bool se, 
   for (long j = 0; j < n; ++j) {
     long q0 = 0;
     for (; q0 + 3 * kChunk <= qp; q0 += 3 * kChunk) sqdist_group<3>(zq, qp, q0, d, Z, n, j, C);
-    for (; q0 < qp; q0 += kChunk) sqdist_group<1>(zq, qp, q0, d, Z, n, j, C);
+    for (; q0 + kChunk <= qp; q0 += kChunk) sqdist_group<1>(zq, qp, q0, d, Z, n, j, C);
+    if constexpr (kQueryMultiple < kChunk)
+      if (q0 < qp) sqdist_group<1, H>(zq, qp, q0, d, Z, n, j, C);
   }
   if (se) correlate_all<true>(C, qp * n);
   else correlate_all<false>(C, qp * n);
@@ -96,23 +120,23 @@ void cross(const double* zq, long qp, long d, const double* Z, long n, bool se, 
 // partial sums in registers, each chunk of a_j loaded once per block, then the block's own
 // triangle is solved; kGroup chunks of 8 queries share each load of L. `a` holds the solved
 // values, n x kGroup x 8; inv_diag the 1 / L_ii.
-template <int kGroup>
+template <int kGroup, class T = V>
 void forms_group(const double* C, long ldc, long q0, const double* alpha, const double* L, const double* inv_diag,
                  long n, const double* u, double* a, double* w, double* s, double* t) {
-  V ww[kGroup], ss[kGroup], tt[kGroup];
-  for (int g = 0; g < kGroup; ++g) ww[g] = ss[g] = tt[g] = V{};
+  T ww[kGroup], ss[kGroup], tt[kGroup];
+  for (int g = 0; g < kGroup; ++g) ww[g] = ss[g] = tt[g] = T{};
   for (long j = 0; j < n; ++j)
-    for (int g = 0; g < kGroup; ++g) ww[g] += alpha[j] * load8(C + j * ldc + q0 + g * kChunk);
+    for (int g = 0; g < kGroup; ++g) ww[g] += alpha[j] * load_v<T>(C + j * ldc + q0 + g * kChunk);
   auto a_at = [&](long j, int g) { return a + (j * kGroup + g) * kChunk; };
   long i0 = 0;
   for (; i0 + kRows <= n; i0 += kRows) {
-    V acc[kRows][kGroup];
+    T acc[kRows][kGroup];
     for (long r = 0; r < kRows; ++r)
-      for (int g = 0; g < kGroup; ++g) acc[r][g] = load8(C + (i0 + r) * ldc + q0 + g * kChunk);
+      for (int g = 0; g < kGroup; ++g) acc[r][g] = load_v<T>(C + (i0 + r) * ldc + q0 + g * kChunk);
     for (long j = 0; j < i0; ++j) {
       const double* l = L + j * n + i0;
       for (int g = 0; g < kGroup; ++g) {
-        const V aj = load8(a_at(j, g));
+        const T aj = load_v<T>(a_at(j, g));
         for (long r = 0; r < kRows; ++r) acc[r][g] -= l[r] * aj;
       }
     }
@@ -124,7 +148,7 @@ void forms_group(const double* C, long ldc, long q0, const double* alpha, const 
       }
       for (int g = 0; g < kGroup; ++g) {
         acc[r][g] = acc[r][g] * inv_diag[i];
-        store8(a_at(i, g), acc[r][g]);
+        store_v(a_at(i, g), acc[r][g]);
         ss[g] += acc[r][g] * acc[r][g];
         tt[g] += u[i] * acc[r][g];
       }
@@ -132,18 +156,18 @@ void forms_group(const double* C, long ldc, long q0, const double* alpha, const 
   }
   for (; i0 < n; ++i0) {  // the last n mod kRows rows
     for (int g = 0; g < kGroup; ++g) {
-      V acc = load8(C + i0 * ldc + q0 + g * kChunk);
-      for (long j = 0; j < i0; ++j) acc -= L[j * n + i0] * load8(a_at(j, g));
+      T acc = load_v<T>(C + i0 * ldc + q0 + g * kChunk);
+      for (long j = 0; j < i0; ++j) acc -= L[j * n + i0] * load_v<T>(a_at(j, g));
       acc = acc * inv_diag[i0];
-      store8(a_at(i0, g), acc);
+      store_v(a_at(i0, g), acc);
       ss[g] += acc * acc;
       tt[g] += u[i0] * acc;
     }
   }
   for (int g = 0; g < kGroup; ++g) {
-    store8(w + q0 + g * kChunk, ww[g]);
-    store8(s + q0 + g * kChunk, ss[g]);
-    store8(t + q0 + g * kChunk, tt[g]);
+    store_v(w + q0 + g * kChunk, ww[g]);
+    store_v(s + q0 + g * kChunk, ss[g]);
+    store_v(t + q0 + g * kChunk, tt[g]);
   }
 }
 
@@ -168,7 +192,9 @@ void forms(const double* C, long ldc, long q, const double* alpha, const double*
   if constexpr (kFormsGroup > 1)
     for (; q0 + kFormsGroup * kChunk <= q; q0 += kFormsGroup * kChunk)
       forms_group<kFormsGroup>(C, ldc, q0, alpha, L, inv_diag, n, u, scratch, w, s, t);
-  for (; q0 < q; q0 += kChunk) forms_group<1>(C, ldc, q0, alpha, L, inv_diag, n, u, scratch, w, s, t);
+  for (; q0 + kChunk <= q; q0 += kChunk) forms_group<1>(C, ldc, q0, alpha, L, inv_diag, n, u, scratch, w, s, t);
+  if constexpr (kQueryMultiple < kChunk)
+    if (q0 < q) forms_group<1, H>(C, ldc, q0, alpha, L, inv_diag, n, u, scratch, w, s, t);
 }
 
 // ---------------------------------------------------------------- log EI
@@ -332,6 +358,7 @@ double likelihood_eval(void* p, const double* theta, double* grad) {
 }  // namespace
 
 extern const Table table;
-const Table table = {EGOMPC_KERNEL_NAME, cross, forms, log_ei, likelihood_create, likelihood_eval, likelihood_destroy};
+const Table table = {EGOMPC_KERNEL_NAME, kQueryMultiple, cross, forms, log_ei, likelihood_create, likelihood_eval,
+                     likelihood_destroy};
 
 }  // namespace egompc::engine::kernels::EGOMPC_KERNEL_NS

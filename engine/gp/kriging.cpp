@@ -407,12 +407,12 @@ void predict(const KrigingModel& m, const Eigen::Ref<const Eigen::MatrixXd>& Xq,
   predict(m, Xq, mean, variance, ws);
 }
 
-constexpr Eigen::Index kChunk = 8;  // the kernels take queries in chunks of 8
-
 void predict(const KrigingModel& m, const Eigen::Ref<const Eigen::MatrixXd>& Xq, Eigen::VectorXd& mean,
              Eigen::VectorXd& variance, PredictWorkspace& ws) {
   const Eigen::Index q = Xq.rows(), n = m.n(), d = m.dim();
-  const Eigen::Index qp = (q + kChunk - 1) / kChunk * kChunk;  // padded with zero queries
+  const kernels::Table& k = kernels::active();
+  const Eigen::Index step = k.query_multiple;
+  const Eigen::Index qp = (q + step - 1) / step * step;  // padded with zero queries
   ws.zq.resize(qp, d);
   ws.zq.topRows(q).noalias() = Xq * m.scale.asDiagonal();
   ws.zq.topRows(q).rowwise() += m.offset;
@@ -420,7 +420,6 @@ void predict(const KrigingModel& m, const Eigen::Ref<const Eigen::MatrixXd>& Xq,
   // r for the whole batch, one row a query point (qp x n): a chunk of squared distances is
   // summed over the dimensions and turned into correlations in registers, then stored once.
   ws.cross.resize(qp, n);
-  const kernels::Table& k = kernels::active();
   k.cross(ws.zq.data(), qp, d, m.Z.data(), n, m.options.correlation == Correlation::SquaredExponential, ws.cross.data());
   // eq. 10: mean = beta + r' R^-1 (y - beta); eq. 12: s^2 = sigma^2 (1 - r'R^-1 r) with
   // r'R^-1 r = ||L^-1 r||^2

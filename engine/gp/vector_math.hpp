@@ -24,6 +24,21 @@ namespace egompc::engine {
 // four (SSE2, other targets) native vectors with the same operators, lane by lane the same
 // operations, so the same bits. Code that uses them writes select(mask, a, b) for a lane-wise
 // choice and to_double / to_int64 for conversions, which both forms provide.
+// Four lanes (Vec4d, Vec4l), GCC vector types in every copy: the half chunk at the end of a
+// batch whose size is a multiple of 4 but not of 8 (kernels_impl.inc). With AVX and AVX-512 one
+// register; the SSE2 copy does not use them in its hot loops.
+using Vec4d = double __attribute__((vector_size(32)));
+using Vec4l = std::int64_t __attribute__((vector_size(32)));
+static inline Vec4d select(Vec4l m, Vec4d a, Vec4d b) { return m ? a : b; }
+static inline Vec4l bits_of(Vec4d v) { return reinterpret_cast<Vec4l>(v); }
+static inline Vec4d from_bits(Vec4l v) { return reinterpret_cast<Vec4d>(v); }
+static inline Vec4d load4(const double* p) {
+  Vec4d v;
+  std::memcpy(&v, p, sizeof v);
+  return v;
+}
+static inline void store4(double* p, Vec4d v) { std::memcpy(p, &v, sizeof v); }
+
 #if defined(__AVX512F__)
 using Vec8d = double __attribute__((vector_size(64)));
 using Vec8l = std::int64_t __attribute__((vector_size(64)));
@@ -180,28 +195,30 @@ static inline Vec8d from_bits(Vec8l v) {
 }
 #endif
 
-[[gnu::always_inline]] static inline Vec8d exp_nonpositive(Vec8d x) {
+// D: Vec8d, or Vec4d for a half chunk; the same operations lane by lane, so the same bits.
+template <class D>
+[[gnu::always_inline]] static inline D exp_nonpositive(D x) {
   constexpr double kLowest = -708.0;
   constexpr double kRound = 0x1.8p52;  // adding it rounds to an integer held in the low bits
   constexpr double kLog2e = 1.4426950408889634;
   constexpr double kLn2Hi = 0.693145751953125, kLn2Lo = 1.42860682030941723212e-6;
-  x = select(x < kLowest, Vec8d{} + kLowest, x);
-  const Vec8d t = x * kLog2e + kRound;
-  const Vec8d n = t - kRound;
-  const Vec8d g = (x - n * kLn2Hi) - n * kLn2Lo;
+  x = select(x < kLowest, D{} + kLowest, x);
+  const D t = x * kLog2e + kRound;
+  const D n = t - kRound;
+  const D g = (x - n * kLn2Hi) - n * kLn2Lo;
   // Chebyshev fit of degree 11 (mpmath.chebyfit, error 3e-18): 1.0 ulp where Taylor to
   // degree 12 gave 1.4, one multiply-add less.
   constexpr double kPoly[] = {2.5110037605963777e-08, 2.763263963904103e-07, 2.755724091857897e-06,
                               2.4801485482328494e-05, 0.00019841269890047113, 0.0013888888952314775,
                               0.008333333333319601,   0.0416666666664881,     0.1666666666666668,
                               0.5000000000000019,     1.0,                    1.0};
-  Vec8d p = Vec8d{} + kPoly[0];
+  D p = D{} + kPoly[0];
   for (int k = 1; k < 12; ++k) p = p * g + kPoly[k];
   // 2^n: n sits in the low bits of t; move it, biased, into the exponent field.
-  const Vec8l bits = bits_of(t);
+  const auto bits = bits_of(t);
   std::int64_t round_bits;
   std::memcpy(&round_bits, &kRound, sizeof round_bits);
-  const Vec8l e = (bits - round_bits + 1023) << 52;
+  const auto e = (bits - round_bits + 1023) << 52;
   return p * from_bits(e);
 }
 

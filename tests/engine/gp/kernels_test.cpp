@@ -68,8 +68,28 @@ TEST(Kernels, EveryCopyGivesTheSamePredictionBits) {
       EXPECT_TRUE((C.array() == C0.array()).all()) << k->name;
       EXPECT_TRUE((w.array() == w0.array()).all() && (s.array() == s0.array()).all() && (t.array() == t0.array()).all())
           << k->name;
+      // A batch of 44 queries: a copy that takes multiples of 4 ends it in a half chunk, the
+      // others pad to 48; either way the first 44 are the same bits as in the batch of 48.
+      const long q = 44, qk = (q + k->query_multiple - 1) / k->query_multiple * k->query_multiple;
+      EXPECT_TRUE(k->query_multiple == 4 || k->query_multiple == 8) << k->name;
+      Eigen::MatrixXd zk = Eigen::MatrixXd::Zero(qk, d), Ck(qk, n);
+      zk.topRows(q) = zq.topRows(q);
+      Eigen::VectorXd wk(qk), sk(qk), tk(qk);
+      k->cross(zk.data(), qk, d, Z.data(), n, se, Ck.data());
+      k->forms(Ck.data(), qk, qk, alpha.data(), L.data(), n, u.data(), scratch.data(), wk.data(), sk.data(), tk.data());
+      EXPECT_TRUE((Ck.topRows(q).array() == C0.topRows(q).array()).all()) << k->name;
+      EXPECT_TRUE((wk.head(q).array() == w0.head(q).array()).all() && (sk.head(q).array() == s0.head(q).array()).all() &&
+                  (tk.head(q).array() == t0.head(q).array()).all())
+          << k->name;
     }
   }
+#if defined(__x86_64__)
+  // With AVX the batches end in half chunks: that path is what the lines above test.
+  if (const kernels::Table* v3 = kernels::by_name("x86-64-v3")) {
+    EXPECT_EQ(v3->query_multiple, 4);
+  }
+#endif
+  EXPECT_EQ(kernels::by_name("baseline")->query_multiple, 8);
 }
 
 // Candidates on both sides of the w = -5 switch, far in the tail, at zero variance, and in every
