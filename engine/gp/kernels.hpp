@@ -13,7 +13,8 @@
 namespace egompc::engine::kernels {
 
 // C (qp x n, column-major) = correlations between the rows of zq (qp x d, column-major, qp a
-// multiple of the copy's query_multiple) and of Z (n x d, column-major): exp(-q/2) (squared exponential) or Matern 5/2.
+// multiple of the copy's query_multiple) and of Z (n x d, column-major): exp(-q/2) (squared
+// exponential) or Matern 5/2.
 using CrossFn = void (*)(const double* zq, long qp, long d, const double* Z, long n, bool squared_exponential,
                          double* C);
 // For each of the q columns c of C' (q a multiple of query_multiple): w = alpha' c, s = ||L^-1 c||^2,

@@ -27,7 +27,6 @@ constexpr long kQueryMultiple = 4;
 constexpr long kQueryMultiple = 8;
 #endif
 using H = Vec4d;
-constexpr long kHalf = 4;
 
 // Loads, stores and the lane count of V (eight lanes) and H (four).
 template <class T> inline T load_v(const double* p);

@@ -1,4 +1,4 @@
-// exp(x) for x <= 0, eight values at a time, for the correlations of a prediction batch
+// exp(x) for x <= 0, eight (or four) values at a time, for the correlations of a prediction batch
 // (exp(-q/2) and exp(-sqrt(5 q)) only ever take arguments <= 0). Eigen's packet exp spends
 // most of its time in a general ldexp that guards against overflow, which cannot happen here;
 // this one builds 2^n from its bits. Written with GCC/Clang vector extensions, which compile
@@ -17,13 +17,6 @@
 
 namespace egompc::engine {
 
-// Eight lanes of double (Vec8d) and of int64 (Vec8l, also the masks of comparisons). With
-// AVX-512 they are GCC vector types, one register each. Elsewhere GCC 12 lowers a 64-byte
-// vector through the stack after most operations, which made the AVX2 and SSE2 copies of the
-// kernels 4 to 18 times slower than the AVX-512 one (README); there they are structs of two (AVX) or
-// four (SSE2, other targets) native vectors with the same operators, lane by lane the same
-// operations, so the same bits. Code that uses them writes select(mask, a, b) for a lane-wise
-// choice and to_double / to_int64 for conversions, which both forms provide.
 // Four lanes (Vec4d, Vec4l), GCC vector types in every copy: the half chunk at the end of a
 // batch whose size is a multiple of 4 but not of 8 (kernels_impl.inc). With AVX and AVX-512 one
 // register; the SSE2 copy does not use them in its hot loops.
@@ -39,6 +32,13 @@ static inline Vec4d load4(const double* p) {
 }
 static inline void store4(double* p, Vec4d v) { std::memcpy(p, &v, sizeof v); }
 
+// Eight lanes of double (Vec8d) and of int64 (Vec8l, also the masks of comparisons). With
+// AVX-512 they are GCC vector types, one register each. Elsewhere GCC 12 lowers a 64-byte
+// vector through the stack after most operations, which made the AVX2 and SSE2 copies of the
+// kernels 4 to 18 times slower than the AVX-512 one (README); there they are structs of two (AVX) or
+// four (SSE2, other targets) native vectors with the same operators, lane by lane the same
+// operations, so the same bits. Code that uses them writes select(mask, a, b) for a lane-wise
+// choice and to_double / to_int64 for conversions, which both forms provide.
 #if defined(__AVX512F__)
 using Vec8d = double __attribute__((vector_size(64)));
 using Vec8l = std::int64_t __attribute__((vector_size(64)));
