@@ -305,14 +305,11 @@ namespace {
 // the budget; when they do not fit, the search stops and the best point so far stands.
 void nlopt_run(NloptAlgorithm alg, Budget& b, const Box& box, const Eigen::VectorXd& x0, int maxeval, double xtol,
                double step, int origin) {
-  std::vector<double> steps;
-  if (alg == NloptAlgorithm::Subplex || alg == NloptAlgorithm::Bobyqa) {
-    // Subplex: a twentieth of each range. BOBYQA: its first trust-region radius, a quarter of
-    // each range (its first 2 d + 1 points lie that far from the start along each axis).
-    const double fraction = alg == NloptAlgorithm::Subplex ? 0.05 : 0.25;
-    for (int i = 0; i < box.dim(); ++i) steps.push_back(fraction * (box.hi[i] - box.lo[i]));
-  }
-  nlopt_search(alg, box, x0, steps, maxeval, xtol,
+  // Subplex: a twentieth of each range. BOBYQA: its first trust-region radius, a quarter of each
+  // range (its first 2 d + 1 points lie that far from the start along each axis). The gradient
+  // methods: NLopt's own first step.
+  const double fraction = alg == NloptAlgorithm::Subplex ? 0.05 : alg == NloptAlgorithm::Bobyqa ? 0.25 : 0.0;
+  nlopt_search(alg, box, x0, fraction, maxeval, xtol,
                [&](const Eigen::Map<const Eigen::VectorXd>& xv, double* grad) -> std::optional<double> {
                  const Eigen::Index n = xv.size();
                  if (!b.can(grad ? 1 + static_cast<int>(n) : 1)) return std::nullopt;

@@ -409,12 +409,9 @@ Eigen::MatrixXd initial_design(int n0, const Box& box, const EgoOptions& options
 // evaluation joins the history (origin -2); the search stops at the count, at the time budget
 // (then it returns true), or when the simplex converges (xtol_rel 1e-10).
 bool polish(History& hist, const Box& box, const EgoOptions& options, const std::function<bool()>& out_of_time) {
-  const int d = box.dim();
-  std::vector<double> steps(static_cast<std::size_t>(d));
-  for (int k = 0; k < d; ++k) steps[static_cast<std::size_t>(k)] = options.polish_step * (box.hi[k] - box.lo[k]);
   int left = options.polish_evaluations;
   bool timed_out = false;
-  nlopt_search(NloptAlgorithm::NelderMead, box, hist.X().row(hist.best()).transpose(), steps,
+  nlopt_search(NloptAlgorithm::NelderMead, box, hist.X().row(hist.best()).transpose(), options.polish_step,
                options.polish_evaluations + 1,  // the count below stops it first
                1e-10, [&](const Eigen::Map<const Eigen::VectorXd>& x, double*) -> std::optional<double> {
                  if (left <= 0 || (timed_out = out_of_time())) return std::nullopt;

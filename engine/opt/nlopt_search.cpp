@@ -7,6 +7,7 @@
 #include <limits>
 #include <memory>
 #include <stdexcept>
+#include <vector>
 
 namespace egompc::engine {
 
@@ -42,8 +43,8 @@ double call(unsigned n, const double* x, double* grad, void* data) {
 
 }  // namespace
 
-void nlopt_search(NloptAlgorithm algorithm, const Box& box, const Eigen::VectorXd& x0,
-                  const std::vector<double>& initial_step, int max_evaluations, double xtol_rel, const NloptObjective& f) {
+void nlopt_search(NloptAlgorithm algorithm, const Box& box, const Eigen::VectorXd& x0, double initial_step_fraction,
+                  int max_evaluations, double xtol_rel, const NloptObjective& f) {
   const unsigned d = static_cast<unsigned>(box.dim());
   const std::unique_ptr<nlopt_opt_s, decltype(&nlopt_destroy)> opt(nlopt_create(to_nlopt(algorithm), d), &nlopt_destroy);
   if (!opt) throw std::runtime_error("NLopt could not create its optimizer");
@@ -53,7 +54,10 @@ void nlopt_search(NloptAlgorithm algorithm, const Box& box, const Eigen::VectorX
   nlopt_set_min_objective(opt.get(), call, &c);
   nlopt_set_maxeval(opt.get(), std::max(1, max_evaluations));
   nlopt_set_xtol_rel(opt.get(), xtol_rel);
-  if (!initial_step.empty()) nlopt_set_initial_step(opt.get(), initial_step.data());
+  if (initial_step_fraction > 0.0) {
+    const Eigen::VectorXd steps = initial_step_fraction * box.width();
+    nlopt_set_initial_step(opt.get(), steps.data());
+  }
   std::vector<double> x(x0.data(), x0.data() + d);
   double fx = 0.0;
   nlopt_optimize(opt.get(), x.data(), &fx);  // its status is not needed: f's caller keeps every point

@@ -7,7 +7,6 @@
 
 #include <functional>
 #include <optional>
-#include <vector>
 
 #include "engine/opt/box.hpp"
 
@@ -21,9 +20,9 @@ enum class NloptAlgorithm { Subplex, Bobyqa, NelderMead, Lbfgs, Slsqp };
 using NloptObjective = std::function<std::optional<double>(const Eigen::Map<const Eigen::VectorXd>& x, double* grad)>;
 
 // From x0, at most max_evaluations calls of f (at least 1), stopping when the steps shrink below
-// xtol_rel (relative); initial_step is the first step along each coordinate (empty: NLopt's own).
-// Its result is not returned: callers keep the points f saw.
-void nlopt_search(NloptAlgorithm algorithm, const Box& box, const Eigen::VectorXd& x0,
-                  const std::vector<double>& initial_step, int max_evaluations, double xtol_rel, const NloptObjective& f);
+// xtol_rel (relative); the first step along each coordinate is initial_step_fraction of its
+// range (0: NLopt's own). Its result is not returned: callers keep the points f saw.
+void nlopt_search(NloptAlgorithm algorithm, const Box& box, const Eigen::VectorXd& x0, double initial_step_fraction,
+                  int max_evaluations, double xtol_rel, const NloptObjective& f);
 
 }  // namespace egompc::engine

@@ -65,9 +65,7 @@ struct Tracker {
 
 // Subplex from x0 inside the box; improvements are recorded by the tracker.
 void local_search(Tracker& t, const Box& box, const Eigen::VectorXd& x0, const ReferenceOptions& o) {
-  std::vector<double> steps(static_cast<std::size_t>(box.dim()));
-  for (int i = 0; i < box.dim(); ++i) steps[static_cast<std::size_t>(i)] = 0.05 * (box.hi[i] - box.lo[i]);
-  nlopt_search(NloptAlgorithm::Subplex, box, x0, steps, o.evaluations_per_start, o.xtol_rel,
+  nlopt_search(NloptAlgorithm::Subplex, box, x0, 0.05, o.evaluations_per_start, o.xtol_rel,
                [&](const Eigen::Map<const Eigen::VectorXd>& x, double*) -> std::optional<double> { return t(x); });
 }
 
