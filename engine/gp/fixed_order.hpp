@@ -14,6 +14,9 @@
 
 #include <cstdint>
 #include <cstring>
+#if defined(__AVX__)
+#include <immintrin.h>
+#endif
 
 #include "engine/gp/vector_math.hpp"
 
@@ -91,6 +94,52 @@ static inline double dot(const double* x, const double* y, long n) {
   return s;
 }
 
+// Loads and stores of len <= 8 values, the other lanes zero. In the AVX2 copy by masked moves,
+// which touch no memory past the len values: through a buffer, the copy and the reload that
+// waits on it (store forwarding fails) were a third of sqdist_lower's time and a quarter of
+// weighted_sqdist_sums' (perf, d = 7 ml solve). The AVX-512 copy keeps the buffer: no CPU
+// here to measure another form on.
+#if defined(__AVX__) && !defined(__AVX512F__)
+namespace detail {
+// The masks of lanes l < len: all ones there, zero elsewhere.
+alignas(64) static constexpr std::int64_t kMaskRow[16] = {-1, -1, -1, -1, -1, -1, -1, -1, 0, 0, 0, 0, 0, 0, 0, 0};
+static inline void masks_for(long len, __m256i& lo, __m256i& hi) {
+  const std::int64_t* m = kMaskRow + (8 - len);
+  lo = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(m));
+  hi = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(m + 4));
+}
+}  // namespace detail
+static inline Vec8d load_partial(const double* p, long len) {
+  if (len == 8) return load8(p);
+  __m256i lo, hi;
+  detail::masks_for(len, lo, hi);
+  Vec8d v;
+  v.h[0] = _mm256_maskload_pd(p, lo);
+  v.h[1] = _mm256_maskload_pd(p + 4, hi);
+  return v;
+}
+static inline void store_partial(double* p, Vec8d v, long len) {
+  if (len == 8) return store8(p, v);
+  __m256i lo, hi;
+  detail::masks_for(len, lo, hi);
+  _mm256_maskstore_pd(p, lo, v.h[0]);
+  _mm256_maskstore_pd(p + 4, hi, v.h[1]);
+}
+#else
+static inline Vec8d load_partial(const double* p, long len) {
+  if (len == 8) return load8(p);
+  double buf[8] = {0, 0, 0, 0, 0, 0, 0, 0};
+  std::memcpy(buf, p, static_cast<std::size_t>(len) * sizeof(double));
+  return load8(buf);
+}
+static inline void store_partial(double* p, Vec8d v, long len) {
+  if (len == 8) return store8(p, v);
+  double buf[8];
+  store8(buf, v);
+  std::memcpy(p, buf, static_cast<std::size_t>(len) * sizeof(double));
+}
+#endif
+
 namespace detail {
 // One chunk of correlate() below; always inlined, so that correlate_run's four chunks overlap.
 template <bool kSquaredExponential, bool kFactor>
@@ -124,14 +173,8 @@ static inline void correlate_run(double* q, long count, double* factor) {
   }
   for (; i0 < count; i0 += 8) {
     const long len = count - i0 < 8 ? count - i0 : 8;
-    double buf[8] = {0, 0, 0, 0, 0, 0, 0, 0};
-    std::memcpy(buf, q + i0, static_cast<std::size_t>(len) * sizeof(double));
-    store8(buf, correlate8<kSquaredExponential, kFactor>(load8(buf), f[0]));
-    std::memcpy(q + i0, buf, static_cast<std::size_t>(len) * sizeof(double));
-    if constexpr (kFactor) {
-      store8(buf, f[0]);
-      std::memcpy(factor + i0, buf, static_cast<std::size_t>(len) * sizeof(double));
-    }
+    store_partial(q + i0, correlate8<kSquaredExponential, kFactor>(load_partial(q + i0, len), f[0]), len);
+    if constexpr (kFactor) store_partial(factor + i0, f[0], len);
   }
 }
 }  // namespace detail
@@ -147,19 +190,6 @@ static inline void correlate(double* q, long count, bool squared_exponential, do
   else detail::correlate_run<false, false>(q, count, nullptr);
 }
 
-// Loads and stores of len <= 8 values, the other lanes zero.
-static inline Vec8d load_partial(const double* p, long len) {
-  if (len == 8) return load8(p);
-  double buf[8] = {0, 0, 0, 0, 0, 0, 0, 0};
-  std::memcpy(buf, p, static_cast<std::size_t>(len) * sizeof(double));
-  return load8(buf);
-}
-static inline void store_partial(double* p, Vec8d v, long len) {
-  if (len == 8) return store8(p, v);
-  double buf[8];
-  store8(buf, v);
-  std::memcpy(p, buf, static_cast<std::size_t>(len) * sizeof(double));
-}
 // Lanes 0..7 summed in order.
 static inline double lane_sum(Vec8d v) {
   double s = v[0];

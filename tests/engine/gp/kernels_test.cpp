@@ -140,43 +140,46 @@ TEST(Kernels, EveryCopyGivesTheSameLogEiBitsWhateverTheBatch) {
   }
 }
 
+// Sizes below one chunk of eight, with every partial last chunk (30 rows), and ml mode's (75).
 TEST(Kernels, EveryCopyGivesTheSameLikelihoodBits) {
-  const int n = 30, d = 4;
-  Rng rng(5);
-  Eigen::MatrixXd S(n, d);
-  Eigen::VectorXd ys(n);
-  for (int i = 0; i < S.size(); ++i) S.data()[i] = rng.uniform(-1, 1);
-  for (int i = 0; i < n; ++i) ys[i] = std::sin(3 * S(i, 0)) + S(i, 1) * S(i, 2);
-  ys = (ys.array() - ys.mean()) / std::sqrt((ys.array() - ys.mean()).square().mean());
-  kernels::LikelihoodData data;
-  data.S = S.data();
-  data.ys = ys.data();
-  data.n = n;
-  data.d = d;
-  data.matern52 = true;
-  data.constant_trend = true;
-  data.nugget = 1e-6;
-  for (bool matern : {true, false})
-  for (bool with_nugget : {false, true}) {
-  data.matern52 = matern;
-  data.with_nugget = with_nugget;
-  const Eigen::Matrix<double, 5, 1> theta(0.2, -0.3, 0.5, 1.0, std::log(1e-5));
-  double f0 = 0;
-  Eigen::Matrix<double, 5, 1> g0, g;
-  bool first = true;
-  for (const auto* k : available()) {
-    void* ws = k->likelihood_create(data);
-    g.setZero();
-    const double f = k->likelihood_eval(ws, theta.data(), g.data());
-    k->likelihood_destroy(ws);
-    ASSERT_TRUE(std::isfinite(f)) << k->name;
-    if (first) {
-      f0 = f;
-      g0 = g;
-      first = false;
+  const int d = 4;
+  for (int n : {6, 30, 75}) {
+    Rng rng(5);
+    Eigen::MatrixXd S(n, d);
+    Eigen::VectorXd ys(n);
+    for (int i = 0; i < S.size(); ++i) S.data()[i] = rng.uniform(-1, 1);
+    for (int i = 0; i < n; ++i) ys[i] = std::sin(3 * S(i, 0)) + S(i, 1) * S(i, 2);
+    ys = (ys.array() - ys.mean()) / std::sqrt((ys.array() - ys.mean()).square().mean());
+    kernels::LikelihoodData data;
+    data.S = S.data();
+    data.ys = ys.data();
+    data.n = n;
+    data.d = d;
+    data.constant_trend = true;
+    data.nugget = 1e-6;
+    for (bool matern : {true, false}) {
+      for (bool with_nugget : {false, true}) {
+        data.matern52 = matern;
+        data.with_nugget = with_nugget;
+        const Eigen::Matrix<double, 5, 1> theta(0.2, -0.3, 0.5, 1.0, std::log(1e-5));
+        double f0 = 0;
+        Eigen::Matrix<double, 5, 1> g0, g;
+        bool first = true;
+        for (const auto* k : available()) {
+          void* ws = k->likelihood_create(data);
+          g.setZero();
+          const double f = k->likelihood_eval(ws, theta.data(), g.data());
+          k->likelihood_destroy(ws);
+          ASSERT_TRUE(std::isfinite(f)) << k->name << ", n = " << n;
+          if (first) {
+            f0 = f;
+            g0 = g;
+            first = false;
+          }
+          EXPECT_EQ(f, f0) << k->name << ", n = " << n;
+          EXPECT_TRUE((g.array() == g0.array()).all()) << k->name << ", n = " << n;
+        }
+      }
     }
-    EXPECT_EQ(f, f0) << k->name;
-    EXPECT_TRUE((g.array() == g0.array()).all()) << k->name;
-  }
   }
 }
