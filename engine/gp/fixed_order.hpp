@@ -140,20 +140,30 @@ static inline void store_partial(double* p, Vec8d v, long len) {
 }
 #endif
 
-namespace detail {
-// One chunk of correlate() below; always inlined, so that correlate_run's four chunks overlap.
-template <bool kSquaredExponential, bool kFactor>
-[[gnu::always_inline]] static inline Vec8d correlate8(Vec8d v, Vec8d& factor) {
-  v = select(v < 0.0, Vec8d{}, v);
+// The correlation of squared scaled distances q >= 0, lane by lane: exp(-q/2) (squared
+// exponential, eq. 9) or Matern 5/2, (1 + r + r^2/3) exp(-r) with r = sqrt(5 q); with kFactor
+// also the Matern likelihood-gradient factor 5/3 (1 + r) exp(-r) into *factor. The one
+// definition of both, for a model's R (correlate below) and a query's r (kernels_impl.inc), so
+// that the two are computed alike. T: Vec8d, or Vec4d for a half chunk. Always inlined, so that
+// the calls of a loop over four chunks overlap their exps' chains.
+template <bool kSquaredExponential, bool kFactor = false, class T = Vec8d>
+[[gnu::always_inline]] static inline T correlation(T q, T* factor = nullptr) {
   if constexpr (kSquaredExponential) {
-    return exp_nonpositive(-0.5 * v);
+    return exp_nonpositive(-0.5 * q);
   } else {
-    Vec8d r;
-    for (int k = 0; k < 8; ++k) r[k] = __builtin_sqrt(5.0 * v[k]);
-    const Vec8d e = exp_nonpositive(-r);
-    if constexpr (kFactor) factor = (5.0 / 3.0) * (1.0 + r) * e;
+    T r = 5.0 * q;
+    for (int k = 0; k < static_cast<int>(sizeof(T) / sizeof(double)); ++k) r[k] = __builtin_sqrt(r[k]);
+    const T e = exp_nonpositive(-r);
+    if constexpr (kFactor) *factor = (5.0 / 3.0) * (1.0 + r) * e;
     return (1.0 + r + r * r / 3.0) * e;
   }
+}
+
+namespace detail {
+// One chunk of correlate() below, a negative distance (rounding) counted as 0.
+template <bool kSquaredExponential, bool kFactor>
+[[gnu::always_inline]] static inline Vec8d correlate8(Vec8d v, Vec8d& factor) {
+  return correlation<kSquaredExponential, kFactor>(select(v < 0.0, Vec8d{}, v), &factor);
 }
 template <bool kSquaredExponential, bool kFactor>
 static inline void correlate_run(double* q, long count, double* factor) {

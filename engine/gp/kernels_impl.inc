@@ -28,33 +28,18 @@ constexpr long kQueryMultiple = 8;
 #endif
 using H = Vec4d;
 
-// Loads, stores and the lane count of V (eight lanes) and H (four).
+// Loads and stores of V (eight lanes) and H (four).
 template <class T> inline T load_v(const double* p);
 template <> inline V load_v<V>(const double* p) { return load8(p); }
 template <> inline H load_v<H>(const double* p) { return load4(p); }
 inline void store_v(double* p, V v) { store8(p, v); }
 inline void store_v(double* p, H v) { store4(p, v); }
-template <class T> constexpr int kLanes = static_cast<int>(sizeof(T) / sizeof(double));
 
-template <class T>
-inline T sqrt_v(T x) {
-  T r = x;
-  for (int i = 0; i < kLanes<T>; ++i) r[i] = __builtin_sqrt(x[i]);
-  return r;
-}
-
-// The correlation of squared scaled distances q: exp(-q/2) (squared exponential, eq. 9) or
-// Matern 5/2. Always inlined, so that the four calls of correlate_all's loop overlap (as a
-// called function, a lambda in an earlier release, each exp's chain of multiply-adds ran alone).
+// A query's correlations: fixed::correlation, the model's own formula (fixed_order.hpp). Its
+// distances are sums of squares, never negative, so no clamp.
 template <bool kSquaredExponential, class T = V>
 [[gnu::always_inline]] inline T correlate(T q) {
-  if constexpr (kSquaredExponential) {
-    return exp_nonpositive(-0.5 * q);
-  } else {
-    const T r = sqrt_v(5.0 * q);
-    const T e = exp_nonpositive(-r);
-    return (1.0 + r + r * r / 3.0) * e;
-  }
+  return fixed::correlation<kSquaredExponential, false, T>(q);
 }
 
 // C[0..total) <- correlate(C), four chunks at a time so that the long dependency chains of
