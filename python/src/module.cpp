@@ -186,7 +186,10 @@ public:
     Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> S(p.h + 1, n), U(p.h, p.m), P(p.h + 1, 2);
     for (int k = 0; k <= p.h; ++k) {
       S.row(k) = p.states[static_cast<std::size_t>(k)].transpose();
-      P.row(k) = p.position(k).transpose();
+      // Element by element: on Eigen's copy into the row GCC 12 warned (-Wstringop-overread).
+      const Eigen::Vector2d xy = p.position(k);
+      P(k, 0) = xy[0];
+      P(k, 1) = xy[1];
     }
     for (int k = 0; k < p.h; ++k) U.row(k) = p.control(k).transpose();
     py::gil_scoped_acquire gil;
