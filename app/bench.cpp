@@ -123,17 +123,24 @@ void draw_scaling_figure(const Json& rows, const std::vector<std::string>& modes
       time.push_back(t), gap.push_back(g), dashed.push_back(family != "uav");
     }
   if (time.empty()) throw UsageError("--figure", "needs UAV problems among --problems (uavD, uav2-D)");
+  // Both panels on the d range of every problem run, so that they read side by side (a gap of 0
+  // at d = 1 would otherwise start the gap panel's axis further right).
+  double d_lo = 1e300, d_hi = 0;
+  for (const auto& s : time)
+    for (double d : s.x) d_lo = std::min(d_lo, d), d_hi = std::max(d_hi, d);
+  if (!(d_hi > d_lo)) d_lo = d_hi = 0;  // one d: each panel's own range
   const int w = 1400, h = 640;
   const std::unique_ptr<GlContext> ctx = offscreen_context_for_flag("auto");
   Renderer r(*ctx);
   auto draw = [&](Canvas c) {
     c.AddRectFilled({0, 0}, {static_cast<float>(w), static_cast<float>(h)}, rgba(255, 255, 255));
-    draw_loglog_chart(r, c, {0, 0, w / 2.0f, h - 24.0f}, time, "Time per EGO solve", "d (decision variables)", "ms per solve", dashed);
+    draw_loglog_chart(r, c, {0, 0, w / 2.0f, h - 24.0f}, time, "Time per EGO solve", "d (decision variables)", "ms per solve",
+                      dashed, d_lo, d_hi);
     draw_loglog_chart(r, c, {w / 2.0f, 0, w / 2.0f, h - 24.0f}, gap, "Gap to the reference minimum", "d (decision variables)",
-                      "best found - minimum", dashed);
+                      "best found - minimum", dashed, d_lo, d_hi);
     draw_caption(r, c, {0, 0, static_cast<float>(w), static_cast<float>(h)},
                  "egompc bench ego, " + engine::version_string() + ": medians and 10-90 % of " + std::to_string(seeds) +
-                     " seeds per point; gaps of 0 are not drawn (log scale).");
+                     " seeds per point; gaps <= 0 (the reference minimum reached, to its rounding) are not drawn (log scale).");
   };
   write_figure(r, file, w, h, draw);
   std::printf("wrote %s\n", file.c_str());

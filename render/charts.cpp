@@ -82,7 +82,8 @@ void draw_band_chart(Renderer& r, Canvas dl, Rect rect, const std::vector<BandSe
 }
 
 void draw_loglog_chart(Renderer& r, Canvas dl, Rect rect, const std::vector<BandSeries>& series, const std::string& title,
-                       const std::string& xlabel, const std::string& ylabel, const std::vector<bool>& dashed) {
+                       const std::string& xlabel, const std::string& ylabel, const std::vector<bool>& dashed,
+                       double x_lo, double x_hi) {
   Plot p(r, dl, rect);
   p.set_title(title);
   p.log_scale(true, true);
@@ -108,6 +109,7 @@ void draw_loglog_chart(Renderer& r, Canvas dl, Rect rect, const std::vector<Band
     p.note("no data");
     return;
   }
+  if (x_lo > 0 && x_hi > x_lo && std::isfinite(x_hi)) x0 = std::log10(x_lo), x1 = std::log10(x_hi);
   const double xpad = 0.04 * std::max(x1 - x0, 0.5), ypad = 0.06 * std::max(y1 - y0, 0.5);
   p.set_range(x0 - xpad, x1 + xpad, y0 - ypad, y1 + ypad);
   p.axes(xlabel, ylabel);

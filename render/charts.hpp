@@ -29,9 +29,11 @@ void draw_band_chart(Renderer&, Canvas, Rect, const std::vector<BandSeries>&, co
                      const std::vector<std::string>& categories = {});
 
 // The same on log-log axes (values > 0; the others are left out): how a time grows with a size.
-// dashed[k]: series k drawn dashed (a second family beside the first, say).
+// dashed[k]: series k drawn dashed (a second family beside the first, say). x_lo < x_hi, both
+// > 0: the x axis spans them (panels side by side on one x scale) rather than the data drawn.
 void draw_loglog_chart(Renderer&, Canvas, Rect, const std::vector<BandSeries>&, const std::string& title,
-                       const std::string& xlabel, const std::string& ylabel, const std::vector<bool>& dashed = {});
+                       const std::string& xlabel, const std::string& ylabel, const std::vector<bool>& dashed = {},
+                       double x_lo = 0, double x_hi = 0);
 
 // Values per category (a solver, say): a box from the 25th to the 75th percentile, the median
 // as a bar, whiskers from the 10th to the 90th, and every value a dot spread across the box.

@@ -906,6 +906,13 @@ TEST(Cli, BenchEgoDrawsTheScalingFigureAndTakesMlOptions) {
   const std::string text = slurp(svg);
   EXPECT_NE(text.find(">Time per EGO solve</text>"), std::string::npos);
   EXPECT_NE(text.find(">ml mode, two inputs (uav2-D)</text>"), std::string::npos);
+  // Both panels on one d axis: the gap panel's ticks (drawn after the time panel's legend,
+  // before its own title) start at d = 1 too, where every gap is <= 0 and not drawn.
+  const std::size_t time_legend_end = text.find(">ml mode, two inputs (uav2-D)</text>");
+  const std::size_t gap_title = text.find(">Gap to the reference minimum</text>");
+  ASSERT_NE(gap_title, std::string::npos);
+  ASSERT_LT(time_legend_end, gap_title);
+  EXPECT_NE(text.substr(time_legend_end, gap_title - time_legend_end).find(">1</text>"), std::string::npos) << text;
   // Under the timing table, the machine it ran on and the kernel copy that ran.
   EXPECT_NE(r.out.find("\nmachine: "), std::string::npos) << r.out;
   EXPECT_NE(r.out.find(" CPUs, Kriging kernels "), std::string::npos) << r.out;
