@@ -589,6 +589,7 @@ int bench_render(int argc, char** argv, int first) {
       for (int f = 0; f < frames; ++f) {
         FrameSpec spec;
         spec.step = f % nsteps;
+        spec.slice_threads = 1;  // as render does while PNG workers run
         pngs.write(render_frame(r, dashboard, trace, spec, 1280, 720), (tmp / ("frame_" + std::to_string(f) + ".png")).string());
       }
       pngs.finish();

@@ -51,7 +51,8 @@ void validate_script(const Json& script, const std::string& file) {
     std::vector<std::string> names;
     for (const auto& [k, v] : actions) names.push_back(k);
     for (std::size_t i = 0; i < script.size(); ++i) {
-      const std::string path = "[" + std::to_string(i) + "]";
+      std::string path = "[";  // appended, not "[" + ...: GCC 12's false -Wrestrict (its bug 105329)
+      path += std::to_string(i) + "]";
       ObjectReader r(script[i], path);
       std::string what;
       r.required("action", what);

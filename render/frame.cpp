@@ -21,6 +21,7 @@ Image render_frame(Renderer& r, const Layout& L, const Trace& t, const FrameSpec
     spec.dim_y = f.dim_y;
     spec.resolution = f.resolution;
     spec.partial_samples = f.partial_samples;
+    spec.threads = f.slice_threads;
     spec.with_truth = t.info.builtin && (L.needs_truth() || t.scene.decision_dim() == 1);  // 1-D: the truth is the point of the plot
     grids = compute_slice(t, spec);
     if (grids_out) grids_out->push_back(grids);

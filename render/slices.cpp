@@ -1,8 +1,12 @@
 #include "render/slices.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <exception>
 #include <limits>
 #include <sstream>
+#include <thread>
+#include <vector>
 
 #include "engine/opt/ego.hpp"
 #include "engine/io/error.hpp"
@@ -16,11 +20,56 @@ namespace egompc::render {
 
 using namespace egompc::engine;
 
+namespace {
+
+constexpr Eigen::Index kSliceBatch = 1024;
+
+// work(c0, c1) over cells [0, cells) split into runs of whole batches, one run per thread
+// (`threads`, or 0 for the CPU count; never more than the batches or kMaxSliceThreads), the
+// first on the calling thread. Each cell's
+// prediction depends on its own query alone (a lane of its own in the kernels, kriging.hpp) and
+// its sums over the samples run in sample order within one run, so the grids are the same bits
+// whatever the split. A dashboard frame's one slice is 16 batches: on 2 CPUs its predictions
+// took about a third of a frame on the calling thread while the rasterizer's threads waited.
+template <class Work>
+void predict_cells(Eigen::Index cells, int requested, const Work& work) {
+  const Eigen::Index batches = (cells + kSliceBatch - 1) / kSliceBatch;
+  const Eigen::Index wanted = requested > 0 ? requested : std::max(1u, std::thread::hardware_concurrency());
+  const Eigen::Index threads = std::clamp<Eigen::Index>(std::min(wanted, batches), 1, kMaxSliceThreads);
+  auto run = [&](Eigen::Index t) {
+    const Eigen::Index b0 = batches * t / threads, b1 = batches * (t + 1) / threads;
+    work(std::min(cells, b0 * kSliceBatch), std::min(cells, b1 * kSliceBatch));
+  };
+  if (threads == 1) return run(0);
+  std::vector<std::exception_ptr> errors(static_cast<std::size_t>(threads));
+  std::vector<std::thread> pool;
+  for (Eigen::Index t = 1; t < threads; ++t)
+    pool.emplace_back([&, t] {
+      try {
+        run(t);
+      } catch (...) {
+        errors[static_cast<std::size_t>(t)] = std::current_exception();
+      }
+    });
+  try {
+    run(0);
+  } catch (...) {
+    errors[0] = std::current_exception();
+  }
+  for (auto& th : pool) th.join();
+  for (const auto& e : errors)
+    if (e) std::rethrow_exception(e);
+}
+
+}  // namespace
+
 SliceGrids compute_slice(const Trace& trace, const SliceSpec& spec) {
   const int nsteps = static_cast<int>(trace.steps.size());
   if (spec.step < 0 || spec.step >= nsteps)
     throw InputError("--step", "must be in [0, " + std::to_string(nsteps - 1) + "], got " + std::to_string(spec.step));
   if (spec.resolution < 2) throw InputError("resolution", "must be >= 2, got " + std::to_string(spec.resolution));
+  if (spec.threads < 0 || spec.threads > kMaxSliceThreads)
+    throw InputError("threads", "must be in [0, " + std::to_string(kMaxSliceThreads) + "], got " + std::to_string(spec.threads));
   const Scene& scene = trace.scene;
   const TraceStep& st = trace.steps[static_cast<std::size_t>(spec.step)];
   const Box box = scene.decision_box();
@@ -56,16 +105,15 @@ SliceGrids compute_slice(const Trace& trace, const SliceSpec& spec) {
     g.partial_points = others;
   }
   const Eigen::Index cells = static_cast<Eigen::Index>(n) * ny, samples = others.rows();
-  // The query points of sample s, row-major over (y, x); one sample at a time, so partial
-  // dependence needs no more memory than a slice.
+  // The query points of sample s for cells [c0, c1), row-major over (y, x); one sample at a
+  // time, so partial dependence needs no more memory than a slice.
   Eigen::MatrixXd Q(cells, d);
-  auto fill_queries = [&](Eigen::Index s) {
-    for (int r = 0; r < ny; ++r)
-      for (int c = 0; c < n; ++c) {
-        Q.row(r * n + c) = others.row(s);
-        Q(r * n + c, g.dim_x) = g.xs[c];
-        if (!one) Q(r * n + c, g.dim_y) = g.ys[r];
-      }
+  auto fill_queries = [&](Eigen::Index s, Eigen::Index c0, Eigen::Index c1) {
+    for (Eigen::Index i = c0; i < c1; ++i) {
+      Q.row(i) = others.row(s);
+      Q(i, g.dim_x) = g.xs[i % n];
+      if (!one) Q(i, g.dim_y) = g.ys[i / n];
+    }
   };
   auto to_grid = [&](const Eigen::VectorXd& v) {
     Eigen::MatrixXd m(ny, n);
@@ -86,33 +134,35 @@ SliceGrids compute_slice(const Trace& trace, const SliceSpec& spec) {
     const KrigingModel model = ego_model_at(st.solve, k, box, scene.solver.ego.kriging);
     // Sums over the samples; log EI as the log of the mean of EI, accumulated without underflow
     // (a running log-sum-exp). In batches of 1024 points, so that the n x batch intermediates
-    // stay in cache.
+    // stay in cache, the batches shared out among threads (predict_cells).
     const double y_min = model.y.minCoeff();
     Eigen::VectorXd sum_mean = Eigen::VectorXd::Zero(cells), sum_sd = sum_mean, sum_ei = sum_mean,
                     log_sum_ei = Eigen::VectorXd::Constant(cells, -std::numeric_limits<double>::infinity());
-    Eigen::VectorXd bm, bv;
-    PredictWorkspace ws;
-    for (Eigen::Index s = 0; s < samples; ++s) {
-      fill_queries(s);
-      for (Eigen::Index i0 = 0; i0 < cells; i0 += 1024) {
-        const Eigen::Index m = std::min<Eigen::Index>(1024, cells - i0);
-        predict(model, Q.middleRows(i0, m), bm, bv, ws);
-        const Eigen::ArrayXd sd = bv.array().sqrt();
-        const Eigen::ArrayXd ei = expected_improvement(bm.array(), sd, y_min);
-        const Eigen::ArrayXd lei = log_expected_improvement(bm.array(), sd, y_min);
-        sum_mean.segment(i0, m) += bm;
-        sum_sd.segment(i0, m) += sd.matrix();
-        sum_ei.segment(i0, m) += ei.matrix();
-        for (Eigen::Index q = 0; q < m; ++q) {
-          double& acc = log_sum_ei[i0 + q];
-          const double x = lei[q];
-          if (x == -std::numeric_limits<double>::infinity()) continue;
-          acc = acc == -std::numeric_limits<double>::infinity() ? x
-                : acc > x                                     ? acc + std::log1p(std::exp(x - acc))
-                                                              : x + std::log1p(std::exp(acc - x));
+    predict_cells(cells, spec.threads, [&](Eigen::Index c0, Eigen::Index c1) {
+      Eigen::VectorXd bm, bv;
+      PredictWorkspace ws;
+      for (Eigen::Index s = 0; s < samples; ++s) {
+        fill_queries(s, c0, c1);
+        for (Eigen::Index i0 = c0; i0 < c1; i0 += kSliceBatch) {
+          const Eigen::Index m = std::min<Eigen::Index>(kSliceBatch, c1 - i0);
+          predict(model, Q.middleRows(i0, m), bm, bv, ws);
+          const Eigen::ArrayXd sd = bv.array().sqrt();
+          const Eigen::ArrayXd ei = expected_improvement(bm.array(), sd, y_min);
+          const Eigen::ArrayXd lei = log_expected_improvement(bm.array(), sd, y_min);
+          sum_mean.segment(i0, m) += bm;
+          sum_sd.segment(i0, m) += sd.matrix();
+          sum_ei.segment(i0, m) += ei.matrix();
+          for (Eigen::Index q = 0; q < m; ++q) {
+            double& acc = log_sum_ei[i0 + q];
+            const double x = lei[q];
+            if (x == -std::numeric_limits<double>::infinity()) continue;
+            acc = acc == -std::numeric_limits<double>::infinity() ? x
+                  : acc > x                                     ? acc + std::log1p(std::exp(x - acc))
+                                                                : x + std::log1p(std::exp(acc - x));
+          }
         }
       }
-    }
+    });
     g.mean = to_grid(sum_mean * inv_samples);
     g.sd = to_grid(sum_sd * inv_samples);
     g.ei = to_grid(sum_ei * inv_samples);
@@ -144,7 +194,7 @@ SliceGrids compute_slice(const Trace& trace, const SliceSpec& spec) {
     const HorizonCost cost(*model, x0, scene.goal, scene.horizon, scene.cost, scene.zones);
     Eigen::VectorXd truth = Eigen::VectorXd::Zero(cells);
     for (Eigen::Index s = 0; s < samples; ++s) {
-      fill_queries(s);
+      fill_queries(s, 0, cells);
       for (Eigen::Index i = 0; i < cells; ++i) truth[i] += cost(Q.row(i).transpose());
     }
     g.truth = to_grid(truth * inv_samples);

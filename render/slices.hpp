@@ -26,8 +26,12 @@ struct SliceSpec {
   // through u_h*, which is also what a slice gets that leaves no other coordinate (d = 2, or a
   // 1-D slice of d = 1). At most kMaxPartialSamples.
   int partial_samples = 0;
+  // Threads for the predictions, each a run of the grid's batches of 1024 cells: 0, one per CPU
+  // (as many as there are batches, at most kMaxSliceThreads). Any count gives the same grids.
+  int threads = 0;
 };
 constexpr int kMaxPartialSamples = 1024;
+constexpr int kMaxSliceThreads = 8;
 
 struct SliceGrids {
   int step = 0, iteration = -1, iterations = 0;  // iteration used, and how many the step had

@@ -661,6 +661,34 @@ TEST(Views, PartialDependenceAveragesTheModelOverSamplesOfTheOtherCoordinates) {
   EXPECT_THROW(compute_slice(t, spec), InputError);
 }
 
+// The grid's batches of 1024 cells shared out among threads: the same bits for any count, a
+// last partial batch (90 x 90 = 8100 cells) and partial dependence included.
+TEST(Views, SlicesAreTheSameBitsWhateverTheThreads) {
+  const Trace& t = fig8_trace();
+  for (int samples : {0, 3}) {
+    SliceSpec spec;
+    spec.step = 3;
+    spec.resolution = 90;
+    spec.partial_samples = samples;
+    spec.with_truth = false;
+    spec.threads = 1;
+    const SliceGrids one = compute_slice(t, spec);
+    ASSERT_TRUE(one.has_model);
+    for (int threads : {2, 3, kMaxSliceThreads, 0}) {
+      spec.threads = threads;
+      const SliceGrids g = compute_slice(t, spec);
+      EXPECT_TRUE((g.mean.array() == one.mean.array()).all()) << threads << " threads, " << samples << " samples";
+      EXPECT_TRUE((g.sd.array() == one.sd.array()).all()) << threads;
+      EXPECT_TRUE((g.ei.array() == one.ei.array()).all()) << threads;
+      EXPECT_TRUE((g.log_ei.array() == one.log_ei.array() || (g.log_ei.array() != g.log_ei.array())).all()) << threads;
+    }
+  }
+  SliceSpec bad;
+  bad.step = 3;
+  bad.threads = kMaxSliceThreads + 1;
+  EXPECT_THROW(compute_slice(t, bad), InputError);
+}
+
 TEST(Views, HoverReadsASlicePixelAsAPlanAndAMapPixelAsTheNearestEvaluatedPlan) {
   const Trace& t = fig8_trace();
   const int d = t.scene.decision_dim();
