@@ -29,7 +29,8 @@ Image render_frame(Renderer& r, const Layout& L, const Trace& t, const FrameSpec
   // The slice matrix: a quarter of the resolution per pair (d = 7: 21 pairs of 32 x 32).
   SliceMatrix matrix;
   if (L.needs_matrix() && nsteps > 0) {
-    matrix = compute_slice_matrix(t, step, f.iteration, std::max(8, f.resolution / 4), t.info.builtin, f.partial_samples);
+    matrix = compute_slice_matrix(t, step, f.iteration, std::max(8, f.resolution / 4), t.info.builtin, f.partial_samples,
+                                  f.slice_threads);
     if (grids_out) {
       grids_out->insert(grids_out->end(), matrix.diagonal.begin(), matrix.diagonal.end());
       grids_out->insert(grids_out->end(), matrix.pairs.begin(), matrix.pairs.end());

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <exception>
+#include <iterator>
 #include <limits>
 #include <sstream>
 #include <thread>
@@ -24,22 +25,14 @@ namespace {
 
 constexpr Eigen::Index kSliceBatch = 1024;
 
-// work(c0, c1) over cells [0, cells) split into runs of whole batches, one run per thread
-// (`threads`, or 0 for the CPU count; never more than the batches or kMaxSliceThreads), the
-// first on the calling thread. Each cell's
-// prediction depends on its own query alone (a lane of its own in the kernels, kriging.hpp) and
-// its sums over the samples run in sample order within one run, so the grids are the same bits
-// whatever the split. A dashboard frame's one slice is 16 batches: on 2 CPUs its predictions
-// took about a third of a frame on the calling thread while the rasterizer's threads waited.
+// work(i0, i1) over [0, count) in contiguous runs, one per thread (`requested`, or 0 for the CPU
+// count; never more than count or kMaxSliceThreads), the first on the calling thread; the first
+// exception any of them threw is rethrown once all have finished.
 template <class Work>
-void predict_cells(Eigen::Index cells, int requested, const Work& work) {
-  const Eigen::Index batches = (cells + kSliceBatch - 1) / kSliceBatch;
+void split_among_threads(Eigen::Index count, int requested, const Work& work) {
   const Eigen::Index wanted = requested > 0 ? requested : std::max(1u, std::thread::hardware_concurrency());
-  const Eigen::Index threads = std::clamp<Eigen::Index>(std::min(wanted, batches), 1, kMaxSliceThreads);
-  auto run = [&](Eigen::Index t) {
-    const Eigen::Index b0 = batches * t / threads, b1 = batches * (t + 1) / threads;
-    work(std::min(cells, b0 * kSliceBatch), std::min(cells, b1 * kSliceBatch));
-  };
+  const Eigen::Index threads = std::clamp<Eigen::Index>(std::min(wanted, count), 1, kMaxSliceThreads);
+  auto run = [&](Eigen::Index t) { work(count * t / threads, count * (t + 1) / threads); };
   if (threads == 1) return run(0);
   std::vector<std::exception_ptr> errors(static_cast<std::size_t>(threads));
   std::vector<std::thread> pool;
@@ -59,6 +52,19 @@ void predict_cells(Eigen::Index cells, int requested, const Work& work) {
   for (auto& th : pool) th.join();
   for (const auto& e : errors)
     if (e) std::rethrow_exception(e);
+}
+
+// work(c0, c1) over cells [0, cells) in runs of whole batches, one run per thread. Each cell's
+// prediction depends on its own query alone (a lane of its own in the kernels, kriging.hpp) and
+// its sums over the samples run in sample order within one run, so the grids are the same bits
+// whatever the split. A dashboard frame's one slice is 16 batches: on 2 CPUs its predictions
+// took about a third of a frame on the calling thread while the rasterizer's threads waited.
+template <class Work>
+void predict_cells(Eigen::Index cells, int requested, const Work& work) {
+  const Eigen::Index batches = (cells + kSliceBatch - 1) / kSliceBatch;
+  split_among_threads(batches, requested, [&](Eigen::Index b0, Eigen::Index b1) {
+    work(std::min(cells, b0 * kSliceBatch), std::min(cells, b1 * kSliceBatch));
+  });
 }
 
 }  // namespace
@@ -203,7 +209,9 @@ SliceGrids compute_slice(const Trace& trace, const SliceSpec& spec) {
 }
 
 SliceMatrix compute_slice_matrix(const Trace& trace, int step, int iteration, int resolution, bool with_truth,
-                                 int partial_samples) {
+                                 int partial_samples, int threads) {
+  if (threads < 0 || threads > kMaxSliceThreads)
+    throw InputError("threads", "must be in [0, " + std::to_string(kMaxSliceThreads) + "], got " + std::to_string(threads));
   SliceMatrix m;
   m.d = trace.scene.decision_dim();
   SliceSpec spec;
@@ -211,11 +219,13 @@ SliceMatrix compute_slice_matrix(const Trace& trace, int step, int iteration, in
   spec.step = step;
   spec.iteration = iteration;
   spec.with_truth = with_truth;
+  spec.threads = 1;  // the threads share out whole slices
+  std::vector<SliceSpec> specs;
   spec.one_dim = true;
   spec.resolution = 4 * resolution;
   for (int i = 0; i < m.d; ++i) {
     spec.dim_x = i;
-    m.diagonal.push_back(compute_slice(trace, spec));
+    specs.push_back(spec);
   }
   spec.one_dim = false;
   spec.resolution = resolution;
@@ -223,8 +233,17 @@ SliceMatrix compute_slice_matrix(const Trace& trace, int step, int iteration, in
     for (int j = 0; j < i; ++j) {
       spec.dim_x = j;
       spec.dim_y = i;
-      m.pairs.push_back(compute_slice(trace, spec));
+      specs.push_back(spec);
     }
+  // Each slice from its own spec alone (its true cost from a model and a cost of its own), into
+  // its own place: the same matrix whatever the threads. At d = 7 a matrix is 28 slices of up to
+  // 1024 cells, one batch each, so the threads share out slices rather than batches.
+  std::vector<SliceGrids> all(specs.size());
+  split_among_threads(static_cast<Eigen::Index>(specs.size()), threads, [&](Eigen::Index i0, Eigen::Index i1) {
+    for (Eigen::Index i = i0; i < i1; ++i) all[static_cast<std::size_t>(i)] = compute_slice(trace, specs[static_cast<std::size_t>(i)]);
+  });
+  m.diagonal.assign(std::make_move_iterator(all.begin()), std::make_move_iterator(all.begin() + m.d));
+  m.pairs.assign(std::make_move_iterator(all.begin() + m.d), std::make_move_iterator(all.end()));
   return m;
 }
 

@@ -70,9 +70,10 @@ struct SliceMatrix {
   const SliceGrids& pair(int i, int j) const { return pairs[static_cast<std::size_t>(i * (i - 1) / 2 + j)]; }
 };
 // resolution: cells per axis of each 2-D slice (the 1-D ones get 4 times as many points);
-// partial_samples as in SliceSpec (0: exact slices).
+// partial_samples and threads as in SliceSpec (0: exact slices; one thread per CPU), the
+// threads here sharing out the slices, each computed on one.
 SliceMatrix compute_slice_matrix(const engine::Trace&, int step, int iteration, int resolution, bool with_truth,
-                                 int partial_samples = 0);
+                                 int partial_samples = 0, int threads = 0);
 
 // CSV: x, y (absent in 1-D), mean, sd, truth, ei, one row per cell.
 std::string slice_csv(const SliceGrids& g);

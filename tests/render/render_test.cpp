@@ -662,7 +662,8 @@ TEST(Views, PartialDependenceAveragesTheModelOverSamplesOfTheOtherCoordinates) {
 }
 
 // The grid's batches of 1024 cells shared out among threads: the same bits for any count, a
-// last partial batch (90 x 90 = 8100 cells) and partial dependence included.
+// last partial batch (90 x 90 = 8100 cells) and partial dependence included; and the slice
+// matrix's slices.
 TEST(Views, SlicesAreTheSameBitsWhateverTheThreads) {
   const Trace& t = fig8_trace();
   for (int samples : {0, 3}) {
@@ -687,6 +688,26 @@ TEST(Views, SlicesAreTheSameBitsWhateverTheThreads) {
   bad.step = 3;
   bad.threads = kMaxSliceThreads + 1;
   EXPECT_THROW(compute_slice(t, bad), InputError);
+  // The slice matrix, its slices shared out among threads, true costs included.
+  const SliceMatrix one = compute_slice_matrix(t, 3, -1, 10, true, 0, 1);
+  ASSERT_FALSE(one.pairs.empty());
+  ASSERT_EQ(one.pairs.front().truth.size(), 100) << "a built-in problem's slices carry the true cost";
+  for (int threads : {2, 5, 0}) {
+    const SliceMatrix m = compute_slice_matrix(t, 3, -1, 10, true, 0, threads);
+    ASSERT_EQ(m.diagonal.size(), one.diagonal.size());
+    ASSERT_EQ(m.pairs.size(), one.pairs.size());
+    for (std::size_t k = 0; k < m.pairs.size(); ++k) {
+      EXPECT_EQ(m.pairs[k].dim_x, one.pairs[k].dim_x) << threads;
+      EXPECT_EQ(m.pairs[k].dim_y, one.pairs[k].dim_y) << threads;
+      EXPECT_TRUE((m.pairs[k].mean.array() == one.pairs[k].mean.array()).all()) << threads << " threads, pair " << k;
+      EXPECT_TRUE((m.pairs[k].truth.array() == one.pairs[k].truth.array()).all()) << threads << " threads, pair " << k;
+    }
+    for (std::size_t k = 0; k < m.diagonal.size(); ++k) {
+      EXPECT_EQ(m.diagonal[k].dim_x, one.diagonal[k].dim_x) << threads;
+      EXPECT_TRUE((m.diagonal[k].sd.array() == one.diagonal[k].sd.array()).all()) << threads << " threads, diagonal " << k;
+    }
+  }
+  EXPECT_THROW(compute_slice_matrix(t, 3, -1, 10, true, 0, kMaxSliceThreads + 1), InputError);
 }
 
 TEST(Views, HoverReadsASlicePixelAsAPlanAndAMapPixelAsTheNearestEvaluatedPlan) {
