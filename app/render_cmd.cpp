@@ -154,8 +154,8 @@ int render_trace(TraceFile& file, const RenderOptions& o) {
     std::vector<SliceGrids> grids;
     file.focus(frames[i].step);  // this step's solver history, read from the file
     FrameSpec spec = frames[i];
-    // With PNG workers on the other cores, encoding the frames before, threads for the slices
-    // only contend (bench render: 0.97 of the frames/s to disk with them, 1.15 x on the
+    // While PNG workers encode the frames drawn before on the other cores, threads for the
+    // slices only contend (bench render: 0.97 of the frames/s to disk with them, 1.15 x on the
     // dashboard alone); a single frame has the cores to itself.
     if (pngs && frames.size() > 1) spec.slice_threads = 1;
     Image img = render_frame(renderer, layout, trace, spec, o.width, o.height, o.export_grids ? &grids : nullptr);

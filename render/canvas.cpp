@@ -253,7 +253,12 @@ private:
   }
   static std::string points(const ImVec2* p, int n) {
     std::string s;
-    for (int i = 0; i < n; ++i) s += (i ? " " : "") + num(p[i].x) + "," + num(p[i].y);
+    for (int i = 0; i < n; ++i) {  // appended piece by piece: GCC 12's false -Wrestrict on "" + string
+      if (i) s += ' ';
+      s += num(p[i].x);
+      s += ',';
+      s += num(p[i].y);
+    }
     return s;
   }
   static std::string escape(const std::string& s) {

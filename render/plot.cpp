@@ -162,6 +162,21 @@ void Plot::axes(const std::string& xlabel, const std::string& ylabel, bool grid,
   const auto yt = log_y_ ? log_ticks(y0_, y1_, std::max(2, static_cast<int>(area_.h / 30)), ylabels)
                          : nice_ticks(y0_, y1_, std::max(2, static_cast<int>(area_.h / 55)), &sy);
   if (compact_) x_ticks = x_ticks && x_ticks_;
+  // On a log axis of at most two decades, light unlabelled lines at 3, 4, 6, 7, 8 and 9 times
+  // each power of ten between the labelled 1, 2 and 5 (d = 3 and 4 on a d axis from 1 to 20).
+  if (grid && !compact_) {
+    const ImU32 faint = rgba(240, 240, 240);
+    auto minor = [&](double lo, double hi, auto&& draw) {
+      if (hi - lo > 2.0) return;
+      for (int k = static_cast<int>(std::floor(lo)); k <= static_cast<int>(std::ceil(hi)); ++k)
+        for (const double m : {3.0, 4.0, 6.0, 7.0, 8.0, 9.0}) {
+          const double v = std::log10(m) + k;
+          if (v > lo && v < hi) draw(v);
+        }
+    };
+    if (log_x_ && x_ticks) minor(x0_, x1_, [&](double v) { dl_.AddLine({px(v, y0_).x, area_.y}, {px(v, y0_).x, area_.bottom()}, faint); });
+    if (log_y_) minor(y0_, y1_, [&](double v) { dl_.AddLine({area_.x, px(x0_, v).y}, {area_.right(), px(x0_, v).y}, faint); });
+  }
   for (std::size_t i = 0; i < (x_ticks ? xt.size() : 0); ++i) {
     const double v = xt[i];
     const ImVec2 p = px(v, y0_);

@@ -57,8 +57,8 @@ void split_among_threads(Eigen::Index count, int requested, const Work& work) {
 // work(c0, c1) over cells [0, cells) in runs of whole batches, one run per thread. Each cell's
 // prediction depends on its own query alone (a lane of its own in the kernels, kriging.hpp) and
 // its sums over the samples run in sample order within one run, so the grids are the same bits
-// whatever the split. A dashboard frame's one slice is 16 batches: on 2 CPUs its predictions
-// took about a third of a frame on the calling thread while the rasterizer's threads waited.
+// whatever the split. A dashboard frame's one slice is 16 batches: on 2 CPUs its predictions were
+// about 45 % of the drawing thread's time (perf), and the rasterizer's threads waited for them.
 template <class Work>
 void predict_cells(Eigen::Index cells, int requested, const Work& work) {
   const Eigen::Index batches = (cells + kSliceBatch - 1) / kSliceBatch;
@@ -240,7 +240,7 @@ SliceMatrix compute_slice_matrix(const Trace& trace, int step, int iteration, in
   // 1024 cells, one batch each, so the threads share out slices rather than batches.
   std::vector<SliceGrids> all(specs.size());
   split_among_threads(static_cast<Eigen::Index>(specs.size()), threads, [&](Eigen::Index i0, Eigen::Index i1) {
-    for (Eigen::Index i = i0; i < i1; ++i) all[static_cast<std::size_t>(i)] = compute_slice(trace, specs[static_cast<std::size_t>(i)]);
+    for (auto i = static_cast<std::size_t>(i0); i < static_cast<std::size_t>(i1); ++i) all[i] = compute_slice(trace, specs[i]);
   });
   m.diagonal.assign(std::make_move_iterator(all.begin()), std::make_move_iterator(all.begin() + m.d));
   m.pairs.assign(std::make_move_iterator(all.begin() + m.d), std::make_move_iterator(all.end()));
