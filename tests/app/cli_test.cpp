@@ -913,6 +913,8 @@ TEST(Cli, BenchEgoDrawsTheScalingFigureAndTakesMlOptions) {
   ASSERT_NE(gap_title, std::string::npos);
   ASSERT_LT(time_legend_end, gap_title);
   EXPECT_NE(text.substr(time_legend_end, gap_title - time_legend_end).find(">1</text>"), std::string::npos) << text;
+  // The gap axis spans under two decades here: faint unlabelled lines between its 1-2-5 ticks.
+  EXPECT_NE(text.find("stroke=\"#f0f0f0\""), std::string::npos);
   // Under the timing table, the machine it ran on and the kernel copy that ran.
   EXPECT_NE(r.out.find("\nmachine: "), std::string::npos) << r.out;
   EXPECT_NE(r.out.find(" CPUs, Kriging kernels "), std::string::npos) << r.out;
