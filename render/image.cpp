@@ -1,9 +1,10 @@
 #include "render/image.hpp"
 
 #include <png.h>
+#include <sched.h>
 
 #include <algorithm>
-
+#include <thread>
 
 #include "engine/io/error.hpp"
 #include "engine/io/json_io.hpp"
@@ -69,8 +70,15 @@ void write_png(const Image& img, const std::string& filename) {
   engine::write_file_atomically(filename, std::string(png.begin(), png.end()));
 }
 
+int usable_cpus() {
+  cpu_set_t set;
+  CPU_ZERO(&set);
+  if (sched_getaffinity(0, sizeof set, &set) == 0) return std::max(1, CPU_COUNT(&set));
+  return std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
+}
+
 PngWriterPool::PngWriterPool(int workers, int queue) {
-  if (workers <= 0) workers = std::clamp(static_cast<int>(std::thread::hardware_concurrency()) - 1, 1, 8);
+  if (workers <= 0) workers = std::clamp(usable_cpus() - 1, 1, 8);
   queue_ = static_cast<std::size_t>(queue > 0 ? queue : workers + 1);
   for (int i = 0; i < workers; ++i) threads_.emplace_back([this] { work(); });
 }

@@ -29,13 +29,17 @@ std::vector<std::uint8_t> encode_png(const Image&);
 // Atomic: a temporary name in the same folder, then a rename. Throws engine::InputError.
 void write_png(const Image&, const std::string& filename);
 
+// The CPUs this thread may run on (its affinity mask, which taskset and a Slurm allocation set),
+// at least 1; the machine's count where the mask cannot be read. Worker counts start from it.
+int usable_cpus();
+
 // PNG files encoded and written on worker threads while the caller draws the next frame:
 // `egompc render --all`. At most `queue` images wait (memory stays bounded: each is w x h x 4
 // bytes). The first error of a worker is thrown by the next write() or by finish(); files are
 // written atomically (write_png), so a failed set leaves no half-written file.
 class PngWriterPool {
 public:
-  // workers 0: one fewer than the hardware threads, 1 to 8; queue 0: one more than the workers.
+  // workers 0: one fewer than usable_cpus(), 1 to 8; queue 0: one more than the workers.
   explicit PngWriterPool(int workers = 0, int queue = 0);
   ~PngWriterPool();  // waits for the files in flight; errors then are dropped (call finish())
   PngWriterPool(const PngWriterPool&) = delete;

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "engine/opt/ego.hpp"
+#include "render/image.hpp"
 #include "engine/io/error.hpp"
 #include "engine/gp/expected_improvement.hpp"
 #include "engine/mpc/cost.hpp"
@@ -30,7 +31,7 @@ constexpr Eigen::Index kSliceBatch = 1024;
 // exception any of them threw is rethrown once all have finished.
 template <class Work>
 void split_among_threads(Eigen::Index count, int requested, const Work& work) {
-  const Eigen::Index wanted = requested > 0 ? requested : std::max(1u, std::thread::hardware_concurrency());
+  const Eigen::Index wanted = requested > 0 ? requested : usable_cpus();
   const Eigen::Index threads = std::clamp<Eigen::Index>(std::min(wanted, count), 1, kMaxSliceThreads);
   auto run = [&](Eigen::Index t) { work(count * t / threads, count * (t + 1) / threads); };
   if (threads == 1) return run(0);

@@ -27,7 +27,8 @@ struct SliceSpec {
   // 1-D slice of d = 1). At most kMaxPartialSamples.
   int partial_samples = 0;
   // Threads for the predictions, each a run of the grid's batches of 1024 cells: 0, one per CPU
-  // (as many as there are batches, at most kMaxSliceThreads). Any count gives the same grids.
+  // this process may use (usable_cpus(), image.hpp; at most as many as there are batches and
+  // kMaxSliceThreads). Any count gives the same grids.
   int threads = 0;
 };
 constexpr int kMaxPartialSamples = 1024;

@@ -5,6 +5,8 @@
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <thread>
+#include <sched.h>
 #include <unistd.h>
 
 #include "engine/gp/expected_improvement.hpp"
@@ -659,6 +661,25 @@ TEST(Views, PartialDependenceAveragesTheModelOverSamplesOfTheOtherCoordinates) {
   EXPECT_NE(exact.mean, g.mean);
   spec.partial_samples = kMaxPartialSamples + 1;
   EXPECT_THROW(compute_slice(t, spec), InputError);
+}
+
+// Worker counts follow the affinity mask (taskset, a Slurm allocation), not the machine's CPUs.
+TEST(Image, UsableCpusFollowTheAffinityMask) {
+  cpu_set_t saved;
+  ASSERT_EQ(sched_getaffinity(0, sizeof saved, &saved), 0);
+  EXPECT_EQ(usable_cpus(), CPU_COUNT(&saved));
+  EXPECT_LE(usable_cpus(), static_cast<int>(std::max(1u, std::thread::hardware_concurrency())));
+  cpu_set_t one;
+  CPU_ZERO(&one);
+  for (int c = 0; c < CPU_SETSIZE; ++c)
+    if (CPU_ISSET(c, &saved)) {
+      CPU_SET(c, &one);
+      break;
+    }
+  ASSERT_EQ(sched_setaffinity(0, sizeof one, &one), 0);
+  const int pinned = usable_cpus();
+  ASSERT_EQ(sched_setaffinity(0, sizeof saved, &saved), 0);
+  EXPECT_EQ(pinned, 1);
 }
 
 // The grid's batches of 1024 cells shared out among threads: the same bits for any count, a
