@@ -174,8 +174,16 @@ void Plot::axes(const std::string& xlabel, const std::string& ylabel, bool grid,
           if (v > lo && v < hi) draw(v);
         }
     };
-    if (log_x_ && x_ticks) minor(x0_, x1_, [&](double v) { dl_.AddLine({px(v, y0_).x, area_.y}, {px(v, y0_).x, area_.bottom()}, faint); });
-    if (log_y_) minor(y0_, y1_, [&](double v) { dl_.AddLine({area_.x, px(x0_, v).y}, {area_.right(), px(x0_, v).y}, faint); });
+    if (log_x_ && x_ticks)
+      minor(x0_, x1_, [&](double v) {
+        const float x = px(v, y0_).x;
+        dl_.AddLine({x, area_.y}, {x, area_.bottom()}, faint);
+      });
+    if (log_y_)
+      minor(y0_, y1_, [&](double v) {
+        const float y = px(x0_, v).y;
+        dl_.AddLine({area_.x, y}, {area_.right(), y}, faint);
+      });
   }
   for (std::size_t i = 0; i < (x_ticks ? xt.size() : 0); ++i) {
     const double v = xt[i];

@@ -10,13 +10,13 @@
 #include <vector>
 
 #include "engine/opt/ego.hpp"
-#include "render/image.hpp"
 #include "engine/io/error.hpp"
 #include "engine/gp/expected_improvement.hpp"
 #include "engine/mpc/cost.hpp"
 #include "engine/io/json_io.hpp"
 #include "engine/gp/latin_hypercube.hpp"
 #include "engine/io/rng.hpp"
+#include "render/image.hpp"
 
 namespace egompc::render {
 
