@@ -75,8 +75,7 @@ SliceGrids compute_slice(const Trace& trace, const SliceSpec& spec) {
   if (spec.step < 0 || spec.step >= nsteps)
     throw InputError("--step", "must be in [0, " + std::to_string(nsteps - 1) + "], got " + std::to_string(spec.step));
   if (spec.resolution < 2) throw InputError("resolution", "must be >= 2, got " + std::to_string(spec.resolution));
-  if (spec.threads < 0 || spec.threads > kMaxSliceThreads)
-    throw InputError("threads", "must be in [0, " + std::to_string(kMaxSliceThreads) + "], got " + std::to_string(spec.threads));
+  require_in_range(spec.threads, 0, kMaxSliceThreads, "threads");
   const Scene& scene = trace.scene;
   const TraceStep& st = trace.steps[static_cast<std::size_t>(spec.step)];
   const Box box = scene.decision_box();
@@ -97,9 +96,7 @@ SliceGrids compute_slice(const Trace& trace, const SliceSpec& spec) {
   if (one) g.ys = Eigen::VectorXd::Zero(1);
   else g.ys = Eigen::VectorXd::LinSpaced(n, box.lo[g.dim_y], box.hi[g.dim_y]);
   const int ny = static_cast<int>(g.ys.size());
-  if (spec.partial_samples < 0 || spec.partial_samples > kMaxPartialSamples)
-    throw InputError("partial_samples", "must be in [0, " + std::to_string(kMaxPartialSamples) + "], got " +
-                                            std::to_string(spec.partial_samples));
+  require_in_range(spec.partial_samples, 0, kMaxPartialSamples, "partial_samples");
   // The other coordinates: u_h*, or for partial dependence (when there are others) S points of a
   // Latin hypercube over the box, seeded by the step so that the same frame always gets the same
   // samples.
@@ -211,8 +208,7 @@ SliceGrids compute_slice(const Trace& trace, const SliceSpec& spec) {
 
 SliceMatrix compute_slice_matrix(const Trace& trace, int step, int iteration, int resolution, bool with_truth,
                                  int partial_samples, int threads) {
-  if (threads < 0 || threads > kMaxSliceThreads)
-    throw InputError("threads", "must be in [0, " + std::to_string(kMaxSliceThreads) + "], got " + std::to_string(threads));
+  require_in_range(threads, 0, kMaxSliceThreads, "threads");
   SliceMatrix m;
   m.d = trace.scene.decision_dim();
   SliceSpec spec;
