@@ -2,5 +2,6 @@ add_executable(egompc main.cpp bench.cpp cli.cpp crossover.cpp experiments.cpp f
 target_include_directories(egompc PRIVATE ${PROJECT_SOURCE_DIR})
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(GLFW REQUIRED IMPORTED_TARGET glfw3)   # Debian's libglfw3-dev (3.3, X11)
+pkg_check_modules(STB REQUIRED IMPORTED_TARGET stb)      # Debian's libstb-dev: bench render times stb_image_write beside libpng
 target_include_directories(egompc PRIVATE /usr/include/imgui)
-target_link_libraries(egompc PRIVATE egompc_engine egompc_render egompc_flags PkgConfig::GLFW Threads::Threads)
+target_link_libraries(egompc PRIVATE egompc_engine egompc_render egompc_flags PkgConfig::GLFW PkgConfig::STB Threads::Threads)

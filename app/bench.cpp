@@ -16,6 +16,9 @@
 
 #include <unistd.h>
 
+#include <stb_image.h>
+#include <stb_image_write.h>
+
 #include "app/cli.hpp"
 #include "app/render_support.hpp"
 #include "app/commands.hpp"
@@ -38,6 +41,10 @@
 namespace egompc::app {
 
 using namespace egompc::engine;
+
+// Debian's libstb defines it; its header declares it only inside the implementation.
+extern "C" unsigned char* stbi_write_png_to_mem(const unsigned char* pixels, int stride_bytes, int x, int y, int n,
+                                                int* out_len);
 
 namespace {
 
@@ -539,6 +546,41 @@ int bench_quality(int argc, char** argv, int first) {
   return 0;
 }
 
+// A frame encoded by stb_image_write, the encoder `render` used before libpng (README,
+// "PNG frames"): at its defaults (zlib level 8, the best of five filters per row) or at the
+// knobs that made it fastest here (filter 2, "up", at level 4).
+struct StbPng {
+  std::vector<std::uint8_t> bytes;
+  double ms = 0.0;
+};
+StbPng stb_encode_png(const egompc::render::Image& im, bool tuned) {
+  const int level = stbi_write_png_compression_level, filter = stbi_write_force_png_filter;
+  if (tuned) {
+    stbi_write_png_compression_level = 4;
+    stbi_write_force_png_filter = 2;
+  }
+  const auto t0 = std::chrono::steady_clock::now();
+  int len = 0;
+  unsigned char* p = stbi_write_png_to_mem(im.rgba.data(), im.width * 4, im.width, im.height, 4, &len);
+  StbPng out;
+  out.ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  stbi_write_png_compression_level = level;
+  stbi_write_force_png_filter = filter;
+  if (p == nullptr) throw SystemError("bench render: stb_image_write could not encode a frame");
+  out.bytes.assign(p, p + len);
+  std::free(p);
+  return out;
+}
+
+// Whether a PNG decodes (stb_image) to exactly the image's RGBA.
+bool decodes_to(const std::vector<std::uint8_t>& png, const egompc::render::Image& im) {
+  int w = 0, h = 0, n = 0;
+  unsigned char* p = stbi_load_from_memory(png.data(), static_cast<int>(png.size()), &w, &h, &n, 4);
+  const bool same = p != nullptr && w == im.width && h == im.height && std::equal(im.rgba.begin(), im.rgba.end(), p);
+  stbi_image_free(p);
+  return same;
+}
+
 int bench_render(int argc, char** argv, int first) {
   Args args("egompc bench render [flags]",
             "Frame rate of the default dashboard (1280 x 720, three 128 x 128 slices of a 3-D problem:\n"
@@ -563,7 +605,9 @@ int bench_render(int argc, char** argv, int first) {
   Renderer r(*ctx);
   const Layout dashboard = layout_by_name_or_file("dashboard");
   const int nsteps = static_cast<int>(trace.steps.size());
-  std::vector<double> fps, png_ms, video_s;
+  std::vector<double> fps, png_ms, stb_default_ms, stb_tuned_ms, video_s;
+  bool same_pixels = true;
+  std::size_t png_bytes = 0;
   for (int rep = 0; rep < repeats; ++rep) {
     const auto t0 = Clock::now();
     Image last;
@@ -576,6 +620,14 @@ int bench_render(int argc, char** argv, int first) {
     const auto t1 = Clock::now();
     const auto png = encode_png(last);
     png_ms.push_back(std::chrono::duration<double, std::milli>(Clock::now() - t1).count());
+    // The same frame by stb_image_write, at its defaults and at its best knobs, in the same run.
+    for (const bool tuned : {false, true}) {
+      const StbPng stb = stb_encode_png(last, tuned);
+      (tuned ? stb_tuned_ms : stb_default_ms).push_back(stb.ms);
+      same_pixels = same_pixels && decodes_to(stb.bytes, last);
+    }
+    same_pixels = same_pixels && decodes_to(png, last);
+    png_bytes = png.size();
   }
   // Frames to disk as `egompc render --all` writes them: drawn here, encoded and written by the
   // PNG writer's threads meanwhile.
@@ -623,6 +675,10 @@ int bench_render(int argc, char** argv, int first) {
          {"dashboard_fps_median", median(fps)},
          {"dashboard_fps_min", *std::min_element(fps.begin(), fps.end())},
          {"png_encode_ms_median", median(png_ms)},
+         {"png_encode_stb_default_ms_median", median(stb_default_ms)},
+         {"png_encode_stb_tuned_ms_median", median(stb_tuned_ms)},
+         {"png_bytes", png_bytes},
+         {"png_same_pixels_as_stb", same_pixels},
          {"png_frames_to_disk_fps_median", median(disk_fps)},
          {"fig8_steps", nsteps},
          {"fig8_mp4_seconds_median", video_s.empty() ? Json(nullptr) : Json(median(video_s))}};
@@ -632,7 +688,10 @@ int bench_render(int argc, char** argv, int first) {
     std::printf("GL: %s (%s)\n%s\n", ctx->name().c_str(), ctx->renderer().c_str(), machine_line().c_str());
     std::printf("dashboard 1280x720, 3 slices of 128x128: %.1f frames/s (median of %d x %d frames; min %.1f)\n",
                 median(fps), repeats, frames, *std::min_element(fps.begin(), fps.end()));
-    std::printf("PNG encoding of one frame: %.1f ms (median)\n", median(png_ms));
+    std::printf("PNG encoding of one frame: %.1f ms (median); stb_image_write on the same frame: %.1f ms at its defaults,\n"
+                "%.1f ms at its best knobs (filter \"up\", level 4); %s\n",
+                median(png_ms), median(stb_default_ms), median(stb_tuned_ms),
+                same_pixels ? "all three decode to the frame's pixels" : "NOT THE SAME PIXELS");
     std::printf("dashboard frames drawn, encoded and written to PNG files (as render --all): %.1f frames/s (median)\n",
                 median(disk_fps));
     if (video_s.empty()) std::printf("fig8 to MP4: skipped (no ffmpeg)\n");

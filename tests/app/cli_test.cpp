@@ -322,6 +322,22 @@ const fs::path& small_trace() {
 bool have(const char* tool) { return std::system((std::string("command -v ") + tool + " > /dev/null 2>&1").c_str()) == 0; }
 }  // namespace
 
+// bench render times the PNG encoder beside stb_image_write (its defaults and its best knobs)
+// on the same frame, and checks that all three PNGs decode to the frame's pixels.
+TEST(Cli, BenchRenderTimesThePngEncoderBesideStbOnTheSameFrame) {
+  const Result r = egompc("bench render --frames 2 --repeats 1 --scenes " + kScenes + " --json");
+  ASSERT_EQ(r.code, 0) << r.out;
+  const auto j = nlohmann::json::parse(r.stdout_);
+  EXPECT_EQ(j["frames"], 2);
+  EXPECT_EQ(j["png_same_pixels_as_stb"], true);
+  for (const char* key : {"dashboard_fps_median", "png_encode_ms_median", "png_encode_stb_default_ms_median",
+                          "png_encode_stb_tuned_ms_median", "png_frames_to_disk_fps_median"})
+    EXPECT_GT(j[key].get<double>(), 0.0) << key;
+  // A 1280 x 720 dashboard, compressed: far below its 3.7 MB of RGBA, far above a blank frame's.
+  EXPECT_GT(j["png_bytes"].get<double>(), 50e3);
+  EXPECT_LT(j["png_bytes"].get<double>(), 1280.0 * 720 * 4 / 2);
+}
+
 TEST(Cli, RenderWritesAnMp4WithOneFramePerStep) {
   if (!have("ffmpeg") || !have("ffprobe")) GTEST_SKIP() << "ffmpeg/ffprobe not installed";
   const fs::path out = fresh_dir("video");
