@@ -585,8 +585,9 @@ int bench_render(int argc, char** argv, int first) {
   Args args("egompc bench render [flags]",
             "Frame rate of the default dashboard (1280 x 720, three 128 x 128 slices of a 3-D problem:\n"
             "Kriging mean, std and EI, plus map, controls and convergence), each frame rebuilt from the\n"
-            "trace (slices, drawing, GL, read-back; PNG encoding timed apart); and the wall time of a\n"
-            "whole Fig. 8 run rendered to MP4.",
+            "trace (slices, drawing, GL, read-back; PNG encoding timed apart, by libpng as render does\n"
+            "and by stb_image_write on the same frame); and the wall time of a whole Fig. 8 run\n"
+            "rendered to MP4.",
             {{"--frames", "N", "frames per measurement (default 60)"},
              {"--repeats", "N", "measurements, the median reported (default 5)"},
              {"--scenes", "DIR", "folder of fig8.json (default scenes)"},
