@@ -24,6 +24,7 @@
 #include "app/commands.hpp"
 #include "app/crossover.hpp"
 #include "app/run_support.hpp"
+#include "engine/io/json_io.hpp"
 #include "app/table.hpp"
 #include "engine/gp/kernels.hpp"
 #include "engine/opt/baseline_solvers.hpp"
@@ -581,6 +582,17 @@ bool decodes_to(const std::vector<std::uint8_t>& png, const egompc::render::Imag
   return same;
 }
 
+// A folder of this process in the system's temporary folder, named as temp files are
+// (".tmp.NAME.HOST.PID"), so that the next bench removes it if this one is killed
+// (remove_stale_temp_files) and two benches side by side never share one.
+std::filesystem::path bench_temp_folder(const std::string& name) {
+  const std::filesystem::path base = std::filesystem::temp_directory_path();
+  remove_stale_temp_files(base.string());
+  const std::filesystem::path folder = temp_name_for((base / name).string());
+  std::filesystem::create_directories(folder);
+  return folder;
+}
+
 int bench_render(int argc, char** argv, int first) {
   Args args("egompc bench render [flags]",
             "Frame rate of the default dashboard (1280 x 720, three 128 x 128 slices of a 3-D problem:\n"
@@ -634,8 +646,7 @@ int bench_render(int argc, char** argv, int first) {
   // PNG writer's threads meanwhile.
   std::vector<double> disk_fps;
   {
-    const fs::path tmp = fs::temp_directory_path() / ("egompc_bench_png_" + std::to_string(::getpid()));
-    fs::create_directories(tmp);
+    const fs::path tmp = bench_temp_folder("egompc_bench_png");
     for (int rep = 0; rep < repeats; ++rep) {
       const auto t0 = Clock::now();
       PngWriterPool pngs;
@@ -652,8 +663,7 @@ int bench_render(int argc, char** argv, int first) {
   }
   const bool have_ffmpeg = !find_ffmpeg().empty();
   if (have_ffmpeg) {
-    const fs::path tmp = fs::temp_directory_path() / "egompc_bench_render";
-    fs::create_directories(tmp);
+    const fs::path tmp = bench_temp_folder("egompc_bench_render");
     for (int rep = 0; rep < std::min(repeats, 3); ++rep) {
       const auto t0 = Clock::now();
       const Trace t = run_once(scene, scene.seed);  // the whole run ...
@@ -697,6 +707,10 @@ int bench_render(int argc, char** argv, int first) {
                 median(disk_fps));
     if (video_s.empty()) std::printf("fig8 to MP4: skipped (no ffmpeg)\n");
     else std::printf("fig8 run (%d steps) simulated and rendered to MP4: %.2f s (median of %zu)\n", nsteps, median(video_s), video_s.size());
+  }
+  if (!same_pixels) {  // a lossless encoder that is not: our failure, after the figures are out
+    std::fprintf(stderr, "egompc: failed: bench render: a PNG did not decode to the frame it was made from\n");
+    return 1;
   }
   return 0;
 }

@@ -323,10 +323,22 @@ bool have(const char* tool) { return std::system((std::string("command -v ") + t
 }  // namespace
 
 // bench render times the PNG encoder beside stb_image_write (its defaults and its best knobs)
-// on the same frame, and checks that all three PNGs decode to the frame's pixels.
+// on the same frame, and checks that all three PNGs decode to the frame's pixels. Its frames
+// and video go to folders of its own in TMPDIR, gone when it ends, and a killed bench's are
+// removed by the next one.
 TEST(Cli, BenchRenderTimesThePngEncoderBesideStbOnTheSameFrame) {
+  const fs::path tmp = fresh_dir("bench_render_tmp");
+  const fs::path stale = tmp / (".tmp.egompc_bench_png." + temp_host() + ".999999999");  // beyond any pid
+  fs::create_directories(stale);
+  std::ofstream(stale / "frame_0.png") << "left by a killed bench";
+  const char* old_tmp = std::getenv("TMPDIR");
+  const std::string saved = old_tmp ? old_tmp : "";
+  ::setenv("TMPDIR", tmp.c_str(), 1);
   const Result r = egompc("bench render --frames 2 --repeats 1 --scenes " + kScenes + " --json");
+  if (old_tmp) ::setenv("TMPDIR", saved.c_str(), 1);
+  else ::unsetenv("TMPDIR");
   ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_TRUE(fs::is_empty(tmp)) << "left in TMPDIR: " << fs::directory_iterator(tmp)->path();
   const auto j = nlohmann::json::parse(r.stdout_);
   EXPECT_EQ(j["frames"], 2);
   EXPECT_EQ(j["png_same_pixels_as_stb"], true);
@@ -336,6 +348,7 @@ TEST(Cli, BenchRenderTimesThePngEncoderBesideStbOnTheSameFrame) {
   // A 1280 x 720 dashboard, compressed: far below its 3.7 MB of RGBA, far above a blank frame's.
   EXPECT_GT(j["png_bytes"].get<double>(), 50e3);
   EXPECT_LT(j["png_bytes"].get<double>(), 1280.0 * 720 * 4 / 2);
+  fs::remove_all(tmp);
 }
 
 TEST(Cli, RenderWritesAnMp4WithOneFramePerStep) {
