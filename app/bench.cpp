@@ -584,13 +584,35 @@ bool decodes_to(const std::vector<std::uint8_t>& png, const egompc::render::Imag
 
 // A folder of this process in the system's temporary folder, named as temp files are
 // (".tmp.NAME.HOST.PID"), so that the next bench removes it if this one is killed
-// (remove_stale_temp_files) and two benches side by side never share one.
-std::filesystem::path bench_temp_folder(const std::string& name) {
-  const std::filesystem::path base = std::filesystem::temp_directory_path();
+// (remove_stale_temp_files) and two benches side by side never share one; removed with this
+// object. An unusable TMPDIR is the user's to fix: InputError, before any work.
+class BenchTempFolder {
+public:
+  explicit BenchTempFolder(const std::string& name);
+  ~BenchTempFolder() {
+    std::error_code ec;
+    std::filesystem::remove_all(path_, ec);
+  }
+  BenchTempFolder(const BenchTempFolder&) = delete;
+  BenchTempFolder& operator=(const BenchTempFolder&) = delete;
+  const std::filesystem::path& path() const { return path_; }
+
+private:
+  std::filesystem::path path_;
+};
+
+BenchTempFolder::BenchTempFolder(const std::string& name) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  const fs::path base = fs::temp_directory_path(ec);
+  const char* env = std::getenv("TMPDIR");
+  const std::string where = env != nullptr && *env != '\0' ? std::string(env) : "/tmp";
+  if (ec) throw InputError("TMPDIR", "expected a folder for bench render's frames, got \"" + where + "\"");
   remove_stale_temp_files(base.string());
-  const std::filesystem::path folder = temp_name_for((base / name).string());
-  std::filesystem::create_directories(folder);
-  return folder;
+  const fs::path folder = temp_name_for((base / name).string());
+  fs::create_directories(folder, ec);
+  if (ec) throw InputError("TMPDIR", "expected a writable folder for bench render's frames, got \"" + base.string() + "\" (" + ec.message() + ")");
+  path_ = folder;
 }
 
 int bench_render(int argc, char** argv, int first) {
@@ -613,6 +635,7 @@ int bench_render(int argc, char** argv, int first) {
   const int frames = static_cast<int>(args.integer("--frames", 60, 1, 100000));
   const int repeats = static_cast<int>(args.integer("--repeats", 5, 1, 1000));
   const Scene scene = scene_from_folder(args.value("--scenes", "scenes"), "fig8");
+  const BenchTempFolder png_folder("egompc_bench_png"), video_folder("egompc_bench_render");
   const Trace trace = run_once(scene, scene.seed);
   const std::unique_ptr<GlContext> ctx = offscreen_context_for_flag(args.value("--gl", "auto"));
   Renderer r(*ctx);
@@ -646,7 +669,7 @@ int bench_render(int argc, char** argv, int first) {
   // PNG writer's threads meanwhile.
   std::vector<double> disk_fps;
   {
-    const fs::path tmp = bench_temp_folder("egompc_bench_png");
+    const fs::path& tmp = png_folder.path();
     for (int rep = 0; rep < repeats; ++rep) {
       const auto t0 = Clock::now();
       PngWriterPool pngs;
@@ -659,11 +682,10 @@ int bench_render(int argc, char** argv, int first) {
       pngs.finish();
       disk_fps.push_back(frames / std::chrono::duration<double>(Clock::now() - t0).count());
     }
-    fs::remove_all(tmp);
   }
   const bool have_ffmpeg = !find_ffmpeg().empty();
   if (have_ffmpeg) {
-    const fs::path tmp = bench_temp_folder("egompc_bench_render");
+    const fs::path& tmp = video_folder.path();
     for (int rep = 0; rep < std::min(repeats, 3); ++rep) {
       const auto t0 = Clock::now();
       const Trace t = run_once(scene, scene.seed);  // the whole run ...
@@ -676,7 +698,6 @@ int bench_render(int argc, char** argv, int first) {
       video.finish();
       video_s.push_back(std::chrono::duration<double>(Clock::now() - t0).count());
     }
-    fs::remove_all(tmp);
   }
   Json j{{"gl", ctx->name()},
          {"renderer", ctx->renderer()},

@@ -338,6 +338,17 @@ TEST(Cli, BenchRenderTimesThePngEncoderBesideStbOnTheSameFrame) {
   if (old_tmp) ::setenv("TMPDIR", saved.c_str(), 1);
   else ::unsetenv("TMPDIR");
   ASSERT_EQ(r.code, 0) << r.out;
+  {  // no such folder: said, before any work (egompc() itself needs a TMPDIR, so a shell here)
+    const std::string cmd = "TMPDIR=" + (tmp / "missing").string() + " " + EGOMPC_BINARY +
+                            " bench render --frames 2 --repeats 1 --scenes " + kScenes + " --json 2>&1";
+    FILE* p = popen(cmd.c_str(), "r");
+    std::string out;
+    std::array<char, 4096> buf{};
+    while (std::size_t n = std::fread(buf.data(), 1, buf.size(), p)) out.append(buf.data(), n);
+    const int status = pclose(p);
+    EXPECT_EQ(WIFEXITED(status) ? WEXITSTATUS(status) : -1, 2) << out;
+    EXPECT_EQ(out.rfind("egompc: error: TMPDIR: expected a folder", 0), 0u) << out;
+  }
   EXPECT_TRUE(fs::is_empty(tmp)) << "left in TMPDIR: " << fs::directory_iterator(tmp)->path();
   const auto j = nlohmann::json::parse(r.stdout_);
   EXPECT_EQ(j["frames"], 2);
