@@ -5,6 +5,7 @@
 #include <exception>
 #include <iterator>
 #include <limits>
+#include <optional>
 #include <sstream>
 #include <thread>
 #include <vector>
@@ -68,9 +69,17 @@ void predict_cells(Eigen::Index cells, int requested, const Work& work) {
   });
 }
 
+// compute_slice, with the step's Kriging model given (built once for the slices of a matrix)
+// or, when null, rebuilt here from the trace.
+SliceGrids compute_slice_with(const Trace& trace, const SliceSpec& spec, const KrigingModel* prebuilt);
+
 }  // namespace
 
-SliceGrids compute_slice(const Trace& trace, const SliceSpec& spec) {
+SliceGrids compute_slice(const Trace& trace, const SliceSpec& spec) { return compute_slice_with(trace, spec, nullptr); }
+
+namespace {
+
+SliceGrids compute_slice_with(const Trace& trace, const SliceSpec& spec, const KrigingModel* prebuilt) {
   const int nsteps = static_cast<int>(trace.steps.size());
   if (spec.step < 0 || spec.step >= nsteps)
     throw InputError("--step", "must be in [0, " + std::to_string(nsteps - 1) + "], got " + std::to_string(spec.step));
@@ -135,7 +144,8 @@ SliceGrids compute_slice(const Trace& trace, const SliceSpec& spec) {
                                           std::to_string(g.iterations - 1) + ", got " + std::to_string(k));
     g.iteration = k;
     const EgoIteration& it = its[static_cast<std::size_t>(k)];
-    const KrigingModel model = ego_model_at(st.solve, k, box, scene.solver.ego.kriging);
+    std::optional<KrigingModel> own;
+    const KrigingModel& model = prebuilt ? *prebuilt : own.emplace(ego_model_at(st.solve, k, box, scene.solver.ego.kriging));
     // Sums over the samples; log EI as the log of the mean of EI, accumulated without underflow
     // (a running log-sum-exp). In batches of 1024 points, so that the n x batch intermediates
     // stay in cache, the batches shared out among threads (predict_cells).
@@ -206,6 +216,8 @@ SliceGrids compute_slice(const Trace& trace, const SliceSpec& spec) {
   return g;
 }
 
+}  // namespace
+
 SliceMatrix compute_slice_matrix(const Trace& trace, int step, int iteration, int resolution, bool with_truth,
                                  int partial_samples, int threads) {
   require_in_range(threads, 0, kMaxSliceThreads, "threads");
@@ -235,9 +247,20 @@ SliceMatrix compute_slice_matrix(const Trace& trace, int step, int iteration, in
   // Each slice from its own spec alone (its true cost from a model and a cost of its own), into
   // its own place: the same matrix whatever the threads. At d = 7 a matrix is 28 slices of up to
   // 1024 cells, one batch each, so the threads share out slices rather than batches.
+  // The step's model, built once for all of them (read only, so shared by the threads); a step
+  // or iteration out of range is left to compute_slice to report.
+  std::optional<KrigingModel> model;
+  if (step >= 0 && step < static_cast<int>(trace.steps.size())) {
+    const SolveResult& solve = trace.steps[static_cast<std::size_t>(step)].solve;
+    const int iterations = static_cast<int>(solve.iterations.size());
+    const int k = iteration < 0 ? iterations - 1 : iteration;
+    if (k >= 0 && k < iterations) model.emplace(ego_model_at(solve, k, trace.scene.decision_box(), trace.scene.solver.ego.kriging));
+  }
+  const KrigingModel* shared = model ? &*model : nullptr;
   std::vector<SliceGrids> all(specs.size());
   split_among_threads(static_cast<Eigen::Index>(specs.size()), threads, [&](Eigen::Index i0, Eigen::Index i1) {
-    for (auto i = static_cast<std::size_t>(i0); i < static_cast<std::size_t>(i1); ++i) all[i] = compute_slice(trace, specs[i]);
+    for (auto i = static_cast<std::size_t>(i0); i < static_cast<std::size_t>(i1); ++i)
+      all[i] = compute_slice_with(trace, specs[i], shared);
   });
   m.diagonal.assign(std::make_move_iterator(all.begin()), std::make_move_iterator(all.begin() + m.d));
   m.pairs.assign(std::make_move_iterator(all.begin() + m.d), std::make_move_iterator(all.end()));

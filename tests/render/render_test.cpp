@@ -560,6 +560,29 @@ TEST(Views, TheSliceMatrixHoldsEveryPairAndA1DSliceAlongEachCoordinateThroughThe
     ASSERT_EQ(g.truth.cols(), 48);
     EXPECT_GE(g.truth.minCoeff(), st.cost - 1e-6) << "no plan on the slice beats the step's best evaluated one by much";
   }
+  // The matrix builds the step's model once for all its slices: each is, to the bit, the slice
+  // compute_slice makes alone, at the iteration asked for.
+  ASSERT_GE(st.solve.iterations.size(), 2u);
+  const SliceMatrix early = compute_slice_matrix(t, 2, 1, 12, true);
+  SliceSpec alone_spec;
+  alone_spec.step = 2;
+  alone_spec.iteration = 1;
+  alone_spec.resolution = 12;
+  alone_spec.with_truth = true;
+  alone_spec.dim_x = 0;
+  alone_spec.dim_y = 1;
+  const SliceGrids alone = compute_slice(t, alone_spec);
+  EXPECT_EQ(early.pair(1, 0).iteration, 1);
+  EXPECT_TRUE((early.pair(1, 0).mean.array() == alone.mean.array()).all());
+  EXPECT_TRUE((early.pair(1, 0).sd.array() == alone.sd.array()).all());
+  EXPECT_TRUE((early.pair(1, 0).log_ei.array() == alone.log_ei.array()).all());
+  EXPECT_FALSE((early.pair(1, 0).mean.array() == m.pair(1, 0).mean.array()).all()) << "iteration 1's model is not the last one's";
+  alone_spec.one_dim = true;
+  alone_spec.resolution = 48;
+  alone_spec.dim_x = d - 1;
+  const SliceGrids alone_1d = compute_slice(t, alone_spec);
+  EXPECT_TRUE((early.diagonal.back().mean.array() == alone_1d.mean.array()).all());
+  EXPECT_TRUE((early.diagonal.back().truth.array() == alone_1d.truth.array()).all());
   // The matrix layout exports every grid.
   Renderer r(context());
   std::vector<SliceGrids> grids;
