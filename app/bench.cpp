@@ -605,14 +605,14 @@ BenchTempFolder::BenchTempFolder(const std::string& name) {
   namespace fs = std::filesystem;
   std::error_code ec;
   const fs::path base = fs::temp_directory_path(ec);
-  const char* env = std::getenv("TMPDIR");
-  const std::string where = env != nullptr && *env != '\0' ? std::string(env) : "/tmp";
-  if (ec) throw InputError("TMPDIR", "expected a folder for bench render's frames, got \"" + where + "\"");
+  if (ec) {
+    const char* env = std::getenv("TMPDIR");
+    throw InputError("TMPDIR", "expected a folder for bench render's frames, got \"" +
+                                   std::string(env != nullptr && *env != '\0' ? env : "/tmp") + "\"");
+  }
   remove_stale_temp_files(base.string());
-  const fs::path folder = temp_name_for((base / name).string());
-  fs::create_directories(folder, ec);
-  if (ec) throw InputError("TMPDIR", "expected a writable folder for bench render's frames, got \"" + base.string() + "\" (" + ec.message() + ")");
-  path_ = folder;
+  path_ = temp_name_for((base / name).string());
+  prepare_output_folder(path_.string(), "TMPDIR");
 }
 
 int bench_render(int argc, char** argv, int first) {

@@ -71,14 +71,6 @@ void predict_cells(Eigen::Index cells, int requested, const Work& work) {
 
 // compute_slice, with the step's Kriging model given (built once for the slices of a matrix)
 // or, when null, rebuilt here from the trace.
-SliceGrids compute_slice_with(const Trace& trace, const SliceSpec& spec, const KrigingModel* prebuilt);
-
-}  // namespace
-
-SliceGrids compute_slice(const Trace& trace, const SliceSpec& spec) { return compute_slice_with(trace, spec, nullptr); }
-
-namespace {
-
 SliceGrids compute_slice_with(const Trace& trace, const SliceSpec& spec, const KrigingModel* prebuilt) {
   const int nsteps = static_cast<int>(trace.steps.size());
   if (spec.step < 0 || spec.step >= nsteps)
@@ -217,6 +209,8 @@ SliceGrids compute_slice_with(const Trace& trace, const SliceSpec& spec, const K
 }
 
 }  // namespace
+
+SliceGrids compute_slice(const Trace& trace, const SliceSpec& spec) { return compute_slice_with(trace, spec, nullptr); }
 
 SliceMatrix compute_slice_matrix(const Trace& trace, int step, int iteration, int resolution, bool with_truth,
                                  int partial_samples, int threads) {

@@ -29,9 +29,10 @@ struct Result {
   std::string stdout_;  // stdout alone (for what a program parses: a progress line on stderr never mixes in)
 };
 
-Result egompc(const std::string& args) {
+// env: assignments for this run alone, before the command ("PATH=/nowhere TMPDIR=/x"), or "".
+Result egompc(const std::string& args, const std::string& env = "") {
   const std::string err_file = (fs::temp_directory_path() / ("egompc_cli_stderr_" + std::to_string(::getpid()))).string();
-  const std::string cmd = std::string(EGOMPC_BINARY) + " " + args + " 2>" + err_file;
+  const std::string cmd = (env.empty() ? "" : "env " + env + " ") + EGOMPC_BINARY + " " + args + " 2>" + err_file;
   FILE* p = popen(cmd.c_str(), "r");
   std::string out;
   std::array<char, 4096> buf{};
@@ -331,24 +332,12 @@ TEST(Cli, BenchRenderTimesThePngEncoderBesideStbOnTheSameFrame) {
   const fs::path stale = tmp / (".tmp.egompc_bench_png." + temp_host() + ".999999999");  // beyond any pid
   fs::create_directories(stale);
   std::ofstream(stale / "frame_0.png") << "left by a killed bench";
-  const char* old_tmp = std::getenv("TMPDIR");
-  const std::string saved = old_tmp ? old_tmp : "";
-  ::setenv("TMPDIR", tmp.c_str(), 1);
-  const Result r = egompc("bench render --frames 2 --repeats 1 --scenes " + kScenes + " --json");
-  if (old_tmp) ::setenv("TMPDIR", saved.c_str(), 1);
-  else ::unsetenv("TMPDIR");
+  const std::string bench = "bench render --frames 2 --repeats 1 --scenes " + kScenes + " --json";
+  const Result r = egompc(bench, "TMPDIR=" + tmp.string());
   ASSERT_EQ(r.code, 0) << r.out;
-  {  // no such folder: said, before any work (egompc() itself needs a TMPDIR, so a shell here)
-    const std::string cmd = "TMPDIR=" + (tmp / "missing").string() + " " + EGOMPC_BINARY +
-                            " bench render --frames 2 --repeats 1 --scenes " + kScenes + " --json 2>&1";
-    FILE* p = popen(cmd.c_str(), "r");
-    std::string out;
-    std::array<char, 4096> buf{};
-    while (std::size_t n = std::fread(buf.data(), 1, buf.size(), p)) out.append(buf.data(), n);
-    const int status = pclose(p);
-    EXPECT_EQ(WIFEXITED(status) ? WEXITSTATUS(status) : -1, 2) << out;
-    EXPECT_EQ(out.rfind("egompc: error: TMPDIR: expected a folder", 0), 0u) << out;
-  }
+  const Result missing = egompc(bench, "TMPDIR=" + (tmp / "missing").string());  // said, before any work
+  EXPECT_EQ(missing.code, 2) << missing.out;
+  EXPECT_EQ(missing.out.rfind("egompc: error: TMPDIR: expected a folder", 0), 0u) << missing.out;
   EXPECT_TRUE(fs::is_empty(tmp)) << "left in TMPDIR: " << fs::directory_iterator(tmp)->path();
   const auto j = nlohmann::json::parse(r.stdout_);
   EXPECT_EQ(j["frames"], 2);
@@ -391,14 +380,9 @@ TEST(Cli, RenderWritesAnMp4WithOneFramePerStep) {
 TEST(Cli, RenderWithoutFfmpegSaysSoAndExitsWith2) {
   const fs::path out = fresh_dir("noffmpeg");
   fs::create_directories(out);
-  const std::string cmd = "env PATH=/nonexistent " + std::string(EGOMPC_BINARY) + " render " + small_trace().string() +
-                          " --video " + (out / "x.mp4").string() + " 2>&1";
-  FILE* p = popen(cmd.c_str(), "r");
-  std::string msg(512, '\0');
-  msg.resize(std::fread(msg.data(), 1, msg.size(), p));
-  const int status = pclose(p);
-  EXPECT_EQ(WEXITSTATUS(status), 2) << msg;
-  EXPECT_NE(msg.find("ffmpeg was not found on PATH"), std::string::npos) << msg;
+  const Result r = egompc("render " + small_trace().string() + " --video " + (out / "x.mp4").string(), "PATH=/nonexistent");
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_NE(r.out.find("ffmpeg was not found on PATH"), std::string::npos) << r.out;
   EXPECT_TRUE(fs::is_empty(out));
 }
 
