@@ -1,6 +1,7 @@
 #include "render/gl_api.hpp"
 #include "render/gl_context.hpp"
 
+#include <cstring>
 #include <string>
 
 extern "C" {
@@ -74,6 +75,23 @@ PFNGLREADBUFFERPROC egompc_glReadBuffer = nullptr;
 }
 
 namespace egompc::render {
+
+namespace {
+bool pack_invert = false;
+
+bool current_context_has_extension(const char* name) {
+  if (!egompc_glGetStringi || !egompc_glGetIntegerv) return false;
+  GLint n = 0;
+  glGetIntegerv(GL_NUM_EXTENSIONS, &n);
+  for (GLint i = 0; i < n; ++i) {
+    const auto* e = reinterpret_cast<const char*>(glGetStringi(GL_EXTENSIONS, static_cast<GLuint>(i)));
+    if (e && std::strcmp(e, name) == 0) return true;
+  }
+  return false;
+}
+}  // namespace
+
+bool gl_has_pack_invert() { return pack_invert; }
 
 std::string GlContext::renderer() const {
   const auto* s = reinterpret_cast<const char*>(glGetString(GL_RENDERER));
@@ -155,6 +173,7 @@ const char* load_gl_functions(GlProcLoader loader) {
   egompc_glFramebufferRenderbuffer = reinterpret_cast<PFNGLFRAMEBUFFERRENDERBUFFERPROC>(get("glFramebufferRenderbuffer", true));
   egompc_glCheckFramebufferStatus = reinterpret_cast<PFNGLCHECKFRAMEBUFFERSTATUSPROC>(get("glCheckFramebufferStatus", true));
   egompc_glReadBuffer = reinterpret_cast<PFNGLREADBUFFERPROC>(get("glReadBuffer", true));
+  pack_invert = missing.empty() && current_context_has_extension("GL_MESA_pack_invert");
   return missing.c_str();
 }
 

@@ -153,4 +153,9 @@ using GlProcLoader = void* (*)(const char* name);
 // required functions that could not be found.
 const char* load_gl_functions(GlProcLoader loader);
 
+// Whether the context of the last load_gl_functions offers GL_MESA_pack_invert (glReadPixels
+// returning the top row first; every Mesa driver has it, llvmpipe included).
+bool gl_has_pack_invert();
+inline constexpr GLenum kGlPackInvertMesa = 0x8758;  // GL_PACK_INVERT_MESA; not in glcorearb.h
+
 }  // namespace egompc::render

@@ -46,7 +46,9 @@ ImU32 Colormap::at(double t) const {
   const float f = static_cast<float>(t - static_cast<double>(i));
   const auto& a = stops[i];
   const auto& b = stops[i + 1];
-  auto mix = [&](int k) { return static_cast<int>(std::lround(a[k] + f * (b[k] - a[k]))); };
+  // lround for the non-negative values here (a convex mix of stops in 0..255), without the
+  // call: the float widened to double plus 0.5 is exact, and truncating it is rounding half up.
+  auto mix = [&](int k) { return static_cast<int>(static_cast<double>(a[k] + f * (b[k] - a[k])) + 0.5); };
   return rgba(mix(0), mix(1), mix(2));
 }
 
@@ -257,10 +259,10 @@ void Plot::marker(double x, double y, Marker m, ImU32 color, float s) {
   if (c.x < area_.x - 1 || c.x > area_.right() + 1 || c.y < area_.y - 1 || c.y > area_.bottom() + 1) return;
   const ImU32 edge = rgba(20, 20, 20);
   switch (m) {
-    case Marker::Circle: dl_.AddCircle(c, s, color, 16, 1.8f); break;
+    case Marker::Circle: dl_.AddCircle(c, s, color, 0, 2.0f); break;
     case Marker::FilledCircle:
-      dl_.AddCircleFilled(c, s, color, 16);
-      dl_.AddCircle(c, s, edge, 16, 1.0f);
+      dl_.AddCircleFilled(c, s, color, 0);
+      dl_.AddCircle(c, s, edge, 0, 1.0f);
       break;
     case Marker::Square:
       dl_.AddRectFilled({c.x - s, c.y - s}, {c.x + s, c.y + s}, color);

@@ -86,11 +86,19 @@ ImTextureID Renderer::texture(const Image& image, bool smooth) {
   return reinterpret_cast<ImTextureID>(static_cast<std::intptr_t>(tex));
 }
 
-Image read_back(int width, int height) {
-  // Straight into the image, then flipped in place (GL's first row is the bottom one): one
-  // frame-sized buffer, not two (a second one cost a zeroed 3.7 MB and a copy per 1280 x 720 frame).
+Image read_back(int width, int height, bool driver_flip) {
   Image img(width, height);
   glPixelStorei(GL_PACK_ALIGNMENT, 1);
+  if (driver_flip && gl_has_pack_invert()) {
+    // Mesa writes the rows top first itself: no second pass over the frame (a 1280 x 720
+    // dashboard: 1.04 to 1.13 times the frames a second on llvmpipe).
+    glPixelStorei(kGlPackInvertMesa, GL_TRUE);
+    glReadPixels(0, 0, width, height, GL_RGBA, GL_UNSIGNED_BYTE, img.rgba.data());
+    glPixelStorei(kGlPackInvertMesa, GL_FALSE);
+    return img;
+  }
+  // Straight into the image, then flipped in place (GL's first row is the bottom one): one
+  // frame-sized buffer, not two (a second one cost a zeroed 3.7 MB and a copy per 1280 x 720 frame).
   glReadPixels(0, 0, width, height, GL_RGBA, GL_UNSIGNED_BYTE, img.rgba.data());
   const std::size_t row = static_cast<std::size_t>(width) * 4;
   std::vector<std::uint8_t> tmp(row);
@@ -135,7 +143,7 @@ Image Renderer::render(int width, int height, const std::function<void(ImDrawLis
 
   glBindFramebuffer(GL_FRAMEBUFFER, fbo_);
   glReadBuffer(GL_COLOR_ATTACHMENT0);
-  Image img = read_back(width, height);
+  Image img = read_back(width, height, driver_flip_);
   if (!frame_textures_.empty()) glDeleteTextures(static_cast<int>(frame_textures_.size()), frame_textures_.data());
   frame_textures_.clear();
   if (previous && previous != imgui_) ImGui::SetCurrentContext(previous);

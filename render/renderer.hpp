@@ -19,7 +19,9 @@ enum class FontRole { Small, Normal, Title };
 
 // The pixels of the bound read framebuffer (glReadBuffer), width x height from its lower left
 // corner, top row first: the one read-back of a Renderer's frame and of the window's screenshot.
-Image read_back(int width, int height);
+// GL gives the bottom row first; the rows are turned by the driver where it offers
+// GL_MESA_pack_invert and `driver_flip` is set, else here, row by row (the same pixels).
+Image read_back(int width, int height, bool driver_flip = true);
 // Uploads `image` into GL texture `texture` (RGBA8, linear filtering) on the current context:
 // how the window shows a frame drawn by render_frame.
 void upload_texture(unsigned texture, const Image& image);
@@ -37,6 +39,9 @@ public:
   // A texture for the frame being drawn (freed after it): an image, nearest or linear filtering.
   ImTextureID texture(const Image& image, bool smooth = false);
   ImFont* font(FontRole role) const { return fonts_[static_cast<int>(role)]; }
+  // Rows of the read-back turned by the driver where it can (the default), or always here:
+  // the same pixels either way (a test holds the two to it).
+  void set_driver_flip(bool on) { driver_flip_ = on; }
   bool has_real_font() const { return real_font_; }
   GlContext& context() { return context_; }
 
@@ -46,6 +51,7 @@ private:
   ImGuiContext* imgui_ = nullptr;
   ImFont* fonts_[3] = {nullptr, nullptr, nullptr};
   bool real_font_ = false;
+  bool driver_flip_ = true;
   unsigned fbo_ = 0, color_rb_ = 0;
   int fb_w_ = 0, fb_h_ = 0;
   std::vector<unsigned> frame_textures_;

@@ -134,6 +134,47 @@ TEST(Render, TheSameTraceRendersToIdenticalPngBytesTwice) {
   EXPECT_NE(a, encode_png(render_frame(r, layout_by_name_or_file("dashboard"), t, f, 1280, 720)));
 }
 
+TEST(Render, TheDriversRowOrderAndOursGiveTheSamePixels) {
+  Renderer r(context());
+  const Trace& t = fig8_trace();
+  FrameSpec f;
+  f.step = 3;
+  const Image by_driver = render_frame(r, layout_by_name_or_file("dashboard"), t, f, 1280, 720);
+  // Mesa offers GL_MESA_pack_invert on every driver; the comparison below is only worth
+  // something if the driver's path was the one taken.
+  if (r.context().renderer().find("llvmpipe") != std::string::npos) {
+    EXPECT_TRUE(gl_has_pack_invert());
+  }
+  r.set_driver_flip(false);
+  const Image by_us = render_frame(r, layout_by_name_or_file("dashboard"), t, f, 1280, 720);
+  ASSERT_EQ(by_driver.width, by_us.width);
+  ASSERT_EQ(by_driver.height, by_us.height);
+  EXPECT_TRUE(by_driver.rgba == by_us.rgba);
+  // And top row first in both: the header band is at the top.
+  const std::uint8_t* top = by_us.pixel(640, 2);
+  const std::uint8_t* bottom = by_us.pixel(640, 717);
+  EXPECT_EQ(top[0], 242);
+  EXPECT_EQ(top[1], 244);
+  EXPECT_EQ(top[2], 248);
+  EXPECT_FALSE(bottom[0] == 242 && bottom[1] == 244 && bottom[2] == 248);
+}
+
+TEST(Render, ColormapsRoundEachChannelAsLroundDoes) {
+  for (const char* name : {"viridis", "magma", "diverging"}) {
+    const Colormap& c = colormap_by_name(name);
+    for (int i = 0; i <= 200000; ++i) {
+      const double t = i / 200000.0;
+      // The reference: the same interpolation, rounded by the C library.
+      double u = t * static_cast<double>(c.stops.size() - 1);
+      const auto k = std::min(static_cast<std::size_t>(u), c.stops.size() - 2);
+      const float w = static_cast<float>(u - static_cast<double>(k));
+      int rgb[3];
+      for (int j = 0; j < 3; ++j) rgb[j] = static_cast<int>(std::lround(c.stops[k][j] + w * (c.stops[k + 1][j] - c.stops[k][j])));
+      ASSERT_EQ(c.at(t), rgba(rgb[0], rgb[1], rgb[2])) << name << " at " << t;
+    }
+  }
+}
+
 TEST(Render, OsmesaAndEglGiveTheSamePictureWithinASmallTolerance) {
   std::string why;
   if (!offscreen_backend_available("osmesa", &why)) GTEST_SKIP() << "OSMesa unavailable: " << why;
