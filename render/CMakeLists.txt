@@ -23,6 +23,7 @@ set_target_properties(egompc_imgui_opengl3 PROPERTIES EXPORT_NAME imgui_opengl3 
 add_library(egompc_render STATIC
   canvas.cpp
   charts.cpp
+  contours.cpp
   gl_api.cpp
   export.cpp
   frame.cpp

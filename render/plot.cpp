@@ -1,5 +1,7 @@
 #include "render/plot.hpp"
 
+#include "render/contours.hpp"
+
 #include <algorithm>
 #include <cfloat>
 #include <cmath>
@@ -363,38 +365,21 @@ void Plot::heatmap(const Eigen::VectorXd& xs, const Eigen::VectorXd& ys, const E
 void Plot::contours(const Eigen::VectorXd& xs, const Eigen::VectorXd& ys, const Eigen::MatrixXd& v,
                     const std::vector<double>& levels, ImU32 color, float width) {
   dl_.PushClipRect({area_.x, area_.y}, {area_.right(), area_.bottom()}, true);
-  // Marching squares; a saddle is resolved by the cell's mean.
-  for (double L : levels) {
-    for (Eigen::Index r = 0; r + 1 < ys.size(); ++r) {
-      for (Eigen::Index c = 0; c + 1 < xs.size(); ++c) {
-        const double a = v(r, c), b = v(r, c + 1), d = v(r + 1, c), e = v(r + 1, c + 1);  // a b / d e (row r at bottom)
-        const int idx = (a > L) | ((b > L) << 1) | ((e > L) << 2) | ((d > L) << 3);
-        if (idx == 0 || idx == 15) continue;
-        auto lerp = [&](double p, double q, double x0, double y0, double x1, double y1) {
-          const double t = (L - p) / (q - p);
-          return px(x0 + t * (x1 - x0), y0 + t * (y1 - y0));
-        };
-        const double X0 = xs[c], X1 = xs[c + 1], Y0 = ys[r], Y1 = ys[r + 1];
-        const ImVec2 bottom = lerp(a, b, X0, Y0, X1, Y0), right = lerp(b, e, X1, Y0, X1, Y1);
-        const ImVec2 top = lerp(d, e, X0, Y1, X1, Y1), left = lerp(a, d, X0, Y0, X0, Y1);
-        auto seg = [&](ImVec2 p, ImVec2 q) { dl_.AddLine(p, q, color, width); };
-        const bool centre_high = 0.25 * (a + b + d + e) > L;
-        switch (idx) {
-          case 1: case 14: seg(left, bottom); break;
-          case 2: case 13: seg(bottom, right); break;
-          case 3: case 12: seg(left, right); break;
-          case 4: case 11: seg(right, top); break;
-          case 6: case 9: seg(bottom, top); break;
-          case 7: case 8: seg(left, top); break;
-          case 5:
-            if (centre_high) { seg(left, top); seg(bottom, right); } else { seg(left, bottom); seg(right, top); }
-            break;
-          case 10:
-            if (centre_high) { seg(left, bottom); seg(right, top); } else { seg(left, top); seg(bottom, right); }
-            break;
-          default: break;
-        }
+  std::vector<Eigen::Vector2d> pixels;
+  std::vector<ImVec2> drawn;
+  for (const double L : levels) {
+    for (const ContourLine& line : contour_lines(xs, ys, v, L)) {
+      pixels.clear();
+      for (const Eigen::Vector2d& q : line.points) {
+        const ImVec2 p = px(q.x(), q.y());
+        pixels.emplace_back(p.x, p.y);
       }
+      // A tenth of a pixel: the points a 1 px antialiased line can show.
+      const std::vector<Eigen::Vector2d> kept = simplify_polyline(pixels, line.closed, 0.1);
+      if (kept.size() < 2) continue;
+      drawn.clear();
+      for (const Eigen::Vector2d& q : kept) drawn.push_back({static_cast<float>(q.x()), static_cast<float>(q.y())});
+      dl_.AddPolyline(drawn.data(), static_cast<int>(drawn.size()), color, line.closed ? ImDrawFlags_Closed : 0, width);
     }
   }
   dl_.PopClipRect();

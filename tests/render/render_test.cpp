@@ -13,6 +13,7 @@
 #include "engine/mpc/cost.hpp"
 #include "engine/mpc/simulate.hpp"
 #include "render/canvas.hpp"
+#include "render/contours.hpp"
 #include "render/image.hpp"
 #include "render/linking.hpp"
 #include "render/map_parts.hpp"
@@ -728,6 +729,136 @@ TEST(Views, PartialDependenceAveragesTheModelOverSamplesOfTheOtherCoordinates) {
 }
 
 // Worker counts follow the affinity mask (taskset, a Slurm allocation), not the machine's CPUs.
+namespace {
+Eigen::MatrixXd grid_of(const Eigen::VectorXd& xs, const Eigen::VectorXd& ys, double (*f)(double, double)) {
+  Eigen::MatrixXd v(ys.size(), xs.size());
+  for (Eigen::Index r = 0; r < ys.size(); ++r)
+    for (Eigen::Index c = 0; c < xs.size(); ++c) v(r, c) = f(xs[c], ys[r]);
+  return v;
+}
+// Grid edges whose two values lie on either side of `level`: each is one point of a line.
+int crossings(const Eigen::MatrixXd& v, double level) {
+  int n = 0;
+  for (Eigen::Index r = 0; r < v.rows(); ++r)
+    for (Eigen::Index c = 0; c < v.cols(); ++c) {
+      if (c + 1 < v.cols()) n += (v(r, c) > level) != (v(r, c + 1) > level);
+      if (r + 1 < v.rows()) n += (v(r, c) > level) != (v(r + 1, c) > level);
+    }
+  return n;
+}
+}  // namespace
+
+TEST(Contours, ACircleIsOneClosedLineThroughEveryEdgeItCrosses) {
+  const Eigen::VectorXd xs = Eigen::VectorXd::LinSpaced(65, -1.0, 1.0), ys = Eigen::VectorXd::LinSpaced(57, -1.0, 1.0);
+  const Eigen::MatrixXd v = grid_of(xs, ys, [](double x, double y) { return x * x + y * y; });
+  const auto lines = contour_lines(xs, ys, v, 0.25);
+  ASSERT_EQ(lines.size(), 1u);
+  EXPECT_TRUE(lines[0].closed);
+  EXPECT_EQ(static_cast<int>(lines[0].points.size()), crossings(v, 0.25));
+  const std::vector<Eigen::Vector2d>& p = lines[0].points;
+  for (std::size_t k = 0; k < p.size(); ++k) {
+    EXPECT_NEAR(p[k].norm(), 0.5, 0.01);
+    // Consecutive points are in one cell: the line goes round, not across.
+    const Eigen::Vector2d step = p[(k + 1) % p.size()] - p[k];
+    EXPECT_LE(std::abs(step.x()), 2.0 / 64 + 1e-12);
+    EXPECT_LE(std::abs(step.y()), 2.0 / 56 + 1e-12);
+  }
+}
+
+TEST(Contours, APlaneGivesOneOpenLineFromBorderToBorderAndAGapWhereAValueIsMissing) {
+  const Eigen::VectorXd xs = Eigen::VectorXd::LinSpaced(21, 0.0, 1.0), ys = Eigen::VectorXd::LinSpaced(11, 0.0, 2.0);
+  Eigen::MatrixXd v = grid_of(xs, ys, [](double x, double y) { return x + 0.0 * y; });
+  auto lines = contour_lines(xs, ys, v, 0.33);
+  ASSERT_EQ(lines.size(), 1u);
+  EXPECT_FALSE(lines[0].closed);
+  ASSERT_EQ(lines[0].points.size(), 11u);  // one edge in each grid row
+  const double y_first = lines[0].points.front().y(), y_last = lines[0].points.back().y();
+  EXPECT_EQ(std::min(y_first, y_last), 0.0);
+  EXPECT_EQ(std::max(y_first, y_last), 2.0);
+  for (const auto& q : lines[0].points) EXPECT_NEAR(q.x(), 0.33, 1e-12);
+  // A value that is not a number: the cells around it have no crossing, the line two pieces.
+  v(5, 6) = std::nan("");
+  lines = contour_lines(xs, ys, v, 0.33);
+  ASSERT_EQ(lines.size(), 2u);
+  for (const auto& l : lines) {
+    EXPECT_FALSE(l.closed);
+    for (const auto& q : l.points) EXPECT_TRUE(q.allFinite());
+  }
+  // No crossing at all: no line; too small a grid: none either.
+  EXPECT_TRUE(contour_lines(xs, ys, v, 5.0).empty());
+  EXPECT_TRUE(contour_lines(xs.head(1), ys, v.leftCols(1), 0.33).empty());
+}
+
+TEST(Contours, TwoBumpsGiveTwoLoops) {
+  const Eigen::VectorXd xs = Eigen::VectorXd::LinSpaced(81, -2.0, 2.0), ys = Eigen::VectorXd::LinSpaced(41, -1.0, 1.0);
+  const Eigen::MatrixXd v = grid_of(xs, ys, [](double x, double y) {
+    return std::exp(-4 * ((x - 1) * (x - 1) + y * y)) + std::exp(-4 * ((x + 1) * (x + 1) + y * y));
+  });
+  const auto lines = contour_lines(xs, ys, v, 0.5);
+  ASSERT_EQ(lines.size(), 2u);
+  int points = 0;
+  for (const auto& l : lines) {
+    EXPECT_TRUE(l.closed);
+    points += static_cast<int>(l.points.size());
+    // Each loop round one bump: every point on one side of x = 0.
+    const double side = l.points.front().x();
+    for (const auto& q : l.points) EXPECT_GT(q.x() * side, 0.0);
+  }
+  EXPECT_EQ(points, crossings(v, 0.5));
+}
+
+TEST(Contours, ASaddleCellIsResolvedByItsMeanAndTheLinesStayApart) {
+  // x y just above 0: the cells at the origin have their high corners on a diagonal, and a
+  // centre below the level, so the two branches of the hyperbola do not join there.
+  const Eigen::VectorXd xs = Eigen::VectorXd::LinSpaced(20, -1.0, 1.0), ys = xs;
+  const Eigen::MatrixXd v = grid_of(xs, ys, [](double x, double y) { return x * y; });
+  const auto lines = contour_lines(xs, ys, v, 0.001);
+  ASSERT_EQ(lines.size(), 2u);
+  for (const auto& l : lines) {
+    EXPECT_FALSE(l.closed);
+    const double sx = l.points.front().x() + l.points.back().x();
+    for (const auto& q : l.points) EXPECT_GT(q.x() * sx, 0.0) << "a branch stays in its quadrant";
+  }
+  // Just below 0 the same cells join the other pair of corners: two branches again, in the
+  // other two quadrants.
+  const auto below = contour_lines(xs, ys, v, -0.001);
+  ASSERT_EQ(below.size(), 2u);
+  for (const auto& l : below)
+    for (const auto& q : l.points) EXPECT_LT(q.x() * q.y(), 0.0);
+}
+
+TEST(Contours, SimplifyingKeepsEveryDroppedPointWithinTheTolerance) {
+  // Collinear points go; the ends stay.
+  std::vector<Eigen::Vector2d> straight;
+  for (int k = 0; k <= 10; ++k) straight.emplace_back(k, 2.0 * k);
+  const auto s = simplify_polyline(straight, false, 0.1);
+  ASSERT_EQ(s.size(), 2u);
+  EXPECT_EQ(s.front(), straight.front());
+  EXPECT_EQ(s.back(), straight.back());
+  // A circle of 200 points: far fewer kept, each dropped one within the tolerance of the result.
+  std::vector<Eigen::Vector2d> circle;
+  for (int k = 0; k < 200; ++k) circle.emplace_back(50 * std::cos(k * 2 * M_PI / 200), 50 * std::sin(k * 2 * M_PI / 200));
+  for (const double tol : {0.1, 1.0}) {
+    const auto kept = simplify_polyline(circle, true, tol);
+    EXPECT_LT(kept.size(), circle.size() / 2);
+    EXPECT_GE(kept.size(), 4u);
+    EXPECT_EQ(kept.front(), circle.front());
+    for (const auto& p : circle) {
+      double best = 1e300;
+      for (std::size_t k = 0; k < kept.size(); ++k) {  // closed: the last point joins the first
+        const Eigen::Vector2d a = kept[k], b = kept[(k + 1) % kept.size()], ab = b - a;
+        const double t = std::clamp((p - a).dot(ab) / ab.squaredNorm(), 0.0, 1.0);
+        best = std::min(best, (p - (a + t * ab)).norm());
+      }
+      EXPECT_LE(best, tol + 1e-9);
+    }
+  }
+  // A zigzag taller than the tolerance keeps every corner.
+  std::vector<Eigen::Vector2d> zigzag;
+  for (int k = 0; k < 9; ++k) zigzag.emplace_back(k, k % 2 ? 1.0 : 0.0);
+  EXPECT_EQ(simplify_polyline(zigzag, false, 0.5).size(), zigzag.size());
+}
+
 TEST(Image, UsableCpusFollowTheAffinityMask) {
   cpu_set_t saved;
   ASSERT_EQ(sched_getaffinity(0, sizeof saved, &saved), 0);
