@@ -430,13 +430,24 @@ void GuiApp::draw_ui() {
 
   ImGui::SetNextWindowPos({vp->Pos.x + side, vp->Pos.y});
   ImGui::SetNextWindowSize({vp->Size.x - side, vp->Size.y - bottom});
-  ImGui::Begin("view", nullptr, ImGuiWindowFlags_NoDecoration | ImGuiWindowFlags_NoMove);
+  // No padding and no background of its own (the window is cleared to the same colour): the
+  // view is shown pixel for pixel wherever it fits, and llvmpipe fills no second layer under it.
+  ImGui::PushStyleVar(ImGuiStyleVar_WindowPadding, {0.0f, 0.0f});
+  ImGui::Begin("view", nullptr, ImGuiWindowFlags_NoDecoration | ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoBackground);
+  ImGui::PopStyleVar();
   const ImVec2 avail = ImGui::GetContentRegionAvail();
-  const float scale = std::min(avail.x / view_w_, avail.y / view_h_);
+  const float scale = std::min(1.0f, std::min(avail.x / view_w_, avail.y / view_h_));
   const ImVec2 size{view_w_ * scale, view_h_ * scale};
-  const ImVec2 origin = ImGui::GetCursorScreenPos();
+  ImVec2 origin = ImGui::GetCursorScreenPos();  // centred, on whole pixels
+  origin.x += std::floor(std::max(0.0f, avail.x - size.x) / 2);
+  origin.y += std::floor(std::max(0.0f, avail.y - size.y) / 2);
+  ImGui::SetCursorScreenPos(origin);
   view_origin_ = origin;
   view_scale_ = scale;
+  // One texel a pixel: nearest (the same values, and cheaper for llvmpipe); scaled down: linear.
+  glBindTexture(GL_TEXTURE_2D, view_tex_);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, scale == 1.0f ? GL_NEAREST : GL_LINEAR);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, scale == 1.0f ? GL_NEAREST : GL_LINEAR);
   ImGui::Image(reinterpret_cast<ImTextureID>(static_cast<std::intptr_t>(view_tex_)), size);
   const ImVec2 m = ImGui::GetMousePos();
   const float fx = (m.x - origin.x) / scale, fy = (m.y - origin.y) / scale;
@@ -616,7 +627,8 @@ int GuiApp::run(const Json& script, const std::string& screenshot_at_end) {
     glfwGetFramebufferSize(ctx_.window(), &w, &h);
     glBindFramebuffer(GL_FRAMEBUFFER, 0);
     glViewport(0, 0, w, h);
-    glClearColor(0.93f, 0.94f, 0.96f, 1.0f);
+    const ImVec4 bg = ImGui::GetStyle().Colors[ImGuiCol_WindowBg];  // the view window has no background of its own
+    glClearColor(bg.x, bg.y, bg.z, 1.0f);
     glClear(GL_COLOR_BUFFER_BIT);
     ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
     if (!screenshot_file_.empty()) {

@@ -104,8 +104,9 @@ TEST(Gui, AScriptedSessionUnderXvfbRunsScrubsMovesTheGoalAndExports) {
   EXPECT_EQ(w, 1600);
   EXPECT_EQ(h, 900);
   auto px = [&](int x, int y) { return shot + (static_cast<std::size_t>(y) * w + x) * 4; };
-  // The view's header bar (242, 244, 248) right of the side panel, near the top.
-  const unsigned char* header = px(900, 18);
+  // The view's header bar (242, 244, 248) right of the side panel, near the top, past the
+  // end of its text.
+  const unsigned char* header = px(1550, 18);
   EXPECT_NEAR(header[0], 242, 4);
   EXPECT_NEAR(header[2], 248, 4);
   // The heatmaps: many distinct colours in the view's upper right quadrant.
@@ -218,6 +219,46 @@ TEST(Gui, AUsersTraceIsShownAndExportedButNotReRun) {
   ASSERT_NE(frame, nullptr);
   EXPECT_GE(w, 640);
   stbi_image_free(frame);
+  fs::remove_all(dir);
+}
+
+TEST(Gui, TheViewIsShownPixelForPixelWhereItFits) {
+  if (run_shell("command -v xvfb-run") != 0) GTEST_SKIP() << "xvfb-run is not installed (Debian's xvfb)";
+  const fs::path dir = fs::temp_directory_path() / ("egompc_gui_pixels_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const std::string d = dir.string();
+  std::ofstream(dir / "script.json") << R"([
+    {"action": "run"}, {"action": "wait"}, {"action": "step", "value": 2},
+    {"action": "export_png", "file": ")" + d + R"(/frame.png"},
+    {"action": "screenshot", "file": ")" + d + R"(/window.png"}
+  ])";
+  std::string out;
+  const int code = run_shell("timeout 120 xvfb-run -a -s '-screen 0 1600x900x24' " + std::string(EGOMPC_BINARY) + " gui " +
+                                 EGOMPC_SOURCE_DIR + "/scenes/fig8.json --size 1600x900 --script " + d + "/script.json",
+                             &out);
+  ASSERT_EQ(code, 0) << out;
+  int fw = 0, fh = 0, ww = 0, wh = 0, n = 0;
+  unsigned char* frame = stbi_load((dir / "frame.png").c_str(), &fw, &fh, &n, 4);
+  unsigned char* shot = stbi_load((dir / "window.png").c_str(), &ww, &wh, &n, 4);
+  ASSERT_NE(frame, nullptr);
+  ASSERT_NE(shot, nullptr);
+  // The view region: right of the 330 px side panel, above the 92 px timeline; the frame
+  // centred in it on whole pixels.
+  ASSERT_LE(fw, ww - 330);
+  ASSERT_LE(fh, wh - 92);
+  const int x0 = 330 + (ww - 330 - fw) / 2, y0 = (wh - 92 - fh) / 2;
+  // The header band (its text included: a scaled view would blur the glyphs' edges) is the
+  // frame's, byte for byte. Below it the mouse may hover the view and draw over it.
+  int differing = 0;
+  for (int y = 0; y < 30; ++y)
+    for (int x = 0; x < fw; ++x)
+      for (int c = 0; c < 3; ++c)
+        differing += frame[(static_cast<std::size_t>(y) * fw + x) * 4 + c] !=
+                     shot[(static_cast<std::size_t>(y0 + y) * ww + x0 + x) * 4 + c];
+  EXPECT_EQ(differing, 0);
+  stbi_image_free(frame);
+  stbi_image_free(shot);
   fs::remove_all(dir);
 }
 
