@@ -1,7 +1,7 @@
 // Level lines of a gridded function, as polylines: marching squares (a saddle resolved by the
 // cell's mean), its segments joined through the grid edges they share. Drawn joined, a line has
 // no overlapping ends at its joints (translucent lines showed a bead at each one), and
-// simplified to what a pixel can show it needs a third of the triangles or fewer.
+// simplified to what a pixel can show it needs fewer triangles.
 #pragma once
 
 #include <Eigen/Dense>
@@ -16,8 +16,8 @@ struct ContourLine {
 };
 
 // The lines where values(r, c), at (xs[c], ys[r]), crosses `level`. Each point is where the line
-// crosses a grid edge, interpolated linearly; a line ends where it leaves the grid. A value that
-// is not a number counts as below every level, as in the cell test before this joined lines.
+// crosses a grid edge, interpolated linearly; a line ends where it leaves the grid, and at a
+// cell with a value that is not finite (no crossing can be placed in it).
 std::vector<ContourLine> contour_lines(const Eigen::VectorXd& xs, const Eigen::VectorXd& ys, const Eigen::MatrixXd& values,
                                        double level);
 
