@@ -26,6 +26,24 @@ int run_shell(const std::string& cmd, std::string* out = nullptr) {
   if (out) *out = s;
   return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
 }
+
+// The window under Xvfb (a 1600 x 900 screen) on `input` (a file under the source tree), playing
+// `script` (a JSON list of actions, written to DIR/script.json); its exit code, its output in *out.
+int run_window_script(const fs::path& dir, const std::string& input, const std::string& script, std::string* out,
+                      const std::string& seconds = "120") {
+  std::ofstream(dir / "script.json") << script;
+  return run_shell("timeout " + seconds + " xvfb-run -a -s '-screen 0 1600x900x24' " + std::string(EGOMPC_BINARY) + " gui " +
+                       EGOMPC_SOURCE_DIR + "/" + input + " --script " + (dir / "script.json").string(),
+                   out);
+}
+
+// A fresh folder for a test's files under the temporary folder.
+fs::path fresh_dir(const std::string& name) {
+  const fs::path dir = fs::temp_directory_path() / (name + "_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  return dir;
+}
 }  // namespace
 
 TEST(Gui, WithoutADisplayItSaysSoInOneLineAndPointsToRender) {
@@ -40,9 +58,7 @@ TEST(Gui, WithoutADisplayItSaysSoInOneLineAndPointsToRender) {
 
 TEST(Gui, AScriptedSessionUnderXvfbRunsScrubsMovesTheGoalAndExports) {
   if (run_shell("command -v xvfb-run") != 0) GTEST_SKIP() << "xvfb-run is not installed (Debian's xvfb)";
-  const fs::path dir = fs::temp_directory_path() / ("egompc_gui_test_" + std::to_string(::getpid()));
-  fs::remove_all(dir);
-  fs::create_directories(dir);
+  const fs::path dir = fresh_dir("egompc_gui_test");
   const std::string d = dir.string();
   std::ofstream(dir / "script.json") << R"([
     {"action": "run"}, {"action": "wait"},
@@ -119,9 +135,7 @@ TEST(Gui, AScriptedSessionUnderXvfbRunsScrubsMovesTheGoalAndExports) {
 
 TEST(Gui, APolygonsVertexMovesByScriptAndByTheRealMouseAndAZeroAreaMoveIsRefused) {
   if (run_shell("command -v xvfb-run") != 0) GTEST_SKIP() << "xvfb-run is not installed (Debian's xvfb)";
-  const fs::path dir = fs::temp_directory_path() / ("egompc_gui_polygon_test_" + std::to_string(::getpid()));
-  fs::remove_all(dir);
-  fs::create_directories(dir);
+  const fs::path dir = fresh_dir("egompc_gui_polygon_test");
   const std::string d = dir.string();
   auto scene = nlohmann::json::parse(std::ifstream(std::string(EGOMPC_SOURCE_DIR) + "/scenes/fig8.json"));
   scene["zones"] = nlohmann::json::parse(R"([{"shape": "polygon", "vertices": [[7, 12], [10, 12], [8.5, 16]]}])");
@@ -164,9 +178,7 @@ TEST(Gui, APolygonsVertexMovesByScriptAndByTheRealMouseAndAZeroAreaMoveIsRefused
 TEST(Gui, TheRealMouseResizesAZoneByItsCornerAndMovesTheGoalByAClick) {
   if (run_shell("command -v xvfb-run") != 0 || run_shell("command -v xdotool") != 0)
     GTEST_SKIP() << "xvfb-run or xdotool is not installed (Debian's xvfb, xdotool)";
-  const fs::path dir = fs::temp_directory_path() / ("egompc_gui_mouse_test_" + std::to_string(::getpid()));
-  fs::remove_all(dir);
-  fs::create_directories(dir);
+  const fs::path dir = fresh_dir("egompc_gui_mouse_test");
   const std::string d = dir.string();
   std::ofstream(dir / "script.json") << R"([{"action": "sleep", "seconds": 0.5},
     {"action": "locate", "x": 10, "y": 16}, {"action": "locate", "x": 18, "y": 8},
@@ -196,19 +208,14 @@ TEST(Gui, TheRealMouseResizesAZoneByItsCornerAndMovesTheGoalByAClick) {
 
 TEST(Gui, AUsersTraceIsShownAndExportedButNotReRun) {
   if (run_shell("command -v xvfb-run") != 0) GTEST_SKIP() << "xvfb-run is not installed (Debian's xvfb)";
-  const fs::path dir = fs::temp_directory_path() / ("egompc_gui_user_" + std::to_string(::getpid()));
-  fs::remove_all(dir);
-  fs::create_directories(dir);
+  const fs::path dir = fresh_dir("egompc_gui_user");
   const std::string d = dir.string();
-  std::ofstream(dir / "script.json") << R"([
+  std::string out;
+  const int code = run_window_script(dir, "tests/data/traces/double_integrator_user.json", R"([
     {"action": "run"}, {"action": "wait"}, {"action": "step", "value": 2},
     {"action": "export_png", "file": ")" + d + R"(/frame.png"},
     {"action": "save_trace", "file": ")" + d + R"(/trace.jsonl"}
-  ])";
-  std::string out;
-  const int code = run_shell("timeout 120 xvfb-run -a " + std::string(EGOMPC_BINARY) + " gui " + EGOMPC_SOURCE_DIR +
-                                 "/tests/data/traces/double_integrator_user.json --script " + d + "/script.json",
-                             &out);
+  ])", &out);
   ASSERT_EQ(code, 0) << out;
   // The run was refused (the model lives in the program that made the trace): the trace is the one loaded.
   const auto trace = read_trace_lines((dir / "trace.jsonl").string());
@@ -224,19 +231,14 @@ TEST(Gui, AUsersTraceIsShownAndExportedButNotReRun) {
 
 TEST(Gui, TheViewIsShownPixelForPixelWhereItFits) {
   if (run_shell("command -v xvfb-run") != 0) GTEST_SKIP() << "xvfb-run is not installed (Debian's xvfb)";
-  const fs::path dir = fs::temp_directory_path() / ("egompc_gui_pixels_" + std::to_string(::getpid()));
-  fs::remove_all(dir);
-  fs::create_directories(dir);
+  const fs::path dir = fresh_dir("egompc_gui_pixels");
   const std::string d = dir.string();
-  std::ofstream(dir / "script.json") << R"([
+  std::string out;
+  const int code = run_window_script(dir, "scenes/fig8.json", R"([
     {"action": "run"}, {"action": "wait"}, {"action": "step", "value": 2},
     {"action": "export_png", "file": ")" + d + R"(/frame.png"},
     {"action": "screenshot", "file": ")" + d + R"(/window.png"}
-  ])";
-  std::string out;
-  const int code = run_shell("timeout 120 xvfb-run -a -s '-screen 0 1600x900x24' " + std::string(EGOMPC_BINARY) + " gui " +
-                                 EGOMPC_SOURCE_DIR + "/scenes/fig8.json --size 1600x900 --script " + d + "/script.json",
-                             &out);
+  ])", &out);
   ASSERT_EQ(code, 0) << out;
   int fw = 0, fh = 0, ww = 0, wh = 0, n = 0;
   unsigned char* frame = stbi_load((dir / "frame.png").c_str(), &fw, &fh, &n, 4);
@@ -265,9 +267,7 @@ TEST(Gui, TheViewIsShownPixelForPixelWhereItFits) {
 TEST(Gui, HoveringAPointOfASliceDrawsItsPredictedPathOnTheMap) {
   if (run_shell("command -v xvfb-run") != 0 || run_shell("command -v xdotool") != 0)
     GTEST_SKIP() << "xvfb-run or xdotool is not installed (Debian's xvfb, xdotool)";
-  const fs::path dir = fs::temp_directory_path() / ("egompc_gui_hover_test_" + std::to_string(::getpid()));
-  fs::remove_all(dir);
-  fs::create_directories(dir);
+  const fs::path dir = fresh_dir("egompc_gui_hover_test");
   const std::string d = dir.string();
   // A screenshot with the mouse off the view, then one with it on the point (0.6, -0.6) of the
   // mean slice (coordinates 0 and 1 of u_h), moved there by the real mouse.
