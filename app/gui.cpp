@@ -445,6 +445,7 @@ void GuiApp::draw_ui() {
   view_origin_ = origin;
   view_scale_ = scale;
   // One texel a pixel: nearest (the same values, and cheaper for llvmpipe); scaled down: linear.
+  // Set here, for every frame, as the scale is known only here.
   glBindTexture(GL_TEXTURE_2D, view_tex_);
   glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, scale == 1.0f ? GL_NEAREST : GL_LINEAR);
   glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, scale == 1.0f ? GL_NEAREST : GL_LINEAR);

@@ -173,7 +173,17 @@ const char* load_gl_functions(GlProcLoader loader) {
   egompc_glFramebufferRenderbuffer = reinterpret_cast<PFNGLFRAMEBUFFERRENDERBUFFERPROC>(get("glFramebufferRenderbuffer", true));
   egompc_glCheckFramebufferStatus = reinterpret_cast<PFNGLCHECKFRAMEBUFFERSTATUSPROC>(get("glCheckFramebufferStatus", true));
   egompc_glReadBuffer = reinterpret_cast<PFNGLREADBUFFERPROC>(get("glReadBuffer", true));
-  pack_invert = missing.empty() && current_context_has_extension("GL_MESA_pack_invert");
+  // The extensions are the driver's: scanned again only when the renderer changes, not at each
+  // make_current (a Renderer makes its context current every frame).
+  static std::string scanned_renderer;
+  const auto* renderer = missing.empty() ? reinterpret_cast<const char*>(glGetString(GL_RENDERER)) : nullptr;
+  if (!renderer) {
+    pack_invert = false;
+    scanned_renderer.clear();
+  } else if (scanned_renderer != renderer) {
+    pack_invert = current_context_has_extension("GL_MESA_pack_invert");
+    scanned_renderer = renderer;
+  }
   return missing.c_str();
 }
 

@@ -22,8 +22,8 @@ enum class FontRole { Small, Normal, Title };
 // GL gives the bottom row first; the rows are turned by the driver where it offers
 // GL_MESA_pack_invert and `driver_flip` is set, else here, row by row (the same pixels).
 Image read_back(int width, int height, bool driver_flip = true);
-// Uploads `image` into GL texture `texture` (RGBA8, linear filtering) on the current context:
-// how the window shows a frame drawn by render_frame.
+// Uploads `image` into GL texture `texture` (RGBA8) on the current context: how the window
+// shows a frame drawn by render_frame. The filtering is the drawer's, who knows the scale.
 void upload_texture(unsigned texture, const Image& image);
 
 class Renderer {
