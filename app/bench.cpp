@@ -380,16 +380,20 @@ int bench_table1(int argc, char** argv, int first) {
   return 0;
 }
 
-// The scene's solver at k times its default budget B (EGO's n0 + n_max at the scene's d): EGO
-// and random search keep n0 : n_max in proportion (n0 >= 2), the baselines get round(k B).
+// The scene's solver at k times its default budget B (EGO's n0 + n_max + polish_evaluations at
+// the scene's d): EGO and random search keep n0 : n_max : polish in proportion (n0 >= 2,
+// n_max >= 1), the baselines get round(k B). At k = 1 every solver's budget is the scene's B.
 void scale_budget(Scene& s, double k) {
   const int d = s.decision_dim();
   EgoOptions& e = s.solver.ego;
-  const int n0 = e.initial_points_for(d), B = e.evaluations_for(d);
+  const int n0 = e.initial_points_for(d), polish = e.polish_evaluations, B = e.evaluations_for(d);
   const int target = std::max(3, static_cast<int>(std::lround(k * B)));
-  const int n0_new = std::clamp(static_cast<int>(std::lround(static_cast<double>(target) * n0 / B)), 2, target - 1);
+  const auto share = [&](int part) { return static_cast<int>(std::lround(static_cast<double>(target) * part / B)); };
+  const int polish_new = std::min(share(polish), target - 3);
+  const int n0_new = std::clamp(share(n0), 2, target - polish_new - 1);
   e.initial_points = n0_new;
-  e.iterations = target - n0_new;
+  e.polish_evaluations = polish_new;
+  e.iterations = target - n0_new - polish_new;
   e.exploit_last = std::min(e.exploit_last, e.iterations);
   s.solver.mppi.evaluations = s.solver.cem.evaluations = s.solver.gradient.evaluations = s.solver.subplex.evaluations =
       target;
@@ -507,7 +511,7 @@ int bench_quality(int argc, char** argv, int first) {
              {"--scenes", "DIR", "folder of the scenes (default scenes)"},
              {"--only", "LIST", "comma-separated scene names (default the four fig2_* scenes)"},
              {"--solvers", "LIST", "comma-separated among " + solver_names_text() + " (default ego-paper,ego-ml,random)"},
-             {"--budgets", "LIST", "multiples of EGO's budget B = n0 + n_max (default 1; e.g. 0.25,1,10)"},
+             {"--budgets", "LIST", "multiples of EGO's budget B = n0 + n_max + its local search (default 1; e.g. 0.25,1,10)"},
              {"--evaluation-ms", "LIST", "modelled ms per evaluation for the time columns (default: the scene's evaluation_ms)"},
              {"--warm", "no|yes|both", "warm start (default both)"},
              {"--target-success", "X", "the crossover's target: at least this share of seeds succeeds (default 0.9)"},
@@ -535,7 +539,7 @@ int bench_quality(int argc, char** argv, int first) {
   } else {
     quality_table(rows).print(stdout);
     std::printf("\nsuccess: runs that reached the goal without entering a zone; cost_ratio: closed-loop cost / that of\n"
-                "the reference-solver MPC; budget: multiple of EGO's n0 + n_max; step_ms: the solver's wall time per step\n"
+                "the reference-solver MPC; budget: multiple of EGO's budget B; step_ms: the solver's wall time per step\n"
                 "plus evaluations x eval_ms; warm: the previous u_h* shifted starts the next step.\n\n%s",
                 describe_crossover(crossover, target).c_str());
     if (!args.has("--from")) std::printf("%s\n", machine_line().c_str());

@@ -242,6 +242,32 @@ TEST(Cli, BenchQualityKeepsTheBudgetOfAnMlSolveWhoseDesignIsCapped) {
   fs::remove_all(d);
 }
 
+// A scene whose EGO ends in a local search (polish_evaluations) counts it in the budget B that
+// every solver gets: at k = 1 EGO's design, EI iterations and local search are the scene's own,
+// and at k = 1/2 each part is halved, so EGO, random search and CEM spend the same budget.
+TEST(Cli, BenchQualityCountsALocalSearchOnceInEverySolversBudget) {
+  const fs::path d = fresh_dir("polish");
+  fs::create_directories(d);
+  nlohmann::json scene = nlohmann::json::parse(slurp(fs::path(kScenes) / "long_h10_zone.json"));
+  ASSERT_EQ(scene["solver"]["ego"]["polish_evaluations"], 300);
+  scene["stop"]["max_steps"] = 2;
+  std::ofstream(d / "long_h10_zone.json") << scene.dump(1);
+  const Result r = egompc("bench quality --seeds 1 --scenes " + d.string() +
+                          " --only long_h10_zone --solvers ego,random,cem --budgets 0.5,1 --warm no --json");
+  ASSERT_EQ(r.code, 0) << r.out;
+  const auto rows = nlohmann::json::parse(r.stdout_);
+  ASSERT_EQ(rows.size(), 6u);
+  for (const auto& row : rows) {
+    const int budget = row["budget_factor"] == 1.0 ? 410 : 205;  // 10 d + 10 + 300 at d = 10
+    EXPECT_EQ(row["budget"], budget) << row.dump();
+    EXPECT_LE(row["evaluations_per_step_median"].get<double>(), budget) << row.dump();
+    if (row["solver"] != "ego") {
+      EXPECT_EQ(row["evaluations_per_step_median"], budget) << row.dump();
+    }
+  }
+  fs::remove_all(d);
+}
+
 TEST(Cli, BenchQualityFindsWhereEachSolverIsFastestFromSavedRowsAndDrawsTheCrossover) {
   const fs::path d = fresh_dir("crossover");
   fs::create_directories(d);
