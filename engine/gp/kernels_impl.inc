@@ -156,13 +156,15 @@ void forms_group(const double* C, long ldc, long q0, const double* alpha, const 
 }
 
 // Groups of kFormsGroup chunks, then single chunks. A block of kRows rows holds kRows x kGroup
-// accumulators of 8 lanes: with AVX-512's 32 registers 18 fit (groups of 3, chosen when the
-// kernel multiplied by L^-1, 10% faster than 1 at n = 55 and 24 queries, an ARS batch of 20
-// padded; not measured since, there being no AVX-512 CPU where we now measure). With AVX2's 16
-// (two per accumulator) groups of 3 spilled, and groups of 1 were 5 to 10% faster per paper-mode
-// solve (bench ego and bench table1, three interleaved pairs), the SSE2 baseline too.
+// accumulators of 8 lanes. With AVX-512's 32 registers, groups of 2: an ARS batch of 20 queries
+// is two chunks and a half, so it is one group and the half chunk (groups of 3, chosen when the
+// kernel multiplied by L^-1 and batches were padded to 24, never formed once they were not; on
+// a Zen 5, groups of 2 against them: bench ego d = 15 0.96 to 0.97 of the time in both modes,
+// d = 7 and bench table1 0.98 to 1.00, three and five interleaved pairs, the same traces). With
+// AVX2's 16 (two per accumulator) groups of 3 spilled, and groups of 1 were 5 to 10% faster per
+// paper-mode solve (bench ego and bench table1, three interleaved pairs), the SSE2 baseline too.
 #if defined(__AVX512F__)
-constexpr int kFormsGroup = 3;
+constexpr int kFormsGroup = 2;
 #else
 constexpr int kFormsGroup = 1;
 #endif
