@@ -94,12 +94,20 @@ static inline double dot(const double* x, const double* y, long n) {
   return s;
 }
 
-// Loads and stores of len <= 8 values, the other lanes zero. In the AVX2 copy by masked moves,
-// which touch no memory past the len values: through a buffer, the copy and the reload that
-// waits on it (store forwarding fails) were a third of sqdist_lower's time and a quarter of
-// weighted_sqdist_sums' (perf, d = 7 ml solve). The AVX-512 copy keeps the buffer: no CPU
-// here to measure another form on.
-#if defined(__AVX__) && !defined(__AVX512F__)
+// Loads and stores of len <= 8 values, the other lanes zero. In the AVX2 and AVX-512 copies by
+// masked moves, which touch no memory past the len values: through a buffer, the copy and the
+// reload that waits on it (store forwarding fails) were a third of sqdist_lower's time and a
+// quarter of weighted_sqdist_sums' (perf, d = 7 ml solve, AVX2).
+#if defined(__AVX512F__)
+static inline Vec8d load_partial(const double* p, long len) {
+  if (len == 8) return load8(p);
+  return _mm512_maskz_loadu_pd(static_cast<__mmask8>((1u << len) - 1u), p);
+}
+static inline void store_partial(double* p, Vec8d v, long len) {
+  if (len == 8) return store8(p, v);
+  _mm512_mask_storeu_pd(p, static_cast<__mmask8>((1u << len) - 1u), v);
+}
+#elif defined(__AVX__)
 namespace detail {
 // The masks of lanes l < len: all ones there, zero elsewhere.
 alignas(64) static constexpr std::int64_t kMaskRow[16] = {-1, -1, -1, -1, -1, -1, -1, -1, 0, 0, 0, 0, 0, 0, 0, 0};
