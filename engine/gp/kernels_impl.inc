@@ -81,11 +81,17 @@ template <int kGroup, class T = V>
 }
 
 // Two passes: the squared distances of the whole batch into C, then the correlations over C as
-// one contiguous array (correlate_all).
+// one contiguous array (correlate_all). The distances go three chunks of queries at a time,
+// then two: an ARS batch of 20 is two chunks and a half (on a Zen 5, the pair against two
+// single chunks: bench table1 0.94 to 0.98 a row with AVX-512, unchanged with AVX2).
 void cross(const double* zq, long qp, long d, const double* Z, long n, bool se, double* C) {
   for (long j = 0; j < n; ++j) {
     long q0 = 0;
     for (; q0 + 3 * kChunk <= qp; q0 += 3 * kChunk) sqdist_group<3>(zq, qp, q0, d, Z, n, j, C);
+    if (q0 + 2 * kChunk <= qp) {
+      sqdist_group<2>(zq, qp, q0, d, Z, n, j, C);
+      q0 += 2 * kChunk;
+    }
     for (; q0 + kChunk <= qp; q0 += kChunk) sqdist_group<1>(zq, qp, q0, d, Z, n, j, C);
     if constexpr (kQueryMultiple < kChunk)
       if (q0 < qp) sqdist_group<1, H>(zq, qp, q0, d, Z, n, j, C);
