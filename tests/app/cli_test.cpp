@@ -216,16 +216,29 @@ TEST(Cli, BenchTable1GivesTenRowsWithBothSpeedUps) {
   }
 }
 
-TEST(Cli, BenchQualityKeepsTheBudgetOfAnMlSolveWhoseDesignIsCapped) {
-  const fs::path d = fresh_dir("capped");
+namespace {
+
+// bench quality --json on a copy of the stock scene NAME cut to two steps, one seed, cold, at
+// half and all of the budget B; the rows it prints (ASSERTs need a void function, hence the out
+// parameter).
+void quality_rows_of_two_steps(const std::string& name, const std::string& solvers, nlohmann::json& rows) {
+  const fs::path d = fresh_dir("quality_" + name);
   fs::create_directories(d);
-  nlohmann::json scene = nlohmann::json::parse(slurp(fs::path(kScenes) / "long_h10.json"));
+  nlohmann::json scene = nlohmann::json::parse(slurp(fs::path(kScenes) / (name + ".json")));
   scene["stop"]["max_steps"] = 2;
-  std::ofstream(d / "long_h10.json") << scene.dump(1);
-  const Result r = egompc("bench quality --seeds 1 --scenes " + d.string() +
-                          " --only long_h10 --solvers ego-ml,random --budgets 0.5,1 --warm no --json");
+  std::ofstream(d / (name + ".json")) << scene.dump(1);
+  const Result r = egompc("bench quality --seeds 1 --scenes " + d.string() + " --only " + name + " --solvers " + solvers +
+                          " --budgets 0.5,1 --warm no --json");
+  fs::remove_all(d);
   ASSERT_EQ(r.code, 0) << r.out;
-  const auto rows = nlohmann::json::parse(r.stdout_);
+  rows = nlohmann::json::parse(r.stdout_);
+}
+
+}  // namespace
+
+TEST(Cli, BenchQualityKeepsTheBudgetOfAnMlSolveWhoseDesignIsCapped) {
+  nlohmann::json rows;
+  ASSERT_NO_FATAL_FAILURE(quality_rows_of_two_steps("long_h10", "ego-ml,random", rows));
   ASSERT_EQ(rows.size(), 4u);
   for (const auto& row : rows) {
     const int budget = row["budget_factor"] == 1.0 ? 110 : 55;
@@ -239,23 +252,16 @@ TEST(Cli, BenchQualityKeepsTheBudgetOfAnMlSolveWhoseDesignIsCapped) {
     }
     EXPECT_LE(row["evaluations_per_step_median"].get<double>(), budget) << row.dump();
   }
-  fs::remove_all(d);
 }
 
 // A scene whose EGO ends in a local search (polish_evaluations) counts it in the budget B that
 // every solver gets: at k = 1 EGO's design, EI iterations and local search are the scene's own,
 // and at k = 1/2 each part is halved, so EGO, random search and CEM spend the same budget.
 TEST(Cli, BenchQualityCountsALocalSearchOnceInEverySolversBudget) {
-  const fs::path d = fresh_dir("polish");
-  fs::create_directories(d);
-  nlohmann::json scene = nlohmann::json::parse(slurp(fs::path(kScenes) / "long_h10_zone.json"));
+  const nlohmann::json scene = nlohmann::json::parse(slurp(fs::path(kScenes) / "long_h10_zone.json"));
   ASSERT_EQ(scene["solver"]["ego"]["polish_evaluations"], 300);
-  scene["stop"]["max_steps"] = 2;
-  std::ofstream(d / "long_h10_zone.json") << scene.dump(1);
-  const Result r = egompc("bench quality --seeds 1 --scenes " + d.string() +
-                          " --only long_h10_zone --solvers ego,random,cem --budgets 0.5,1 --warm no --json");
-  ASSERT_EQ(r.code, 0) << r.out;
-  const auto rows = nlohmann::json::parse(r.stdout_);
+  nlohmann::json rows;
+  ASSERT_NO_FATAL_FAILURE(quality_rows_of_two_steps("long_h10_zone", "ego,random,cem", rows));
   ASSERT_EQ(rows.size(), 6u);
   for (const auto& row : rows) {
     const int budget = row["budget_factor"] == 1.0 ? 410 : 205;  // 10 d + 10 + 300 at d = 10
@@ -265,7 +271,6 @@ TEST(Cli, BenchQualityCountsALocalSearchOnceInEverySolversBudget) {
       EXPECT_EQ(row["evaluations_per_step_median"], budget) << row.dump();
     }
   }
-  fs::remove_all(d);
 }
 
 TEST(Cli, BenchQualityFindsWhereEachSolverIsFastestFromSavedRowsAndDrawsTheCrossover) {
