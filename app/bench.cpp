@@ -174,21 +174,25 @@ int bench_ego(int argc, char** argv, int first) {
              {"--modes", "LIST", "comma-separated among paper,ml,random,bobyqa (default paper,ml)"},
              {"--figure", "FILE", "also draw how time and gap grow with d over the UAV problems, log-log (.png, .pdf or .svg)"},
              {"--ml-options", "JSON", "ml mode's EGO options changed, as a scene's solver.ego object, e.g. '{\"refit_every\": 1}'"},
+             {"--paper-options", "JSON", "paper mode's EGO options changed, likewise, e.g. '{\"ei_evaluations_per_dimension\": 80}'"},
              {"--json", "", "print the rows as a JSON array instead of a table"}},
             0, 0);
   if (!args.parse(argc, argv, first)) return 0;
   const std::string figure = figure_flag(args);
   const int seeds = static_cast<int>(args.integer("--seeds", 20, 1, 100000));
-  EgoOptions ml = ml_ego_options();
-  if (args.has("--ml-options")) {
+  // A mode's preset with the flag's changes, read as a scene's solver.ego object.
+  const auto mode_options = [&](const char* flag, const EgoOptions& preset) {
+    if (!args.has(flag)) return preset;
     Json j;
     try {
-      j = Json::parse(args.value("--ml-options"));
+      j = Json::parse(args.value(flag));
     } catch (const std::exception& e) {
-      throw UsageError("--ml-options", std::string("is not JSON: ") + e.what());
+      throw UsageError(flag, std::string("is not JSON: ") + e.what());
     }
-    ml = ego_options_from_json(j, "--ml-options", ml);
-  }
+    return ego_options_from_json(j, flag, preset);
+  };
+  const EgoOptions ml = mode_options("--ml-options", ml_ego_options());
+  const EgoOptions paper = mode_options("--paper-options", paper_ego_options());
   const std::vector<std::string> problems =
       args.has("--problems") ? split_list(args.value("--problems")) : all_problem_names();
   const std::vector<std::string> modes = split_list(args.value("--modes", "paper,ml"));
@@ -203,7 +207,7 @@ int bench_ego(int argc, char** argv, int first) {
                "objective_ms", "median_gap", "p10_gap", "p90_gap"});
   for (const TestProblem& p : resolved) {
     for (const auto& mode : modes) {
-      const EgoOptions o = mode == "paper" ? paper_ego_options() : ml;
+      const EgoOptions o = mode == "paper" ? paper : ml;
       std::vector<double> ms, gap, fit, search, obj, evals;
       for (int s = 1; s <= seeds; ++s) {
         Rng rng(static_cast<std::uint64_t>(s));

@@ -172,6 +172,24 @@ TEST(Cli, BenchEgoPrintsJsonRowsWithTheDocumentedKeys) {
   EXPECT_EQ(rows[3]["mode"], "ml");
 }
 
+// --paper-options changes paper mode's preset as a scene's solver.ego object would, and only
+// paper mode's: three EI iterations give Branin (d = 2) a budget of 20 + 3, ml mode keeps 30.
+TEST(Cli, BenchEgoPaperOptionsChangePaperModeOnly) {
+  const Result r = egompc("bench ego --seeds 2 --problems branin --paper-options '{\"iterations\": 3}' --json");
+  ASSERT_EQ(r.code, 0) << r.out;
+  const auto rows = nlohmann::json::parse(r.stdout_);
+  ASSERT_EQ(rows.size(), 2u);
+  EXPECT_EQ(rows[0]["mode"], "paper");
+  EXPECT_EQ(rows[0]["evaluations_median"], 23) << rows[0].dump();
+  EXPECT_EQ(rows[1]["mode"], "ml");
+  // (ml mode skips an EI point that repeats a design point: a few fewer than its 30.)
+  EXPECT_GT(rows[1]["evaluations_median"].get<double>(), 25) << rows[1].dump();
+  EXPECT_LE(rows[1]["evaluations_median"].get<double>(), 30) << rows[1].dump();
+  const Result bad = egompc("bench ego --seeds 1 --problems branin --paper-options '{\"iterationz\": 3}'");
+  EXPECT_EQ(bad.code, 2);
+  EXPECT_NE(bad.out.find("--paper-options.iterationz: unknown key"), std::string::npos) << bad.out;
+}
+
 TEST(Cli, BenchQualityComparesSolversAtBudgetsAndModelledEvaluationCosts) {
   const Result r = egompc("bench quality --seeds 1 --scenes " + kScenes + " --only fig2_500ms --solvers mppi,cem "
                           "--budgets 0.5,1 --evaluation-ms 0,5 --warm yes --json");
