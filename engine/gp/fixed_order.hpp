@@ -99,13 +99,17 @@ static inline double dot(const double* x, const double* y, long n) {
 // reload that waits on it (store forwarding fails) were a third of sqdist_lower's time and a
 // quarter of weighted_sqdist_sums' (perf, d = 7 ml solve, AVX2).
 #if defined(__AVX512F__)
+namespace detail {
+// The mask of lanes l < len.
+static inline __mmask8 lanes_below(long len) { return static_cast<__mmask8>((1u << len) - 1u); }
+}  // namespace detail
 static inline Vec8d load_partial(const double* p, long len) {
   if (len == 8) return load8(p);
-  return _mm512_maskz_loadu_pd(static_cast<__mmask8>((1u << len) - 1u), p);
+  return _mm512_maskz_loadu_pd(detail::lanes_below(len), p);
 }
 static inline void store_partial(double* p, Vec8d v, long len) {
   if (len == 8) return store8(p, v);
-  _mm512_mask_storeu_pd(p, static_cast<__mmask8>((1u << len) - 1u), v);
+  _mm512_mask_storeu_pd(p, detail::lanes_below(len), v);
 }
 #elif defined(__AVX__)
 namespace detail {
