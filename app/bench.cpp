@@ -93,6 +93,15 @@ TestProblem problem_by_name(const std::string& name) {
                                      "\"; expected branin, hartmann6, uavD (one input, D = 1..20) or uav2-D (two inputs, D = 2, 4, ..., 20)");
 }
 
+// A flag whose value is a JSON text (--paper-options, --ml-options): parsed, or a usage error.
+Json json_flag(const Args& args, const char* flag) {
+  try {
+    return Json::parse(args.value(flag));
+  } catch (const std::exception& e) {
+    throw UsageError(flag, std::string("is not JSON: ") + e.what());
+  }
+}
+
 // --figure FILE: a .png, .pdf or .svg file in a folder that can be written (made if needed).
 std::string figure_flag(const Args& args) {
   const std::string figure = args.value("--figure", "");
@@ -182,14 +191,7 @@ int bench_ego(int argc, char** argv, int first) {
   const int seeds = static_cast<int>(args.integer("--seeds", 20, 1, 100000));
   // A mode's preset with the flag's changes, read as a scene's solver.ego object.
   const auto mode_options = [&](const char* flag, const EgoOptions& preset) {
-    if (!args.has(flag)) return preset;
-    Json j;
-    try {
-      j = Json::parse(args.value(flag));
-    } catch (const std::exception& e) {
-      throw UsageError(flag, std::string("is not JSON: ") + e.what());
-    }
-    return ego_options_from_json(j, flag, preset);
+    return args.has(flag) ? ego_options_from_json(json_flag(args, flag), flag, preset) : preset;
   };
   const EgoOptions ml = mode_options("--ml-options", ml_ego_options());
   const EgoOptions paper = mode_options("--paper-options", paper_ego_options());
@@ -355,21 +357,25 @@ int bench_table1(int argc, char** argv, int first) {
             {{"--steps", "N", "NMPC steps per configuration (default 200, as in the paper)"},
              {"--scenes", "DIR", "folder of the table1_*.json scenes (default scenes)"},
              {"--no-reference", "", "skip the reference-solver runs (no cost_ratio)"},
+             {"--paper-options", "JSON", "the scenes' EGO options changed, as a scene's solver.ego object, e.g. '{\"ei_evaluations_per_dimension\": 200}'"},
              {"--json", "", "print the rows as a JSON array instead of a table"}},
             0, 0);
   if (!args.parse(argc, argv, first)) return 0;
   const int want = static_cast<int>(args.integer("--steps", 200, 1, 1000000));
-  const std::vector<Table1Row> rows = compute_table1(args.value("--scenes", "scenes"), want, !args.has("--no-reference"));
+  const Json changes = args.has("--paper-options") ? json_flag(args, "--paper-options") : Json();
+  const std::vector<Table1Row> rows = compute_table1(args.value("--scenes", "scenes"), want, !args.has("--no-reference"),
+                                                     args.has("--paper-options") ? &changes : nullptr);
   if (args.has("--json")) {
     Json j = Json::array();
     for (const auto& r : rows) j.push_back(to_json(r));
     std::printf("%s\n", j.dump(2).c_str());
     return 0;
   }
-  Table table({"h x delta", "d", "steps", "runs", "mean_ms", "std_ms", "median_ms", "paper_mean", "paper_std", "speedup",
+  Table table({"h x delta", "d", "ei_evals", "steps", "runs", "mean_ms", "std_ms", "median_ms", "paper_mean", "paper_std", "speedup",
                "x_median", "cost_ratio", "time_to_goal_s", "reached", "closest_m"});
   for (const auto& r : rows)
-    table.add({std::to_string(r.h) + " x " + std::to_string(r.delta_ms), std::to_string(r.h), std::to_string(r.step_ms.size()),
+    table.add({std::to_string(r.h) + " x " + std::to_string(r.delta_ms), std::to_string(r.h),
+               std::to_string(r.ei_evaluations), std::to_string(r.step_ms.size()),
                std::to_string(r.runs), fixed(r.mean_ms, 3), fixed(r.std_ms, 3), fixed(r.median_ms, 3),
                fixed(r.paper_mean_ms, 0), fixed(r.paper_std_ms, 0), fixed(r.speedup, 1),
                fixed(r.speedup_median, 1), fixed(r.cost_ratio, 5),
@@ -377,6 +383,8 @@ int bench_table1(int argc, char** argv, int first) {
                std::to_string(r.reached) + "/" + std::to_string(r.runs), fixed(r.closest_approach_median_m, 3)});
   table.print(stdout);
   std::printf("\nms per NMPC step (EGO, paper mode) on this machine; paper: C++ on a 2.2 GHz Intel CPU (2012).\n"
+              "ei_evals: evaluations of log EI an EGO iteration (the scenes' ei_evaluations_per_dimension x d,\n"
+              "at most ars.evaluations); the paper fixes this budget but does not give it.\n"
               "speedup: the paper's mean / our mean; x_median: the paper's mean / our median step.\n"
               "cost_ratio: median closed-loop cost of these runs / that of the reference-solver MPC; reached: runs\n"
               "that came within the stop radius; closest_m: median least distance to the goal over the flown path.\n"

@@ -1,5 +1,6 @@
 // The paper's experiments as the benchmarks run them (app/run_support.hpp): a scene of the
 // checkout's folder, one closed loop, and Table 1 timed over a number of NMPC steps.
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 
@@ -39,11 +40,12 @@ const std::vector<PaperTable1Row>& paper_table1() {
   return rows;
 }
 
-std::vector<Table1Row> compute_table1(const std::string& dir, int want, bool with_reference) {
+std::vector<Table1Row> compute_table1(const std::string& dir, int want, bool with_reference, const Json* ego_changes) {
   std::vector<Table1Row> rows;
   ProgressLine progress;
   for (const auto& p : paper_table1()) {
-    const Scene scene = scene_from_folder(dir, "table1_" + std::to_string(p.h) + "x" + std::to_string(p.delta_ms));
+    Scene scene = scene_from_folder(dir, "table1_" + std::to_string(p.h) + "x" + std::to_string(p.delta_ms));
+    if (ego_changes) scene.solver.ego = ego_options_from_json(*ego_changes, "--paper-options", scene.solver.ego);
     Table1Row row;
     row.h = p.h;
     row.delta_ms = p.delta_ms;
@@ -54,7 +56,10 @@ std::vector<Table1Row> compute_table1(const std::string& dir, int want, bool wit
     while (static_cast<int>(row.step_ms.size()) < want) {
       const Trace t = run_once(scene, ++seed);
       for (const auto& st : t.steps)
-        if (static_cast<int>(row.step_ms.size()) < want) row.step_ms.push_back(st.step_ms);
+        if (static_cast<int>(row.step_ms.size()) < want) {
+          row.step_ms.push_back(st.step_ms);
+          for (const auto& it : st.solve.iterations) row.ei_evaluations = std::max(row.ei_evaluations, it.ars_evaluations);
+        }
       costs.push_back(t.summary.closed_loop_cost);
       if (t.summary.time_to_goal >= 0) ttg.push_back(t.summary.time_to_goal);
       closest.push_back(t.summary.closest_approach);
@@ -82,6 +87,7 @@ Json to_json(const Table1Row& r) {
               {"delta_ms", r.delta_ms},
               {"steps", static_cast<int>(r.step_ms.size())},
               {"runs", r.runs},
+              {"ei_evaluations", r.ei_evaluations},
               {"mean_ms", r.mean_ms},
               {"std_ms", r.std_ms},
               {"median_ms", r.median_ms},

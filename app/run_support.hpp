@@ -35,6 +35,7 @@ const std::vector<PaperTable1Row>& paper_table1();
 // One row of the paper's Table 1, measured here (egompc bench table1).
 struct Table1Row {
   int h = 0, delta_ms = 0, runs = 0;
+  int ei_evaluations = 0;               // the EI search's evaluations an EGO iteration, the most the counted steps spent
   std::vector<double> step_ms;
   double mean_ms = 0, std_ms = 0, median_ms = 0, paper_mean_ms = 0, paper_std_ms = 0, speedup = 0;
   double speedup_median = 0;  // the paper's mean / our median
@@ -43,7 +44,9 @@ struct Table1Row {
   double closest_approach_median_m = 0; // least distance to the goal over each run's flown path
 };
 // Runs the ten table1_* scenes of `dir` until `steps` steps each; with_reference adds cost_ratio.
-std::vector<Table1Row> compute_table1(const std::string& dir, int steps, bool with_reference);
+// ego_changes, when given, changes each scene's EGO options as a scene's solver.ego object would.
+std::vector<Table1Row> compute_table1(const std::string& dir, int steps, bool with_reference,
+                                      const engine::Json* ego_changes = nullptr);
 engine::Json to_json(const Table1Row&);
 engine::Scene scene_from_folder(const std::string& dir, const std::string& name);
 engine::Trace run_once(engine::Scene s, std::uint64_t seed);

@@ -234,6 +234,40 @@ TEST(Cli, BenchTable1GivesTenRowsWithBothSpeedUps) {
   }
 }
 
+// Each row says how many log-EI evaluations its runs spent an EI iteration: the scenes' 70 d,
+// and with --paper-options, as a scene's solver.ego object would set it, the default 200 d (at
+// most 1000), which changes the runs, not only the number printed.
+TEST(Cli, BenchTable1ReportsTheEiSearchItRanAndPaperOptionsChangeIt) {
+  const Result r = egompc("bench table1 --steps 2 --no-reference --scenes " + kScenes + " --json");
+  ASSERT_EQ(r.code, 0) << r.out;
+  const auto rows = nlohmann::json::parse(r.stdout_);
+  const Result w = egompc("bench table1 --steps 2 --no-reference --scenes " + kScenes +
+                          " --paper-options '{\"ei_evaluations_per_dimension\": 200}' --json");
+  ASSERT_EQ(w.code, 0) << w.out;
+  const auto wide = nlohmann::json::parse(w.stdout_);
+  ASSERT_EQ(rows.size(), 10u);
+  ASSERT_EQ(wide.size(), 10u);
+  int moved = 0;
+  for (std::size_t k = 0; k < rows.size(); ++k) {
+    const int h = rows[k]["h"];
+    EXPECT_EQ(rows[k]["ei_evaluations"], 70 * h) << rows[k].dump();
+    EXPECT_EQ(wide[k]["ei_evaluations"], std::min(1000, 200 * h)) << wide[k].dump();
+    if (rows[k]["closest_approach_median_m"] != wide[k]["closest_approach_median_m"]) ++moved;
+  }
+  EXPECT_GT(moved, 0) << "a different EI search flies a different path";
+  EXPECT_NE(r.stdout_, w.stdout_);
+  const Result table = egompc("bench table1 --steps 1 --no-reference --scenes " + kScenes);
+  ASSERT_EQ(table.code, 0) << table.out;
+  EXPECT_NE(table.stdout_.find("ei_evals"), std::string::npos) << table.stdout_;
+  const Result bad = egompc("bench table1 --steps 1 --no-reference --scenes " + kScenes +
+                            " --paper-options '{\"ei_evaluations_per_dimensio\": 200}'");
+  EXPECT_EQ(bad.code, 2);
+  EXPECT_NE(bad.out.find("--paper-options.ei_evaluations_per_dimensio: unknown key"), std::string::npos) << bad.out;
+  const Result not_json = egompc("bench table1 --steps 1 --no-reference --paper-options '{'");
+  EXPECT_EQ(not_json.code, 2);
+  EXPECT_NE(not_json.out.find("--paper-options: is not JSON"), std::string::npos) << not_json.out;
+}
+
 namespace {
 
 // bench quality --json on a copy of the stock scene NAME cut to two steps, one seed, cold, at

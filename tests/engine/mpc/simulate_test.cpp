@@ -186,6 +186,7 @@ TEST(Simulate, TheClosestApproachTellsALoiteringRunFromOneThatArrives) {
   ASSERT_EQ(reached.summary.status, RunStatus::GoalReached);
   EXPECT_LE(reached.summary.closest_approach, reached.summary.final_distance);
   Scene s = scene_named("table1_7x500");
+  s.solver.ego = paper_ego_options();  // the default EI search (the scene's is smaller, for Table 1's timing)
   s.stop.tolerance_rule = "step";  // the stop radius v0 * delta = 1.25 m
   s.stop.max_steps = 120;
   ASSERT_DOUBLE_EQ(s.goal_tolerance(), 1.25);
