@@ -64,9 +64,9 @@ std::string spec_of(const std::string& figure) { return figure == "fig5" ? "tabl
 // configuration (from the sweep's step times) and the speed-up over the paper's mean.
 std::pair<std::string, std::string> table1_files(const SweepSpec& spec, const std::vector<Json>& results) {
   std::ostringstream c, m;
-  c << "h,delta_ms,runs,reached,steps,mean_ms,std_ms,median_ms,p05_ms,p95_ms,paper_mean_ms,paper_std_ms,speedup\n";
-  m << "| h x delta | runs | reached | steps | mean ms | std ms | median [5 %, 95 %] ms | paper mean ms | paper std ms | speed-up |\n"
-    << "|---|---|---|---|---|---|---|---|---|---|\n";
+  c << "h,delta_ms,ei_evaluations,runs,reached,steps,mean_ms,std_ms,median_ms,p05_ms,p95_ms,paper_mean_ms,paper_std_ms,speedup\n";
+  m << "| h x delta | EI evaluations an iteration | runs | reached | steps | mean ms | std ms | median [5 %, 95 %] ms | paper mean ms | paper std ms | speed-up |\n"
+    << "|---|---|---|---|---|---|---|---|---|---|---|\n";
   for (const auto& p : paper_table1()) {
     const std::string scene = "table1_" + std::to_string(p.h) + "x" + std::to_string(p.delta_ms);
     std::vector<double> ms;
@@ -78,11 +78,18 @@ std::pair<std::string, std::string> table1_files(const SweepSpec& spec, const st
       for (const auto& t : r.at("step_ms")) ms.push_back(t.get<double>());
     }
     if (ms.empty()) throw InputError(spec.name, "the sweep has no finished runs of scene \"" + scene + "\" for Table 1");
+    // The EI search's budget an iteration, as the scene sets it (the paper fixes it without giving it).
+    int ei_evaluations = 0;
+    for (const auto& j : spec.scenes)
+      if (j.value("name", "") == scene) {
+        const Scene s = scene_from_json(j);
+        ei_evaluations = s.solver.ego.ei_evaluations_for(s.decision_dim());
+      }
     const double mu = mean(ms), sd = stddev(ms);
-    c << p.h << "," << p.delta_ms << "," << runs << "," << reached << "," << ms.size() << "," << format_number(mu) << ","
+    c << p.h << "," << p.delta_ms << "," << ei_evaluations << "," << runs << "," << reached << "," << ms.size() << "," << format_number(mu) << ","
       << format_number(sd) << "," << format_number(median(ms)) << "," << format_number(quantile(ms, 0.05)) << ","
       << format_number(quantile(ms, 0.95)) << "," << p.mean_ms << "," << p.std_ms << "," << format_number(p.mean_ms / mu) << "\n";
-    m << "| " << p.h << " x " << p.delta_ms << " | " << runs << " | " << reached << " | " << ms.size() << " | " << fixed(mu, 3) << " | "
+    m << "| " << p.h << " x " << p.delta_ms << " | " << ei_evaluations << " | " << runs << " | " << reached << " | " << ms.size() << " | " << fixed(mu, 3) << " | "
       << fixed(sd, 3) << " | " << fixed(median(ms), 3) << " [" << fixed(quantile(ms, 0.05), 3) << ", " << fixed(quantile(ms, 0.95), 3)
       << "] | " << p.mean_ms << " | " << p.std_ms << " | " << fixed(p.mean_ms / mu, 1) << " |\n";
   }

@@ -306,9 +306,14 @@ SweepRunReport run_sweep(const SweepSpec& spec, const fs::path& out, const Sweep
       }
     }
   };
-  std::vector<std::thread> pool;
-  for (int j = 0; j < std::min<int>(jobs, static_cast<int>(std::max<std::size_t>(todo.size(), 1))); ++j) pool.emplace_back(worker);
-  for (auto& t : pool) t.join();
+  const int threads = std::min<int>(jobs, static_cast<int>(std::max<std::size_t>(todo.size(), 1)));
+  if (threads <= 1) {
+    worker();  // one job: in this thread (no thread of its own, nor the allocator arena a thread gets)
+  } else {
+    std::vector<std::thread> pool;
+    for (int j = 0; j < threads; ++j) pool.emplace_back(worker);
+    for (auto& t : pool) t.join();
+  }
   if (!quiet) progress.done();
   if (error) std::rethrow_exception(error);
   SweepRunReport rep;
