@@ -308,7 +308,7 @@ SweepRunReport run_sweep(const SweepSpec& spec, const fs::path& out, const Sweep
   };
   const int threads = std::min<int>(jobs, static_cast<int>(std::max<std::size_t>(todo.size(), 1)));
   if (threads <= 1) {
-    worker();  // one job: in this thread (no thread of its own, nor the allocator arena a thread gets)
+    worker();  // one job runs in this thread: it needs no thread of its own
   } else {
     std::vector<std::thread> pool;
     for (int j = 0; j < threads; ++j) pool.emplace_back(worker);

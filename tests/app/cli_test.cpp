@@ -964,6 +964,21 @@ TEST(Cli, FiguresAreWrittenInTheFormatsAskedForWithRealText) {
   fs::remove_all(d);
 }
 
+// Table 1 as figures writes it: every row says the EI budget its scene ran (70 d), and the
+// speed-up is the paper's mean over the mean step of the five runs.
+TEST(Cli, FiguresTable1GivesEachRowsEiBudget) {
+  const fs::path d = fresh_dir("figures_table1");
+  const Result r = egompc("figures table1 --scenes " + kScenes + " --out " + d.string());
+  ASSERT_EQ(r.code, 0) << r.out;
+  const std::string md = slurp(d / "table1.md"), csv = slurp(d / "table1.csv");
+  EXPECT_NE(md.find("| h x delta | EI evaluations an iteration | runs |"), std::string::npos) << md;
+  EXPECT_NE(md.find("| 5 x 200 | 350 | 5 | 5 |"), std::string::npos) << md;
+  EXPECT_NE(md.find("| 1 x 500 | 70 | 5 | 5 |"), std::string::npos) << md;
+  EXPECT_EQ(csv.rfind("h,delta_ms,ei_evaluations,runs,", 0), 0u) << csv;
+  EXPECT_NE(csv.find("\n7,500,490,5,5,"), std::string::npos) << csv;
+  fs::remove_all(d);
+}
+
 TEST(Cli, FiguresDrawsTheSliceMatrixExactAndAsPartialDependence) {
   const fs::path d = fresh_dir("figures_matrix");
   const Result r = egompc("figures matrix --formats svg --scenes " + kScenes + " --out " + d.string());
