@@ -362,9 +362,13 @@ int bench_table1(int argc, char** argv, int first) {
             0, 0);
   if (!args.parse(argc, argv, first)) return 0;
   const int want = static_cast<int>(args.integer("--steps", 200, 1, 1000000));
-  const Json changes = args.has("--paper-options") ? json_flag(args, "--paper-options") : Json();
-  const std::vector<Table1Row> rows = compute_table1(args.value("--scenes", "scenes"), want, !args.has("--no-reference"),
-                                                     args.has("--paper-options") ? &changes : nullptr);
+  std::function<void(Scene&)> adjust;
+  if (args.has("--paper-options"))
+    adjust = [changes = json_flag(args, "--paper-options")](Scene& s) {
+      s.solver.ego = ego_options_from_json(changes, "--paper-options", s.solver.ego);
+    };
+  const std::vector<Table1Row> rows =
+      compute_table1(args.value("--scenes", "scenes"), want, !args.has("--no-reference"), adjust);
   if (args.has("--json")) {
     Json j = Json::array();
     for (const auto& r : rows) j.push_back(to_json(r));

@@ -40,12 +40,13 @@ const std::vector<PaperTable1Row>& paper_table1() {
   return rows;
 }
 
-std::vector<Table1Row> compute_table1(const std::string& dir, int want, bool with_reference, const Json* ego_changes) {
+std::vector<Table1Row> compute_table1(const std::string& dir, int want, bool with_reference,
+                                      const std::function<void(Scene&)>& adjust) {
   std::vector<Table1Row> rows;
   ProgressLine progress;
   for (const auto& p : paper_table1()) {
     Scene scene = scene_from_folder(dir, "table1_" + std::to_string(p.h) + "x" + std::to_string(p.delta_ms));
-    if (ego_changes) scene.solver.ego = ego_options_from_json(*ego_changes, "--paper-options", scene.solver.ego);
+    if (adjust) adjust(scene);
     Table1Row row;
     row.h = p.h;
     row.delta_ms = p.delta_ms;

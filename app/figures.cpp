@@ -2,6 +2,7 @@
 // the sweep machinery (app/sweep_runner.hpp), and their figures drawn in PNG, PDF and SVG:
 // Figs. 2, 3, 4, 6, 7, 8 from their own specs, Fig. 5 and Table 1 from table1.json. A user
 // copies a spec to start an experiment of their own.
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <map>
@@ -78,13 +79,13 @@ std::pair<std::string, std::string> table1_files(const SweepSpec& spec, const st
       for (const auto& t : r.at("step_ms")) ms.push_back(t.get<double>());
     }
     if (ms.empty()) throw InputError(spec.name, "the sweep has no finished runs of scene \"" + scene + "\" for Table 1");
-    // The EI search's budget an iteration, as the scene sets it (the paper fixes it without giving it).
+    // The EI search's budget an iteration, as the base scene sets it (the paper fixes it without giving it).
     int ei_evaluations = 0;
-    for (const auto& j : spec.scenes)
-      if (j.value("name", "") == scene) {
-        const Scene s = scene_from_json(j);
-        ei_evaluations = s.solver.ego.ei_evaluations_for(s.decision_dim());
-      }
+    const auto named = std::find(spec.scene_names.begin(), spec.scene_names.end(), scene);
+    if (named != spec.scene_names.end()) {
+      const Scene s = scene_from_json(spec.scenes[static_cast<std::size_t>(named - spec.scene_names.begin())]);
+      ei_evaluations = s.solver.ego.ei_evaluations_for(s.decision_dim());
+    }
     const double mu = mean(ms), sd = stddev(ms);
     c << p.h << "," << p.delta_ms << "," << ei_evaluations << "," << runs << "," << reached << "," << ms.size() << "," << format_number(mu) << ","
       << format_number(sd) << "," << format_number(median(ms)) << "," << format_number(quantile(ms, 0.05)) << ","

@@ -3,6 +3,7 @@
 
 #include <chrono>
 #include <cstdio>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -44,9 +45,9 @@ struct Table1Row {
   double closest_approach_median_m = 0; // least distance to the goal over each run's flown path
 };
 // Runs the ten table1_* scenes of `dir` until `steps` steps each; with_reference adds cost_ratio.
-// ego_changes, when given, changes each scene's EGO options as a scene's solver.ego object would.
+// adjust, when given, changes each scene before its runs (bench table1's --paper-options).
 std::vector<Table1Row> compute_table1(const std::string& dir, int steps, bool with_reference,
-                                      const engine::Json* ego_changes = nullptr);
+                                      const std::function<void(engine::Scene&)>& adjust = {});
 engine::Json to_json(const Table1Row&);
 engine::Scene scene_from_folder(const std::string& dir, const std::string& name);
 engine::Trace run_once(engine::Scene s, std::uint64_t seed);
