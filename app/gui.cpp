@@ -671,7 +671,7 @@ std::string script_fields_text() {
 }  // namespace
 
 int gui_command(int argc, char** argv, int first) {
-  Args args("egompc gui [SCENE.json | TRACE.json] [flags]",
+  Args args("egompc gui [SCENE.json | TRACE] [flags]",
             "The views of egompc render in a window, with a scene editor (start, goal - also by a\n"
             "click on the map -, control bounds, h, delta, solver, zones, seed), runs in the\n"
             "background with progress and Cancel, a timeline with step and EGO-iteration\n"
@@ -695,8 +695,7 @@ int gui_command(int argc, char** argv, int first) {
   std::optional<Trace> trace;
   if (!args.positional().empty()) {
     const std::string file = args.positional()[0];
-    const Json j = read_json_file(file);
-    if (j.is_object() && j.contains("format")) trace = load_trace(file);
+    if (is_trace_file(file)) trace = load_trace(file);
     else scene = load_scene(file);
   }
   if (const std::string why = display_problem(); !why.empty())

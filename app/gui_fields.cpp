@@ -196,6 +196,11 @@ std::vector<EditField> make_fields() {
                          [](ViewSettings& w, const Json& v, const std::string& p) {
                            w.frame.partial_samples = static_cast<int>(integer_of(v, p, 0, render::kMaxPartialSamples));
                          }));
+  f.push_back(view_field("zoom", "true: the slices over the step's samples (render --zoom), false: over the whole box", true,
+                         [](ViewSettings& w, const Json& v, const std::string& p) {
+                           if (!v.is_boolean()) throw InputError(p, "expected true or false, got " + describe_json(v));
+                           w.frame.zoom = v.get<bool>();
+                         }));
   f.push_back(view_field("play_speed", "steps per second of Play, 0.5 to 20", 8.0, [](ViewSettings& w, const Json& v, const std::string& p) {
     const double x = json_number(v, p);
     if (!(x >= 0.5 && x <= 20.0)) throw InputError(p, "must be in [0.5, 20], got " + format_number(x));

@@ -1,4 +1,4 @@
-// `egompc render TRACE.json`: frames, videos and grid exports of a saved run, without re-running it.
+// `egompc render TRACE`: frames, videos and grid exports of a saved run, without re-running it.
 #include <cstdio>
 #include <cstring>
 #include <algorithm>
@@ -62,6 +62,7 @@ std::vector<FrameSpec> plan_frames(const TraceFile& t, const RenderOptions& o) {
     f.colormap = o.colormap;
     f.ei_scale = o.ei_scale;
     f.partial_samples = o.partial_samples;
+    f.zoom = o.zoom;
     frames.push_back(f);
   };
   if (o.step >= n) throw UsageError("--step", "must be in [0, " + std::to_string(n - 1) + "], got " + std::to_string(o.step));
@@ -201,6 +202,7 @@ std::vector<FlagSpec> render_flags() {
           {"--colormap", "NAME", "viridis, magma or diverging for every slice (default: viridis, magma for EI)"},
           {"--ei-scale", "auto|linear|log", "EI on a log scale (log EI) when it underflows or spans many decades (auto, the default), or always, or never"},
           {"--partial-dependence", "N", "slices and the slice matrix as partial dependence: each cell averaged over N samples of the other coordinates (1 to 1024; default: exact slices through u_h*)"},
+          {"--zoom", "", "slices over the step's samples instead of the whole box: from the least to the largest of the design points the model knew, u_h*, the chosen point and the searched region, a tenth wider each side"},
           {"--out", "DIR", "folder for PNG frames and grids (default out/render)"},
           {"--video", "FILE", "write FILE.mp4 (H.264) or FILE.gif through ffmpeg instead of PNG frames"},
           {"--fps", "N", "video frame rate (default 4)"},
@@ -226,6 +228,7 @@ RenderOptions render_options_from(const Args& a) {
   o.resolution = static_cast<int>(a.integer("--resolution", 128, 2, kMaxResolution));
   o.colormap = a.value("--colormap", "");
   o.partial_samples = static_cast<int>(a.integer("--partial-dependence", 0, 1, render::kMaxPartialSamples));
+  o.zoom = a.has("--zoom");
   o.ei_scale = a.value("--ei-scale", "auto");
   if (o.ei_scale != "auto" && o.ei_scale != "linear" && o.ei_scale != "log")
     throw UsageError("--ei-scale", "expected auto, linear or log, got \"" + o.ei_scale + "\"");

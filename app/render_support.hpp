@@ -27,6 +27,7 @@ struct RenderOptions {
   std::string colormap;
   std::string ei_scale = "auto";  // auto, linear or log (render/views.hpp, ei_on_log_scale)
   int partial_samples = 0;        // --partial-dependence N: 0 exact slices, else N <= render::kMaxPartialSamples
+  bool zoom = false;              // --zoom: slices over the step's samples (render::slice_extent)
   std::string out = "out/render";
   std::string video;
   int fps = 4;

@@ -21,6 +21,7 @@ Image render_frame(Renderer& r, const Layout& L, const Trace& t, const FrameSpec
     spec.dim_y = f.dim_y;
     spec.resolution = f.resolution;
     spec.partial_samples = f.partial_samples;
+    spec.zoom = f.zoom;
     spec.threads = f.slice_threads;
     spec.with_truth = t.info.builtin && (L.needs_truth() || t.scene.decision_dim() == 1);  // 1-D: the truth is the point of the plot
     grids = compute_slice(t, spec);
@@ -30,7 +31,7 @@ Image render_frame(Renderer& r, const Layout& L, const Trace& t, const FrameSpec
   SliceMatrix matrix;
   if (L.needs_matrix() && nsteps > 0) {
     matrix = compute_slice_matrix(t, step, f.iteration, std::max(8, f.resolution / 4), t.info.builtin, f.partial_samples,
-                                  f.slice_threads);
+                                  f.slice_threads, f.zoom);
     if (grids_out) {
       grids_out->insert(grids_out->end(), matrix.diagonal.begin(), matrix.diagonal.end());
       grids_out->insert(grids_out->end(), matrix.pairs.begin(), matrix.pairs.end());

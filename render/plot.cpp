@@ -60,9 +60,28 @@ std::vector<double> nice_ticks(double lo, double hi, int target, double* step_ou
   const double raw = (hi - lo) / std::max(1, target);
   const double mag = std::pow(10.0, std::floor(std::log10(raw)));
   const double norm = raw / mag;
-  const double step = (norm < 1.5 ? 1.0 : norm < 3.0 ? 2.0 : norm < 7.0 ? 5.0 : 10.0) * mag;
-  for (double v = std::ceil(lo / step - 1e-9) * step; v <= hi + 1e-9 * step; v += step)
-    ticks.push_back(std::abs(v) < 1e-12 * step ? 0.0 : v);
+  double step = (norm < 1.5 ? 1.0 : norm < 3.0 ? 2.0 : norm < 7.0 ? 5.0 : 10.0) * mag;
+  // Multiples k s of the step within [lo, hi], at most 1000 (a range below the values' own
+  // resolution gives none rather than a loop that never ends).
+  auto fill = [&](double s) {
+    std::vector<double> out;
+    const double k0 = std::ceil(lo / s - 1e-9), k1 = std::floor(hi / s + 1e-9);
+    if (!(k1 - k0 < 1000.0) || !(std::abs(k0) < 1e15 && std::abs(k1) < 1e15)) return out;
+    for (double k = k0; k <= k1; k += 1.0) out.push_back(k == 0.0 ? 0.0 : k * s);
+    return out;
+  };
+  ticks = fill(step);
+  // Two ticks rather than one, so that an axis reads as a scale (a zoomed slice 0.6 wide at a
+  // target of 2 got a step of 0.5 and one tick): the next smaller of 1, 2, 5 times a power of
+  // ten, where that gives at most target + 1 ticks (more would crowd a small plot's labels).
+  for (int k = 0; k < 3 && ticks.size() < 2; ++k) {  // three steps down reach half the first
+    const double m = step / std::pow(10.0, std::floor(std::log10(step) + 1e-9));
+    const double finer = step * (m < 3.0 ? 0.5 : 0.4);  // 1 -> 0.5, 2 -> 1, 5 -> 2
+    std::vector<double> more = fill(finer);
+    if (more.size() <= ticks.size() || static_cast<int>(more.size()) > std::max(1, target) + 1) break;
+    ticks.swap(more);
+    step = finer;
+  }
   if (step_out) *step_out = step;
   return ticks;
 }
@@ -189,11 +208,43 @@ void Plot::axes(const std::string& xlabel, const std::string& ylabel, bool grid,
         dl_.AddLine({area_.x, y}, {area_.right(), y}, faint);
       });
   }
+  // Every tick is marked; where their labels would touch (a small plot, a zoomed slice's
+  // longer numbers), every second (third, ...) one is labelled.
+  auto label_stride = [&](const std::vector<double>& ticks, auto&& label, bool x) {
+    // Each label's extent along the axis, where it is drawn (compact plots keep edge labels inside).
+    std::vector<std::pair<float, float>> spans;
+    const float lo = x ? area_.x : area_.y, hi = x ? area_.right() : area_.bottom();
+    for (std::size_t i = 0; i < ticks.size(); ++i) {
+      const std::string s = label(i);
+      const ImVec2 ts = small->CalcTextSizeA(small->FontSize, FLT_MAX, 0, s.c_str());
+      const ImVec2 p = x ? px(ticks[i], y0_) : px(x0_, ticks[i]);
+      const float w = x ? ts.x : ts.y;
+      float a = (x ? p.x : p.y) - w / 2;
+      if (compact_) a = std::clamp(a, lo, std::max(lo, hi - w));
+      spans.emplace_back(a, a + w);
+    }
+    std::size_t stride = 1;
+    for (; stride < std::max<std::size_t>(1, spans.size()); ++stride) {
+      bool clear = true;
+      for (std::size_t i = 0; i + stride < spans.size(); i += stride) {
+        const auto [a0, a1] = spans[i];
+        const auto [b0, b1] = spans[i + stride];
+        if (std::min(a1, b1) + 4.0f > std::max(a0, b0)) clear = false;  // less than 4 px apart
+      }
+      if (clear) break;
+    }
+    return stride;
+  };
+  const std::size_t x_stride =
+      label_stride(xt, [&](std::size_t i) { return log_x_ ? xlabels[i] : tick_label(xt[i], sx); }, true);
+  const std::size_t y_stride =
+      label_stride(yt, [&](std::size_t i) { return log_y_ ? ylabels[i] : tick_label(yt[i], sy); }, false);
   for (std::size_t i = 0; i < (x_ticks ? xt.size() : 0); ++i) {
     const double v = xt[i];
     const ImVec2 p = px(v, y0_);
     if (grid) dl_.AddLine({p.x, area_.y}, {p.x, area_.bottom()}, grey);
     dl_.AddLine({p.x, area_.bottom()}, {p.x, area_.bottom() + 5}, ink, 1.2f);
+    if (i % x_stride != 0) continue;
     const std::string s = log_x_ ? xlabels[i] : tick_label(v, sx);
     const ImVec2 ts = small->CalcTextSizeA(small->FontSize, FLT_MAX, 0, s.c_str());
     // Compact plots sit side by side (the slice matrix): a label at an edge stays within its own
@@ -206,6 +257,7 @@ void Plot::axes(const std::string& xlabel, const std::string& ylabel, bool grid,
     const ImVec2 p = px(x0_, v);
     if (grid) dl_.AddLine({area_.x, p.y}, {area_.right(), p.y}, grey);
     dl_.AddLine({area_.x - 5, p.y}, {area_.x, p.y}, ink, 1.2f);
+    if (i % y_stride != 0) continue;
     const std::string s = log_y_ ? ylabels[i] : tick_label(v, sy);
     const ImVec2 ts = small->CalcTextSizeA(small->FontSize, FLT_MAX, 0, s.c_str());
     const float ty = compact_ ? std::clamp(p.y - ts.y / 2, area_.y, std::max(area_.y, area_.bottom() - ts.y)) : p.y - ts.y / 2;

@@ -69,6 +69,17 @@ void predict_cells(Eigen::Index cells, int requested, const Work& work) {
   });
 }
 
+// The step's EGO iteration k (-1: the last), checked; -1 when the step has none.
+int iteration_of(const TraceStep& st, int step, int iteration) {
+  const int iterations = static_cast<int>(st.solve.iterations.size());
+  if (iterations == 0) return -1;
+  const int k = iteration < 0 ? iterations - 1 : iteration;
+  if (k >= iterations)
+    throw InputError("--iteration", "step " + std::to_string(step) + " has EGO iterations 0.." +
+                                        std::to_string(iterations - 1) + ", got " + std::to_string(k));
+  return k;
+}
+
 // compute_slice, with the step's Kriging model given (built once for the slices of a matrix)
 // or, when null, rebuilt here from the trace.
 SliceGrids compute_slice_with(const Trace& trace, const SliceSpec& spec, const KrigingModel* prebuilt) {
@@ -93,9 +104,18 @@ SliceGrids compute_slice_with(const Trace& trace, const SliceSpec& spec, const K
     throw InputError("dim_y", "must be in [0, " + std::to_string(d - 1) + "] and differ from dim_x, got " + std::to_string(g.dim_y));
 
   const int n = spec.resolution;
-  g.xs = Eigen::VectorXd::LinSpaced(n, box.lo[g.dim_x], box.hi[g.dim_x]);
-  if (one) g.ys = Eigen::VectorXd::Zero(1);
-  else g.ys = Eigen::VectorXd::LinSpaced(n, box.lo[g.dim_y], box.hi[g.dim_y]);
+  auto extent = [&](int c) {
+    return spec.zoom ? slice_extent(trace, spec.step, spec.iteration, c) : std::make_pair(box.lo[c], box.hi[c]);
+  };
+  g.zoomed = spec.zoom;
+  const auto [x0, x1] = extent(g.dim_x);
+  g.xs = Eigen::VectorXd::LinSpaced(n, x0, x1);
+  if (one) {
+    g.ys = Eigen::VectorXd::Zero(1);
+  } else {
+    const auto [y0, y1] = extent(g.dim_y);
+    g.ys = Eigen::VectorXd::LinSpaced(n, y0, y1);
+  }
   const int ny = static_cast<int>(g.ys.size());
   require_in_range(spec.partial_samples, 0, kMaxPartialSamples, "partial_samples");
   // The other coordinates: u_h*, or for partial dependence (when there are others) S points of a
@@ -130,10 +150,7 @@ SliceGrids compute_slice_with(const Trace& trace, const SliceSpec& spec, const K
   const auto& its = st.solve.iterations;
   g.iterations = static_cast<int>(its.size());
   if (!its.empty()) {
-    const int k = spec.iteration < 0 ? g.iterations - 1 : spec.iteration;
-    if (k >= g.iterations)
-      throw InputError("--iteration", "step " + std::to_string(spec.step) + " has EGO iterations 0.." +
-                                          std::to_string(g.iterations - 1) + ", got " + std::to_string(k));
+    const int k = iteration_of(st, spec.step, spec.iteration);
     g.iteration = k;
     const EgoIteration& it = its[static_cast<std::size_t>(k)];
     std::optional<KrigingModel> own;
@@ -210,10 +227,39 @@ SliceGrids compute_slice_with(const Trace& trace, const SliceSpec& spec, const K
 
 }  // namespace
 
+std::pair<double, double> slice_extent(const Trace& trace, int step, int iteration, int c) {
+  const int nsteps = static_cast<int>(trace.steps.size());
+  if (step < 0 || step >= nsteps)
+    throw InputError("--step", "must be in [0, " + std::to_string(nsteps - 1) + "], got " + std::to_string(step));
+  const Box box = trace.scene.decision_box();
+  if (c < 0 || c >= box.dim())
+    throw InputError("dim", "must be in [0, " + std::to_string(box.dim() - 1) + "], got " + std::to_string(c));
+  const TraceStep& st = trace.steps[static_cast<std::size_t>(step)];
+  const int k = iteration_of(st, step, iteration);
+  double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+  auto take = [&](double v) {
+    if (std::isfinite(v)) lo = std::min(lo, v), hi = std::max(hi, v);
+  };
+  const Eigen::Index known = k < 0 ? st.solve.X.rows()
+                                   : std::min<Eigen::Index>(st.solve.X.rows(), st.solve.iterations[static_cast<std::size_t>(k)].design_size);
+  if (c < st.solve.X.cols())
+    for (Eigen::Index i = 0; i < known; ++i) take(st.solve.X(i, c));
+  if (c < st.u_h.size()) take(st.u_h[c]);
+  if (k >= 0) {
+    const EgoIteration& it = st.solve.iterations[static_cast<std::size_t>(k)];
+    if (!it.skipped && c < it.x_next.size()) take(it.x_next[c]);
+    if (c < it.search_lo.size() && c < it.search_hi.size()) take(it.search_lo[c]), take(it.search_hi[c]);
+  }
+  const double width = box.hi[c] - box.lo[c];
+  if (!(lo <= hi)) return {box.lo[c], box.hi[c]};  // nothing to zoom to
+  const double pad = std::max(0.1 * (hi - lo), 0.02 * width);
+  return {std::max(box.lo[c], lo - pad), std::min(box.hi[c], hi + pad)};
+}
+
 SliceGrids compute_slice(const Trace& trace, const SliceSpec& spec) { return compute_slice_with(trace, spec, nullptr); }
 
 SliceMatrix compute_slice_matrix(const Trace& trace, int step, int iteration, int resolution, bool with_truth,
-                                 int partial_samples, int threads) {
+                                 int partial_samples, int threads, bool zoom) {
   require_in_range(threads, 0, kMaxSliceThreads, "threads");
   SliceMatrix m;
   m.d = trace.scene.decision_dim();
@@ -223,6 +269,7 @@ SliceMatrix compute_slice_matrix(const Trace& trace, int step, int iteration, in
   spec.iteration = iteration;
   spec.with_truth = with_truth;
   spec.threads = 1;  // the threads share out whole slices
+  spec.zoom = zoom;
   std::vector<SliceSpec> specs;
   spec.one_dim = true;
   spec.resolution = 4 * resolution;

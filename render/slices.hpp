@@ -7,6 +7,7 @@
 
 #include <Eigen/Dense>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "engine/mpc/trace.hpp"
@@ -30,6 +31,11 @@ struct SliceSpec {
   // this process may use (usable_cpus(), image.hpp; at most as many as there are batches and
   // kMaxSliceThreads). Any count gives the same grids.
   int threads = 0;
+  // The slice's extent: false, the whole decision box; true, zoomed to what the step's model
+  // knew, slice_extent() below. For steps whose design spans the box (paper mode's Latin
+  // hypercube) the two are nearly the same; for a warm-started design round the last plan
+  // (`warm_design_region`) or a trust region the zoom shows the surface where it was searched.
+  bool zoom = false;
 };
 constexpr int kMaxPartialSamples = 1024;
 constexpr int kMaxSliceThreads = 8;
@@ -38,6 +44,7 @@ struct SliceGrids {
   int step = 0, iteration = -1, iterations = 0;  // iteration used, and how many the step had
   int dim_x = 0, dim_y = -1;      // dim_y < 0: a 1-D slice (m*h = 1)
   int partial_samples = 0;        // > 0: partial dependence over that many samples (SliceSpec)
+  bool zoomed = false;            // xs and ys span slice_extent(), not the whole box (SliceSpec::zoom)
   Eigen::MatrixXd partial_points; // those samples (rows, all d coordinates; the sliced ones replaced per cell)
   bool has_model = false;         // false: the step's solver built no Kriging model
   std::string solver;
@@ -59,6 +66,13 @@ struct SliceGrids {
   Eigen::VectorXd length_scales;
 };
 
+// The zoomed extent of coordinate c at a step and EGO iteration (-1: the last): from the least to
+// the largest value of c over the design points the model knew at that iteration (all the
+// solver's evaluated points when it built no model), u_h*, the point the iteration chose and the
+// region its criterion searched, widened by a tenth of that width each side (at least 2 % of the
+// box's width), within the box. Throws engine::InputError for a step out of range.
+std::pair<double, double> slice_extent(const engine::Trace&, int step, int iteration, int c);
+
 // Throws engine::InputError for a step, iteration or dimension out of range.
 SliceGrids compute_slice(const engine::Trace& trace, const SliceSpec& spec);
 // Every pair (i, j), i > j, of u_h's coordinates as 2-D slices (x = j, y = i), and every
@@ -73,8 +87,9 @@ struct SliceMatrix {
 // resolution: cells per axis of each 2-D slice (the 1-D ones get 4 times as many points);
 // partial_samples and threads as in SliceSpec (0: exact slices; one thread per CPU), the
 // threads here sharing out the slices, each computed on one.
+// zoom: every slice over slice_extent() (SliceSpec::zoom).
 SliceMatrix compute_slice_matrix(const engine::Trace&, int step, int iteration, int resolution, bool with_truth,
-                                 int partial_samples = 0, int threads = 0);
+                                 int partial_samples = 0, int threads = 0, bool zoom = false);
 
 // CSV: x, y (absent in 1-D), mean, sd, truth, ei, one row per cell.
 std::string slice_csv(const SliceGrids& g);

@@ -299,7 +299,8 @@ void draw_slice(Renderer& r, Canvas dl, Rect rect, const Trace& t, const SliceGr
   const bool log_ei = layer == SliceLayer::Ei && ei_on_log_scale(g, ei_scale);
   const char* titles[] = {"Kriging mean", "Kriging std. deviation", "True cost y(u\u2095)", "Expected improvement"};
   const std::string title = std::string(log_ei ? "Expected improvement, log scale" : titles[static_cast<int>(layer)]) +
-                            (g.partial_samples > 0 ? ", partial dependence (" + std::to_string(g.partial_samples) + " samples)" : "");
+                            (g.partial_samples > 0 ? ", partial dependence (" + std::to_string(g.partial_samples) + " samples)" : "") +
+                            (g.zoomed ? ", zoomed" : "");
   // log EI: cells where EI is exactly 0 (log -inf) are drawn as missing, grey.
   Eigen::MatrixXd log_cells;
   if (log_ei) {
@@ -577,7 +578,8 @@ void draw_slice_matrix(Renderer& r, Canvas dl, Rect rect, const Trace& t, const 
       std::string(log_ei ? "log expected improvement" : names[static_cast<int>(layer)]) +
       (pd > 0 ? " on every pair of u\u2095's coordinates, and the mean \u00b1 2\u03c3 along each: partial dependence, averaged over " +
                     std::to_string(pd) + " samples of the others"
-              : " on every pair of u\u2095's coordinates, and the mean \u00b1 2\u03c3 along each (the others at u\u2095*)");
+              : " on every pair of u\u2095's coordinates, and the mean \u00b1 2\u03c3 along each (the others at u\u2095*)") +
+      (m.diagonal.front().zoomed ? ", zoomed to the samples" : "");
   dl.AddText(title, title->FontSize, {rect.x + 10, rect.y + 4}, rgba(10, 10, 10), heading.c_str());
   // The grid: room on the left and below for the coordinates' names, and a colour bar at the right.
   // The first column and the last row carry the tick labels: their cells are wider (taller) by

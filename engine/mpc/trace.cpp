@@ -538,6 +538,20 @@ void TraceFile::focus(int step) {
 
 Trace load_trace(const std::string& filename) { return TraceFile(filename, /*keep_histories=*/true).take(); }
 
+bool is_trace_file(const std::string& filename) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(filename, ec)) throw InputError(filename, "is a folder, expected a JSON file");
+  std::ifstream in(filename, std::ios::binary);
+  if (!in) throw InputError(filename, "cannot be opened for reading (does it exist?)");
+  std::string line;
+  if (std::getline(in, line) && line.size() <= kMaxTraceLineBytes) {
+    const Json first = Json::parse(line, nullptr, /*allow_exceptions=*/false);
+    if (!first.is_discarded()) return first.is_object() && first.contains("format");
+  }
+  const Json whole = read_json_file(filename);  // a document over many lines, with the reader's messages
+  return whole.is_object() && whole.contains("format");
+}
+
 void save_trace(const Trace& t, const std::string& filename) {
   TraceWriter w(filename, t);
   // The flown path is split evenly among the steps (each step flies the same number of sub-steps).

@@ -112,6 +112,11 @@ Trace trace_from_json(const Json&);
 Trace load_trace(const std::string& filename);
 // As version 3 through a TraceWriter.
 void save_trace(const Trace&, const std::string& filename);
+// Whether a JSON file is a trace of any version (a version-3 header on its first line, or one
+// document with "format") rather than some other JSON, such as a scene; reads the first line,
+// and the whole file only when that line is not a JSON value of its own. InputError when the
+// file cannot be read, or is not JSON.
+bool is_trace_file(const std::string& filename);
 
 // The longest line a version-3 trace may have (one step; a step at d = 20 takes about 0.1 MB).
 constexpr std::size_t kMaxTraceLineBytes = std::size_t{256} << 20;

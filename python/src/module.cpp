@@ -250,6 +250,7 @@ py::dict slice_dict(const render::SliceGrids& g) {
   d["x_next"] = g.x_next;
   d["y_min"] = g.y_min;
   d["length_scales"] = g.length_scales;
+  d["zoomed"] = g.zoomed;
   return d;
 }
 
@@ -262,7 +263,7 @@ render::Renderer& shared_renderer() {
 }
 
 render::Image frame_of(const Trace& t, int step, int iteration, const std::string& layout, int width, int height,
-                       std::pair<int, int> dims, int resolution) {
+                       std::pair<int, int> dims, int resolution, bool zoom) {
   if (width < 64 || width > 8192 || height < 64 || height > 8192)
     throw InputError("size", "width and height must be in [64, 8192], got " + std::to_string(width) + "x" +
                                  std::to_string(height));
@@ -275,6 +276,7 @@ render::Image frame_of(const Trace& t, int step, int iteration, const std::strin
   f.dim_x = dims.first;
   f.dim_y = dims.second;
   f.resolution = resolution;
+  f.zoom = zoom;
   const render::Layout L = render::layout_by_name_or_file(layout);
   std::lock_guard<std::mutex> lock(render_mutex);
   return render::render_frame(shared_renderer(), L, t, f, width, height);
@@ -473,7 +475,7 @@ PYBIND11_MODULE(_egompc, m) {
           py::arg("step"), py::arg("iteration") = -1, "the Kriging model of an EGO iteration, rebuilt bit for bit")
       .def(
           "slice",
-          [](const Trace& t, int step, int iteration, std::pair<int, int> dims, int resolution, bool truth) {
+          [](const Trace& t, int step, int iteration, std::pair<int, int> dims, int resolution, bool truth, bool zoom) {
             render::SliceSpec s;
             s.step = step;
             s.iteration = iteration;
@@ -481,6 +483,7 @@ PYBIND11_MODULE(_egompc, m) {
             s.dim_y = dims.second;
             s.resolution = resolution;
             s.with_truth = truth;
+            s.zoom = zoom;
             render::SliceGrids g;
             {
               py::gil_scoped_release release;
@@ -489,17 +492,17 @@ PYBIND11_MODULE(_egompc, m) {
             return slice_dict(g);
           },
           py::arg("step"), py::arg("iteration") = -1, py::arg("dims") = std::make_pair(0, 1), py::arg("resolution") = 128,
-          py::arg("truth") = true,
+          py::arg("truth") = true, py::arg("zoom") = false,
           "Slice grids over two coordinates of u_h (the others at u_h*): xs, ys, mean, sd, truth, ei (rows: ys),\n"
-          "the same numbers as `egompc render --export-grids`")
+          "the same numbers as `egompc render --export-grids`; zoom=True: over the step's samples (render --zoom)")
       .def(
           "render",
           [](const Trace& t, int step, int iteration, const std::string& layout, int width, int height,
-             std::pair<int, int> dims, int resolution) {
+             std::pair<int, int> dims, int resolution, bool zoom) {
             render::Image img;
             {
               py::gil_scoped_release release;
-              img = frame_of(t, step, iteration, layout, width, height, dims, resolution);
+              img = frame_of(t, step, iteration, layout, width, height, dims, resolution, zoom);
             }
             py::array_t<std::uint8_t> rgb({img.height, img.width, 3});
             auto r = rgb.mutable_unchecked<3>();
@@ -510,17 +513,18 @@ PYBIND11_MODULE(_egompc, m) {
           },
           py::arg("step") = 0, py::arg("iteration") = -1, py::arg("layout") = "dashboard", py::arg("width") = 1280,
           py::arg("height") = 720, py::arg("dims") = std::make_pair(0, 1), py::arg("resolution") = 128,
-          "A frame of the stock views as an (height, width, 3) uint8 RGB array")
+          py::arg("zoom") = false, "A frame of the stock views as an (height, width, 3) uint8 RGB array")
       .def(
           "render_png",
           [](const Trace& t, const std::string& filename, int step, int iteration, const std::string& layout, int width,
-             int height, std::pair<int, int> dims, int resolution) {
+             int height, std::pair<int, int> dims, int resolution, bool zoom) {
             py::gil_scoped_release release;
-            render::write_png(frame_of(t, step, iteration, layout, width, height, dims, resolution), filename);
+            render::write_png(frame_of(t, step, iteration, layout, width, height, dims, resolution, zoom), filename);
           },
           py::arg("filename"), py::arg("step") = 0, py::arg("iteration") = -1, py::arg("layout") = "dashboard",
           py::arg("width") = 1280, py::arg("height") = 720, py::arg("dims") = std::make_pair(0, 1),
-          py::arg("resolution") = 128, "The same frame as a PNG file (with the version in a tEXt chunk)");
+          py::arg("resolution") = 128, py::arg("zoom") = false,
+          "The same frame as a PNG file (with the version in a tEXt chunk)");
 
   m.def("load_trace", &load_trace, py::arg("filename"), py::call_guard<py::gil_scoped_release>());
 

@@ -62,6 +62,34 @@ def test_slices_are_the_numbers_export_grids_writes(scenes, tmp_path):
     assert np.allclose(mean, m.y, rtol=1e-6, atol=1e-6)
 
 
+def test_a_zoomed_slice_and_frame_are_the_ones_render_zoom_writes(scenes, tmp_path):
+    import matplotlib.image
+    d = json.load(open(os.path.join(scenes, "fig8.json")))
+    d["solver"] = {"type": "ego", "mode": "ml", "warm_start": True, "ego": {"warm_design_region": 0.25}}
+    d["stop"] = {"max_steps": 2}
+    t = egompc.run(egompc.scene_from_dict(d))
+    t.save(str(tmp_path / "t.jsonl"))
+    r = egompc_cli("render", str(tmp_path / "t.jsonl"), "--step", "1", "--resolution", "12", "--zoom",
+                   "--export-grids", "--size", "640x400", "--out", str(tmp_path / "z"))
+    assert r.returncode == 0, r.stderr
+    g, whole = t.slice(1, resolution=12, zoom=True), t.slice(1, resolution=12)
+    assert g["zoomed"] and not whole["zoomed"]
+    assert whole["xs"][0] == -1 and whole["xs"][-1] == 1
+    assert -1 <= g["xs"][0] < g["xs"][-1] <= 1 and g["xs"][-1] - g["xs"][0] < 1.5
+    pts = g["points"]
+    assert (pts[:, 0] >= g["xs"][0]).all() and (pts[:, 0] <= g["xs"][-1]).all()
+    csvs = sorted(p for p in os.listdir(tmp_path / "z") if p.endswith(".csv"))
+    rows = list(csv.DictReader(open(tmp_path / "z" / csvs[0])))
+    for k, row in enumerate(rows):
+        i, j = divmod(k, 12)
+        assert float(row["u0"]) == g["xs"][j] and float(row["u1"]) == g["ys"][i]
+        assert float(row["mean"]) == g["mean"][i, j]
+    png = matplotlib.image.imread(str(tmp_path / "z" / "frame_00000.png"))
+    rgb = t.render(step=1, width=640, height=400, resolution=12, zoom=True)
+    assert np.array_equal((png[:, :, :3] * 255).round().astype(np.uint8), rgb)
+    assert not np.array_equal(rgb, t.render(step=1, width=640, height=400, resolution=12))
+
+
 def test_a_frame_is_the_png_egompc_render_writes(scenes, tmp_path):
     import matplotlib.image
     t = egompc.run(egompc.scene_from_dict({**__import__("json").load(open(os.path.join(scenes, "fig8.json"))),

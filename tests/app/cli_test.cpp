@@ -498,6 +498,48 @@ TEST(Cli, RenderWritesPngFramesAndGridCsvs) {
   EXPECT_EQ(png.substr(1, 3), "PNG");
 }
 
+TEST(Cli, RenderZoomDrawsTheSlicesOverTheStepsSamples) {
+  // fig8 in ml mode with a warm start and a design round the last plan (a quarter of the box):
+  // at step 1, --zoom's grids span the samples, and without it the whole box [-1, 1]^3.
+  const fs::path d = fresh_dir("zoom");
+  fs::create_directories(d);
+  nlohmann::json scene = nlohmann::json::parse(slurp(kScenes + "fig8.json"));
+  scene["solver"] = {{"type", "ego"}, {"mode", "ml"}, {"warm_start", true}, {"ego", {{"warm_design_region", 0.25}}}};
+  scene["stop"] = {{"max_steps", 2}};
+  std::ofstream(d / "zoom.json") << scene.dump();
+  const Result run = egompc("run " + (d / "zoom.json").string() + " --out " + d.string());
+  ASSERT_EQ(run.code, 0) << run.out;
+  auto extent = [&](const std::string& flags, const std::string& sub) {
+    const Result r = egompc("render " + (d / "trace.jsonl").string() + " --step 1 --resolution 8 --export-grids " + flags +
+                            " --out " + (d / sub).string());
+    EXPECT_EQ(r.code, 0) << r.out;
+    std::array<double, 4> e{1e300, -1e300, 1e300, -1e300};  // u0 and u1, least and largest
+    int csvs = 0;
+    for (const auto& f : fs::directory_iterator(d / sub)) {
+      if (f.path().extension() != ".csv") continue;
+      ++csvs;
+      std::istringstream in(slurp(f.path()));
+      std::string line;
+      std::getline(in, line);
+      EXPECT_EQ(line.rfind("u0,u1,", 0), 0u) << line;
+      while (std::getline(in, line)) {
+        const double u0 = std::stod(line), u1 = std::stod(line.substr(line.find(',') + 1));
+        e = {std::min(e[0], u0), std::max(e[1], u0), std::min(e[2], u1), std::max(e[3], u1)};
+      }
+    }
+    EXPECT_EQ(csvs, 1);
+    return e;
+  };
+  const auto whole = extent("", "whole"), zoom = extent("--zoom", "zoomed");
+  EXPECT_EQ(whole, (std::array<double, 4>{-1, 1, -1, 1}));
+  EXPECT_GE(zoom[0], -1.0);
+  EXPECT_LE(zoom[1], 1.0);
+  EXPECT_LT(zoom[1] - zoom[0], 1.5) << "the samples fill part of u0's range";
+  EXPECT_LT(zoom[3] - zoom[2], 1.5) << "and of u1's";
+  EXPECT_EQ(slurp(d / "zoomed" / "frame_00000.png").substr(1, 3), "PNG");
+  fs::remove_all(d);
+}
+
 TEST(Cli, VersionNamesTheReleaseAndTheKernelsAndTracesRecordIt) {
   const Result v = egompc("--version");
   EXPECT_EQ(v.code, 0);

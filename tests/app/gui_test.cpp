@@ -229,6 +229,44 @@ TEST(Gui, AUsersTraceIsShownAndExportedButNotReRun) {
   fs::remove_all(dir);
 }
 
+TEST(Gui, ATraceRunWroteOpensAsJsonLinesAndTheZoomReachesTheFrame) {
+  // `egompc run` writes trace.jsonl: the window opens it (it once took only one JSON document),
+  // and the script's zoom field changes the exported frame (the slices' extent and titles).
+  if (run_shell("command -v xvfb-run") != 0) GTEST_SKIP() << "xvfb-run is not installed (Debian's xvfb)";
+  const fs::path dir = fresh_dir("egompc_gui_jsonl");
+  const std::string d = dir.string();
+  std::string out;
+  const int code = run_window_script(dir, "tests/data/traces/fig8_ml_winsorized_two_steps.jsonl", R"([
+    {"action": "step", "value": 1},
+    {"action": "export_png", "file": ")" + d + R"(/whole.png"},
+    {"action": "set", "field": "zoom", "value": true},
+    {"action": "export_png", "file": ")" + d + R"(/zoomed.png"},
+    {"action": "save_trace", "file": ")" + d + R"(/trace.jsonl"}
+  ])", &out);
+  ASSERT_EQ(code, 0) << out;
+  const auto trace = read_trace_lines((dir / "trace.jsonl").string());
+  EXPECT_EQ(trace["steps"].size(), 2u) << "the trace loaded, not a new run";
+  int w = 0, h = 0, n = 0, w2 = 0, h2 = 0;
+  unsigned char* a = stbi_load((dir / "whole.png").c_str(), &w, &h, &n, 4);
+  unsigned char* b = stbi_load((dir / "zoomed.png").c_str(), &w2, &h2, &n, 4);
+  ASSERT_NE(a, nullptr);
+  ASSERT_NE(b, nullptr);
+  ASSERT_EQ(w, w2);
+  ASSERT_EQ(h, h2);
+  std::size_t differ = 0;
+  for (std::size_t i = 0; i < static_cast<std::size_t>(w) * h * 4; ++i) differ += a[i] != b[i];
+  EXPECT_GT(differ, 1000u) << "the zoomed frame is another picture";
+  stbi_image_free(a);
+  stbi_image_free(b);
+  // A file that is not JSON is one line naming it, exit 2.
+  std::ofstream(dir / "bad.jsonl") << "{\"format\": \"egompc-trace\"\n{oops\n";
+  std::string bad_out;
+  const int bad = run_shell("timeout 60 xvfb-run -a " + std::string(EGOMPC_BINARY) + " gui " + (dir / "bad.jsonl").string(), &bad_out);
+  EXPECT_EQ(bad, 2) << bad_out;
+  EXPECT_NE(bad_out.find("bad.jsonl"), std::string::npos) << bad_out;
+  fs::remove_all(dir);
+}
+
 TEST(Gui, TheViewIsShownPixelForPixelWhereItFits) {
   if (run_shell("command -v xvfb-run") != 0) GTEST_SKIP() << "xvfb-run is not installed (Debian's xvfb)";
   const fs::path dir = fresh_dir("egompc_gui_pixels");

@@ -12,6 +12,7 @@
 #include "engine/gp/expected_improvement.hpp"
 #include "engine/mpc/cost.hpp"
 #include "engine/mpc/simulate.hpp"
+#include "engine/opt/ego.hpp"
 #include "render/canvas.hpp"
 #include "render/contours.hpp"
 #include "render/image.hpp"
@@ -237,6 +238,88 @@ TEST(Render, SlicesCarryTheTrustRegionEachIterationSearchedIn) {
   SliceSpec spec;
   spec.resolution = 8;
   EXPECT_EQ(compute_slice(fig8_trace(), spec).search_lo.size(), 0);
+}
+
+TEST(Render, AZoomedSliceSpansWhatTheStepsModelKnewAndComputesTheSameCells) {
+  // ml mode with a warm start and a design round the last plan: from step 1 the samples fill a
+  // small part of the box, and the zoomed slice spans them (a tenth wider each side).
+  Scene s = load_scene((std::filesystem::path(EGOMPC_SOURCE_DIR) / "scenes" / "fig8.json").string());
+  s.stop.max_steps = 3;
+  s.solver.mode = "ml";
+  s.solver.ego = ego_preset("ml");
+  s.solver.warm_start = true;
+  s.solver.ego.warm_design_region = 0.25;
+  Rng rng(2);
+  const Trace t = simulate(s, rng);
+  ASSERT_EQ(t.steps.size(), 3u);
+  const Box box = s.decision_box();
+  for (int step = 1; step < 3; ++step) {
+    SliceSpec spec;
+    spec.step = step;
+    spec.resolution = 16;
+    spec.with_truth = false;
+    spec.dim_x = 0;
+    spec.dim_y = 2;
+    const SliceGrids whole = compute_slice(t, spec);
+    spec.zoom = true;
+    const SliceGrids g = compute_slice(t, spec);
+    EXPECT_TRUE(g.zoomed && !whole.zoomed);
+    for (const auto& [c, xs] : {std::pair{0, g.xs}, std::pair{2, g.ys}}) {
+      const auto [lo, hi] = slice_extent(t, step, -1, c);
+      EXPECT_EQ(xs[0], lo);
+      EXPECT_EQ(xs[xs.size() - 1], hi);
+      EXPECT_GE(lo, box.lo[c]);
+      EXPECT_LE(hi, box.hi[c]);
+      // Every point the model knew, u_h* and the chosen point lie inside, and the rule's pad:
+      // a tenth of the samples' span each side, within the box.
+      const double pmin = std::min({g.points.col(c).minCoeff(), g.u_best[c], g.x_next.size() ? g.x_next[c] : g.u_best[c]});
+      const double pmax = std::max({g.points.col(c).maxCoeff(), g.u_best[c], g.x_next.size() ? g.x_next[c] : g.u_best[c]});
+      const double pad = std::max(0.1 * (pmax - pmin), 0.02 * (box.hi[c] - box.lo[c]));
+      EXPECT_DOUBLE_EQ(lo, std::max(box.lo[c], pmin - pad)) << step << " " << c;
+      EXPECT_DOUBLE_EQ(hi, std::min(box.hi[c], pmax + pad)) << step << " " << c;
+      EXPECT_LT(hi - lo, 0.75 * (box.hi[c] - box.lo[c])) << "a warm design round the last plan is narrower than the box";
+    }
+    // The same model: a cell of the zoomed grid is the whole-box slice's prediction there.
+    Eigen::MatrixXd q(1, box.dim());
+    q.row(0) = g.u_best.transpose();
+    q(0, 0) = g.xs[5];
+    q(0, 2) = g.ys[7];
+    Eigen::VectorXd mean, var;
+    predict(ego_model_at(t.steps[static_cast<std::size_t>(step)].solve, g.iteration, box, s.solver.ego.kriging), q, mean, var);
+    EXPECT_EQ(g.mean(7, 5), mean[0]);
+  }
+  // Paper mode's design spans the box: the zoom takes nearly all of it.
+  const Trace& paper = fig8_trace();
+  for (int c = 0; c < box.dim(); ++c) {
+    const auto [lo, hi] = slice_extent(paper, 0, -1, c);
+    EXPECT_GT(hi - lo, 0.9 * (box.hi[c] - box.lo[c])) << c;
+  }
+  EXPECT_THROW(slice_extent(t, 3, -1, 0), InputError);
+  EXPECT_THROW(slice_extent(t, 1, -1, box.dim()), InputError);
+  EXPECT_THROW(slice_extent(t, 1, 1000, 0), InputError);
+  // The matrix zooms every slice, each coordinate to the same extent in every pair.
+  const SliceMatrix m = compute_slice_matrix(t, 1, -1, 8, false, 0, 1, true);
+  const auto [lo1, hi1] = slice_extent(t, 1, -1, 1);
+  EXPECT_EQ(m.diagonal[1].xs[0], lo1);
+  EXPECT_EQ(m.pair(1, 0).ys[m.pair(1, 0).ys.size() - 1], hi1);
+  EXPECT_EQ(m.pair(2, 1).xs[0], lo1);
+}
+
+TEST(Plot, AxesGetTwoTicksWhereOneWouldDoAndNeverALoopOnARangeBelowTheValuesResolution) {
+  double step = 0;
+  // 0.62 wide at a target of 2: a step of 0.5 gives one tick, so 0.2 and three.
+  const std::vector<double> t = nice_ticks(-0.9, -0.28, 2, &step);
+  ASSERT_EQ(t.size(), 3u);
+  EXPECT_NEAR(step, 0.2, 1e-15);
+  EXPECT_NEAR(t[0], -0.8, 1e-12);
+  // Where the finer step would crowd the axis (more than target + 1 ticks), one tick stays.
+  EXPECT_EQ(nice_ticks(-0.9, -0.28, 1, &step).size(), 1u);
+  EXPECT_EQ(step, 0.5);
+  // The usual cases are unchanged: [-1, 1] at 2 gives -1, 0, 1.
+  EXPECT_EQ(nice_ticks(-1, 1, 2, &step), (std::vector<double>{-1, 0, 1}));
+  // Neighbouring doubles, and values far beyond 2^53 steps: no ticks, and no endless loop.
+  EXPECT_LE(nice_ticks(1.0, std::nextafter(1.0, 2.0), 8, &step).size(), 2u);
+  EXPECT_TRUE(nice_ticks(1e300, 1e300 * (1 + 1e-15), 3, &step).size() <= 4u);
 }
 
 TEST(Render, SlicesRebuildTheStepModelAndExportEveryCell) {

@@ -39,6 +39,24 @@ TEST(Trace, AVersionOneTraceReadsAndGetsItsProblemFromTheScene) {
   EXPECT_EQ(to_json(trace_from_json(j)).dump(), j.dump());
 }
 
+TEST(Trace, ATraceFileIsToldFromASceneWhateverItsVersionAndLayout) {
+  const std::filesystem::path src(EGOMPC_SOURCE_DIR);
+  EXPECT_TRUE(is_trace_file((src / "tests/data/traces/fig8_two_steps_v3.jsonl").string()));  // JSON lines
+  EXPECT_TRUE(is_trace_file((src / "tests/data/traces/fig8_two_steps_v1.json").string()));   // one document
+  EXPECT_FALSE(is_trace_file((src / "scenes/fig8.json").string()));                          // a scene over many lines
+  const auto dir = std::filesystem::temp_directory_path() / ("egompc_is_trace_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  std::ofstream(dir / "one_line.json") << read_json_file((src / "scenes/fig8.json").string()).dump();
+  EXPECT_FALSE(is_trace_file((dir / "one_line.json").string())) << "a scene on one line";
+  std::ofstream(dir / "compact.json") << v1_trace().dump();
+  EXPECT_TRUE(is_trace_file((dir / "compact.json").string())) << "a trace document on one line";
+  std::ofstream(dir / "broken.json") << "{\n  \"format\": \n";
+  EXPECT_THROW(is_trace_file((dir / "broken.json").string()), InputError);
+  EXPECT_THROW(is_trace_file((dir / "missing.json").string()), InputError);
+  EXPECT_THROW(is_trace_file(dir.string()), InputError);
+  std::filesystem::remove_all(dir);
+}
+
 TEST(Trace, EverySizeTheViewsUseIsCheckedWithItsPath) {
   const std::vector<std::pair<std::function<void(Json&)>, std::string>> cases = {
       {[](Json& t) { t["steps"][0]["state"] = Json::array(); }, "steps[0].state: expected 3 values, got 0"},
