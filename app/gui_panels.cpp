@@ -227,7 +227,7 @@ void GuiApp::view_section() {
     if (ImGui::InputInt("samples", &n, 16, 64, ImGuiInputTextFlags_EnterReturnsTrue))
       emit_set("partial_samples", std::clamp(n, 1, kMaxPartialSamples));
   }
-  // Zoom: the slices over what the step's model knew rather than the whole box.
+  // Zoom: the slices over the step's samples rather than the whole box.
   bool zoom = view_.frame.zoom;
   if (ImGui::Checkbox("zoom to the samples", &zoom)) emit_set("zoom", zoom);
 }

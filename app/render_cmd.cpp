@@ -202,7 +202,7 @@ std::vector<FlagSpec> render_flags() {
           {"--colormap", "NAME", "viridis, magma or diverging for every slice (default: viridis, magma for EI)"},
           {"--ei-scale", "auto|linear|log", "EI on a log scale (log EI) when it underflows or spans many decades (auto, the default), or always, or never"},
           {"--partial-dependence", "N", "slices and the slice matrix as partial dependence: each cell averaged over N samples of the other coordinates (1 to 1024; default: exact slices through u_h*)"},
-          {"--zoom", "", "slices over the step's samples instead of the whole box: from the least to the largest of the design points the model knew, u_h*, the chosen point and the searched region, a tenth wider each side"},
+          {"--zoom", "", "slices over the step's samples instead of the whole box: from the least to the largest of the points the step evaluated, u_h*, the chosen points and the searched regions, a tenth wider each side"},
           {"--out", "DIR", "folder for PNG frames and grids (default out/render)"},
           {"--video", "FILE", "write FILE.mp4 (H.264) or FILE.gif through ffmpeg instead of PNG frames"},
           {"--fps", "N", "video frame rate (default 4)"},

@@ -19,7 +19,7 @@ struct FrameSpec {
   std::string colormap;  // "" = viridis for mean, std and truth, magma for EI; or "viridis", "magma", "diverging"
   std::string ei_scale = "auto";  // "auto", "linear" or "log" (ei_on_log_scale)
   int partial_samples = 0;  // > 0: slices and the matrix as partial dependence (SliceSpec::partial_samples)
-  bool zoom = false;        // slices and the matrix over what the step's model knew (SliceSpec::zoom)
+  bool zoom = false;        // slices and the matrix over the step's samples (SliceSpec::zoom)
   // Threads for the slices' predictions (SliceSpec::threads; 0: one per CPU). The same pixels
   // for any count; 1 where the other cores are busy already (frames encoded on worker threads).
   int slice_threads = 0;

@@ -105,7 +105,7 @@ SliceGrids compute_slice_with(const Trace& trace, const SliceSpec& spec, const K
 
   const int n = spec.resolution;
   auto extent = [&](int c) {
-    return spec.zoom ? slice_extent(trace, spec.step, spec.iteration, c) : std::make_pair(box.lo[c], box.hi[c]);
+    return spec.zoom ? slice_extent(trace, spec.step, c) : std::make_pair(box.lo[c], box.hi[c]);
   };
   g.zoomed = spec.zoom;
   const auto [x0, x1] = extent(g.dim_x);
@@ -227,7 +227,7 @@ SliceGrids compute_slice_with(const Trace& trace, const SliceSpec& spec, const K
 
 }  // namespace
 
-std::pair<double, double> slice_extent(const Trace& trace, int step, int iteration, int c) {
+std::pair<double, double> slice_extent(const Trace& trace, int step, int c) {
   const int nsteps = static_cast<int>(trace.steps.size());
   if (step < 0 || step >= nsteps)
     throw InputError("--step", "must be in [0, " + std::to_string(nsteps - 1) + "], got " + std::to_string(step));
@@ -235,18 +235,14 @@ std::pair<double, double> slice_extent(const Trace& trace, int step, int iterati
   if (c < 0 || c >= box.dim())
     throw InputError("dim", "must be in [0, " + std::to_string(box.dim() - 1) + "], got " + std::to_string(c));
   const TraceStep& st = trace.steps[static_cast<std::size_t>(step)];
-  const int k = iteration_of(st, step, iteration);
   double lo = std::numeric_limits<double>::infinity(), hi = -lo;
   auto take = [&](double v) {
     if (std::isfinite(v)) lo = std::min(lo, v), hi = std::max(hi, v);
   };
-  const Eigen::Index known = k < 0 ? st.solve.X.rows()
-                                   : std::min<Eigen::Index>(st.solve.X.rows(), st.solve.iterations[static_cast<std::size_t>(k)].design_size);
   if (c < st.solve.X.cols())
-    for (Eigen::Index i = 0; i < known; ++i) take(st.solve.X(i, c));
+    for (Eigen::Index i = 0; i < st.solve.X.rows(); ++i) take(st.solve.X(i, c));
   if (c < st.u_h.size()) take(st.u_h[c]);
-  if (k >= 0) {
-    const EgoIteration& it = st.solve.iterations[static_cast<std::size_t>(k)];
+  for (const EgoIteration& it : st.solve.iterations) {
     if (!it.skipped && c < it.x_next.size()) take(it.x_next[c]);
     if (c < it.search_lo.size() && c < it.search_hi.size()) take(it.search_lo[c]), take(it.search_hi[c]);
   }

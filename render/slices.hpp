@@ -31,8 +31,8 @@ struct SliceSpec {
   // this process may use (usable_cpus(), image.hpp; at most as many as there are batches and
   // kMaxSliceThreads). Any count gives the same grids.
   int threads = 0;
-  // The slice's extent: false, the whole decision box; true, zoomed to what the step's model
-  // knew, slice_extent() below. For steps whose design spans the box (paper mode's Latin
+  // The slice's extent: false, the whole decision box; true, zoomed to the step's samples,
+  // slice_extent() below. For steps whose design spans the box (paper mode's Latin
   // hypercube) the two are nearly the same; for a warm-started design round the last plan
   // (`warm_design_region`) or a trust region the zoom shows the surface where it was searched.
   bool zoom = false;
@@ -66,12 +66,13 @@ struct SliceGrids {
   Eigen::VectorXd length_scales;
 };
 
-// The zoomed extent of coordinate c at a step and EGO iteration (-1: the last): from the least to
-// the largest value of c over the design points the model knew at that iteration (all the
-// solver's evaluated points when it built no model), u_h*, the point the iteration chose and the
-// region its criterion searched, widened by a tenth of that width each side (at least 2 % of the
-// box's width), within the box. Throws engine::InputError for a step out of range.
-std::pair<double, double> slice_extent(const engine::Trace&, int step, int iteration, int c);
+// The zoomed extent of coordinate c at a step: from the least to the largest value of c over
+// the points the step's solver evaluated, u_h*, the points its EGO iterations chose and the
+// regions they searched, widened by a tenth of that width each side (at least 2 % of the box's
+// width), within the box. One extent for the whole step, so that its iterations' frames
+// (render --iterations, the window's iteration scrubber) keep their axes. Throws
+// engine::InputError for a step or coordinate out of range.
+std::pair<double, double> slice_extent(const engine::Trace&, int step, int c);
 
 // Throws engine::InputError for a step, iteration or dimension out of range.
 SliceGrids compute_slice(const engine::Trace& trace, const SliceSpec& spec);

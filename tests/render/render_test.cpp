@@ -240,7 +240,7 @@ TEST(Render, SlicesCarryTheTrustRegionEachIterationSearchedIn) {
   EXPECT_EQ(compute_slice(fig8_trace(), spec).search_lo.size(), 0);
 }
 
-TEST(Render, AZoomedSliceSpansWhatTheStepsModelKnewAndComputesTheSameCells) {
+TEST(Render, AZoomedSliceSpansTheStepsSamplesForEveryIterationAndComputesTheSameCells) {
   // ml mode with a warm start and a design round the last plan: from step 1 the samples fill a
   // small part of the box, and the zoomed slice spans them (a tenth wider each side).
   Scene s = load_scene((std::filesystem::path(EGOMPC_SOURCE_DIR) / "scenes" / "fig8.json").string());
@@ -264,16 +264,20 @@ TEST(Render, AZoomedSliceSpansWhatTheStepsModelKnewAndComputesTheSameCells) {
     spec.zoom = true;
     const SliceGrids g = compute_slice(t, spec);
     EXPECT_TRUE(g.zoomed && !whole.zoomed);
+    const SolveResult& solve = t.steps[static_cast<std::size_t>(step)].solve;
     for (const auto& [c, xs] : {std::pair{0, g.xs}, std::pair{2, g.ys}}) {
-      const auto [lo, hi] = slice_extent(t, step, -1, c);
+      const auto [lo, hi] = slice_extent(t, step, c);
       EXPECT_EQ(xs[0], lo);
       EXPECT_EQ(xs[xs.size() - 1], hi);
       EXPECT_GE(lo, box.lo[c]);
       EXPECT_LE(hi, box.hi[c]);
-      // Every point the model knew, u_h* and the chosen point lie inside, and the rule's pad:
-      // a tenth of the samples' span each side, within the box.
-      const double pmin = std::min({g.points.col(c).minCoeff(), g.u_best[c], g.x_next.size() ? g.x_next[c] : g.u_best[c]});
-      const double pmax = std::max({g.points.col(c).maxCoeff(), g.u_best[c], g.x_next.size() ? g.x_next[c] : g.u_best[c]});
+      // Every point the step evaluated, u_h*, each chosen point and search region lie inside,
+      // and the rule's pad: a tenth of that span each side, within the box.
+      double pmin = std::min(solve.X.col(c).minCoeff(), g.u_best[c]), pmax = std::max(solve.X.col(c).maxCoeff(), g.u_best[c]);
+      for (const EgoIteration& it : solve.iterations) {
+        if (!it.skipped) pmin = std::min(pmin, it.x_next[c]), pmax = std::max(pmax, it.x_next[c]);
+        if (it.search_lo.size()) pmin = std::min(pmin, it.search_lo[c]), pmax = std::max(pmax, it.search_hi[c]);
+      }
       const double pad = std::max(0.1 * (pmax - pmin), 0.02 * (box.hi[c] - box.lo[c]));
       EXPECT_DOUBLE_EQ(lo, std::max(box.lo[c], pmin - pad)) << step << " " << c;
       EXPECT_DOUBLE_EQ(hi, std::min(box.hi[c], pmax + pad)) << step << " " << c;
@@ -287,19 +291,25 @@ TEST(Render, AZoomedSliceSpansWhatTheStepsModelKnewAndComputesTheSameCells) {
     Eigen::VectorXd mean, var;
     predict(ego_model_at(t.steps[static_cast<std::size_t>(step)].solve, g.iteration, box, s.solver.ego.kriging), q, mean, var);
     EXPECT_EQ(g.mean(7, 5), mean[0]);
+    // One extent for the step: its first iteration's slice has the last one's axes.
+    spec.iteration = 0;
+    const SliceGrids first = compute_slice(t, spec);
+    EXPECT_EQ(first.xs, g.xs);
+    EXPECT_EQ(first.ys, g.ys);
+    EXPECT_LT(first.points.rows(), g.points.rows());
   }
   // Paper mode's design spans the box: the zoom takes nearly all of it.
   const Trace& paper = fig8_trace();
   for (int c = 0; c < box.dim(); ++c) {
-    const auto [lo, hi] = slice_extent(paper, 0, -1, c);
+    const auto [lo, hi] = slice_extent(paper, 0, c);
     EXPECT_GT(hi - lo, 0.9 * (box.hi[c] - box.lo[c])) << c;
   }
-  EXPECT_THROW(slice_extent(t, 3, -1, 0), InputError);
-  EXPECT_THROW(slice_extent(t, 1, -1, box.dim()), InputError);
-  EXPECT_THROW(slice_extent(t, 1, 1000, 0), InputError);
+  EXPECT_THROW(slice_extent(t, 3, 0), InputError);
+  EXPECT_THROW(slice_extent(t, 1, box.dim()), InputError);
+  EXPECT_THROW(slice_extent(t, 1, -1), InputError);
   // The matrix zooms every slice, each coordinate to the same extent in every pair.
   const SliceMatrix m = compute_slice_matrix(t, 1, -1, 8, false, 0, 1, true);
-  const auto [lo1, hi1] = slice_extent(t, 1, -1, 1);
+  const auto [lo1, hi1] = slice_extent(t, 1, 1);
   EXPECT_EQ(m.diagonal[1].xs[0], lo1);
   EXPECT_EQ(m.pair(1, 0).ys[m.pair(1, 0).ys.size() - 1], hi1);
   EXPECT_EQ(m.pair(2, 1).xs[0], lo1);
