@@ -110,6 +110,8 @@ void draw_step(const engine::Trace& t, int k) {
   spec.resolution = 4;
   spec.dim_y = t.scene.decision_dim() > 1 ? 1 : 0;
   (void)render::compute_slice(t, spec);
+  spec.zoom = true;  // the extent from the step's points, whatever they hold
+  (void)render::compute_slice(t, spec);
   double x0, x1, y0, y1;
   render::map_range(t, x0, x1, y0, y1);
 }
@@ -125,6 +127,7 @@ bool feed(Kind kind, const std::string& text, std::string& why, bool& accepted, 
   try {
     if (kind == Kind::TraceLines) {
       std::ofstream(g_lines_file, std::ios::binary | std::ios::trunc) << text;
+      (void)engine::is_trace_file(g_lines_file);  // how the window tells a trace from a scene
       engine::TraceFile f(g_lines_file);
       for (int k = 0; k < f.steps(); ++k) {
         f.focus(k);
