@@ -74,7 +74,7 @@ std::vector<double> nice_ticks(double lo, double hi, int target, double* step_ou
   // Two ticks rather than one, so that an axis reads as a scale (a zoomed slice 0.6 wide at a
   // target of 2 got a step of 0.5 and one tick): the next smaller of 1, 2, 5 times a power of
   // ten, where that gives at most target + 1 ticks (more would crowd a small plot's labels).
-  for (int k = 0; k < 3 && ticks.size() < 2; ++k) {  // three steps down reach half the first
+  for (int k = 0; k < 3 && ticks.size() < 2; ++k) {  // at most three steps down: 5 -> 2 -> 1 -> 0.5
     const double m = step / std::pow(10.0, std::floor(std::log10(step) + 1e-9));
     const double finer = step * (m < 3.0 ? 0.5 : 0.4);  // 1 -> 0.5, 2 -> 1, 5 -> 2
     std::vector<double> more = fill(finer);
