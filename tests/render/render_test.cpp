@@ -283,7 +283,7 @@ TEST(Render, AZoomedSliceSpansTheStepsSamplesForEveryIterationAndComputesTheSame
       EXPECT_DOUBLE_EQ(hi, std::min(box.hi[c], pmax + pad)) << step << " " << c;
       EXPECT_LT(hi - lo, 0.75 * (box.hi[c] - box.lo[c])) << "a warm design round the last plan is narrower than the box";
     }
-    // The same model: a cell of the zoomed grid is the whole-box slice's prediction there.
+    // The same model: a cell of the zoomed grid is the step model's prediction at that point.
     Eigen::MatrixXd q(1, box.dim());
     q.row(0) = g.u_best.transpose();
     q(0, 0) = g.xs[5];
@@ -327,7 +327,7 @@ TEST(Plot, AxesGetTwoTicksWhereOneWouldDoAndNeverALoopOnARangeBelowTheValuesReso
   EXPECT_EQ(step, 0.5);
   // The usual cases are unchanged: [-1, 1] at 2 gives -1, 0, 1.
   EXPECT_EQ(nice_ticks(-1, 1, 2, &step), (std::vector<double>{-1, 0, 1}));
-  // Neighbouring doubles, and values far beyond 2^53 steps: no ticks, and no endless loop.
+  // Neighbouring doubles, and values far beyond 2^53 steps: a few ticks at most, and no endless loop.
   EXPECT_LE(nice_ticks(1.0, std::nextafter(1.0, 2.0), 8, &step).size(), 2u);
   EXPECT_TRUE(nice_ticks(1e300, 1e300 * (1 + 1e-15), 3, &step).size() <= 4u);
 }
