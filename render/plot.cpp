@@ -210,13 +210,17 @@ void Plot::axes(const std::string& xlabel, const std::string& ylabel, bool grid,
   }
   // Every tick is marked; where their labels would touch (a small plot, a zoomed slice's
   // longer numbers), every second (third, ...) one is labelled.
-  auto label_stride = [&](const std::vector<double>& ticks, auto&& label, bool x) {
+  // The labels, once: a log axis has its own from log_ticks.
+  if (!log_x_)
+    for (const double v : xt) xlabels.push_back(tick_label(v, sx));
+  if (!log_y_)
+    for (const double v : yt) ylabels.push_back(tick_label(v, sy));
+  auto label_stride = [&](const std::vector<double>& ticks, const std::vector<std::string>& labels, bool x) {
     // Each label's extent along the axis, where it is drawn (compact plots keep edge labels inside).
     std::vector<std::pair<float, float>> spans;
     const float lo = x ? area_.x : area_.y, hi = x ? area_.right() : area_.bottom();
     for (std::size_t i = 0; i < ticks.size(); ++i) {
-      const std::string s = label(i);
-      const ImVec2 ts = small->CalcTextSizeA(small->FontSize, FLT_MAX, 0, s.c_str());
+      const ImVec2 ts = small->CalcTextSizeA(small->FontSize, FLT_MAX, 0, labels[i].c_str());
       const ImVec2 p = x ? px(ticks[i], y0_) : px(x0_, ticks[i]);
       const float w = x ? ts.x : ts.y;
       float a = (x ? p.x : p.y) - w / 2;
@@ -235,17 +239,14 @@ void Plot::axes(const std::string& xlabel, const std::string& ylabel, bool grid,
     }
     return stride;
   };
-  const std::size_t x_stride =
-      label_stride(xt, [&](std::size_t i) { return log_x_ ? xlabels[i] : tick_label(xt[i], sx); }, true);
-  const std::size_t y_stride =
-      label_stride(yt, [&](std::size_t i) { return log_y_ ? ylabels[i] : tick_label(yt[i], sy); }, false);
+  const std::size_t x_stride = label_stride(xt, xlabels, true), y_stride = label_stride(yt, ylabels, false);
   for (std::size_t i = 0; i < (x_ticks ? xt.size() : 0); ++i) {
     const double v = xt[i];
     const ImVec2 p = px(v, y0_);
     if (grid) dl_.AddLine({p.x, area_.y}, {p.x, area_.bottom()}, grey);
     dl_.AddLine({p.x, area_.bottom()}, {p.x, area_.bottom() + 5}, ink, 1.2f);
     if (i % x_stride != 0) continue;
-    const std::string s = log_x_ ? xlabels[i] : tick_label(v, sx);
+    const std::string& s = xlabels[i];
     const ImVec2 ts = small->CalcTextSizeA(small->FontSize, FLT_MAX, 0, s.c_str());
     // Compact plots sit side by side (the slice matrix): a label at an edge stays within its own
     // plot's width rather than running into the next plot's.
@@ -258,7 +259,7 @@ void Plot::axes(const std::string& xlabel, const std::string& ylabel, bool grid,
     if (grid) dl_.AddLine({area_.x, p.y}, {area_.right(), p.y}, grey);
     dl_.AddLine({area_.x - 5, p.y}, {area_.x, p.y}, ink, 1.2f);
     if (i % y_stride != 0) continue;
-    const std::string s = log_y_ ? ylabels[i] : tick_label(v, sy);
+    const std::string& s = ylabels[i];
     const ImVec2 ts = small->CalcTextSizeA(small->FontSize, FLT_MAX, 0, s.c_str());
     const float ty = compact_ ? std::clamp(p.y - ts.y / 2, area_.y, std::max(area_.y, area_.bottom() - ts.y)) : p.y - ts.y / 2;
     dl_.AddText(small, small->FontSize, {area_.x - 8 - ts.x, ty}, ink, s.c_str());

@@ -69,17 +69,6 @@ void predict_cells(Eigen::Index cells, int requested, const Work& work) {
   });
 }
 
-// The step's EGO iteration k (-1: the last), checked; -1 when the step has none.
-int iteration_of(const TraceStep& st, int step, int iteration) {
-  const int iterations = static_cast<int>(st.solve.iterations.size());
-  if (iterations == 0) return -1;
-  const int k = iteration < 0 ? iterations - 1 : iteration;
-  if (k >= iterations)
-    throw InputError("--iteration", "step " + std::to_string(step) + " has EGO iterations 0.." +
-                                        std::to_string(iterations - 1) + ", got " + std::to_string(k));
-  return k;
-}
-
 // compute_slice, with the step's Kriging model given (built once for the slices of a matrix)
 // or, when null, rebuilt here from the trace.
 SliceGrids compute_slice_with(const Trace& trace, const SliceSpec& spec, const KrigingModel* prebuilt) {
@@ -150,7 +139,10 @@ SliceGrids compute_slice_with(const Trace& trace, const SliceSpec& spec, const K
   const auto& its = st.solve.iterations;
   g.iterations = static_cast<int>(its.size());
   if (!its.empty()) {
-    const int k = iteration_of(st, spec.step, spec.iteration);
+    const int k = spec.iteration < 0 ? g.iterations - 1 : spec.iteration;
+    if (k >= g.iterations)
+      throw InputError("--iteration", "step " + std::to_string(spec.step) + " has EGO iterations 0.." +
+                                          std::to_string(g.iterations - 1) + ", got " + std::to_string(k));
     g.iteration = k;
     const EgoIteration& it = its[static_cast<std::size_t>(k)];
     std::optional<KrigingModel> own;

@@ -105,11 +105,16 @@ Json parse_json_text(const std::string& text, const std::string& source) {
   }
 }
 
-Json read_json_file(const std::string& filename) {
+void open_for_reading(std::ifstream& in, const std::string& filename, const std::string& what) {
   std::error_code ec;
-  if (std::filesystem::is_directory(filename, ec)) throw InputError(filename, "is a folder, expected a JSON file");
-  std::ifstream in(filename, std::ios::binary);
+  if (std::filesystem::is_directory(filename, ec)) throw InputError(filename, "is a folder, expected " + what);
+  in.open(filename, std::ios::binary);
   if (!in) throw InputError(filename, "cannot be opened for reading (does it exist?)");
+}
+
+Json read_json_file(const std::string& filename) {
+  std::ifstream in;
+  open_for_reading(in, filename, "a JSON file");
   std::ostringstream ss;
   ss << in.rdbuf();
   return parse_json_text(ss.str(), filename);

@@ -6,6 +6,7 @@
 
 #include <Eigen/Dense>
 #include <cstdio>
+#include <fstream>
 #include <nlohmann/json.hpp>
 #include <set>
 #include <string>
@@ -28,6 +29,9 @@ std::string format_number(double x);
 Json parse_json_text(const std::string& text, const std::string& source);
 // Read a whole file and parse it (InputError if unreadable, empty or malformed).
 Json read_json_file(const std::string& filename);
+// Opens `filename` into `in` for binary reading; InputError naming it when it is a folder
+// ("is a folder, expected " + what) or cannot be opened. The check every file reader starts with.
+void open_for_reading(std::ifstream& in, const std::string& filename, const std::string& what);
 // The same error with the file name in front of its path: "scene.json: horizon.delta: ...".
 InputError in_file(const std::string& filename, const InputError& e);
 // Write text to `filename` through a temporary file in the same folder and a rename, so a

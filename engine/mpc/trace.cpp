@@ -1,7 +1,6 @@
 #include "engine/mpc/trace.hpp"
 
 #include <cmath>
-#include <filesystem>
 #include <fstream>
 #include <limits>
 
@@ -421,10 +420,7 @@ TraceFile::TraceFile(Trace trace) : trace_(std::move(trace)) {
 }
 
 TraceFile::TraceFile(const std::string& filename, bool keep_histories) : filename_(filename) {
-  std::error_code ec;
-  if (std::filesystem::is_directory(filename, ec)) throw InputError(filename, "is a folder, expected a trace file");
-  in_.open(filename, std::ios::binary);
-  if (!in_) throw InputError(filename, "cannot be opened for reading (does it exist?)");
+  open_for_reading(in_, filename, "a trace file");
   // A version-3 header is a short first line; anything else (a pretty-printed document, or a
   // compact one on one long line) is a trace of version 1 or 2, read whole.
   std::string line;
@@ -539,10 +535,8 @@ void TraceFile::focus(int step) {
 Trace load_trace(const std::string& filename) { return TraceFile(filename, /*keep_histories=*/true).take(); }
 
 bool is_trace_file(const std::string& filename) {
-  std::error_code ec;
-  if (std::filesystem::is_directory(filename, ec)) throw InputError(filename, "is a folder, expected a JSON file");
-  std::ifstream in(filename, std::ios::binary);
-  if (!in) throw InputError(filename, "cannot be opened for reading (does it exist?)");
+  std::ifstream in;
+  open_for_reading(in, filename, "a JSON file");
   std::string line;
   if (std::getline(in, line) && line.size() <= kMaxTraceLineBytes) {
     const Json first = Json::parse(line, nullptr, /*allow_exceptions=*/false);
