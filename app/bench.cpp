@@ -3,7 +3,10 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cerrno>
 #include <cstdlib>
+#include <cstring>
+#include <sys/stat.h>
 #include <map>
 #include <sstream>
 #include <string>
@@ -47,8 +50,6 @@ using namespace egompc::engine;
 extern "C" unsigned char* stbi_write_png_to_mem(const unsigned char* pixels, int stride_bytes, int x, int y, int n,
                                                 int* out_len);
 
-namespace {
-
 // "machine: CPU (family F, model M), N CPUs, Kriging kernels COPY": printed under every timing
 // table, since a time means little without the CPU it was taken on and the kernel copy that
 // ran (engine/gp/kernels.hpp; the README's "Measured" has one solve 1.4 to 2.7 x slower on a
@@ -72,6 +73,8 @@ std::string machine_line() {
   return "machine: " + model + ", " + std::to_string(std::max(1u, std::thread::hardware_concurrency())) +
          " CPUs, Kriging kernels " + engine::kernels::active().name;
 }
+
+namespace {
 
 std::vector<std::string> all_problem_names() {
   return {"branin", "hartmann6", "uav1", "uav2", "uav3", "uav4", "uav5", "uav6", "uav7"};
@@ -612,6 +615,7 @@ public:
   ~BenchTempFolder() {
     std::error_code ec;
     std::filesystem::remove_all(path_, ec);
+    untrack_temp_path(path_.string());
   }
   BenchTempFolder(const BenchTempFolder&) = delete;
   BenchTempFolder& operator=(const BenchTempFolder&) = delete;
@@ -631,8 +635,11 @@ BenchTempFolder::BenchTempFolder(const std::string& name) {
                                    std::string(env != nullptr && *env != '\0' ? env : "/tmp") + "\"");
   }
   remove_stale_temp_files(base.string());
+  require_creatable_in(base.string(), "TMPDIR");
   path_ = temp_name_for((base / name).string());
-  prepare_output_folder(path_.string(), "TMPDIR");
+  if (::mkdir(path_.c_str(), 0777) != 0)  // exclusive: never a folder or link planted under that name
+    throw SystemError("cannot create the folder \"" + path_.string() + "\": " + std::strerror(errno));
+  track_temp_path(path_.string());
 }
 
 int bench_render(int argc, char** argv, int first) {
@@ -766,7 +773,8 @@ int bench_command(int argc, char** argv, int first) {
       "  reference the UAV problems' reference minima that bench ego's gaps are measured against\n"
       "  table1    the paper's Table 1: ms per NMPC step for ten (h, delta), beside the paper's figures\n"
       "  quality   closed-loop cost against the reference-solver MPC, EGO vs random search, warm start\n"
-      "  render    dashboard frames per second, and a whole Fig. 8 run to MP4\n\n"
+      "  render    dashboard frames per second, and a whole Fig. 8 run to MP4\n"
+      "  memory    peak memory of render and sweep merge, and its growth per step and per run\n\n"
       "Run 'egompc bench WHAT --help' for the flags of each.\n";
   if (first >= argc) throw UsageError("bench", "expects what to benchmark (ego, table1, quality); see 'egompc bench --help'");
   const std::string what = argv[first];
@@ -779,7 +787,8 @@ int bench_command(int argc, char** argv, int first) {
   if (what == "table1") return bench_table1(argc, argv, first + 1);
   if (what == "quality") return bench_quality(argc, argv, first + 1);
   if (what == "render") return bench_render(argc, argv, first + 1);
-  throw UsageError("bench", "unknown benchmark \"" + what + "\"; expected ego, table1, quality or render");
+  if (what == "memory") return bench_memory(argc, argv, first + 1);
+  throw UsageError("bench", "unknown benchmark \"" + what + "\"; expected ego, reference, table1, quality, render or memory");
 }
 
 }  // namespace egompc::app

@@ -285,8 +285,10 @@ bool GuiApp::ensure_out() {
     return true;
   } catch (const InputError& e) {
     message_ = e.what();
-    return false;
+  } catch (const SystemError& e) {  // a full disk, say: the window and its edits stay
+    message_ = std::string("failed: ") + e.what();
   }
+  return false;
 }
 
 void GuiApp::export_frame(const std::string& file) {
@@ -297,6 +299,8 @@ void GuiApp::export_frame(const std::string& file) {
     message_ = "wrote " + file;
   } catch (const InputError& e) {
     message_ = e.what();
+  } catch (const SystemError& e) {  // a full disk, say: the window and its edits stay
+    message_ = std::string("failed: ") + e.what();
   }
 }
 
@@ -307,6 +311,8 @@ void GuiApp::save_scene(const std::string& file) {
     message_ = "wrote " + file;
   } catch (const InputError& e) {
     message_ = e.what();
+  } catch (const SystemError& e) {  // a full disk, say: the window and its edits stay
+    message_ = std::string("failed: ") + e.what();
   }
 }
 
@@ -318,6 +324,8 @@ void GuiApp::save_trace_to(const std::string& file) {
     message_ = "wrote " + file;
   } catch (const InputError& e) {
     message_ = e.what();
+  } catch (const SystemError& e) {  // a full disk, say: the window and its edits stay
+    message_ = std::string("failed: ") + e.what();
   }
 }
 
@@ -330,6 +338,8 @@ void GuiApp::export_video(const std::string& file) {
     message_ = export_->status();
   } catch (const InputError& e) {
     message_ = e.what();
+  } catch (const SystemError& e) {  // a full disk, say: the window and its edits stay
+    message_ = std::string("failed: ") + e.what();
   }
 }
 
@@ -341,6 +351,8 @@ void GuiApp::advance_export() {
     if (!complete) return;
   } catch (const InputError& e) {
     message_ = e.what();
+  } catch (const SystemError& e) {  // a full disk, say: the window and its edits stay
+    message_ = std::string("failed: ") + e.what();
   }
   export_.reset();
 }
@@ -581,6 +593,8 @@ void GuiApp::write_screenshot(const std::string& file) {
     write_png(img, file);
   } catch (const InputError& e) {
     message_ = e.what();
+  } catch (const SystemError& e) {
+    message_ = std::string("failed: ") + e.what();
   }
 }
 

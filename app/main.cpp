@@ -9,6 +9,7 @@
 
 #include "app/cli.hpp"
 #include "app/commands.hpp"
+#include "app/interrupt.hpp"
 #include "engine/gp/kernels.hpp"
 #include "engine/io/error.hpp"
 #include "engine/mpc/trace.hpp"
@@ -54,6 +55,8 @@ int main(int argc, char** argv) {
   using namespace egompc;
   // A helper that exits early (ffmpeg) is an error message, not a SIGPIPE that kills us silently.
   std::signal(SIGPIPE, SIG_IGN);
+  // Ctrl-C and SIGTERM remove the unfinished temporary files and exit 130 / 143 (app/interrupt.hpp).
+  app::install_interrupt_handling();
   try {
     if (argc < 2) {
       std::fputs(kHelp, stderr);

@@ -1,6 +1,8 @@
 // `egompc render TRACE`: frames, videos and grid exports of a saved run, without re-running it.
 #include <cstdio>
 #include <cstring>
+#include <cerrno>
+#include <sys/stat.h>
 #include <algorithm>
 #include <filesystem>
 #include <optional>
@@ -99,12 +101,10 @@ void replace_frame_set(const std::string& staging, const std::string& out) {
   for (fs::directory_iterator it(out, ec), end; !ec && it != end; it.increment(ec))
     if (it->is_regular_file() && is_frame_set_file(it->path().filename().string())) old.push_back(it->path());
   for (const auto& p : old) fs::remove(p, ec);
-  for (fs::directory_iterator it(staging, ec), end; !ec && it != end; it.increment(ec)) {
-    std::error_code mv;
-    fs::rename(it->path(), fs::path(out) / it->path().filename(), mv);
-    if (mv) throw engine::SystemError("cannot move "" + it->path().string() + "" into "" + out + "": " + mv.message());
-  }
+  for (fs::directory_iterator it(staging, ec), end; !ec && it != end; it.increment(ec))
+    engine::rename_into_place(it->path().string(), (fs::path(out) / it->path().filename()).string());
   fs::remove_all(staging, ec);
+  engine::untrack_temp_path(staging);
 }
 
 // The staging folder goes when the render fails (a cancelled or failed render keeps the old set).
@@ -112,7 +112,10 @@ struct StagingGuard {
   std::string dir;
   ~StagingGuard() {
     std::error_code ec;
-    if (!dir.empty()) std::filesystem::remove_all(dir, ec);
+    if (!dir.empty()) {
+      std::filesystem::remove_all(dir, ec);
+      engine::untrack_temp_path(dir);
+    }
   }
 };
 
@@ -129,7 +132,11 @@ int render_trace(TraceFile& file, const RenderOptions& o) {
   const std::vector<FrameSpec> frames = plan_frames(file, o);
   std::unique_ptr<VideoWriter> video;
   if (!o.video.empty()) video = std::make_unique<VideoWriter>(o.video, o.width, o.height, o.fps);  // checks ffmpeg first
-  if (frames_dir_needed(o)) prepare_output_folder(o.out, "--out");
+  std::optional<engine::FolderLock> lock;  // a second render into the same folder is refused, not mixed in
+  if (frames_dir_needed(o)) {
+    prepare_output_folder(o.out, "--out");
+    lock.emplace(o.out, "--out");
+  }
   const std::unique_ptr<GlContext> ctx = offscreen_context_for_flag(o.gl);
   Renderer renderer(*ctx);
   // Frames and grids are written into a staging folder inside --out and moved into place at the
@@ -139,10 +146,9 @@ int render_trace(TraceFile& file, const RenderOptions& o) {
   if (frames_dir_needed(o)) {
     engine::remove_stale_temp_files(o.out);
     staging = engine::temp_name_for((fs::path(o.out) / "frames").string());
-    std::error_code ec;
-    fs::remove_all(staging, ec);
-    fs::create_directory(staging, ec);
-    if (ec) throw engine::SystemError("cannot create the staging folder \"" + staging + "\": " + ec.message());
+    if (::mkdir(staging.c_str(), 0777) != 0)  // exclusive: never a folder or link planted under that name
+      throw engine::SystemError("cannot create the staging folder \"" + staging + "\": " + std::strerror(errno));
+    engine::track_temp_path(staging);
   }
   StagingGuard guard{staging};
   // PNGs are encoded and written on other cores while this one draws the next frame (declared

@@ -14,7 +14,7 @@
 namespace egompc::app {
 
 constexpr int kMaxFrameSide = 4096;   // --size: at most 4096 x 4096 pixels
-constexpr int kMaxResolution = 512;   // --resolution: slice cells per axis
+constexpr int kMaxResolution = render::kMaxSliceResolution;  // --resolution: slice cells per axis
 
 struct RenderOptions {
   std::string layout = "dashboard";

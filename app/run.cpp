@@ -59,10 +59,15 @@ std::vector<std::filesystem::path> missing_folders(const std::string& dir) {
 
 // Removes the folders a failed run created, innermost first, each only if it is empty (the
 // writers have removed their temporary files by then): bad input leaves nothing behind.
+// An interrupt (Ctrl-C) removes them too, if empty (engine::track_created_folder).
 struct CreatedFolders {
   std::vector<std::filesystem::path> folders;
   bool keep = false;
+  explicit CreatedFolders(std::vector<std::filesystem::path> f) : folders(std::move(f)) {
+    for (const auto& p : folders) track_created_folder(p.string());
+  }
   ~CreatedFolders() {
+    for (const auto& p : folders) untrack_created_folder(p.string());
     if (keep) return;
     for (auto it = folders.rbegin(); it != folders.rend(); ++it) {
       std::error_code ec;
@@ -153,6 +158,7 @@ void prepare_output_folder(const std::string& dir, const std::string& flag) {
   fs::create_directories(dir, ec);
   if (ec) throw InputError(flag, "cannot create folder \"" + dir + "\": " + ec.message());
   if (::access(dir.c_str(), W_OK) != 0) throw InputError(flag, "folder \"" + dir + "\" is not writable");
+  require_creatable_in(dir, flag);  // root passes access() on a read-only or virtual file system (/sys)
 }
 
 ProgressLine::ProgressLine() : start_(std::chrono::steady_clock::now()), tty_(::isatty(2) != 0) {}
@@ -203,6 +209,7 @@ int run_command(int argc, char** argv, int first) {
   const std::string trace_file = (fs::path(out) / "trace.jsonl").string();
   CreatedFolders created{missing_folders(out)};
   prepare_output_folder(out, "--out");  // the trace streams into it; removed again if the run fails
+  const FolderLock lock(out, "--out");   // a second run into the same folder is refused, not mixed in
   Rng rng(scene.seed);
   ProgressLine progress;
   SimulateHooks hooks;
@@ -241,7 +248,8 @@ int run_command(int argc, char** argv, int first) {
   if (args.has("--json")) {
     Json j = summary_json(trace);
     j["out"] = out;
-    std::printf("%s\n", j.dump().c_str());
+    // A folder name need not be UTF-8 (Linux allows any bytes): its other bytes print as U+FFFD.
+    std::printf("%s\n", j.dump(-1, ' ', false, Json::error_handler_t::replace).c_str());
   } else {
     print_summary(trace, stdout);
     std::printf("wrote            %s/trace.jsonl, %s/steps.csv\n", out.c_str(), out.c_str());

@@ -103,7 +103,7 @@ int sweep_command(int argc, char** argv, int first) {
   if (args.has("--no-merge")) return 0;
   // The records are read once: to see whether any is missing, and to merge them.
   std::vector<std::string> missing;
-  const std::vector<Json> results = collect_sweep_results(spec, {out}, &missing);
+  const std::vector<Json> results = collect_sweep_results(spec, {out}, &missing, /*whole=*/false);
   if (!missing.empty()) {
     if (!quiet) std::printf("not merged       runs of other shards are still missing; 'egompc sweep merge %s' when they are done\n", out.c_str());
     return 0;

@@ -17,6 +17,7 @@
 
 #include "app/render_support.hpp"
 #include "app/run_support.hpp"
+#include "app/interrupt.hpp"
 #include "app/sweep_report.hpp"
 #include "engine/mpc/simulate.hpp"
 #include "render/canvas.hpp"
@@ -30,25 +31,7 @@ namespace fs = std::filesystem;
 namespace {
 
 void write_run_file(const fs::path& runs, const std::string& id, const Json& line) {
-  // Under a temporary name of this machine's and process's (temp_name_for), renamed into place.
-  const std::string target = (runs / (id + ".json")).string(), tmp = temp_name_for(target);
-  {
-    std::ofstream f(tmp, std::ios::binary | std::ios::trunc);
-    if (!f) throw SystemError("cannot create " + tmp + ": " + std::strerror(errno));
-    f << line.dump() << "\n";
-    f.flush();
-    if (!f) {
-      std::error_code ec;
-      fs::remove(tmp, ec);
-      throw SystemError("cannot write " + tmp + " (disk full?)");
-    }
-  }
-  std::error_code ec;
-  fs::rename(tmp, target, ec);
-  if (ec) {
-    fs::remove(tmp, ec);
-    throw SystemError("cannot rename " + tmp + " to " + target + ": " + ec.message());
-  }
+  write_file_atomically((runs / (id + ".json")).string(), line.dump() + "\n");
 }
 
 // A finished run's record, or null when absent or not whole (a run to redo).
@@ -175,7 +158,31 @@ SweepFolder read_sweep_folder(const std::string& dir) {
   return f;
 }
 
-std::vector<Json> collect_sweep_results(const SweepSpec& spec, const std::vector<fs::path>& folders, std::vector<std::string>* missing) {
+namespace {
+
+// What the merge's tables and figures read of a record beyond its summary, so that the rest of
+// the record (a run's whole flown path: most of its bytes) is not held for every run at once.
+struct RecordNeeds {
+  bool path = false, controls = false, step_ms = false;
+};
+
+RecordNeeds record_needs(const SweepSpec& spec, bool figures) {
+  RecordNeeds n;
+  for (const auto& t : spec.tables) n.step_ms |= t.step_times;
+  if (!figures) return n;
+  for (const auto& f : spec.figures) {
+    if (f.kind == "step_time") n.step_ms = true;
+    else if (f.kind == "controls") n.controls = true;
+    else if (f.kind != "line" && f.kind != "box" && f.kind != "success") n.path = true;  // trajectories
+  }
+  return n;
+}
+
+}  // namespace
+
+std::vector<Json> collect_sweep_results(const SweepSpec& spec, const std::vector<fs::path>& folders, std::vector<std::string>* missing,
+                                        bool whole) {
+  const RecordNeeds needs = whole ? RecordNeeds{true, true, true} : record_needs(spec, true);
   std::vector<Json> results;
   for (std::size_t i = 0; i < spec.run_count(); ++i) {
     const SweepRun run = sweep_run(spec, i);
@@ -187,6 +194,9 @@ std::vector<Json> collect_sweep_results(const SweepSpec& spec, const std::vector
       continue;
     }
     found["index"] = i;  // a run found by its id may have had another index in an older spec
+    if (!needs.path) found.erase("path");
+    if (!needs.controls) found.erase("controls");
+    if (!needs.step_ms) found.erase("step_ms");
     results.push_back(std::move(found));
   }
   return results;
@@ -194,7 +204,7 @@ std::vector<Json> collect_sweep_results(const SweepSpec& spec, const std::vector
 
 MergeReport merge_sweep(const SweepSpec& spec, const std::vector<fs::path>& folders, const fs::path& out, const MergeOptions& options) {
   std::vector<std::string> missing;
-  const std::vector<Json> results = collect_sweep_results(spec, folders, &missing);
+  const std::vector<Json> results = collect_sweep_results(spec, folders, &missing, /*whole=*/false);
   return merge_results(spec, results, missing, out, options);
 }
 
@@ -212,9 +222,11 @@ MergeReport merge_results(const SweepSpec& spec, const std::vector<Json>& result
     throw InputError("merge", std::to_string(missing.size()) + " of " + std::to_string(rep.runs) + " runs have no results yet (the first: " +
                                   missing.front() + "); run the missing shards, or merge with --partial");
   fs::create_directories(out / "tables");
-  std::string jsonl;
-  for (const auto& r : results) jsonl += sweep_results_line(r).dump() + "\n";
-  write_file_atomically((out / "results.jsonl").string(), jsonl);
+  {  // a line at a time: the file is not held in memory beside the records
+    AtomicFile jsonl((out / "results.jsonl").string());
+    for (const auto& r : results) jsonl.write(sweep_results_line(r).dump() + "\n");
+    jsonl.commit();
+  }
   write_file_atomically((out / "results.csv").string(), sweep_results_csv(spec, results));
   std::vector<SweepTable> tables = spec.tables;
   if (tables.empty()) tables.push_back(default_sweep_table(spec));
@@ -281,6 +293,14 @@ SweepRunReport run_sweep(const SweepSpec& spec, const fs::path& out, const Sweep
   ProgressLine progress;
   std::mutex progress_mutex;
   const auto t0 = std::chrono::steady_clock::now();
+  // Ctrl-C: the finished runs are on disk already; say so, and how to go on.
+  set_interrupt_note([&done, &failed, skipped, total = mine.size()] {
+    return std::to_string(done.load() + skipped) + " of " + std::to_string(total) + " runs of this shard finished (" +
+           std::to_string(failed.load()) + " failed) and kept; run the same command again to resume";
+  });
+  struct NoteGuard {
+    ~NoteGuard() { set_interrupt_note({}); }
+  } note_guard;
   auto worker = [&] {
     while (!stop) {
       const std::size_t i = next++;

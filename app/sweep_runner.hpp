@@ -45,9 +45,11 @@ struct SweepRunReport {
 SweepRunReport run_sweep(const engine::SweepSpec&, const std::filesystem::path& out, const SweepRunOptions&);
 
 // Every run's record found in the folders (the first folder that has it), in index order; the
-// ids of runs without one go to `missing`.
+// ids of runs without one go to `missing`. `whole`: the records as written; otherwise without
+// the flown path, controls and step times where the spec's tables and figures do not read them
+// (the merge of a large sweep then holds a few hundred bytes a run, not kilobytes).
 std::vector<engine::Json> collect_sweep_results(const engine::SweepSpec&, const std::vector<std::filesystem::path>& folders,
-                                                std::vector<std::string>* missing);
+                                                std::vector<std::string>* missing, bool whole = true);
 
 struct MergeOptions {
   bool partial = false;  // merge with runs missing (else InputError)

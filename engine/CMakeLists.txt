@@ -10,6 +10,7 @@ add_library(egompc_engine STATIC
   gp/kernels_baseline.cpp
   gp/kriging.cpp
   gp/latin_hypercube.cpp
+  io/files.cpp
   io/json_io.cpp
   io/options.cpp
   mpc/cost.cpp

@@ -11,6 +11,7 @@
 #include <sstream>
 
 #include "engine/io/error.hpp"
+#include "engine/io/files.hpp"
 #include "engine/io/json_io.hpp"
 #include "engine/mpc/trace.hpp"
 #include "render/renderer.hpp"
@@ -52,13 +53,18 @@ namespace {
 // PDF through Cairo: text set in DejaVu Sans and embedded as a font subset, selectable.
 class CairoPage : public VectorPage {
 public:
-  CairoPage(const std::string& file, int w, int h) {
-    surface_ = cairo_pdf_surface_create(file.c_str(), w * kPointsPerPixel, h * kPointsPerPixel);
+  // Writes the PDF to `out` (an AtomicFile's stream: Cairo never opens a path of its own).
+  CairoPage(std::FILE* out, int w, int h) {
+    surface_ = cairo_pdf_surface_create_for_stream(&write_to, out, w * kPointsPerPixel, h * kPointsPerPixel);
     cairo_pdf_surface_set_metadata(surface_, CAIRO_PDF_METADATA_CREATOR, engine::version_string().c_str());
     cr_ = cairo_create(surface_);
     cairo_scale(cr_, kPointsPerPixel, kPointsPerPixel);
     cairo_select_font_face(cr_, "DejaVu Sans", CAIRO_FONT_SLANT_NORMAL, CAIRO_FONT_WEIGHT_NORMAL);
     cairo_set_line_join(cr_, CAIRO_LINE_JOIN_ROUND);
+  }
+  static cairo_status_t write_to(void* closure, const unsigned char* data, unsigned int length) {
+    return std::fwrite(data, 1, length, static_cast<std::FILE*>(closure)) == length ? CAIRO_STATUS_SUCCESS
+                                                                                  : CAIRO_STATUS_WRITE_ERROR;
   }
   ~CairoPage() override {
     if (cr_) cairo_destroy(cr_);
@@ -383,22 +389,13 @@ void write_vector(const std::string& filename, int width, int height, const std:
     return;
   }
   if (ext != ".pdf") throw engine::InputError(filename, "expected a file name ending .pdf or .svg, got \"" + ext + "\"");
-  const std::string tmp = engine::temp_name_for(filename);
+  engine::AtomicFile file(filename);
   {
-    CairoPage page(tmp, width, height);
+    CairoPage page(file.stream(), width, height);
     draw(Canvas(page));
-    if (!page.finish()) {
-      std::error_code ec;
-      fs::remove(tmp, ec);
-      throw engine::SystemError("cannot write " + filename + " (Cairo failed: full disk or unwritable folder?)");
-    }
+    if (!page.finish()) throw engine::SystemError("cannot write " + filename + " (Cairo failed: full disk?)");
   }
-  std::error_code ec;
-  fs::rename(tmp, filename, ec);
-  if (ec) {
-    fs::remove(tmp, ec);
-    throw engine::SystemError("cannot rename " + tmp + " to " + filename + ": " + ec.message());
-  }
+  file.commit();
 }
 
 }  // namespace egompc::render

@@ -70,6 +70,9 @@ Layout layout_from_json(const Json& j, const std::string& path) {
   r.read("name", L.name);
   const Json* ps = r.child("panels");
   if (!ps || !ps->is_array() || ps->empty()) throw InputError(r.path_of("panels"), "expected a non-empty array of panels");
+  if (ps->size() > static_cast<std::size_t>(kMaxLayoutPanels))
+    throw InputError(r.path_of("panels"), "at most " + std::to_string(kMaxLayoutPanels) + " panels, got " +
+                                              std::to_string(ps->size()));
   for (std::size_t i = 0; i < ps->size(); ++i) {
     const std::string pp = r.path_of("panels") + "[" + std::to_string(i) + "]";
     ObjectReader pr((*ps)[i], pp);

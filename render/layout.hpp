@@ -21,6 +21,10 @@ enum class View { Map, Plans, Controls, Slice, Matrix, Convergence, Hyper };
 const std::vector<std::pair<View, std::string>>& view_names();
 std::string to_string(View);
 
+// The most panels a layout file may have (each draws a view of its own: a slice panel computes
+// a grid of resolution^2 predictions).
+constexpr int kMaxLayoutPanels = 64;
+
 struct Panel {
   View view = View::Map;
   SliceLayer layer = SliceLayer::Mean;

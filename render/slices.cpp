@@ -74,7 +74,7 @@ void predict_cells(Eigen::Index cells, int requested, const Work& work) {
 SliceGrids compute_slice_with(const Trace& trace, const SliceSpec& spec, const KrigingModel* prebuilt) {
   const int nsteps = static_cast<int>(trace.steps.size());
   if (spec.step < 0 || spec.step >= nsteps)
-    throw InputError("--step", "must be in [0, " + std::to_string(nsteps - 1) + "], got " + std::to_string(spec.step));
+    throw InputError("step", "must be in [0, " + std::to_string(nsteps - 1) + "], got " + std::to_string(spec.step));
   if (spec.resolution < 2) throw InputError("resolution", "must be >= 2, got " + std::to_string(spec.resolution));
   require_in_range(spec.threads, 0, kMaxSliceThreads, "threads");
   const Scene& scene = trace.scene;
@@ -87,6 +87,11 @@ SliceGrids compute_slice_with(const Trace& trace, const SliceSpec& spec, const K
   g.u_best = st.u_h;
   g.dim_x = spec.dim_x;
   const bool one = d == 1 || spec.one_dim;
+  // A 1-D slice is a line of points (the matrix's diagonal takes 4 x the cells per axis).
+  const int max_resolution = one ? 8 * kMaxSliceResolution : kMaxSliceResolution;
+  if (spec.resolution > max_resolution)
+    throw InputError("resolution", "must be at most " + std::to_string(max_resolution) + " cells per axis, got " +
+                                       std::to_string(spec.resolution));
   g.dim_y = one ? -1 : spec.dim_y;
   if (g.dim_x < 0 || g.dim_x >= d) throw InputError("dim_x", "must be in [0, " + std::to_string(d - 1) + "], got " + std::to_string(g.dim_x));
   if (!one && (g.dim_y < 0 || g.dim_y >= d || g.dim_y == g.dim_x))
@@ -222,7 +227,7 @@ SliceGrids compute_slice_with(const Trace& trace, const SliceSpec& spec, const K
 std::pair<double, double> slice_extent(const Trace& trace, int step, int c) {
   const int nsteps = static_cast<int>(trace.steps.size());
   if (step < 0 || step >= nsteps)
-    throw InputError("--step", "must be in [0, " + std::to_string(nsteps - 1) + "], got " + std::to_string(step));
+    throw InputError("step", "must be in [0, " + std::to_string(nsteps - 1) + "], got " + std::to_string(step));
   const Box box = trace.scene.decision_box();
   if (c < 0 || c >= box.dim())
     throw InputError("dim", "must be in [0, " + std::to_string(box.dim() - 1) + "], got " + std::to_string(c));

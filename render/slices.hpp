@@ -14,6 +14,9 @@
 
 namespace egompc::render {
 
+// The most cells per axis of a 2-D slice (512 x 512 predictions; a 1-D slice may have 8 x as many).
+constexpr int kMaxSliceResolution = 512;
+
 struct SliceSpec {
   int step = 0;
   int iteration = -1;    // index into the step's EGO iterations; -1: the last one

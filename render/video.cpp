@@ -48,9 +48,29 @@ VideoWriter::VideoWriter(const std::string& filename, int width, int height, int
   const fs::path dir = target.parent_path().empty() ? fs::path(".") : target.parent_path();
   if (!fs::is_directory(dir, ec)) throw InputError("--video", "folder \"" + dir.string() + "\" does not exist");
   if (fs::is_directory(target, ec)) throw InputError("--video", "\"" + filename + "\" is a folder, expected a file name");
+  try {
+    engine::require_output_target(filename);  // never a device or FIFO renamed over
+  } catch (const InputError& e) {
+    throw InputError("--video", e.what());
+  }
   if (::access(dir.c_str(), W_OK) != 0) throw InputError("--video", "folder \"" + dir.string() + "\" is not writable");
   engine::remove_stale_temp_files(dir.string());
-  tmp_ = engine::temp_name_for((dir / target.filename()).string());  // unique per process
+  // Created here, exclusively (never through a planted link), and handed to ffmpeg as its own
+  // descriptor: ffmpeg never reads the user's path, so a folder named "http:" is not a URL to it.
+  int out = -1;
+  for (int attempt = 0; attempt < 8 && out < 0; ++attempt) {
+    tmp_ = engine::temp_name_for((dir / target.filename()).string());
+    out = engine::create_exclusive_file(tmp_);
+    if (out < 0 && errno != EEXIST) break;
+  }
+  if (out < 0) throw InputError("--video", "cannot create a file in folder \"" + dir.string() + "\"");
+  engine::track_temp_path(tmp_);
+  auto abandon = [&](const char* why) {  // the destructor does not run for a constructor that throws
+    ::close(out);
+    ::unlink(tmp_.c_str());
+    engine::untrack_temp_path(tmp_);
+    throw engine::SystemError(why);
+  };
   std::vector<std::string> args{ffmpeg, "-y", "-loglevel", "error", "-f", "rawvideo", "-pix_fmt", "rgba", "-s",
                                  std::to_string(width) + "x" + std::to_string(height), "-r", std::to_string(fps), "-i", "-"};
   if (ext == ".mp4") {
@@ -61,26 +81,31 @@ VideoWriter::VideoWriter(const std::string& filename, int width, int height, int
     for (const char* a : {"-vf", "split[a][b];[a]palettegen=stats_mode=diff[p];[b][p]paletteuse=dither=bayer", "-f", "gif"})
       args.emplace_back(a);
   }
-  args.push_back(tmp_);
+  args.push_back("file:/proc/self/fd/" + std::to_string(out));
   std::vector<char*> argv;
   for (auto& a : args) argv.push_back(a.data());
   argv.push_back(nullptr);
   int fds[2];
-  if (::pipe2(fds, O_CLOEXEC) != 0) throw engine::SystemError("--video: cannot create a pipe to ffmpeg");
+  if (::pipe2(fds, O_CLOEXEC) != 0) abandon("--video: cannot create a pipe to ffmpeg");
   const pid_t parent = ::getpid();
   const pid_t pid = ::fork();
   if (pid < 0) {
     ::close(fds[0]);
     ::close(fds[1]);
-    throw engine::SystemError("--video: cannot start ffmpeg (fork failed)");
+    abandon("--video: cannot start ffmpeg (fork failed)");
   }
   if (pid == 0) {  // ffmpeg: killed if egompc dies first
     ::prctl(PR_SET_PDEATHSIG, SIGKILL);
     if (::getppid() != parent) ::_exit(127);
+    sigset_t none;  // egompc's own signal mask (its interrupt handling) is not ffmpeg's
+    sigemptyset(&none);
+    ::sigprocmask(SIG_SETMASK, &none, nullptr);
     ::dup2(fds[0], 0);
+    ::fcntl(out, F_SETFD, 0);  // the output stays open across exec
     ::execv(argv[0], argv.data());
     ::_exit(127);
   }
+  ::close(out);
   ::close(fds[0]);
   fd_ = fds[1];
   pid_ = pid;
@@ -115,10 +140,11 @@ void VideoWriter::finish() {
   std::error_code ec;
   if (status != 0) {
     std::filesystem::remove(tmp_, ec);
+    engine::untrack_temp_path(tmp_);
+    finished_ = true;
     throw engine::SystemError("--video: ffmpeg failed writing \"" + filename_ + "\" (exit status " + std::to_string(status) + ")");
   }
-  std::filesystem::rename(tmp_, filename_, ec);
-  if (ec) throw InputError("--video", "cannot rename the video into place: " + ec.message());
+  engine::rename_into_place(tmp_, filename_);
   finished_ = true;
 }
 
@@ -128,9 +154,9 @@ VideoWriter::~VideoWriter() {
     ::kill(pid_, SIGKILL);
     wait_ffmpeg();
   }
-  if (!finished_) {
-    std::error_code ec;
-    std::filesystem::remove(tmp_, ec);
+  if (!finished_ && !tmp_.empty()) {
+    ::unlink(tmp_.c_str());
+    engine::untrack_temp_path(tmp_);
   }
 }
 

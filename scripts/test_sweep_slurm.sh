@@ -76,15 +76,31 @@ done
 export EGOMPC="$build/app/egompc"
 spec="$src/tests/data/sweeps/small.json"
 "$EGOMPC" sweep "$spec" --out "$work/one" --quiet --no-figures
-bash "$src/scripts/sweep_slurm.sh" "$spec" "$work/out" 4 | tee "$work/submit.txt"
+# A folder name with a space, a quote and a '%' (Slurm's pattern character): it reaches egompc
+# and Slurm's log names as it is.
+out="$work/Bob's results 100%"
+bash "$src/scripts/sweep_slurm.sh" "$spec" "$out" 4 | tee "$work/submit.txt"
 grep -q 'submitted shards as job' "$work/submit.txt" || fail "sbatch did not submit"
+wait_for() {  # $1: a file that must appear; waits until the queue is empty too
+  for _ in $(seq 1 600); do
+    [ -s "$1" ] && [ -z "$(squeue -h 2> /dev/null)" ] && return 0
+    sleep 0.5
+  done
+  return 1
+}
+wait_for "$out/results.csv" || fail "no merged results after 300 s; squeue: $(squeue 2>&1)"
+# Four array tasks ran, each its own shard, and the merge job ran after them.
+test "$(ls "$out/slurm" | grep -c '^shard-[1-4]\.out$')" = 4 || fail "expected 4 shard logs: $(ls "$out/slurm")"
+grep -q '^merged           40 of 40 runs' "$out/slurm/merge.out" || fail "the merge job did not merge 40 runs"
+python3 "$src/scripts/sweep_results_equal.py" "$work/one/results.csv" "$out/results.csv" || fail "the results differ"
+# A failed task run again alone, as the docs advise, runs its own shard: 10 of the 40 runs.
+rm -f "$out"/runs/*.json
+sbatch --parsable --array=3 --output="$work/again-%a.out" "$src/scripts/sweep.sbatch" "$spec" "$out" 4 > /dev/null ||
+  fail "sbatch --array=3 did not submit"
 for _ in $(seq 1 600); do
-  [ -s "$work/out/results.csv" ] && [ -z "$(squeue -h 2> /dev/null)" ] && break
+  [ -f "$work/again-3.out" ] && [ -z "$(squeue -h 2> /dev/null)" ] && break
   sleep 0.5
 done
-[ -s "$work/out/results.csv" ] || fail "no merged results after 300 s; squeue: $(squeue 2>&1)"
-# Four array tasks ran, each its own shard, and the merge job ran after them.
-test "$(ls "$work/out/slurm" | grep -c '^shard-[1-4]\.out$')" = 4 || fail "expected 4 shard logs: $(ls "$work/out/slurm")"
-grep -q '^merged           40 of 40 runs' "$work/out/slurm/merge.out" || fail "the merge job did not merge 40 runs"
-python3 "$src/scripts/sweep_results_equal.py" "$work/one/results.csv" "$work/out/results.csv" || fail "the results differ"
-echo "Slurm: a 4-task job array and its merge job gave the unsharded results"
+n=$(ls "$out/runs" | grep -c '\.json$' || true)
+[ "$n" = 10 ] || fail "task 3 run again alone wrote $n run files, expected the 10 of shard 3/4: $(cat "$work/again-3.out")"
+echo "Slurm: a 4-task job array and its merge job gave the unsharded results; a task resubmitted alone ran its own shard"

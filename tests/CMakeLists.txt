@@ -10,6 +10,7 @@ add_executable(egompc_engine_tests
   engine/gp/kriging_test.cpp
   engine/gp/latin_hypercube_test.cpp
   engine/gp/vector_math_test.cpp
+  engine/io/files_test.cpp
   engine/io/json_io_test.cpp
   engine/io/rng_test.cpp
   engine/mpc/cost_test.cpp
@@ -52,7 +53,7 @@ target_link_libraries(egompc_gui_fields_tests PRIVATE egompc_render egompc_flags
 target_include_directories(egompc_gui_fields_tests PRIVATE ${PROJECT_SOURCE_DIR})
 gtest_discover_tests(egompc_gui_fields_tests DISCOVERY_TIMEOUT 60)
 
-add_executable(egompc_cli_tests app/cli_test.cpp)
+add_executable(egompc_cli_tests app/cli_test.cpp app/cli_hardening_test.cpp)
 target_link_libraries(egompc_cli_tests PRIVATE egompc_flags nlohmann_json::nlohmann_json GTest::gtest_main)
 target_compile_definitions(egompc_cli_tests PRIVATE EGOMPC_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                                                     EGOMPC_BINARY="$<TARGET_FILE:egompc>")
@@ -107,6 +108,10 @@ add_test(NAME Sweep.SlurmJobArrayAndMergeJobGiveTheUnshardedResults
          COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/test_sweep_slurm.sh ${PROJECT_BINARY_DIR})
 set_tests_properties(Sweep.GnuParallelShardsMergeToTheUnshardedResults Sweep.SlurmJobArrayAndMergeJobGiveTheUnshardedResults
                      PROPERTIES TIMEOUT 600)
+# The sweep scripts given random hostile file names (quotes, '$(...)', a leading '-', ...).
+add_test(NAME Fuzz.SweepScriptsTakeAnyFileName
+         COMMAND python3 ${PROJECT_SOURCE_DIR}/scripts/fuzz_sweep_scripts.py ${PROJECT_BINARY_DIR} --names 12 --seed 1)
+set_tests_properties(Fuzz.SweepScriptsTakeAnyFileName PROPERTIES TIMEOUT 600)
 
 # The readers under mutation (tests/fuzz/fuzz_readers.cpp): a short smoke run here; the asan preset
 # runs it under AddressSanitizer and UBSan, and the README gives the longer command.

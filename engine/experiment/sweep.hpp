@@ -24,7 +24,7 @@
 namespace egompc::engine {
 
 // Bounds (README, "Bounds"): a typo of 1e9 fails at once.
-inline constexpr std::size_t kMaxSweepRuns = 1000000;
+inline constexpr std::size_t kMaxSweepRuns = 250000;
 inline constexpr std::size_t kMaxSweepScenes = 100;
 inline constexpr std::size_t kMaxSweepAxes = 16;
 inline constexpr std::size_t kMaxSweepAxisValues = 100000;

@@ -1,17 +1,12 @@
 #include "engine/io/json_io.hpp"
 
 #include <algorithm>
-#include <cerrno>
-#include <csignal>
-#include <mutex>
-#include <set>
 #include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
-#include <unistd.h>
 
 #include <cctype>
 
@@ -105,9 +100,9 @@ Json parse_json_text(const std::string& text, const std::string& source) {
   }
 }
 
-void open_for_reading(std::ifstream& in, const std::string& filename, const std::string& what) {
-  std::error_code ec;
-  if (std::filesystem::is_directory(filename, ec)) throw InputError(filename, "is a folder, expected " + what);
+void open_for_reading(std::ifstream& in, const std::string& filename, const std::string& what,
+                      std::uint64_t max_bytes) {
+  require_input_file(filename, what, max_bytes);
   in.open(filename, std::ios::binary);
   if (!in) throw InputError(filename, "cannot be opened for reading (does it exist?)");
 }
@@ -123,109 +118,6 @@ Json read_json_file(const std::string& filename) {
 InputError in_file(const std::string& filename, const InputError& e) {
   if (e.path().empty()) return InputError(filename, e.message());
   return InputError(filename + ": " + e.path(), e.message());
-}
-
-std::string this_host() {
-  char b[256] = {0};
-  std::string s;
-  if (::gethostname(b, sizeof b - 1) == 0)
-    for (char c : std::string(b)) s += (std::isalnum(static_cast<unsigned char>(c)) || c == '-') ? c : '_';
-  return s.empty() ? "host" : s.substr(0, 64);
-}
-
-std::string temp_name_for(const std::string& filename) {
-  namespace fs = std::filesystem;
-  const fs::path target(filename);
-  std::string name = ".tmp.";
-  name += target.filename().string();
-  name += '.';
-  name += this_host();
-  name += '.';
-  name += std::to_string(::getpid());
-  return (target.parent_path() / name).string();
-}
-
-int remove_stale_temp_files(const std::string& folder) {
-  namespace fs = std::filesystem;
-  std::error_code ec;
-  int removed = 0;
-  for (fs::directory_iterator it(folder.empty() ? "." : folder, ec), end; !ec && it != end; it.increment(ec)) {
-    const std::string name = it->path().filename().string();
-    if (name.rfind(".tmp.", 0) != 0) continue;
-    const auto dot = name.find_last_of('.');
-    const std::string pid = name.substr(dot + 1);
-    if (pid.empty() || pid.size() > 9 || pid.find_first_not_of("0123456789") != std::string::npos) continue;
-    // Only this machine's writers: on a folder that several machines share, another's pid says nothing here.
-    const auto host_dot = dot == 0 ? std::string::npos : name.find_last_of('.', dot - 1);
-    if (host_dot == std::string::npos || name.compare(host_dot + 1, dot - host_dot - 1, this_host()) != 0) continue;
-    const pid_t p = static_cast<pid_t>(std::stol(pid));
-    if (p == ::getpid() || (::kill(p, 0) == 0 || errno != ESRCH)) continue;  // its writer may still be at work
-    std::error_code rm;
-    fs::remove_all(it->path(), rm);
-    if (!rm) ++removed;
-  }
-  return removed;
-}
-
-AtomicFile::AtomicFile(std::string filename) : filename_(std::move(filename)) {
-  namespace fs = std::filesystem;
-  const fs::path target(filename_);
-  {  // once per folder and process: temp files of writers killed earlier go
-    static std::mutex m;
-    static std::set<std::string> cleaned;
-    const std::string folder = target.parent_path().string();
-    std::lock_guard<std::mutex> lock(m);
-    if (cleaned.insert(folder).second) remove_stale_temp_files(folder);
-  }
-  std::error_code dir_ec;
-  if (fs::is_directory(target, dir_ec)) throw InputError(filename_, "is a folder, expected a file name");
-  tmp_ = temp_name_for(filename_);
-  f_ = std::fopen(tmp_.c_str(), "wb");
-  if (!f_) throw InputError(filename_, "cannot be written (is the folder writable?)");
-}
-
-AtomicFile::~AtomicFile() {
-  if (f_) {
-    std::fclose(f_);
-    std::error_code ec;
-    std::filesystem::remove(tmp_, ec);
-  }
-}
-
-void AtomicFile::fail_writing() {
-  std::fclose(f_);
-  f_ = nullptr;
-  std::error_code ec;
-  std::filesystem::remove(tmp_, ec);
-  throw SystemError(filename_ + ": writing failed (disk full?)");
-}
-
-void AtomicFile::write(const std::string& text) {
-  if (!f_) throw SystemError(filename_ + ": written after it was committed");
-  if (std::fwrite(text.data(), 1, text.size(), f_) != text.size()) fail_writing();
-}
-
-void AtomicFile::commit() {
-  if (!f_) throw SystemError(filename_ + ": committed twice");
-  if (std::fflush(f_) != 0) fail_writing();
-  const bool closed = std::fclose(f_) == 0;
-  f_ = nullptr;
-  std::error_code ec;
-  if (!closed) {
-    std::filesystem::remove(tmp_, ec);
-    throw SystemError(filename_ + ": writing failed (disk full?)");
-  }
-  std::filesystem::rename(tmp_, filename_, ec);
-  if (ec) {
-    std::filesystem::remove(tmp_, ec);
-    throw SystemError(filename_ + ": cannot be renamed into place: " + ec.message());
-  }
-}
-
-void write_file_atomically(const std::string& filename, const std::string& text) {
-  AtomicFile f(filename);
-  f.write(text);
-  f.commit();
 }
 
 ObjectReader::ObjectReader(const Json& j, std::string path) : j_(j), path_(std::move(path)) {

@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "engine/io/error.hpp"
+#include "engine/io/files.hpp"
 
 namespace egompc::engine {
 
@@ -29,45 +30,13 @@ std::string format_number(double x);
 Json parse_json_text(const std::string& text, const std::string& source);
 // Read a whole file and parse it (InputError if unreadable, empty or malformed).
 Json read_json_file(const std::string& filename);
-// Opens `filename` into `in` for binary reading; InputError naming it when it is a folder
-// ("is a folder, expected " + what) or cannot be opened. The check every file reader starts with.
-void open_for_reading(std::ifstream& in, const std::string& filename, const std::string& what);
+// Opens `filename` into `in` for binary reading; InputError naming it unless it is a regular file
+// of at most `max_bytes` (require_input_file: "is a folder, expected " + what, "is a FIFO, ...")
+// or when it cannot be opened. The check every file reader starts with.
+void open_for_reading(std::ifstream& in, const std::string& filename, const std::string& what,
+                      std::uint64_t max_bytes = kMaxInputFileBytes);
 // The same error with the file name in front of its path: "scene.json: horizon.delta: ...".
 InputError in_file(const std::string& filename, const InputError& e);
-// Write text to `filename` through a temporary file in the same folder and a rename, so a
-// reader never sees a half-written file. Throws InputError naming the file on failure.
-// Throws InputError naming the file when it cannot be created, SystemError when writing fails.
-// Temp files are named by temp_name_for(); the first write into a folder removes those of
-// writers that are no longer alive (remove_stale_temp_files), so a killed run leaves nothing
-// behind after the next one.
-void write_file_atomically(const std::string& filename, const std::string& text);
-// A file written piece by piece under a temporary name (temp_name_for) and renamed into place by
-// commit(): a reader never sees it half-written, and a writer destroyed before commit() (an
-// exception, a cancelled run) removes its temporary file. Same errors as write_file_atomically.
-class AtomicFile {
-public:
-  explicit AtomicFile(std::string filename);
-  ~AtomicFile();
-  AtomicFile(const AtomicFile&) = delete;
-  AtomicFile& operator=(const AtomicFile&) = delete;
-  void write(const std::string& text);
-  void commit();
-  const std::string& filename() const { return filename_; }
-
-private:
-  std::string filename_, tmp_;
-  std::FILE* f_ = nullptr;
-  void fail_writing();
-};
-
-// ".tmp.NAME.HOST.PID" beside `filename`: HOST this machine's name (letters, digits and '-' kept).
-std::string temp_name_for(const std::string& filename);
-// Removes ".tmp.*.HOST.PID" files and folders in `folder` that this machine's process PID left and
-// is gone; another machine's (a shared folder) are never touched. Returns how many.
-int remove_stale_temp_files(const std::string& folder);
-// This machine's name as temp_name_for writes it.
-std::string this_host();
-
 class ObjectReader {
 public:
   // path: where this object sits, e.g. "ego.kriging" ("" for the root).

@@ -111,8 +111,10 @@ inline void check_option_range(double x, bool integer, const OptionRange& r, con
     require_in_range(static_cast<int>(x), static_cast<int>(r.lo), static_cast<int>(r.hi), path);
     return;
   }
-  if (r.lo_open && !(x > r.lo)) throw InputError(path, "must be > " + format_number(r.lo) + ", got " + format_number(x));
-  if (!r.lo_open && !(x >= r.lo)) throw InputError(path, "must be >= " + format_number(r.lo) + ", got " + format_number(x));
+  // "must be >= 1e-06, or 0 (the whole box), got -0.1": the message names the meaning of 0 where 0 is allowed.
+  const std::string got = (r.zero_means ? std::string(", or 0 (") + r.zero_means + ")" : std::string()) + ", got " + format_number(x);
+  if (r.lo_open && !(x > r.lo)) throw InputError(path, "must be > " + format_number(r.lo) + got);
+  if (!r.lo_open && !(x >= r.lo)) throw InputError(path, "must be >= " + format_number(r.lo) + got);
   if (r.hi_open && !(x < r.hi)) throw InputError(path, "must be < " + format_number(r.hi) + ", got " + format_number(x));
   if (!(x <= r.hi)) throw InputError(path, "must be <= " + format_number(r.hi) + ", got " + format_number(x));
   require_finite(x, path);

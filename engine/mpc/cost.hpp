@@ -48,6 +48,9 @@ struct Prediction {
   Eigen::Vector2d position(int k) const;
 };
 
+// The most terms a cost may name (Problem::validate checks term_names()).
+constexpr std::size_t kMaxCostTerms = 64;
+
 // A cost's parts, in the order of Cost::term_names(); the cost is their sum in that order.
 struct CostTerms {
   std::vector<double> values;

@@ -23,10 +23,21 @@ StateVector Model::advance(const StateVector& x, const ControlVector& u, double 
   return rk4_step(*this, x, u, dt, substeps, path);
 }
 
+namespace {
+
+// A user's callback returned `got` state values where the model has `n`: the error that names it.
+[[noreturn]] void wrong_size(const Model& model, const char* callback, Eigen::Index got, int n) {
+  throw InputError("model", "model \"" + model.name() + "\": " + callback + " returned " + std::to_string(got) +
+                                " state values, expected " + std::to_string(n) + " (state_dim())");
+}
+
+}  // namespace
+
 StateVector DiscreteModel::advance(const StateVector& x, const ControlVector& u, double dt, int,
                                    std::vector<StateVector>* path) const {
   StateVector next(state_dim());
   step(x, u, dt, next);
+  if (next.size() != state_dim()) wrong_size(*this, "step()", next.size(), state_dim());
   if (path) path->push_back(next);
   return next;
 }
@@ -48,22 +59,29 @@ void VariableSpeedUnicycle::derivative(const StateVector& x, const ControlVector
 StateVector rk4_step(const Model& model, const StateVector& x0, const ControlVector& u, double dt, int substeps,
                      std::vector<StateVector>* path) {
   const double h = dt / substeps;
+  const Eigen::Index n = x0.size();
   StateVector x = x0, k1, k2, k3, k4, tmp;
+  // The size of each dx is checked before it is used: a model's mistake is an error, not memory
+  // read past the state.
+  auto f = [&](const StateVector& at, StateVector& dx) {
+    model.derivative(at, u, dx);
+    if (dx.size() != n) wrong_size(model, "derivative()", dx.size(), static_cast<int>(n));
+  };
   for (int s = 0; s < substeps; ++s) {
-    model.derivative(x, u, k1);
+    f(x, k1);
     tmp = x + (0.5 * h) * k1;
-    model.derivative(tmp, u, k2);
+    f(tmp, k2);
     tmp = x + (0.5 * h) * k2;
-    model.derivative(tmp, u, k3);
+    f(tmp, k3);
     tmp = x + h * k3;
-    model.derivative(tmp, u, k4);
+    f(tmp, k4);
     x += (h / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
     if (path) path->push_back(x);
   }
   return x;
 }
 
-void validate_model(const Model& model, const StateVector& x0, const ControlVector& u, double dt) {
+void validate_model_dimensions(const Model& model) {
   const std::string who = "model \"" + model.name() + "\"";
   const int n = model.state_dim(), m = model.control_dim();
   if (n < 1 || n > kMaxStateDim)
@@ -78,6 +96,12 @@ void validate_model(const Model& model, const StateVector& x0, const ControlVect
   if (static_cast<int>(model.controls().size()) != m)
     throw InputError("model", who + ": controls() names " + std::to_string(model.controls().size()) +
                                   " components, control_dim() is " + std::to_string(m));
+}
+
+void validate_model(const Model& model, const StateVector& x0, const ControlVector& u, double dt) {
+  validate_model_dimensions(model);
+  const std::string who = "model \"" + model.name() + "\"";
+  const int n = model.state_dim(), m = model.control_dim();
   const PlanarIndices p = model.planar();
   auto in_state = [&](int i) { return i >= 0 && i < n; };
   if (!in_state(p.x) || !in_state(p.y) || p.x == p.y)

@@ -42,7 +42,8 @@ public:
   virtual std::vector<Variable> states() const = 0;    // state_dim() of them
   virtual std::vector<Variable> controls() const = 0;  // control_dim() of them
   virtual PlanarIndices planar() const { return {}; }
-  // dx = f(x, u); dx has state_dim() entries on return. Unused when advance() is overridden.
+  // dx = f(x, u); dx must have state_dim() entries on return (rk4_step checks it at every call and
+  // throws InputError naming derivative()). Unused when advance() is overridden.
   virtual void derivative(const StateVector& x, const ControlVector& u, StateVector& dx) const = 0;
   // The state after holding u for dt seconds, with `substeps` RK4 sub-steps; each sub-step's
   // state is appended to `path` when it is non-null (for zone checks between prediction
@@ -58,6 +59,7 @@ public:
 // calls step() once per control step and ignores `substeps`.
 class DiscreteModel : public Model {
 public:
+  // next = F(x, u, dt), of state_dim() entries (checked at every call, as derivative()'s dx).
   virtual void step(const StateVector& x, const ControlVector& u, double dt, StateVector& next) const = 0;
   void derivative(const StateVector&, const ControlVector&, StateVector& dx) const final { dx.setZero(state_dim()); }
   StateVector advance(const StateVector& x, const ControlVector& u, double dt, int substeps,
@@ -98,6 +100,9 @@ public:
 StateVector rk4_step(const Model& model, const StateVector& x, const ControlVector& u, double dt, int substeps,
                      std::vector<StateVector>* path = nullptr);
 
+// Throws InputError (path "model") unless state_dim() and control_dim() are in range and
+// states() and controls() name that many components.
+void validate_model_dimensions(const Model& model);
 // Throws InputError (path "model") unless the model's dimensions are in range, its names
 // match its dimensions, its planar indices lie inside the state, and advance() from `x0`
 // under `u` gives finite values of the right size. `x0` and `u` are checked against the

@@ -23,6 +23,7 @@ void Problem::validate() const {
   if (!model) throw InputError("model", "is required (a Model of your own, or Unicycle)");
   if (!cost) throw InputError("cost", "is required (a Cost of your own, or GoalCost)");
   if (!solver) throw InputError("solver", "is required (for example EgoSolver(ml_ego_options()))");
+  validate_model_dimensions(*model);  // before any state or control vector of its size is made
   require_nonnegative(evaluation_ms, "evaluation_ms");
   require_at_most(evaluation_ms, 60000.0, "evaluation_ms");
   controls.validate("controls");
@@ -36,11 +37,14 @@ void Problem::validate() const {
     require_positive(stop.goal_tolerance, "stop.goal_tolerance");
     require_finite(stop.goal_tolerance, "stop.goal_tolerance");
   }
-  for (std::size_t i = 0; i < zones.size(); ++i) zones[i].validate("zones[" + std::to_string(i) + "]");
+  validate_zones(zones);
   const ControlVector mid = controls.center();
   validate_model(*model, start, mid, horizon.delta);
   const auto names = cost->term_names();
   if (names.empty()) throw InputError("cost", "cost \"" + cost->name() + "\": term_names() is empty");
+  if (names.size() > kMaxCostTerms)
+    throw InputError("cost", "cost \"" + cost->name() + "\": term_names() names " + std::to_string(names.size()) +
+                                 " terms, at most " + std::to_string(kMaxCostTerms));
   // One evaluation of the cost at the middle of the box, from the start.
   const HorizonCost y(*model, *cost, start, 0.0, horizon);
   const Eigen::VectorXd u_mid = decision_box().center();

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <limits>
+#include <utility>
 
 #include "engine/io/error.hpp"
 
@@ -268,9 +269,9 @@ void Scene::validate() const {
   require_finite(cost.zone_margin, "cost.zone_margin");
   require_nonnegative(cost.geodesic_clearance, "cost.geodesic_clearance");
   require_finite(cost.geodesic_clearance, "cost.geodesic_clearance");
+  validate_zones(zones);
   for (std::size_t i = 0; i < zones.size(); ++i) {
     const std::string p = "zones[" + std::to_string(i) + "]";
-    zones[i].validate(p);
     if (zones[i].contains(Eigen::Vector2d(start[0], start[1])))
       throw InputError(p, "contains the start position [" + format_number(start[0]) + ", " + format_number(start[1]) + "]");
     if (zones[i].contains(goal))
@@ -287,11 +288,21 @@ void Scene::validate() const {
   if (solver.mode != "paper" && solver.mode != "ml")
     throw InputError("solver.mode", "expected \"paper\" or \"ml\", got \"" + solver.mode + "\"");
   solver.ego.validate("solver.ego");
+  validate_ego_size(solver.ego, decision_dim(), 0, "solver.ego");
   solver.reference.validate("solver.reference");
   solver.mppi.validate("solver.mppi");
   solver.cem.validate("solver.cem");
   solver.gradient.validate("solver.gradient");
   solver.subplex.validate("solver.subplex");
+  // The baselines keep their whole history (the trace records it): evaluations x d numbers.
+  for (const auto& [name, evaluations] : {std::pair<const char*, int>{"mppi", solver.mppi.evaluations},
+                                          {"cem", solver.cem.evaluations},
+                                          {"gradient", solver.gradient.evaluations},
+                                          {"subplex", solver.subplex.evaluations}})
+    if (static_cast<double>(evaluations) * decision_dim() > kMaxHistoryNumbers)
+      throw InputError(std::string("solver.") + name + ".evaluations",
+                       "the history of evaluations x d = " + std::to_string(evaluations) + " x " +
+                           std::to_string(decision_dim()) + " numbers must be at most " + format_number(kMaxHistoryNumbers));
   if (solver.kind() == SolverKind::Grid && decision_dim() > 3)
     throw InputError("solver.type", "a dense grid is for m*h <= 3, this scene has m*h = " + std::to_string(decision_dim()));
   require_nonnegative(stop.goal_tolerance, "stop.goal_tolerance");
@@ -338,7 +349,7 @@ void Scene::validate_description() const {
     throw InputError("controls.lower", "at most " + std::to_string(kMaxControlDim) + " control inputs, got " +
                                            std::to_string(controls.dim()));
   validate_horizon(horizon, controls.dim());
-  for (std::size_t i = 0; i < zones.size(); ++i) zones[i].validate("zones[" + std::to_string(i) + "]");
+  validate_zones(zones);
   solver.ego.validate("solver.ego");
 }
 

@@ -383,13 +383,32 @@ void TraceWriter::finish(const RunSummary& summary, const Eigen::VectorXd& final
 
 namespace {
 
-// The first line of a file, up to kMaxTraceLineBytes; false at the end of the file.
+// The next line of a file, refused as soon as it passes kMaxTraceLineBytes (it is never read
+// whole first); false at the end of the file.
 bool read_line(std::istream& in, std::string& line, const std::string& filename, long line_number) {
-  if (!std::getline(in, line)) return false;
-  if (line.size() > kMaxTraceLineBytes)
-    throw InputError(filename, "line " + std::to_string(line_number) + " is longer than " +
-                                   std::to_string(kMaxTraceLineBytes >> 20) + " MiB");
-  return true;
+  line.clear();
+  char chunk[1 << 16];
+  for (;;) {
+    in.getline(chunk, sizeof chunk);
+    const auto got = static_cast<std::size_t>(in.gcount());
+    bool more = false;
+    if (in.good()) {  // the newline ended it (counted, not stored)
+      line.append(chunk, got - 1);
+    } else if (in.eof()) {  // the last line, without a newline
+      line.append(chunk, got);
+      if (line.empty()) return false;
+    } else if (!in.bad() && got == sizeof chunk - 1) {  // the chunk is full: the line goes on
+      line.append(chunk, got);
+      in.clear();
+      more = true;
+    } else {
+      return !line.empty();
+    }
+    if (line.size() > kMaxTraceLineBytes)
+      throw InputError(filename, "line " + std::to_string(line_number) + " is longer than " +
+                                     std::to_string(kMaxTraceLineBytes >> 20) + " MiB");
+    if (!more) return true;
+  }
 }
 
 // Version 3 header, if the first line is one: true and `t` filled; false for an older trace.
@@ -420,13 +439,14 @@ TraceFile::TraceFile(Trace trace) : trace_(std::move(trace)) {
 }
 
 TraceFile::TraceFile(const std::string& filename, bool keep_histories) : filename_(filename) {
-  open_for_reading(in_, filename, "a trace file");
+  // A streamed trace may be larger than a whole document; each of its lines is bounded.
+  open_for_reading(in_, filename, "a trace file", UINT64_MAX);
   // A version-3 header is a short first line; anything else (a pretty-printed document, or a
   // compact one on one long line) is a trace of version 1 or 2, read whole.
   std::string line;
   bool v3 = false;
   try {
-    v3 = std::getline(in_, line) && line.size() <= kMaxTraceLineBytes && read_v3_header(line, trace_);
+    v3 = read_line(in_, line, filename, 1) && read_v3_header(line, trace_);
   } catch (const InputError& e) {
     throw in_file(filename, e);
   }
@@ -438,7 +458,7 @@ TraceFile::TraceFile(const std::string& filename, bool keep_histories) : filenam
   }
   streamed_ = true;
   const int state_dim = static_cast<int>(trace_.info.states.size());
-  bool ended = false;
+  bool ended = false, summarized = false;
   long number = 1;
   std::vector<Eigen::VectorXd> flown;
   try {
@@ -454,7 +474,10 @@ TraceFile::TraceFile(const std::string& filename, bool keep_histories) : filenam
                                                                describe_json(j));
       if (const auto e = j.find("end"); e != j.end()) {
         ObjectReader er(*e, "end");
-        if (const Json* s = er.child("summary")) trace_.summary = summary_from_json(*s, "end.summary");
+        if (const Json* s = er.child("summary")) {
+          trace_.summary = summary_from_json(*s, "end.summary");
+          summarized = true;
+        }
         if (const Json* f = er.child("final_state")) trace_.final_state = final_state_from_json(*f, "end.final_state", state_dim);
         er.finish();
         ended = true;
@@ -479,6 +502,10 @@ TraceFile::TraceFile(const std::string& filename, bool keep_histories) : filenam
   if (!ended)
     throw InputError(filename, "ends after " + std::to_string(trace_.steps.size()) +
                                    " steps without its closing {\"end\": ...} line (a run that did not finish?)");
+  if (summarized && trace_.summary.steps != static_cast<int>(trace_.steps.size()))
+    throw InputError(filename + ": end.summary.steps", "says " + std::to_string(trace_.summary.steps) +
+                                                           " steps, the file holds " + std::to_string(trace_.steps.size()) +
+                                                           " step lines (one lost or added?)");
   if (keep_histories) {
     streamed_ = false;
     in_.close();
@@ -536,9 +563,9 @@ Trace load_trace(const std::string& filename) { return TraceFile(filename, /*kee
 
 bool is_trace_file(const std::string& filename) {
   std::ifstream in;
-  open_for_reading(in, filename, "a JSON file");
+  open_for_reading(in, filename, "a JSON file", UINT64_MAX);
   std::string line;
-  if (std::getline(in, line) && line.size() <= kMaxTraceLineBytes) {
+  if (read_line(in, line, filename, 1)) {
     const Json first = Json::parse(line, nullptr, /*allow_exceptions=*/false);
     if (!first.is_discarded()) return first.is_object() && first.contains("format");
   }

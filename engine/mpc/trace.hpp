@@ -118,8 +118,11 @@ void save_trace(const Trace&, const std::string& filename);
 // file cannot be read, or is not JSON.
 bool is_trace_file(const std::string& filename);
 
-// The longest line a version-3 trace may have (one step; a step at d = 20 takes about 0.1 MB).
-constexpr std::size_t kMaxTraceLineBytes = std::size_t{256} << 20;
+// The longest line a version-3 trace may have: one step, whose solver history holds at most
+// kMaxHistoryNumbers numbers (about 40 MB of text; a step of EGO at d = 20 takes about 0.1 MB).
+// A reader holds about 3.5 x a line's size while it parses it (measured: render of a trace whose
+// step line is 45 MB peaks at 208 MB), so the bound keeps a reader near 300 MB.
+constexpr std::size_t kMaxTraceLineBytes = std::size_t{64} << 20;
 
 // Writes a version-3 trace a step at a time, under a temporary name renamed into place by
 // finish(): a run killed or failed before finish() leaves no trace file (and its temporary

@@ -130,6 +130,20 @@ void Zone::validate(const std::string& path) const {
   }
 }
 
+void validate_zones(const std::vector<Zone>& zones) {
+  if (zones.size() > static_cast<std::size_t>(kMaxZones))
+    throw InputError("zones", "at most " + std::to_string(kMaxZones) + " zones, got " + std::to_string(zones.size()));
+  std::size_t vertices = 0;
+  for (std::size_t i = 0; i < zones.size(); ++i) {
+    vertices += zones[i].vertices.size();
+    if (vertices > static_cast<std::size_t>(kMaxZoneVertices))
+      throw InputError("zones[" + std::to_string(i) + "].vertices",
+                       "the polygons together may have at most " + std::to_string(kMaxZoneVertices) +
+                           " vertices; with this one they have " + std::to_string(vertices));
+  }
+  for (std::size_t i = 0; i < zones.size(); ++i) zones[i].validate("zones[" + std::to_string(i) + "]");
+}
+
 Json to_json(const Zone& z) {
   Json j{{"shape", to_string(z.shape)}};
   if (!z.name.empty()) j["name"] = z.name;

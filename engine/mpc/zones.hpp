@@ -12,7 +12,9 @@
 
 namespace egompc::engine {
 
-constexpr int kMaxPolygonVertices = 10000;
+constexpr int kMaxPolygonVertices = 2000;   // one polygon (its self-crossing check is O(n^2))
+constexpr int kMaxZoneVertices = 10000;     // all the polygons of a scene together
+constexpr int kMaxZones = 1000;
 
 struct Zone {
   enum class Shape { Box, Disk, Polygon };
@@ -33,6 +35,9 @@ struct Zone {
   std::pair<Eigen::Vector2d, Eigen::Vector2d> bounds() const;
 };
 std::string to_string(Zone::Shape);
+// Each zone's validate(), as "zones[i]", then the totals: at most kMaxZones zones and
+// kMaxZoneVertices polygon vertices over all of them.
+void validate_zones(const std::vector<Zone>& zones);
 Json to_json(const Zone&);
 Zone zone_from_json(const Json&, const std::string& path);
 

@@ -135,6 +135,11 @@ public:
       : f_(f), budget_(budget), time_ms_(time_budget_ms), t0_(Clock::now()) {
     if (budget < 2) throw InputError(solver + ".evaluations", "must be >= 2, got " + std::to_string(budget));
     check_box(box);
+    // The history is kept whole (the trace records it): budget x d numbers, bounded.
+    if (static_cast<double>(budget) * box.dim() > kMaxHistoryNumbers)
+      throw InputError(solver + ".evaluations", "the history of evaluations x d = " + std::to_string(budget) + " x " +
+                                                    std::to_string(box.dim()) + " numbers must be at most " +
+                                                    format_number(kMaxHistoryNumbers));
     r_.solver = std::move(solver);
     X_.resize(budget, box.dim());
     y_.resize(budget);

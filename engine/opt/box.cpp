@@ -25,6 +25,11 @@ void Box::validate(const std::string& name) const {
       m << "bound " << i << " must have lower < upper, got [" << lo[i] << ", " << hi[i] << "]";
       throw InputError(name, m.str());
     }
+    if (!(hi[i] - lo[i] >= kMinBoxWidth)) {  // the map to [-1, 1] divides by the width
+      std::ostringstream m;
+      m << "bound " << i << " must be at least " << kMinBoxWidth << " wide, got [" << lo[i] << ", " << hi[i] << "]";
+      throw InputError(name, m.str());
+    }
   }
 }
 

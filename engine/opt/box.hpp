@@ -9,6 +9,10 @@
 
 namespace egompc::engine {
 
+// The narrowest range a coordinate may have: the map to [-1, 1] divides by the width, and a
+// width of 1e-308 makes that infinite.
+constexpr double kMinBoxWidth = 1e-100;
+
 struct Box {
   Eigen::VectorXd lo;
   Eigen::VectorXd hi;

@@ -29,7 +29,7 @@ const OptionFields<EgoOptions>& ego_option_fields() {
       {"ei_evaluations_per_dimension", &O::ei_evaluations_per_dimension, {0, 1e6},
        "ARS budget per iteration: min(ars.evaluations, this x d); 0: ars.evaluations (ours)"},
       {"exploit_last", &O::exploit_last, {0, 1e4}, "the last this many iterations minimize the Kriging mean instead of EI (ours)"},
-      {"trust_region", &O::trust_region, {0, kInf},
+      {"trust_region", &O::trust_region, {1e-6, kInf, false, false, "the whole box"},
        "> 0: each iteration searches within this many half-ranges of the best point; 0: the whole box (ours)"},
       {"duplicate_tolerance", &O::duplicate_tolerance, {0, kInf}, "an EI point this close (scaled units) to a design point is skipped"},
       {"incremental_update", &O::incremental_update, {}, "fixed length-scales: grow the Cholesky factor in O(n^2) per point"},
@@ -37,11 +37,11 @@ const OptionFields<EgoOptions>& ego_option_fields() {
        "ml: refit at iterations 1, 1 + k, ...; between, grow the factor (ours)"},
       {"trust_region_failures", &O::trust_region_failures, {1, 1e4, false, false, "fixed"},
        "> 0: after this many iterations in a row without improvement the trust region halves (TuRBO's rule; ours)"},
-      {"trust_region_min", &O::trust_region_min, {0, kInf, true}, "the smallest trust region halving reaches, half-ranges"},
+      {"trust_region_min", &O::trust_region_min, {1e-6, kInf}, "the smallest trust region halving reaches, half-ranges"},
       {"time_budget_ms", &O::time_budget_ms, {0, 3.6e6}, "> 0: anytime stop after this wall time with the best so far"},
       {"warm_start_hyper", &O::warm_start_hyper, {},
        "warm start: the first ML fit starts from the last step's hyper-parameters; false: a cold fit (ours)"},
-      {"warm_design_region", &O::warm_design_region, {0, kInf},
+      {"warm_design_region", &O::warm_design_region, {1e-6, kInf, false, false, "the whole box"},
        "> 0, warm start: part of the design lies within this many half-ranges of the last plan; 0: the whole box (ours)"},
       {"warm_design_fraction", &O::warm_design_fraction, {0, 1, true},
        "the share of the design warm_design_region draws round the last plan; the rest spans the box"},
@@ -61,6 +61,24 @@ void EgoOptions::validate(const std::string& path) const {
                                                  std::to_string(exploit_last));
   kriging.validate(path + ".kriging");
   ars.validate(path + ".ars");
+}
+
+// The totals the options' own ranges do not bound (README, "Bounds"): a Kriging model of n
+// points holds an n x n factor, and the history n0 + n_max + polish rows of d numbers.
+void validate_ego_size(const EgoOptions& o, int d, int warm_points, const std::string& path) {
+  if (d > kMaxEgoDimension)
+    throw InputError(path, "EGO takes at most " + std::to_string(kMaxEgoDimension) + " dimensions, got " +
+                               std::to_string(d));
+  const int n = std::max(1, o.initial_points_for(d) - warm_points) + warm_points + o.iterations_for(d);
+  if (n > kMaxEgoModelPoints)
+    throw InputError(path + ".initial_points", "the design, warm-start points and iterations together must be at most " +
+                                                   std::to_string(kMaxEgoModelPoints) +
+                                                   " points (the model's factor is n x n), got " + std::to_string(n));
+  const double numbers = static_cast<double>(n + o.polish_evaluations) * d;
+  if (numbers > kMaxEgoHistoryNumbers)
+    throw InputError(path + ".polish_evaluations", "the history's (points + polish evaluations) x d numbers must be at most " +
+                                                       format_number(kMaxEgoHistoryNumbers) + ", got " +
+                                                       format_number(numbers));
 }
 
 Json to_json(const EgoOptions& o) {
@@ -218,6 +236,9 @@ SolveResult solve_result_from_json(const Json& j, const std::string& path) {
       ir.required("nugget", it.nugget);
       ir.required("jitter", it.jitter);
       ir.read("sigma2", it.sigma2);
+      require_nonnegative(it.sigma2, ir.path_of("sigma2"));  // a process variance
+      require_nonnegative(it.nugget, ir.path_of("nugget"));
+      require_nonnegative(it.jitter, ir.path_of("jitter"));
       ir.read("beta", it.beta);
       ir.read("y_mean", it.y_mean);
       ir.read("y_std", it.y_std);
@@ -438,6 +459,7 @@ SolveResult ego_run(const Objective& objective, const BatchedObjective* batched,
   SolveResult res;
   res.solver = "ego";
   const int n_max = options.iterations_for(d);
+  validate_ego_size(options, d, static_cast<int>(warm.points.rows()), "options");
   History hist(objective, d, n0 + static_cast<int>(warm.points.rows()) + n_max + options.polish_evaluations);
 
   // Steps 1-2: initial design (Latin hypercube), with any warm-start points in it.

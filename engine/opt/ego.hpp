@@ -89,6 +89,19 @@ EgoOptions ego_options_from_json(const Json&, const std::string& path = "ego", c
 // The options' one field list, its nested kriging and ars aside (engine/io/options.hpp).
 const OptionFields<EgoOptions>& ego_option_fields();
 
+// Totals a solve may not pass (ego_minimize throws InputError): the decision dimension, the
+// points of the Kriging model (design, warm start and EI iterations: its factor is n x n), and
+// the numbers of the history ((n + polish_evaluations) x d).
+constexpr int kMaxEgoDimension = 100;
+constexpr int kMaxEgoModelPoints = 2000;
+// Every solver's history (points x d numbers, recorded in the trace): 2e6 numbers make a trace
+// line of about 40 MB, within kMaxTraceLineBytes.
+constexpr double kMaxHistoryNumbers = 2e6;
+constexpr double kMaxEgoHistoryNumbers = kMaxHistoryNumbers;
+// Throws InputError (under `path`) when a solve at dimension d with `warm_points` warm-start
+// points would pass one of those totals.
+void validate_ego_size(const EgoOptions& o, int d, int warm_points = 0, const std::string& path = "ego");
+
 // The paper's method as printed: SE correlation with unit length-scale, simple Kriging.
 EgoOptions paper_ego_options();
 // Ours: Matern 5/2, ordinary Kriging, anisotropic length-scales and the nugget by maximum

@@ -29,34 +29,65 @@ namespace {
 
 // ---------------------------------------------------------------- Python values <-> JSON
 
-Json to_json_value(const py::handle& h, const std::string& path) {
+// Python values as deep as a scene ever is, and far less deep than the C stack allows.
+constexpr int kMaxValueDepth = 256;
+
+// The containers being converted, from the root down: one met again is a cycle.
+Json to_json_value(const py::handle& h, const std::string& path, std::vector<PyObject*>& open) {
   if (h.is_none()) return nullptr;
   if (py::isinstance<py::bool_>(h)) return h.cast<bool>();
   if (py::isinstance<py::int_>(h)) {
-    const long long v = h.cast<long long>();
+    long long v = 0;
+    try {
+      v = h.cast<long long>();
+    } catch (const py::cast_error&) {
+      throw InputError(path, "expected an integer that fits in 64 bits, got " + py::str(h).cast<std::string>().substr(0, 40));
+    }
     return v >= 0 ? Json(static_cast<std::uint64_t>(v)) : Json(v);  // as nlohmann reads a JSON file
   }
   if (py::isinstance<py::float_>(h)) return h.cast<double>();
   if (py::isinstance<py::str>(h)) return h.cast<std::string>();
+  const bool container = py::isinstance<py::dict>(h) || py::isinstance<py::array>(h) || py::isinstance<py::sequence>(h);
+  if (container) {
+    if (std::find(open.begin(), open.end(), h.ptr()) != open.end())
+      throw InputError(path.empty() ? "(root)" : path, "contains itself (a list or dict that holds a reference to itself)");
+    if (static_cast<int>(open.size()) >= kMaxValueDepth)
+      throw InputError(path.size() > 80 ? path.substr(0, 80) + "..." : path,
+                       "is nested more than " + std::to_string(kMaxValueDepth) + " levels deep");
+  }
+  struct Opened {  // popped however the conversion below ends
+    std::vector<PyObject*>& open;
+    ~Opened() { open.pop_back(); }
+  };
   if (py::isinstance<py::dict>(h)) {
+    open.push_back(h.ptr());
+    Opened guard{open};
     Json o = Json::object();
     for (auto item : h.cast<py::dict>()) {
       if (!py::isinstance<py::str>(item.first)) throw InputError(path, "keys must be strings");
       const std::string k = item.first.cast<std::string>();
-      o[k] = to_json_value(item.second, path.empty() ? k : path + "." + k);
+      o[k] = to_json_value(item.second, path.empty() ? k : path + "." + k, open);
     }
     return o;
   }
-  if (py::isinstance<py::array>(h)) return to_json_value(h.attr("tolist")(), path);
+  if (py::isinstance<py::array>(h)) return to_json_value(h.attr("tolist")(), path, open);
   if (py::isinstance<py::sequence>(h)) {
+    open.push_back(h.ptr());
+    Opened guard{open};
     Json a = Json::array();
     std::size_t i = 0;
-    for (auto item : h.cast<py::sequence>()) a.push_back(to_json_value(item, path + "[" + std::to_string(i++) + "]"));
+    for (auto item : h.cast<py::sequence>())
+      a.push_back(to_json_value(item, path + "[" + std::to_string(i++) + "]", open));
     return a;
   }
   if (py::hasattr(h, "__float__")) return h.cast<double>();  // numpy scalars
   throw InputError(path, "expected a number, string, bool, list or dict, got " +
                              py::str(h.get_type().attr("__name__")).cast<std::string>());
+}
+
+Json to_json_value(const py::handle& h, const std::string& path) {
+  std::vector<PyObject*> open;
+  return to_json_value(h, path, open);
 }
 
 py::object from_json_value(const Json& j) { return py::module_::import("json").attr("loads")(j.dump()); }
@@ -73,13 +104,59 @@ Box box_of(const Eigen::VectorXd& lower, const Eigen::VectorXd& upper) {
   return b;
 }
 
+// ---------------------------------------------------------------- what user callbacks return
+
+std::string type_name(const py::handle& h) { return py::str(h.get_type().attr("__name__")).cast<std::string>(); }
+
+// `r` as `expected` numbers (a list, tuple or 1-D array), or InputError naming `who`, what it
+// should be and what it is. For a callback's result (`returned`: "returned a str", "returned 3
+// values") checked at every call, before a value is copied anywhere (a state holds at most
+// kMaxStateDim numbers); for an argument ("is a str", "has 3 values").
+Eigen::VectorXd checked_vector(const py::handle& r, const std::string& who, bool returned, Eigen::Index expected,
+                               const std::string& what) {
+  const std::string want = "expected " + std::to_string(expected) + " " + what;
+  const char* is_a = returned ? "returned a " : "is a ";
+  if (py::isinstance<py::str>(r) || py::isinstance<py::bytes>(r) || r.is_none())
+    throw InputError(who, is_a + type_name(r) + ", " + want + " (a list or 1-D array)");
+  auto a = py::array_t<double, py::array::forcecast>::ensure(r);
+  if (!a) {
+    PyErr_Clear();
+    throw InputError(who, is_a + type_name(r) + " that is not numbers, " + want);
+  }
+  if (a.ndim() != 1)
+    throw InputError(who, std::string(returned ? "returned" : "is") + " an array of shape " +
+                              py::str(a.attr("shape")).cast<std::string>() + ", " + want + " in a 1-D array");
+  if (a.shape(0) != expected)
+    throw InputError(who, std::string(returned ? "returned " : "has ") + std::to_string(a.shape(0)) +
+                              (a.shape(0) == 1 ? " value, " : " values, ") + want);
+  Eigen::VectorXd v(expected);
+  const auto u = a.unchecked<1>();
+  for (Eigen::Index i = 0; i < expected; ++i) v[i] = u(i);
+  return v;
+}
+
+Eigen::VectorXd vector_result(const py::handle& r, const std::string& callback, Eigen::Index expected,
+                              const std::string& what) {
+  return checked_vector(r, callback, true, expected, what);
+}
+
+double number_result(const py::handle& r, const std::string& callback) {
+  if (py::isinstance<py::bool_>(r) || py::isinstance<py::str>(r) || r.is_none() || !py::hasattr(r, "__float__"))
+    throw InputError(callback, "returned a " + type_name(r) + ", expected a number");
+  try {
+    return r.cast<double>();
+  } catch (const py::cast_error&) {
+    throw InputError(callback, "returned a " + type_name(r) + " that is not a number, expected a number");
+  }
+}
+
 // A Python callable as an objective: the GIL for each call, Ctrl-C checked there.
 Objective python_objective(const py::function& f) {
   return [f](const Eigen::VectorXd& x) {
     py::gil_scoped_acquire gil;
     if (PyErr_CheckSignals() != 0) throw py::error_already_set();
     const py::object v = f(py::array_t<double>(x.size(), x.data()));
-    return v.cast<double>();
+    return number_result(v, "f");
   };
 }
 
@@ -89,24 +166,39 @@ BatchedObjective python_batched_objective(const py::function& f) {
     if (PyErr_CheckSignals() != 0) throw py::error_already_set();
     const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> rows = X;
     const py::object v = f(py::array_t<double>({rows.rows(), rows.cols()}, rows.data()));
-    return py::cast<Eigen::VectorXd>(v);
+    return vector_result(v, "f (batched)", X.rows(), "values, one for each row of points");
   };
 }
 
 // ---------------------------------------------------------------- Python models and costs
 
-std::vector<Variable> variables_of(const py::object& list, const std::string& what) {
+// model.states() or model.controls(): names, or (name, unit) pairs; at most `max` of them.
+std::vector<Variable> variables_of(const py::object& list, const std::string& what, int max) {
+  if (py::isinstance<py::str>(list) || !py::isinstance<py::sequence>(list))
+    throw InputError(what, "returned a " + type_name(list) + ", expected a list of names or (name, unit) pairs");
+  const auto seq = list.cast<py::sequence>();
+  if (seq.size() < 1 || seq.size() > static_cast<std::size_t>(max))
+    throw InputError(what, "must list 1 to " + std::to_string(max) + " components, got " + std::to_string(seq.size()));
   std::vector<Variable> out;
-  for (auto item : list) {
+  for (auto item : seq) {
     if (py::isinstance<py::str>(item)) {
       out.push_back({item.cast<std::string>(), ""});
-    } else {
-      const auto t = item.cast<py::sequence>();
-      if (t.size() != 2) throw InputError(what, "expected (name, unit) pairs or names");
-      out.push_back({t[0].cast<std::string>(), t[1].cast<std::string>()});
+      continue;
     }
+    if (!py::isinstance<py::sequence>(item) || py::len(item) != 2 || !py::isinstance<py::str>(item.cast<py::sequence>()[0]) ||
+        !py::isinstance<py::str>(item.cast<py::sequence>()[1]))
+      throw InputError(what, "expected names or (name, unit) pairs of strings, got a " + type_name(item));
+    const auto t = item.cast<py::sequence>();
+    out.push_back({t[0].cast<std::string>(), t[1].cast<std::string>()});
   }
   return out;
+}
+
+std::string name_of(const py::object& obj, const char* fallback, const char* what) {
+  if (!py::hasattr(obj, "name")) return fallback;
+  const py::object n = obj.attr("name")();
+  if (!py::isinstance<py::str>(n)) throw InputError(what, "returned a " + type_name(n) + ", expected a string");
+  return n.cast<std::string>();
 }
 
 // Any Python object with name(), states(), controls(), derivative(x, u) and optionally planar()
@@ -114,12 +206,20 @@ std::vector<Variable> variables_of(const py::object& list, const std::string& wh
 class PythonModel final : public Model {
 public:
   explicit PythonModel(py::object obj) : obj_(std::move(obj)) {
-    name_ = py::hasattr(obj_, "name") ? obj_.attr("name")().cast<std::string>() : "python_model";
-    states_ = variables_of(obj_.attr("states")(), "model.states()");
-    controls_ = variables_of(obj_.attr("controls")(), "model.controls()");
+    name_ = name_of(obj_, "python_model", "model.name()");
+    for (const char* f : {"states", "controls"})
+      if (!py::hasattr(obj_, f)) throw InputError("model", std::string("a Python model needs ") + f + "()");
+    states_ = variables_of(obj_.attr("states")(), "model.states()", kMaxStateDim);
+    controls_ = variables_of(obj_.attr("controls")(), "model.controls()", kMaxControlDim);
     if (py::hasattr(obj_, "planar")) {
-      const auto p = obj_.attr("planar")().cast<std::vector<int>>();
-      if (p.size() != 3) throw InputError("model.planar()", "expected (x, y, heading) state indices");
+      const py::object r = obj_.attr("planar")();
+      std::vector<int> p;
+      try {
+        p = r.cast<std::vector<int>>();
+      } catch (const py::cast_error&) {
+        throw InputError("model.planar()", "returned a " + type_name(r) + ", expected (x, y, heading) state indices");
+      }
+      if (p.size() != 3) throw InputError("model.planar()", "expected (x, y, heading) state indices, got " + std::to_string(p.size()) + " values");
       planar_ = {p[0], p[1], p[2]};
     }
     discrete_ = py::hasattr(obj_, "step");
@@ -140,7 +240,7 @@ public:
     py::gil_scoped_acquire gil;
     if (PyErr_CheckSignals() != 0) throw py::error_already_set();
     const py::object r = obj_.attr("derivative")(array(x), array(u));
-    dx = StateVector(py::cast<Eigen::VectorXd>(r));
+    dx = StateVector(vector_result(r, "model.derivative()", state_dim(), "values (dx/dt, one for each state)"));
   }
   StateVector advance(const StateVector& x, const ControlVector& u, double dt, int substeps,
                       std::vector<StateVector>* path) const override {
@@ -149,7 +249,8 @@ public:
     {
       py::gil_scoped_acquire gil;
       if (PyErr_CheckSignals() != 0) throw py::error_already_set();
-      next = StateVector(py::cast<Eigen::VectorXd>(obj_.attr("step")(array(x), array(u), dt)));
+      next = StateVector(vector_result(obj_.attr("step")(array(x), array(u), dt), "model.step()", state_dim(),
+                                       "values (the next state)"));
     }
     if (path) path->push_back(next);
     return next;
@@ -172,8 +273,19 @@ private:
 class PythonCost final : public Cost {
 public:
   explicit PythonCost(py::object obj) : obj_(std::move(obj)) {
-    name_ = py::hasattr(obj_, "name") ? obj_.attr("name")().cast<std::string>() : "python_cost";
-    terms_ = obj_.attr("term_names")().cast<std::vector<std::string>>();
+    name_ = name_of(obj_, "python_cost", "cost.name()");
+    for (const char* f : {"term_names", "evaluate"})
+      if (!py::hasattr(obj_, f)) throw InputError("cost", std::string("a Python cost needs ") + f + "()");
+    const py::object names = obj_.attr("term_names")();
+    try {
+      if (py::isinstance<py::str>(names)) throw py::cast_error();
+      terms_ = names.cast<std::vector<std::string>>();
+    } catch (const py::cast_error&) {
+      throw InputError("cost.term_names()", "returned a " + type_name(names) + ", expected a list of strings");
+    }
+    if (terms_.empty() || terms_.size() > kMaxCostTerms)
+      throw InputError("cost.term_names()", "must name 1 to " + std::to_string(kMaxCostTerms) + " terms, got " +
+                                                std::to_string(terms_.size()));
   }
   ~PythonCost() override {
     py::gil_scoped_acquire gil;
@@ -200,7 +312,9 @@ public:
         py::arg("controls") = py::array_t<double>({U.rows(), U.cols()}, U.data()),
         py::arg("positions") = py::array_t<double>({P.rows(), P.cols()}, P.data()), py::arg("time") = p.time,
         py::arg("delta") = p.delta, py::arg("h") = p.h);
-    out.values = obj_.attr("evaluate")(pred).cast<std::vector<double>>();
+    const Eigen::VectorXd v = vector_result(obj_.attr("evaluate")(pred), "cost.evaluate()",
+                                            static_cast<Eigen::Index>(terms_.size()), "values, one for each of term_names()");
+    out.values.assign(v.data(), v.data() + v.size());
   }
 
 private:
@@ -260,6 +374,16 @@ render::Renderer& shared_renderer() {
   static std::unique_ptr<render::GlContext> context = render::create_offscreen_context("auto");
   static render::Renderer renderer(*context);
   return renderer;
+}
+
+// A step of the trace by its index, or InputError("step") with the valid range in Python's terms.
+const TraceStep& step_of(const Trace& t, long long step) {
+  const auto n = static_cast<long long>(t.steps.size());
+  if (n == 0) throw InputError("step", "the trace has no steps");
+  if (step < 0 || step >= n)
+    throw InputError("step", "must be in range(" + std::to_string(n) + "), 0 to " + std::to_string(n - 1) + ", got " +
+                                 std::to_string(step));
+  return t.steps[static_cast<std::size_t>(step)];
 }
 
 render::Image frame_of(const Trace& t, int step, int iteration, const std::string& layout, int width, int height,
@@ -455,7 +579,7 @@ PYBIND11_MODULE(_egompc, m) {
       .def_property_readonly("scene", [](const Trace& t) { return from_json_value(to_json(t.scene)); })
       .def("cost_terms", [](const Trace& t, int k) {
         py::dict d;
-        const auto& st = t.steps.at(static_cast<std::size_t>(k));
+        const auto& st = step_of(t, k);
         for (std::size_t i = 0; i < t.info.cost_terms.size() && i < st.cost_terms.values.size(); ++i)
           d[py::str(t.info.cost_terms[i])] = st.cost_terms.values[i];
         return d;
@@ -465,7 +589,7 @@ PYBIND11_MODULE(_egompc, m) {
       .def(
           "model_at",
           [](const Trace& t, int step, int iteration) {
-            const auto& st = t.steps.at(static_cast<std::size_t>(step));
+            const auto& st = step_of(t, step);
             const int n = static_cast<int>(st.solve.iterations.size());
             if (n == 0) throw InputError("step", "step " + std::to_string(step) + "'s solver built no Kriging model");
             const int k = iteration < 0 ? n - 1 : iteration;
@@ -570,14 +694,27 @@ PYBIND11_MODULE(_egompc, m) {
         p.name = name;
         p.model = model_of(model);
         p.controls = Box(lower, upper);
+        p.controls.validate("lower, upper");
+        // Sizes checked before a fixed-capacity state or control vector is made of them.
+        const std::string who = "model \"" + p.model->name() + "\"";
+        if (p.controls.dim() != p.model->control_dim())
+          throw InputError("lower, upper", "expected " + std::to_string(p.model->control_dim()) + " control bounds for " +
+                                               who + ", got " + std::to_string(p.controls.dim()));
+        if (start.size() != p.model->state_dim())
+          throw InputError("start", "expected " + std::to_string(p.model->state_dim()) + " state values for " + who +
+                                        ", got " + std::to_string(start.size()));
         p.start = start;
         p.horizon.h = h;
         p.horizon.delta = delta;
         p.horizon.substeps = substeps;
-        if (!zones.is_none())
-          for (auto z : zones.cast<py::sequence>()) p.zones.push_back(zone_from_json(to_json_value(z, "zone"), "zones"));
+        if (!zones.is_none()) {
+          const Json zs = to_json_value(zones, "zones");
+          if (!zs.is_array()) throw InputError("zones", "expected a list of zones, got " + describe_json(zs));
+          for (std::size_t i = 0; i < zs.size(); ++i)
+            p.zones.push_back(zone_from_json(zs[i], "zones[" + std::to_string(i) + "]"));
+        }
         if (!goal.is_none()) {
-          p.stop.goal = py::cast<Eigen::Vector2d>(goal);
+          p.stop.goal = checked_vector(goal, "goal", false, 2, "numbers (x, y)");
           p.stop.goal_tolerance = goal_tolerance;
         }
         if (cost.is_none()) {

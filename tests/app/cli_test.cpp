@@ -17,47 +17,13 @@
 #include <sstream>
 #include <string>
 
+#include "tests/support/cli.hpp"
 #include "tests/support/trace_lines.hpp"
 
 namespace fs = std::filesystem;
+using namespace cli_support;
 
 namespace {
-
-struct Result {
-  int code;
-  std::string out;      // stdout, then stderr (for messages)
-  std::string stdout_;  // stdout alone (for what a program parses: a progress line on stderr never mixes in)
-};
-
-// env: assignments for this run alone, before the command ("PATH=/nowhere TMPDIR=/x"), or "".
-Result egompc(const std::string& args, const std::string& env = "") {
-  const std::string err_file = (fs::temp_directory_path() / ("egompc_cli_stderr_" + std::to_string(::getpid()))).string();
-  const std::string cmd = (env.empty() ? "" : "env " + env + " ") + EGOMPC_BINARY + " " + args + " 2>" + err_file;
-  FILE* p = popen(cmd.c_str(), "r");
-  std::string out;
-  std::array<char, 4096> buf{};
-  while (std::size_t n = std::fread(buf.data(), 1, buf.size(), p)) out.append(buf.data(), n);
-  const int status = pclose(p);
-  std::ifstream e(err_file, std::ios::binary);
-  std::ostringstream err;
-  err << e.rdbuf();
-  fs::remove(err_file);
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out + err.str(), out};
-}
-
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-// Per process: CTest runs each test in its own process, several at once.
-fs::path fresh_dir(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() / ("egompc_cli_test_" + name + "_" + std::to_string(::getpid()));
-  fs::remove_all(d);
-  return d;
-}
 
 const std::string kScenes = std::string(EGOMPC_SOURCE_DIR) + "/scenes/";
 
@@ -83,15 +49,6 @@ std::vector<std::string> lines_of(const std::string& text, const std::string& fr
     out.push_back(l);
   }
   return out;
-}
-
-// This machine's name as egompc's temporary file names carry it (".tmp.NAME.HOST.PID").
-std::string temp_host() {
-  char host[256] = {0};
-  ::gethostname(host, sizeof host - 1);
-  std::string h;
-  for (char c : std::string(host)) h += (std::isalnum(static_cast<unsigned char>(c)) || c == '-') ? c : '_';
-  return h.empty() ? "host" : h.substr(0, 64);
 }
 
 }  // namespace
@@ -592,7 +549,7 @@ TEST(Cli, BadGuiScriptsAreOneLineAndExit2BeforeAnyWindow) {
       {R"([{"action": "set", "field": "iterations", "value": -1}])", "[0].value: expected an integer in [0, 10000], got -1"},
       // The solver options, from their field lists: the range and the nearest name.
       {R"([{"action": "set", "field": "solver.ego.trust_region", "value": -1}])",
-       "[0].value: solver.ego.trust_region: must be >= 0, got -1"},
+       "[0].value: solver.ego.trust_region: must be >= 1e-06, or 0 (the whole box), got -1"},
       {R"([{"action": "set", "field": "solver.mppi.temperatur", "value": 1}])",
        "unknown field \"solver.mppi.temperatur\" (did you mean \"solver.mppi.temperature\"?)"},
       {R"([{"action": "set", "field": "solver.ego.kriging.correlation", "value": "gauss"}])",
@@ -1143,7 +1100,7 @@ TEST(Cli, TheReadmesOptionTablesAreWhatEgompcOptionsPrints) {
   EXPECT_EQ(readme.substr(a + begin.size(), b - a - begin.size()), r.stdout_)
       << "regenerate the README's tables: build/release/app/egompc options";
   // Every option of every solver is in them, with its range.
-  for (const char* row : {"| `trust_region` | 0 | 0.25 | >= 0 |", "| `ml_starts` | 4 | 1 | 1 to 100 |",
+  for (const char* row : {"| `trust_region` | 0 | 0.25 | >= 1e-06, or 0 (the whole box) |", "| `ml_starts` | 4 | 1 | 1 to 100 |",
                           "| `smoothing` | 0 | >= 0 and < 1 |", "| `algorithm` | \"slsqp\" | `\"slsqp\"`, `\"lbfgs\"` |"})
     EXPECT_NE(r.stdout_.find(row), std::string::npos) << row;
 }

@@ -5,7 +5,9 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <functional>
 #include <limits>
+#include <memory>
 
 #include "engine/io/error.hpp"
 #include "engine/io/rng.hpp"
@@ -267,4 +269,69 @@ TEST(Problem, AScenesProblemGivesTheSameTraceAsTheScene) {
   EXPECT_EQ(a.summary.closed_loop_cost, b.summary.closed_loop_cost);
   EXPECT_TRUE(a.info.builtin);
   EXPECT_FALSE(b.info.builtin);
+}
+
+// A user's model that returns the wrong number of values, at its first call or any later one, is
+// one error naming the model, the callback, what it returned and what was expected: never a run
+// that goes on with memory past the state (issue: a 2-state model returning 3 values ran to the goal).
+TEST(Problem, EveryCallOfAUsersModelIsCheckedForItsSize) {
+  struct Case {
+    const char* what;
+    int returned;   // values the callback returns
+    int from_call;  // the first call that returns them (0: the first)
+    bool discrete;
+    const char* expected;
+  };
+  const Case cases[] = {
+      {"derivative() one short", 3, 0, false, "model \"bad_size\": derivative() returned 3 state values, expected 4"},
+      {"derivative() one long", 5, 0, false, "derivative() returned 5 state values, expected 4"},
+      {"derivative() empty", 0, 0, false, "derivative() returned 0 state values, expected 4"},
+      {"derivative() short later in the loop", 3, 40, false, "derivative() returned 3 state values, expected 4"},
+      {"step() one short", 3, 0, true, "model \"bad_size\": step() returned 3 state values, expected 4"},
+      {"step() long later in the loop", 6, 25, true, "step() returned 6 state values, expected 4"},
+  };
+  for (const Case& c : cases) {
+    SCOPED_TRACE(c.what);
+    auto calls = std::make_shared<int>(0);
+    auto size_now = [c, calls] { return (*calls)++ >= c.from_call ? c.returned : 4; };
+    std::shared_ptr<const Model> m;
+    if (c.discrete) {
+      class Bad : public DiscreteModel {
+      public:
+        explicit Bad(std::function<int()> n) : n_(std::move(n)) {}
+        std::string name() const override { return "bad_size"; }
+        int state_dim() const override { return 4; }
+        int control_dim() const override { return 2; }
+        std::vector<Variable> states() const override { return PointMass().states(); }
+        std::vector<Variable> controls() const override { return PointMass().controls(); }
+        PlanarIndices planar() const override { return {2, 3, -1}; }
+        void step(const StateVector& x, const ControlVector&, double, StateVector& next) const override {
+          next = StateVector::Constant(n_(), x.size() > 0 ? x[0] : 0.0);
+        }
+        std::function<int()> n_;
+      };
+      m = std::make_shared<Bad>(size_now);
+    } else {
+      class Bad : public Model {
+      public:
+        explicit Bad(std::function<int()> n) : n_(std::move(n)) {}
+        std::string name() const override { return "bad_size"; }
+        int state_dim() const override { return 4; }
+        int control_dim() const override { return 2; }
+        std::vector<Variable> states() const override { return PointMass().states(); }
+        std::vector<Variable> controls() const override { return PointMass().controls(); }
+        PlanarIndices planar() const override { return {2, 3, -1}; }
+        void derivative(const StateVector&, const ControlVector& u, StateVector& dx) const override {
+          dx = StateVector::Constant(n_(), 0.1 * u[0]);
+        }
+        std::function<int()> n_;
+      };
+      m = std::make_shared<Bad>(size_now);
+    }
+    Problem p = point_mass_problem();
+    p.model = m;
+    const std::string e = error_of(p);
+    EXPECT_NE(e.find(c.expected), std::string::npos) << e;
+    EXPECT_GE(*calls, c.from_call) << "the loop ran up to the bad call";
+  }
 }

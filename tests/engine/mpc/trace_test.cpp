@@ -226,4 +226,38 @@ TEST(Trace, ABrokenVersionThreeTraceNamesTheFileAndTheLine) {
   auto not_a_step = good;
   not_a_step[1] = "[1, 2]";
   expect_refused(not_a_step, "line 2: expected {\"step\": ...} or {\"end\": ...}");
+  auto lost_last = good;  // the last step line gone, the closing line kept
+  lost_last.erase(lost_last.end() - 2);
+  expect_refused(lost_last, "end.summary.steps: says 3 steps, the file holds 2 step lines");
+  auto lost_first = good;
+  lost_first.erase(lost_first.begin() + 1);
+  expect_refused(lost_first, "step (line 2).index: expected 0 (steps in order), got 1");
+  auto negative = good;  // a process variance below zero is no model the views can rebuild
+  Json n = Json::parse(good[1]);
+  ASSERT_FALSE(n["step"]["solve"]["iterations"].empty());
+  n["step"]["solve"]["iterations"][0]["sigma2"] = -1.0;
+  negative[1] = n.dump();
+  expect_refused(negative, "solve.iterations[0].sigma2: must be >= 0, got -1");
+}
+
+// The bound of a trace line is checked as the line is read: a file of one endless line is
+// refused at kMaxTraceLineBytes, not read whole into memory first.
+TEST(Trace, ALineIsRefusedAsSoonAsItPassesItsBound) {
+  const std::string file = temp_file("endless.jsonl");
+  {
+    std::ofstream(file) << "{\"format\": \"egompc-trace\", ";
+  }
+  std::filesystem::resize_file(file, kMaxTraceLineBytes + (1 << 20));  // sparse: zeros, no newline
+  for (auto read : {std::function<void()>([&] { (void)TraceFile(file); }),
+                    std::function<void()>([&] { (void)is_trace_file(file); })}) {
+    try {
+      read();
+      ADD_FAILURE() << "an endless line was accepted";
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find("line 1 is longer than " + std::to_string(kMaxTraceLineBytes >> 20) + " MiB"),
+                std::string::npos)
+          << e.what();
+    }
+  }
+  std::filesystem::remove(file);
 }

@@ -2,6 +2,9 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <vector>
+
 #include "engine/io/error.hpp"
 
 using namespace egompc::engine;
@@ -79,4 +82,39 @@ TEST(Zones, WithinMarginAnswersAsTheClearanceDoes) {
   // Exactly the margin away from the polygon's bounds, along an axis: the exact test decides.
   EXPECT_TRUE(within_margin({u}, {-0.25, 3.0}, 0.25));
   EXPECT_FALSE(within_margin({u}, {-0.25 - 1e-6, 3.0}, 0.25));
+}
+
+// The totals a scene's zones may not pass: the self-crossing check is O(n^2) per polygon, so a
+// polygon has at most kMaxPolygonVertices vertices and all of them together kMaxZoneVertices.
+TEST(Zones, VertexTotalsAreBoundedAcrossZones) {
+  auto ring = [](int n, double cx) {
+    Zone z;
+    z.shape = Zone::Shape::Polygon;
+    for (int i = 0; i < n; ++i) {
+      const double a = 2.0 * 3.14159265358979 * i / n;
+      z.vertices.push_back({cx + std::cos(a), std::sin(a)});
+    }
+    return z;
+  };
+  std::vector<Zone> zones(5, ring(kMaxPolygonVertices, 0.0));
+  EXPECT_NO_THROW(validate_zones(zones));  // 5 x 2000 = 10,000 vertices: the most
+  zones.push_back(ring(3, 10.0));
+  try {
+    validate_zones(zones);
+    ADD_FAILURE() << "10,003 vertices accepted";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.path(), "zones[5].vertices");
+    EXPECT_NE(std::string(e.what()).find("at most 10000 vertices; with this one they have 10003"), std::string::npos)
+        << e.what();
+  }
+  try {
+    validate_zones({ring(kMaxPolygonVertices + 1, 0.0)});
+    ADD_FAILURE() << "a polygon of 2001 vertices accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("at most 2000 vertices, got 2001"), std::string::npos) << e.what();
+  }
+  Zone disk;
+  disk.shape = Zone::Shape::Disk;
+  disk.radius = 1.0;
+  EXPECT_THROW(validate_zones(std::vector<Zone>(kMaxZones + 1, disk)), InputError);
 }

@@ -366,7 +366,7 @@ TEST(Ego, BadInputGetsAMessageNamingTheProblem) {
   EXPECT_NE(message_of([&] { ego_minimize(p.f, p.box, o, rng); }).find("ego.ars.evaluations"), std::string::npos);
   o = ok;
   o.trust_region = -0.1;
-  EXPECT_NE(message_of([&] { ego_minimize(p.f, p.box, o, rng); }).find("ego.trust_region: must be >= 0, got -0.1"),
+  EXPECT_NE(message_of([&] { ego_minimize(p.f, p.box, o, rng); }).find("ego.trust_region: must be >= 1e-06, or 0 (the whole box), got -0.1"),
             std::string::npos);
   o = ok;
   o.time_budget_ms = -1.0;
@@ -536,4 +536,44 @@ TEST(Ego, TheTrustRegionHalvesAfterThreeIterationsInARowWithoutImprovement) {
   Rng rng(1);
   for (const EgoIteration& it : ego_minimize(p.f, p.box, off, rng).iterations)
     EXPECT_NEAR((it.search_hi - it.search_lo).maxCoeff(), 2.0 * o.trust_region, 1e-12);
+}
+
+// The totals no single option bounds: the dimension, the model's points (its factor is n x n) and
+// the history's numbers, refused before any evaluation; and boxes too narrow to scale.
+TEST(Ego, SizesBeyondTheTotalsAreRefusedBeforeAnyEvaluation) {
+  int calls = 0;
+  const Objective f = [&](const Eigen::VectorXd& x) { return ++calls, x.squaredNorm(); };
+  auto message = [&](const Box& box, const EgoOptions& o) {
+    try {
+      Rng rng(1);
+      (void)ego_minimize(f, box, o, rng);
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string("(accepted)");
+  };
+  EXPECT_NE(message(Box::cube(kMaxEgoDimension + 1, -1, 1), paper_ego_options()).find("at most 100 dimensions, got 101"),
+            std::string::npos);
+  EgoOptions big = paper_ego_options();
+  big.initial_points = 2000;
+  big.iterations = 1;
+  EXPECT_NE(message(Box::cube(2, -1, 1), big).find("initial_points: the design, warm-start points and iterations "
+                                                   "together must be at most 2000 points"),
+            std::string::npos)
+      << message(Box::cube(2, -1, 1), big);
+  EgoOptions polish = paper_ego_options();
+  polish.polish_evaluations = 1000000;
+  EXPECT_NE(message(Box::cube(50, -1, 1), polish).find("polish_evaluations: the history's"), std::string::npos)
+      << message(Box::cube(50, -1, 1), polish);
+  EXPECT_NE(message(Box(Eigen::VectorXd::Zero(1), Eigen::VectorXd::Constant(1, 1e-308)), paper_ego_options())
+                .find("bound 0 must be at least 1e-100 wide"),
+            std::string::npos);
+  EXPECT_EQ(calls, 0);
+  EgoOptions tiny = ml_ego_options();
+  EXPECT_THROW(ego_options_from_json(Json{{"trust_region", 1e-300}}, "ego", tiny), InputError);
+  EXPECT_THROW(ego_options_from_json(Json{{"trust_region_min", 1e-300}}, "ego", tiny), InputError);
+  EXPECT_NO_THROW(ego_options_from_json(Json{{"trust_region", 0}}, "ego", tiny));  // 0: the whole box
+  // A box just wide enough still runs.
+  Rng rng(1);
+  EXPECT_NO_THROW(ego_minimize(f, Box(Eigen::VectorXd::Zero(1), Eigen::VectorXd::Constant(1, 1e-99)), paper_ego_options(), rng));
 }
