@@ -199,6 +199,17 @@ void ObjectReader::read_choice(const std::string& key, std::string& out, const s
   out = s;
 }
 
+std::string ObjectReader::misspelling_hint(const std::string& key) const {
+  for (auto it = j_.begin(); it != j_.end(); ++it)
+    if (!known_.count(it.key()) && it.key() != key && !nearest_key(it.key(), {key}).empty())
+      return " (is \"" + it.key() + "\" a misspelling of it?)";
+  return "";
+}
+
+void ObjectReader::missing(const std::string& key) const {
+  throw InputError(path_of(key), "is required but missing" + misspelling_hint(key));
+}
+
 void ObjectReader::finish() const {
   const std::vector<std::string> known(known_.begin(), known_.end());
   for (auto it = j_.begin(); it != j_.end(); ++it) {

@@ -60,9 +60,14 @@ public:
   void read_choice(const std::string& key, std::string& out, const std::vector<std::string>& allowed);
   template <class T>
   void required(const std::string& key, T& out) {
-    if (!has(key)) throw InputError(path_of(key), "is required but missing");
+    if (!has(key)) missing(key);
     read(key, out);
   }
+  // Throws "KEY: is required but missing", naming a key of the object that looks like a typo
+  // of it ("horizn"): the unknown key would otherwise be reported only after this error.
+  [[noreturn]] void missing(const std::string& key) const;
+  // " (is \"horizn\" a misspelling of it?)" for the first key not yet read that is near `key`, or "".
+  std::string misspelling_hint(const std::string& key) const;
 
   // Keys that are legal but read elsewhere (so finish() does not reject them).
   void accept(const std::string& key) { known_.insert(key); }

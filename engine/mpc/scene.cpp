@@ -451,7 +451,7 @@ Scene scene_from_json(const Json& j, bool allow_custom_model) {
     else s.goal = read_point(*g, "goal");
   }
   const Json* c = r.child("controls");
-  if (!c) throw InputError("controls", "is required: {\"lower\": [...], \"upper\": [...]}");
+  if (!c) throw InputError("controls", "is required: {\"lower\": [...], \"upper\": [...]}" + r.misspelling_hint("controls"));
   {
     ObjectReader cr(*c, "controls");
     cr.required("lower", s.controls.lo);
@@ -459,7 +459,7 @@ Scene scene_from_json(const Json& j, bool allow_custom_model) {
     cr.finish();
   }
   const Json* h = r.child("horizon");
-  if (!h) throw InputError("horizon", "is required: {\"h\": steps, \"delta\": seconds}");
+  if (!h) throw InputError("horizon", "is required: {\"h\": steps, \"delta\": seconds}" + r.misspelling_hint("horizon"));
   {
     ObjectReader hr(*h, "horizon");
     hr.required("h", s.horizon.h);

@@ -46,7 +46,7 @@ class TargetAndEffort:
 trace = egompc.simulate(DoubleIntegrator(), TargetAndEffort(), lower=[-1, -1], upper=[1, 1], start=[0, 0, 0, 0],
                         h=3, delta=0.5, goal=[5, 3], goal_tolerance=0.5, max_steps=40, seed=1)
 s = trace.summary
-print(f"{s['status']} after {s['steps']} steps; cost terms of step 0: {trace.cost_terms(0)}")
+print(f"{s['status']} after {s['steps']} steps; cost terms of step 0: { {k: round(float(v[0]), 4) for k, v in trace.cost_terms.items()} }")
 prefix = sys.argv[1] if len(sys.argv) > 1 else "user_model"
 trace.render_png(prefix + "_dashboard.png", step=2)  # the stock views, labelled px, py, ax, ay
 fig, ax = plt.subplots(figsize=(5, 4), constrained_layout=True)

@@ -368,6 +368,41 @@ py::dict slice_dict(const render::SliceGrids& g) {
   return d;
 }
 
+// "fig8: goal_reached after 21 steps, closed-loop cost 4276.58, solver ego": a trace in a line.
+std::string trace_line(const Trace& t) {
+  char b[256];
+  std::snprintf(b, sizeof b, "%s: %s after %d steps, closed-loop cost %.6g, solver %s", t.scene.name.c_str(),
+                to_string(t.summary.status).c_str(), t.summary.steps, t.summary.closed_loop_cost,
+                t.steps.empty() ? "none" : t.steps.front().solve.solver.c_str());
+  return b;
+}
+
+std::string html_escaped(const std::string& s) {
+  std::string o;
+  for (char c : s) {
+    if (c == '<') o += "&lt;";
+    else if (c == '>') o += "&gt;";
+    else if (c == '&') o += "&amp;";
+    else if (c == '"') o += "&quot;";
+    else o += c;
+  }
+  return o;
+}
+
+// The summary as a small table, for Jupyter.
+std::string trace_html(const Trace& t) {
+  const Json sum = to_json(t)["summary"];
+  Json states = Json::array(), controls = Json::array();
+  for (const auto& v : t.info.states) states.push_back(v.unit.empty() ? v.name : v.name + " (" + v.unit + ")");
+  for (const auto& v : t.info.controls) controls.push_back(v.unit.empty() ? v.name : v.name + " (" + v.unit + ")");
+  std::string h = "<table><caption>egompc.Trace of <b>" + html_escaped(t.scene.name) + "</b>: " +
+                  std::to_string(t.steps.size()) + " steps, states " + html_escaped(states.dump()) +
+                  ", controls " + html_escaped(controls.dump()) + "</caption>";
+  for (auto it = sum.begin(); it != sum.end(); ++it)
+    h += "<tr><th style=\"text-align:left\">" + html_escaped(it.key()) + "</th><td>" + html_escaped(it.value().dump()) + "</td></tr>";
+  return h + "</table>";
+}
+
 // One offscreen context and renderer for the process, made on first use.
 std::mutex render_mutex;
 render::Renderer& shared_renderer() {
@@ -410,12 +445,48 @@ render::Image frame_of(const Trace& t, int step, int iteration, const std::strin
 
 PYBIND11_MODULE(_egompc, m) {
   m.doc() = "egompc: NMPC solved by Kriging-based global optimization (EGO), and views of how it works";
+  // Every docstring opens with its own signature line, in Python's terms (egompc.Trace, not
+  // egompc._egompc.Trace); pybind11's generated one would stand above it twice over.
+  py::options options;
+  options.disable_function_signatures();
   m.attr("__version__") = this_software().version;
-  m.def("version", &version_string, "'egompc 0.2.0 (commit ...)'");
-  m.def("kernels", [] { return std::string(kernels::active().name); }, "the Kriging kernel copy in use");
+  m.def("version", &version_string, "version() -> str\n\nThe version and, for a build from a checkout, its commit: 'egompc 0.3.0 (commit ...)'.");
+  m.def("kernels", [] { return std::string(kernels::active().name); },
+        "kernels() -> str\n\nThe copy of the Kriging kernels this CPU runs: 'baseline', 'x86-64-v3' or 'x86-64-v4'\n"
+        "(the same numbers from each; the environment variable EGOMPC_KERNELS forces one).");
+  m.def(
+      "encode_png",
+      [](const py::array_t<std::uint8_t, py::array::c_style | py::array::forcecast>& rgb) {
+        if (rgb.ndim() != 3 || (rgb.shape(2) != 3 && rgb.shape(2) != 4) || rgb.shape(0) < 1 || rgb.shape(1) < 1 ||
+            rgb.shape(0) > 16384 || rgb.shape(1) > 16384)
+          throw InputError("rgb", "expected an array of shape (height, width, 3 or 4), each side 1 to 16384, got shape " +
+                                      py::str(rgb.attr("shape")).cast<std::string>());
+        render::Image img;
+        img.width = static_cast<int>(rgb.shape(1));
+        img.height = static_cast<int>(rgb.shape(0));
+        img.rgba.assign(static_cast<std::size_t>(img.width) * img.height * 4, 255);
+        const auto a = rgb.unchecked<3>();
+        for (py::ssize_t y = 0; y < rgb.shape(0); ++y)
+          for (py::ssize_t x = 0; x < rgb.shape(1); ++x)
+            for (py::ssize_t c = 0; c < rgb.shape(2); ++c)
+              img.rgba[(static_cast<std::size_t>(y) * img.width + x) * 4 + c] = a(y, x, c);
+        std::vector<std::uint8_t> png;
+        {
+          py::gil_scoped_release release;
+          png = render::encode_png(img);
+        }
+        return py::bytes(reinterpret_cast<const char*>(png.data()), png.size());
+      },
+      py::arg("rgb"),
+      "encode_png(rgb) -> bytes\n\nA PNG file's bytes for an (height, width, 3) or (height, width, 4) uint8 array, by the\n"
+      "encoder `egompc render` uses (what a Frame shows in Jupyter). Raises InputError for another shape.");
 
   static py::exception<InputError> input_error(m, "InputError", PyExc_ValueError);
   static py::exception<NumericalError> numerical_error(m, "NumericalError", PyExc_RuntimeError);
+  input_error.attr("__doc__") =
+      "Bad input (a ValueError): the message names the argument, field or callback, what was expected and what was found.";
+  numerical_error.attr("__doc__") =
+      "A numerical failure of ours, not of the input (a RuntimeError): where it happened and what failed.";
   py::register_exception_translator([](std::exception_ptr p) {
     try {
       if (p) std::rethrow_exception(p);
@@ -428,44 +499,49 @@ PYBIND11_MODULE(_egompc, m) {
 
   // -------------------------------------------------------------- results
   py::class_<EgoIteration>(m, "EgoIteration", "What one EI iteration did (SolveResult.iterations)")
-      .def_readonly("iteration", &EgoIteration::iteration)
-      .def_readonly("design_size", &EgoIteration::design_size)
-      .def_readonly("search_lo", &EgoIteration::search_lo, "the box the criterion was searched in, when a trust region narrowed it (else empty)")
-      .def_readonly("search_hi", &EgoIteration::search_hi)
-      .def_readonly("refit", &EgoIteration::refit)
-      .def_readonly("length_scales", &EgoIteration::length_scales)
-      .def_readonly("nugget", &EgoIteration::nugget)
-      .def_readonly("jitter", &EgoIteration::jitter)
-      .def_readonly("sigma2", &EgoIteration::sigma2)
-      .def_readonly("log_likelihood", &EgoIteration::log_likelihood)
-      .def_readonly("y_min", &EgoIteration::y_min)
+      .def_readonly("iteration", &EgoIteration::iteration, "int: the iteration, from 1")
+      .def_readonly("design_size", &EgoIteration::design_size, "int: the points the model of this iteration was fit on (the first design_size rows of SolveResult.X)")
+      .def_readonly("search_lo", &EgoIteration::search_lo, "numpy.ndarray (d,): the lower corner of the box the criterion was searched in, when a trust region narrowed it (else empty)")
+      .def_readonly("search_hi", &EgoIteration::search_hi, "numpy.ndarray (d,): the upper corner of search_lo's box (empty without a trust region)")
+      .def_readonly("refit", &EgoIteration::refit, "bool: the model was fit anew (else the previous factor grown by a point)")
+      .def_readonly("length_scales", &EgoIteration::length_scales, "numpy.ndarray (d,): the correlation length-scales, in the scaled units of [-1, 1]^d")
+      .def_readonly("nugget", &EgoIteration::nugget, "float: the nugget (noise variance over process variance) of the fit")
+      .def_readonly("jitter", &EgoIteration::jitter, "float: the jitter Cholesky needed (0 when none)")
+      .def_readonly("sigma2", &EgoIteration::sigma2, "float: the process variance, standardized units (>= 0)")
+      .def_readonly("log_likelihood", &EgoIteration::log_likelihood, "float: the concentrated log-likelihood of the fit")
+      .def_readonly("y_min", &EgoIteration::y_min, "float: the best value known when EI was maximized (EI's y_min)")
       .def_readonly("y_cap", &EgoIteration::y_cap,
-                    "the cap on the values the model saw (options winsorize_quantile); inf: none")
-      .def_readonly("ei_max", &EgoIteration::ei_max)
-      .def_readonly("log_ei_max", &EgoIteration::log_ei_max)
-      .def_readonly("exploit", &EgoIteration::exploit)
-      .def_readonly("x_next", &EgoIteration::x_next)
-      .def_readonly("skipped", &EgoIteration::skipped)
-      .def_readonly("fit_ms", &EgoIteration::fit_ms)
-      .def_readonly("search_ms", &EgoIteration::search_ms)
-      .def_readonly("objective_ms", &EgoIteration::objective_ms);
+                    "float: the cap on the values the model saw (options winsorize_quantile); inf: none")
+      .def_readonly("ei_max", &EgoIteration::ei_max, "float: the expected improvement at the chosen point, in the objective's units")
+      .def_readonly("log_ei_max", &EgoIteration::log_ei_max, "float: its natural logarithm (-inf where EI underflowed)")
+      .def_readonly("exploit", &EgoIteration::exploit, "bool: the point minimizes the Kriging mean (options exploit_last) instead of maximizing EI")
+      .def_readonly("x_next", &EgoIteration::x_next, "numpy.ndarray (d,): the point the criterion chose")
+      .def_readonly("skipped", &EgoIteration::skipped, "bool: x_next duplicated a design point and was not evaluated")
+      .def_readonly("fit_ms", &EgoIteration::fit_ms, "float: wall time of the fit (ms)")
+      .def_readonly("search_ms", &EgoIteration::search_ms, "float: wall time of the EI search (ms)")
+      .def_readonly("objective_ms", &EgoIteration::objective_ms, "float: wall time of the objective's evaluation (ms)");
 
   py::class_<SolveResult>(m, "SolveResult", "An EGO (or other solver's) result: the best point and the whole history")
-      .def_readonly("solver", &SolveResult::solver)
-      .def_readonly("x_best", &SolveResult::x_best)
-      .def_readonly("y_best", &SolveResult::y_best)
-      .def_readonly("X", &SolveResult::X)
-      .def_readonly("y", &SolveResult::y)
-      .def_readonly("origin", &SolveResult::origin, "0 initial design, k EI iteration k, -1 warm start, -2 the local search after the EI iterations (polish_evaluations)")
-      .def_readonly("iterations", &SolveResult::iterations)
-      .def_readonly("evaluations", &SolveResult::evaluations)
-      .def_readonly("hit_time_budget", &SolveResult::hit_time_budget)
-      .def_readonly("elapsed_ms", &SolveResult::elapsed_ms)
-      .def_readonly("fit_ms", &SolveResult::fit_ms)
-      .def_readonly("search_ms", &SolveResult::search_ms)
-      .def_readonly("objective_ms", &SolveResult::objective_ms)
-      .def("brief_report", &SolveResult::brief_report)
-      .def("to_dict", [](const SolveResult& r) { return from_json_value(to_json(r)); })
+      .def_readonly("solver", &SolveResult::solver, "str: the solver ('ego', 'random', 'mppi', ...)")
+      .def_readonly("x_best", &SolveResult::x_best, "numpy.ndarray (d,): the best evaluated point")
+      .def_readonly("y_best", &SolveResult::y_best, "float: its value")
+      .def_readonly("X", &SolveResult::X, "numpy.ndarray (n, d): every evaluated point, in order, one a row")
+      .def_readonly("y", &SolveResult::y, "numpy.ndarray (n,): their values")
+      .def_property_readonly(
+          "origin", [](const SolveResult& r) { return py::array_t<int>(static_cast<py::ssize_t>(r.origin.size()), r.origin.data()); },
+          "numpy.ndarray (n,) of int: where each point of X came from: 0 the initial design, k EI iteration k, -1 a warm "
+          "start, -2 the local search after the EI iterations (polish_evaluations)")
+      .def_readonly("iterations", &SolveResult::iterations, "list[EgoIteration]: what each EI iteration did (EGO only)")
+      .def_readonly("evaluations", &SolveResult::evaluations, "int: objective evaluations made")
+      .def_readonly("hit_time_budget", &SolveResult::hit_time_budget, "bool: the anytime stop (options time_budget_ms) ended the solve")
+      .def_readonly("elapsed_ms", &SolveResult::elapsed_ms, "float: wall time of the whole solve (ms)")
+      .def_readonly("fit_ms", &SolveResult::fit_ms, "float: of it, Kriging fits (ms)")
+      .def_readonly("search_ms", &SolveResult::search_ms, "float: of it, EI searches (ms)")
+      .def_readonly("objective_ms", &SolveResult::objective_ms, "float: of it, the objective (ms)")
+      .def("brief_report", &SolveResult::brief_report,
+           "brief_report() -> str\n\nOne line: the solver, its best value, the evaluations and the time.")
+      .def("to_dict", [](const SolveResult& r) { return from_json_value(to_json(r)); },
+           "to_dict() -> dict\n\nThe result as the trace records it (the JSON of a step's \"solve\"), with the timings.")
       .def("__repr__", [](const SolveResult& r) { return "<egompc.SolveResult " + r.brief_report() + ">"; });
 
   // -------------------------------------------------------------- the optimizer
@@ -487,21 +563,34 @@ PYBIND11_MODULE(_egompc, m) {
       },
       py::arg("f"), py::arg("lower"), py::arg("upper"), py::arg("options") = py::none(), py::arg("seed") = 1,
       py::arg("mode") = "paper", py::arg("batched") = false,
-      "Minimize f over the box [lower, upper] by EGO (Latin hypercube, Kriging, expected improvement).\n"
-      "f takes a 1-D array (or, batched=True, a 2-D array of points as rows, returning one value a row).\n"
-      "options: a dict with the keys of a scene's solver.ego block, over the preset `mode` ('paper' or 'ml').");
+      "ego_minimize(f, lower, upper, options=None, seed=1, mode='paper', batched=False) -> SolveResult\n"
+      "\n"
+      "Minimizes f over the box [lower, upper] by EGO: a Latin-hypercube design, a Kriging model of f,\n"
+      "then points chosen one by one by maximizing expected improvement (Jones et al. 1998).\n"
+      "\n"
+      "f: takes a point, a 1-D float64 array of d = len(lower), and returns a number; with batched=True\n"
+      "   it takes a (k, d) array of points as rows and returns k numbers.\n"
+      "lower, upper: sequences of d finite bounds, lower < upper (each range at least 1e-100 wide).\n"
+      "options: a dict with the keys of a scene's solver.ego block (`egompc options` lists them), over\n"
+      "   the preset `mode`: 'paper' (the paper's method) or 'ml' (maximum-likelihood Kriging, ours).\n"
+      "seed: the random generator's seed; the same seed gives the same result, bit for bit.\n"
+      "Returns a SolveResult: x_best, y_best, X, y, origin and each EI iteration.\n"
+      "Raises InputError for bad bounds or options (naming the key), when f returns anything but a\n"
+      "finite number (naming f and what it returned), and past the totals of the docs' Bounds table\n"
+      "(d <= 100, at most 2,000 model points). An exception raised by f propagates as it is.");
 
   // -------------------------------------------------------------- Kriging on its own
   py::class_<KrigingModel>(m, "KrigingModel", "A fitted Kriging model (inputs in the caller's units)")
-      .def_readonly("X", &KrigingModel::X)
-      .def_readonly("y", &KrigingModel::y)
-      .def_readonly("length_scales", &KrigingModel::length_scales)
-      .def_readonly("nugget", &KrigingModel::nugget)
-      .def_readonly("jitter", &KrigingModel::jitter)
-      .def_readonly("sigma2", &KrigingModel::sigma2)
-      .def_readonly("beta", &KrigingModel::beta)
-      .def_readonly("log_likelihood", &KrigingModel::log_likelihood)
-      .def_property_readonly("process_variance", &KrigingModel::process_variance)
+      .def_readonly("X", &KrigingModel::X, "numpy.ndarray (n, d): the design points, in the caller's units")
+      .def_readonly("y", &KrigingModel::y, "numpy.ndarray (n,): their values")
+      .def_readonly("length_scales", &KrigingModel::length_scales, "numpy.ndarray (d,): the length-scales, in the scaled units of [-1, 1]^d")
+      .def_readonly("nugget", &KrigingModel::nugget, "float: the nugget")
+      .def_readonly("jitter", &KrigingModel::jitter, "float: the jitter Cholesky needed")
+      .def_readonly("sigma2", &KrigingModel::sigma2, "float: the process variance, standardized units")
+      .def_readonly("beta", &KrigingModel::beta, "float: the constant trend (ordinary Kriging; 0 in simple Kriging), standardized units")
+      .def_readonly("log_likelihood", &KrigingModel::log_likelihood, "float: the concentrated log-likelihood")
+      .def_property_readonly("process_variance", &KrigingModel::process_variance,
+                             "float: the process variance in the objective's units (sigma2 times the output scale squared)")
       .def(
           "predict",
           [](const KrigingModel& k, const Eigen::Ref<const Eigen::MatrixXd>& Xq) {
@@ -513,7 +602,11 @@ PYBIND11_MODULE(_egompc, m) {
             }
             return py::make_tuple(mean, Eigen::VectorXd(var.array().sqrt()));
           },
-          py::arg("Xq"), "(mean, sd) at the rows of Xq; an F-ordered float64 array is read without a copy")
+          py::arg("Xq"), "predict(Xq) -> (numpy.ndarray, numpy.ndarray)\n"
+      "\n"
+      "The Kriging mean and standard deviation at the rows of Xq, an (n, d) array in the caller's units,\n"
+      "both of shape (n,). An F-ordered float64 array is read without a copy. InputError when Xq\n"
+      "does not have d columns.")
       .def(
           "expected_improvement",
           [](const KrigingModel& k, const Eigen::Ref<const Eigen::MatrixXd>& Xq, std::optional<double> y_min) {
@@ -524,7 +617,10 @@ PYBIND11_MODULE(_egompc, m) {
             return Eigen::VectorXd(
                 expected_improvement(mean.array(), var.array().sqrt(), y_min ? *y_min : k.y.minCoeff()).matrix());
           },
-          py::arg("Xq"), py::arg("y_min") = py::none(), "EI (eq. 13-14) at the rows of Xq");
+          py::arg("Xq"), py::arg("y_min") = py::none(), "expected_improvement(Xq, y_min=None) -> numpy.ndarray\n"
+      "\n"
+      "Expected improvement (the paper's eq. 13-14) at the rows of Xq, shape (n,), below y_min\n"
+      "(default: the best of the model's y). InputError when Xq does not have d columns.");
 
   m.def(
       "fit_kriging",
@@ -540,52 +636,78 @@ PYBIND11_MODULE(_egompc, m) {
       },
       py::arg("X"), py::arg("y"), py::arg("lower"), py::arg("upper"), py::arg("options") = py::none(),
       py::arg("length_scales") = py::none(), py::arg("nugget") = py::none(),
-      "Fit Kriging to (X, y) in the box [lower, upper]: maximum likelihood when options say\n"
-      "length_scale_mode='ml', else the given length_scales (scaled units) or options' length_scale.");
+      "fit_kriging(X, y, lower, upper, options=None, length_scales=None, nugget=None) -> KrigingModel\n"
+      "\n"
+      "Fits a Kriging model to the n points X, an (n, d) array, and their values y, shape (n,), in the box\n"
+      "[lower, upper] (inputs are scaled to [-1, 1]^d, outputs standardized). options: the keys of a\n"
+      "scene's solver.ego.kriging block; with length_scale_mode='ml' the length-scales and nugget are\n"
+      "estimated by maximum likelihood, else length_scales (scaled units, shape (d,)) or the options'\n"
+      "length_scale are used. Raises InputError for mismatched shapes or bad options, NumericalError\n"
+      "when no allowed jitter makes the correlation matrix positive definite.");
 
   // -------------------------------------------------------------- traces
   py::class_<TraceStep>(m, "TraceStep", "One NMPC step of a trace")
-      .def_readonly("index", &TraceStep::index)
-      .def_readonly("time", &TraceStep::time)
-      .def_readonly("state", &TraceStep::state)
-      .def_readonly("control", &TraceStep::control)
-      .def_readonly("u_h", &TraceStep::u_h)
-      .def_readonly("cost", &TraceStep::cost)
-      .def_property_readonly("predicted", [](const TraceStep& s) { return rows_of(s.predicted); })
-      .def_readonly("solve", &TraceStep::solve)
-      .def_readonly("step_ms", &TraceStep::step_ms);
+      .def_readonly("index", &TraceStep::index, "int: the step k, from 0")
+      .def_readonly("time", &TraceStep::time, "float: its time, k * delta (s)")
+      .def_readonly("state", &TraceStep::state, "numpy.ndarray (n,): the measured state at the start of the step")
+      .def_readonly("control", &TraceStep::control, "numpy.ndarray (m,): the control applied over [t, t + delta]")
+      .def_readonly("u_h", &TraceStep::u_h, "numpy.ndarray (m*h,): the solver's plan u_h*")
+      .def_readonly("cost", &TraceStep::cost, "float: its predicted cost y(u_h*)")
+      .def_property_readonly("predicted", [](const TraceStep& s) { return rows_of(s.predicted); },
+                             "numpy.ndarray (h + 1, n): the states predicted from `state` under u_h*")
+      .def_readonly("solve", &TraceStep::solve, "SolveResult: the solver's whole history at this step")
+      .def_readonly("step_ms", &TraceStep::step_ms, "float: wall time of the step (ms; 0 in a trace read back, which does not store it)");
 
   py::class_<Trace>(m, "Trace", "What a closed-loop run produced (egompc run's trace.jsonl)")
-      .def_readonly("steps", &Trace::steps)
-      .def_property_readonly("path", [](const Trace& t) { return rows_of(t.path); })
+      .def_readonly("steps", &Trace::steps, "list[TraceStep]: the steps, in order")
+      .def_property_readonly("path", [](const Trace& t) { return rows_of(t.path); },
+                             "numpy.ndarray (k, n): every state flown, the RK4 sub-steps included, from the start")
       .def_property_readonly("states", [](const Trace& t) {
         std::vector<Eigen::VectorXd> xs;
         for (const auto& s : t.steps) xs.push_back(s.state);
         return rows_of(xs);
-      })
+      }, "numpy.ndarray (steps, n): the state at the start of each step")
       .def_property_readonly("controls", [](const Trace& t) {
         std::vector<Eigen::VectorXd> us;
         for (const auto& s : t.steps) us.push_back(s.control);
         return rows_of(us);
-      })
+      }, "numpy.ndarray (steps, m): the control applied at each step")
       .def_property_readonly("times", [](const Trace& t) {
         Eigen::VectorXd ts(static_cast<Eigen::Index>(t.steps.size()));
         for (std::size_t i = 0; i < t.steps.size(); ++i) ts[static_cast<Eigen::Index>(i)] = t.steps[i].time;
         return ts;
-      })
-      .def_readonly("final_state", &Trace::final_state)
-      .def_property_readonly("summary", [](const Trace& t) { return from_json_value(to_json(t)["summary"]); })
-      .def_property_readonly("problem", [](const Trace& t) { return from_json_value(to_json(t)["problem"]); })
-      .def_property_readonly("scene", [](const Trace& t) { return from_json_value(to_json(t.scene)); })
-      .def("cost_terms", [](const Trace& t, int k) {
-        py::dict d;
-        const auto& st = step_of(t, k);
-        for (std::size_t i = 0; i < t.info.cost_terms.size() && i < st.cost_terms.values.size(); ++i)
-          d[py::str(t.info.cost_terms[i])] = st.cost_terms.values[i];
-        return d;
-      }, py::arg("step"))
-      .def("to_json", [](const Trace& t) { return to_json(t).dump(1) + "\n"; })
-      .def("save", [](const Trace& t, const std::string& f) { save_trace(t, f); }, py::arg("filename"))
+      }, "numpy.ndarray (steps,): each step's time (s)")
+      .def_readonly("final_state", &Trace::final_state, "numpy.ndarray (n,): the state after the last step")
+      .def("__repr__", [](const Trace& t) { return "<egompc.Trace " + trace_line(t) + ">"; })
+      .def("_repr_html_", &trace_html, "_repr_html_() -> str\n\nA short HTML summary of the run, which Jupyter shows for a Trace.")
+      .def_property_readonly("summary", [](const Trace& t) { return from_json_value(to_json(t)["summary"]); },
+                             "dict: how the run ended: status, steps, time_to_goal, closed_loop_cost, control_energy,\n"
+                             "min_clearance, final_distance, closest_approach, evaluations")
+      .def_property_readonly("problem", [](const Trace& t) { return from_json_value(to_json(t)["problem"]); },
+                             "dict: the model and cost: states and controls with their units, cost terms, planar indices")
+      .def_property_readonly("scene", [](const Trace& t) { return from_json_value(to_json(t.scene)); },
+                             "dict: the scene that made the run, as a scene file holds it")
+      .def_property_readonly(
+          "cost_terms",
+          [](const Trace& t) {
+            py::dict d;
+            const auto n = static_cast<Eigen::Index>(t.steps.size());
+            for (std::size_t i = 0; i < t.info.cost_terms.size(); ++i) {
+              Eigen::VectorXd v(n);
+              for (Eigen::Index k = 0; k < n; ++k) {
+                const auto& vals = t.steps[static_cast<std::size_t>(k)].cost_terms.values;
+                v[k] = i < vals.size() ? vals[i] : std::nan("");
+              }
+              d[py::str(t.info.cost_terms[i])] = v;
+            }
+            return d;
+          },
+          "dict[str, numpy.ndarray (steps,)]: each cost term's predicted value at every step, by the term's name")
+      .def("to_json", [](const Trace& t) { return to_json(t).dump(1) + "\n"; },
+           "to_json() -> str\n\nThe trace as one JSON document (format version 2, which load_trace reads too).")
+      .def("save", [](const Trace& t, const std::string& f) { save_trace(t, f); }, py::arg("filename"),
+           "save(filename)\n\nWrites the trace as `egompc run` does (JSON Lines, format 3), under a temporary name renamed into\n"
+           "place. Raises InputError when filename is a folder, a device or a FIFO, or cannot be created.")
       .def(
           "model_at",
           [](const Trace& t, int step, int iteration) {
@@ -596,7 +718,10 @@ PYBIND11_MODULE(_egompc, m) {
             if (k >= n) throw InputError("iteration", "must be in [0, " + std::to_string(n - 1) + "], got " + std::to_string(k));
             return ego_model_at(st.solve, k, t.scene.decision_box(), t.scene.solver.ego.kriging);
           },
-          py::arg("step"), py::arg("iteration") = -1, "the Kriging model of an EGO iteration, rebuilt bit for bit")
+          py::arg("step"), py::arg("iteration") = -1, "model_at(step, iteration=-1) -> KrigingModel\n"
+      "\n"
+      "The Kriging model EGO built at an iteration of a step (-1: the last), rebuilt from the trace bit\n"
+      "for bit. InputError when the step is out of range or its solver built no model.")
       .def(
           "slice",
           [](const Trace& t, int step, int iteration, std::pair<int, int> dims, int resolution, bool truth, bool zoom) {
@@ -617,8 +742,14 @@ PYBIND11_MODULE(_egompc, m) {
           },
           py::arg("step"), py::arg("iteration") = -1, py::arg("dims") = std::make_pair(0, 1), py::arg("resolution") = 128,
           py::arg("truth") = true, py::arg("zoom") = false,
-          "Slice grids over two coordinates of u_h (the others at u_h*): xs, ys, mean, sd, truth, ei (rows: ys),\n"
-          "the same numbers as `egompc render --export-grids`; zoom=True: over the step's samples (render --zoom)")
+          "slice(step, iteration=-1, dims=(0, 1), resolution=128, truth=True, zoom=False) -> dict\n"
+      "\n"
+      "Grids of the Kriging model of an EGO iteration over two coordinates of u_h, the others held at\n"
+      "u_h*: 'xs' and 'ys' (the axes), 'mean', 'sd', 'truth' (the true cost, for built-in problems) and\n"
+      "'ei', each an array of shape (resolution, resolution) with rows along ys; also the design 'points'\n"
+      "and their values, 'u_best', 'x_next' and 'y_min'. The same numbers as `egompc render\n"
+      "--export-grids`. zoom=True: over the step's samples rather than the whole box (render --zoom).\n"
+      "InputError for a step, iteration or dims out of range, or a resolution outside 2 to 512.")
       .def(
           "render",
           [](const Trace& t, int step, int iteration, const std::string& layout, int width, int height,
@@ -637,7 +768,12 @@ PYBIND11_MODULE(_egompc, m) {
           },
           py::arg("step") = 0, py::arg("iteration") = -1, py::arg("layout") = "dashboard", py::arg("width") = 1280,
           py::arg("height") = 720, py::arg("dims") = std::make_pair(0, 1), py::arg("resolution") = 128,
-          py::arg("zoom") = false, "A frame of the stock views as an (height, width, 3) uint8 RGB array")
+          py::arg("zoom") = false, "render(step=0, iteration=-1, layout='dashboard', width=1280, height=720, dims=(0, 1), resolution=128, zoom=False) -> Frame\n"
+      "\n"
+      "A frame of the stock views, as `egompc render` draws it: an (height, width, 3) uint8 array (a\n"
+      "numpy array that Jupyter shows as a picture). layout: a layout's name ('dashboard', 'surrogate',\n"
+      "'map', 'matrix', ...) or a layout file. InputError for a size outside 64 to 8192, a step out of\n"
+      "range, or an unknown layout.")
       .def(
           "render_png",
           [](const Trace& t, const std::string& filename, int step, int iteration, const std::string& layout, int width,
@@ -648,19 +784,29 @@ PYBIND11_MODULE(_egompc, m) {
           py::arg("filename"), py::arg("step") = 0, py::arg("iteration") = -1, py::arg("layout") = "dashboard",
           py::arg("width") = 1280, py::arg("height") = 720, py::arg("dims") = std::make_pair(0, 1),
           py::arg("resolution") = 128, py::arg("zoom") = false,
-          "The same frame as a PNG file (with the version in a tEXt chunk)");
+          "render_png(filename, step=0, iteration=-1, layout='dashboard', width=1280, height=720, dims=(0, 1), resolution=128, zoom=False)\n"
+      "\n"
+      "The same frame written to a PNG file (the version in a tEXt chunk), under a temporary name\n"
+      "renamed into place. InputError as render(), and when filename is a folder, a device or a FIFO.");
 
-  m.def("load_trace", &load_trace, py::arg("filename"), py::call_guard<py::gil_scoped_release>());
+  m.def("load_trace", &load_trace, py::arg("filename"), py::call_guard<py::gil_scoped_release>(),
+        "load_trace(filename) -> Trace\n\nReads a trace written by `egompc run`, Trace.save or Trace.to_json (formats 1 to 3), with every\n"
+        "size checked. Raises InputError naming the file, the line and the field for a malformed trace, and for a\n"
+        "file that is not a regular file (a FIFO, /dev/zero).");
 
   // -------------------------------------------------------------- scenes and the closed loop
   py::class_<Scene>(m, "Scene", "A built-in problem, as in scenes/*.json")
-      .def_readonly("name", &Scene::name)
-      .def_readonly("seed", &Scene::seed)
-      .def("to_dict", [](const Scene& s) { return from_json_value(to_json(s)); });
-  m.def("load_scene", &load_scene, py::arg("filename"));
+      .def_readonly("name", &Scene::name, "str: the scene's name")
+      .def_readonly("seed", &Scene::seed, "int: its seed")
+      .def("to_dict", [](const Scene& s) { return from_json_value(to_json(s)); },
+           "to_dict() -> dict\n\nThe scene as a scene file holds it, every default filled in (scene_from_dict reads it back).");
+  m.def("load_scene", &load_scene, py::arg("filename"),
+        "load_scene(filename) -> Scene\n\nReads and checks a scene file (scenes/*.json). Raises InputError naming the file and the JSON\n"
+        "path of the first bad field, with the nearest valid key for a typo.");
   m.def(
       "scene_from_dict", [](const py::dict& d) { return scene_from_json(to_json_value(d, "")); }, py::arg("scene"),
-      "A scene from a dict with the JSON schema's keys (unknown keys name the nearest valid one)");
+      "scene_from_dict(scene) -> Scene\n\nA scene from a dict with a scene file's keys, checked as a file is: InputError names the\n"
+      "path of the first bad field, and a misspelt key the nearest valid one.");
 
   auto hooks_with_interrupt = [] {
     SimulateHooks h;
@@ -681,7 +827,11 @@ PYBIND11_MODULE(_egompc, m) {
         return simulate(scene, rng, hooks_with_interrupt());
       },
       py::arg("scene"), py::arg("seed") = py::none(), py::arg("solver") = py::none(),
-      "Run a scene's closed loop; solver: a dict like a scene's solver block, e.g. {'type': 'ego', 'mode': 'ml'}");
+      "run(scene, seed=None, solver=None) -> Trace\n"
+      "\n"
+      "Runs a scene's closed loop, as `egompc run` does. seed overrides the scene's; solver is a dict like\n"
+      "a scene's solver block, e.g. {'type': 'ego', 'mode': 'ml'} or {'type': 'mppi'}. Ctrl-C interrupts\n"
+      "it (KeyboardInterrupt). InputError for a bad solver block.");
 
   m.def(
       "simulate",
@@ -739,7 +889,19 @@ PYBIND11_MODULE(_egompc, m) {
       py::arg("goal_tolerance") = 1.0, py::arg("zones") = py::none(), py::arg("solver") = py::none(),
       py::arg("max_steps") = 200, py::arg("substeps") = 1, py::arg("warm_start") = false, py::arg("seed") = 1,
       py::arg("name") = "python_problem",
-      "The closed loop for a model of your own (an object with name(), states(), controls(), planar() and\n"
-      "derivative(x, u) or step(x, u, dt)), or a built-in model's name, with your cost (name(), term_names(),\n"
-      "evaluate(p)) or, given a goal, the stock cost of eq. 16/17 (zone weight 1e4).");
+      "simulate(model, cost=None, *, lower, upper, start, h=2, delta=0.5, goal=None, goal_tolerance=1.0, zones=None, solver=None, max_steps=200, substeps=1, warm_start=False, seed=1, name='python_problem') -> Trace\n"
+      "\n"
+      "The closed loop for a model of your own, or a built-in model's name ('unicycle').\n"
+      "model: an object with name(), states() and controls() (names, or (name, unit) pairs; 1 to 32\n"
+      "   each), optionally planar() ((x, y, heading) state indices; heading -1 for none), and\n"
+      "   derivative(x, u) returning dx/dt, or step(x, u, dt) returning the next state (a discrete model).\n"
+      "cost: an object with name(), term_names() and evaluate(p) returning one value per term, where p\n"
+      "   has states (h + 1, n), controls (h, m), positions (h + 1, 2), time, delta and h; or None, with\n"
+      "   a goal, for the stock cost of eq. 16/17 (zone weight 1e4).\n"
+      "lower, upper: the control bounds (m each); start: the initial state (n values); h, delta: the\n"
+      "   horizon's steps and step (s); goal: (x, y) to stop near, within goal_tolerance (m); zones: a\n"
+      "   list of zone dicts as in a scene file; solver: a dict like a scene's solver block.\n"
+      "Every call of derivative, step and evaluate is checked: a result of the wrong length or type, or\n"
+      "not finite, raises InputError naming the callback, what it should return and what it returned.\n"
+      "An exception raised by your code propagates as it is.");
 }

@@ -20,7 +20,8 @@ def test_result_has_the_history_and_per_iteration_record():
     r = egompc.ego_minimize(sphere, [-1, -1], [1, 1], seed=3)
     assert r.solver == "ego"
     assert r.X.shape == (r.evaluations, 2) and r.y.shape == (r.evaluations,)
-    assert len(r.origin) == r.evaluations and r.origin.count(0) == 20  # n0 = 10 d
+    assert isinstance(r.origin, np.ndarray) and r.origin.dtype.kind == "i"
+    assert len(r.origin) == r.evaluations and (r.origin == 0).sum() == 20  # n0 = 10 d
     assert len(r.iterations) == 10
     it = r.iterations[0]
     assert it.design_size == 20 and it.length_scales.shape == (2,) and it.x_next.shape == (2,)

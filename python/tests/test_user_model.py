@@ -47,9 +47,10 @@ def test_a_python_model_and_cost_reach_the_goal_with_their_names_in_the_trace():
     assert p["model"] == "point_mass_py" and p["cost"] == "target" and not p["builtin"]
     assert [s["name"] for s in p["states"]] == ["px", "py", "vx", "vy"]
     assert p["cost_terms"] == ["miss", "effort"]
-    terms = t.cost_terms(0)
+    terms = t.cost_terms  # data as arrays: each term over the steps
     assert set(terms) == {"miss", "effort"}
-    assert sum(terms.values()) == pytest.approx(t.steps[0].cost)
+    assert all(isinstance(v, np.ndarray) and v.shape == (len(t.steps),) for v in terms.values())
+    assert sum(v[0] for v in terms.values()) == pytest.approx(t.steps[0].cost)
     rgb = t.render(step=1, width=640, height=400)
     assert rgb.shape == (400, 640, 3)
     assert run().to_json() == t.to_json(), "the same seed, the same trace"
