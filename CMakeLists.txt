@@ -1,6 +1,6 @@
 # egompc: nonlinear MPC solved by Kriging-based global optimization (EGO), and views of how it works.
 cmake_minimum_required(VERSION 3.25)
-project(egompc VERSION 0.2.0 LANGUAGES CXX)
+project(egompc VERSION 0.3.0 LANGUAGES CXX)
 include(GNUInstallDirs)
 
 option(EGOMPC_BUILD_TESTS "Build the GoogleTest suite and register it with CTest" ON)
@@ -71,11 +71,21 @@ if(EGOMPC_BUILD_PYTHON)
   endif()
 endif()
 
+# The umbrella headers users include: <egompc/egompc.hpp> (the engine) and <egompc/render.hpp>
+# (the offscreen views). Installed headers are <egompc/engine/...> and <egompc/render/...>; the
+# spelling of 0.2, <engine/...> and <render/...>, still works for this release.
+foreach(h egompc render)
+  configure_file(cmake/umbrella_${h}.hpp.in ${PROJECT_BINARY_DIR}/generated/include/egompc/${h}.hpp COPYONLY)
+endforeach()
+
 # cmake --install: headers under include/egompc/, the libraries, a CMake package (find_package(egompc)
-# gives egompc::engine and egompc::render) and a pkg-config file for the engine.
+# gives egompc::engine and egompc::render), pkg-config files for both, the scenes, and the sweep
+# scripts for GNU parallel and Slurm (share/egompc/scripts).
 include(CMakePackageConfigHelpers)
 install(DIRECTORY engine render DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/egompc
         FILES_MATCHING PATTERN "*.hpp" PATTERN "kernels_impl.inc" EXCLUDE)
+install(FILES ${PROJECT_BINARY_DIR}/generated/include/egompc/egompc.hpp ${PROJECT_BINARY_DIR}/generated/include/egompc/render.hpp
+        DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/egompc)
 install(TARGETS egompc_engine egompc_render egompc_imgui_opengl3 EXPORT egompcTargets
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(TARGETS egompc RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
@@ -87,9 +97,13 @@ write_basic_package_version_file(${PROJECT_BINARY_DIR}/egompcConfigVersion.cmake
 install(FILES ${PROJECT_BINARY_DIR}/egompcConfig.cmake ${PROJECT_BINARY_DIR}/egompcConfigVersion.cmake
         DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/egompc)
 file(RELATIVE_PATH EGOMPC_PC_PREFIX_REL "${CMAKE_INSTALL_FULL_LIBDIR}/pkgconfig" "${CMAKE_INSTALL_PREFIX}")
-configure_file(cmake/egompc-engine.pc.in ${PROJECT_BINARY_DIR}/egompc-engine.pc @ONLY)
-install(FILES ${PROJECT_BINARY_DIR}/egompc-engine.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)
+foreach(pc engine render)
+  configure_file(cmake/egompc-${pc}.pc.in ${PROJECT_BINARY_DIR}/egompc-${pc}.pc @ONLY)
+  install(FILES ${PROJECT_BINARY_DIR}/egompc-${pc}.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)
+endforeach()
 install(DIRECTORY scenes DESTINATION ${CMAKE_INSTALL_DATADIR}/egompc)
+install(PROGRAMS scripts/sweep_parallel.sh scripts/sweep_slurm.sh scripts/sweep.sbatch scripts/sweep_merge.sbatch
+                 scripts/sweep_results_equal.py DESTINATION ${CMAKE_INSTALL_DATADIR}/egompc/scripts)
 
 if(EGOMPC_BUILD_TESTS)
   add_subdirectory(tests)

@@ -101,6 +101,19 @@ std::pair<std::string, std::string> table1_files(const SweepSpec& spec, const st
 
 }  // namespace
 
+// scenes/ of the working folder when it holds the paper's sweep specs (a checkout), else the
+// scenes installed beside this binary (PREFIX/bin/egompc: PREFIX/share/egompc/scenes).
+static fs::path default_scenes_folder() {
+  std::error_code ec;
+  if (fs::is_directory(fs::path("scenes") / "sweeps" / "paper", ec)) return "scenes";
+  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
+  if (!ec) {
+    const fs::path installed = exe.parent_path().parent_path() / "share" / "egompc" / "scenes";
+    if (fs::is_directory(installed / "sweeps" / "paper", ec)) return installed;
+  }
+  return "scenes";
+}
+
 int figures_command(int argc, char** argv, int first) {
   Args args("egompc figures [--all | NAME...] [flags]",
             "Runs the paper's experiments and draws its figures: fig2 (trajectories for four time steps),\n"
@@ -112,7 +125,8 @@ int figures_command(int argc, char** argv, int first) {
             "run into OUT/sweeps/NAME/; a rerun of the same build reuses its finished runs.",
             {{"--all", "", "every figure (the default when no NAME is given)"},
              {"--out", "DIR", "output folder (default out/figures)"},
-             {"--scenes", "DIR", "folder of the paper's scenes, with its sweep specs in sweeps/paper/ (default scenes)"},
+             {"--scenes", "DIR", "folder of the paper's scenes, with its sweep specs in sweeps/paper/ (default: scenes/ "
+                                 "when it has them, else the installed ones, PREFIX/share/egompc/scenes)"},
              {"--size", "WxH", "figure size in pixels (default 1000x800)"},
              {"--formats", "LIST", "any of png, pdf, svg, comma-separated (default png,pdf,svg)"},
              {"--jobs", "J", "closed loops at once, in threads (default 1)"},
@@ -130,7 +144,8 @@ int figures_command(int argc, char** argv, int first) {
   int w = 1000, h = 800;
   if (args.has("--size")) std::tie(w, h) = parse_size(args.value("--size"), "--size");
   const int jobs = static_cast<int>(args.integer("--jobs", 1, 1, 256));
-  const fs::path specs = fs::path(args.value("--scenes", "scenes")) / "sweeps" / "paper";
+  const fs::path scenes = args.has("--scenes") ? fs::path(args.value("--scenes")) : default_scenes_folder();
+  const fs::path specs = scenes / "sweeps" / "paper";
   const fs::path out = args.value("--out", "out/figures");
   const std::vector<std::string> formats = split_list(args.value("--formats", "png,pdf,svg"));
   if (formats.empty()) throw UsageError("--formats", "expected some of png, pdf, svg; got none");
@@ -145,7 +160,7 @@ int figures_command(int argc, char** argv, int first) {
     const fs::path file = specs / (s + ".json");
     std::error_code ec;
     if (!fs::exists(file, ec))
-      throw UsageError("--scenes", "no sweep spec \"" + file.string() + "\" (run from the egompc checkout, or pass --scenes DIR)");
+      throw UsageError("--scenes", "no sweep spec \"" + file.string() + "\" (pass --scenes DIR, the folder of the scenes with sweeps/paper/)");
     spec.emplace(s, load_sweep_spec(file.string()));
   }
   check_output_folder(out.string(), "--out");
@@ -170,7 +185,7 @@ int figures_command(int argc, char** argv, int first) {
   Renderer r(*ctx);
   for (const auto& n : names) {
     if (n == "matrix") {
-      draw_matrix_figures(r, fs::path(args.value("--scenes", "scenes")), out, formats);
+      draw_matrix_figures(r, scenes, out, formats);
       continue;
     }
     const SweepSpec& sp = spec.at(spec_of(n));

@@ -33,7 +33,8 @@ add_library(egompc_engine STATIC
 add_library(egompc::engine ALIAS egompc_engine)
 set_target_properties(egompc_engine PROPERTIES EXPORT_NAME engine OUTPUT_NAME egompc_engine)
 target_include_directories(egompc_engine PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
-                                                $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/egompc>)
+                                                $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/generated/include>
+                                                $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/egompc>)
 target_link_libraries(egompc_engine PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json
                                     PRIVATE $<BUILD_INTERFACE:egompc_flags> NLopt::nlopt)
 target_compile_features(egompc_engine PUBLIC cxx_std_20)

@@ -42,6 +42,7 @@ add_library(egompc_render STATIC
 add_library(egompc::render ALIAS egompc_render)
 set_target_properties(egompc_render PROPERTIES EXPORT_NAME render)
 target_include_directories(egompc_render PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
-                                                $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/egompc> /usr/include/imgui)
+                                                $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/generated/include>
+                                                $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/egompc> /usr/include/imgui)
 target_link_libraries(egompc_render PUBLIC egompc_engine egompc_imgui_opengl3 PkgConfig::IMGUI
                       PRIVATE $<BUILD_INTERFACE:egompc_flags> PkgConfig::OSMESA PkgConfig::EGL PkgConfig::CAIRO PkgConfig::PNG)

@@ -22,7 +22,10 @@ packages=(g++ cmake ninja-build pkg-config
 
 # The tests also open the interactive window under a virtual X server, and shard sweeps under GNU
 # parallel and on a single-node Slurm cluster they start by hand.
-[ "$mode" = test ] && packages+=(xvfb xauth xdotool python3-pytest parallel slurmctld slurmd slurm-client munge)
+# `pip install .` is tested with Debian's pip, setuptools and wheel, the notebook tutorial with
+# Jupyter's nbconvert and the Python kernel.
+[ "$mode" = test ] && packages+=(xvfb xauth xdotool python3-pytest parallel slurmctld slurmd slurm-client munge
+                                 python3-pip python3-setuptools python3-wheel jupyter-nbconvert python3-ipykernel python3-nbformat)
 
 missing=()
 for p in "${packages[@]}"; do

@@ -2,8 +2,8 @@
 // rendered to a video with the stock views. Usage: bicycle_disks [OUT.mp4]
 #include <cmath>
 #include <cstdio>
-#include <engine/egompc.hpp>
-#include <render/export.hpp>
+#include <egompc/egompc.hpp>
+#include <egompc/render/export.hpp>
 
 using namespace egompc::engine;
 

@@ -1,7 +1,7 @@
 // The smallest complete program on egompc: your own model (a double integrator in the plane),
 // the stock goal cost, EGO as the solver, a closed loop, and its trace.
 #include <cstdio>
-#include <engine/egompc.hpp>
+#include <egompc/egompc.hpp>
 
 using namespace egompc::engine;
 

@@ -3,10 +3,10 @@
 // one figure. Usage: smooth_barrier [SCENE.json] [OUT.png]
 #include <cmath>
 #include <cstdio>
-#include <engine/egompc.hpp>
-#include <render/gl_context.hpp>
-#include <render/renderer.hpp>
-#include <render/figure_views.hpp>
+#include <egompc/egompc.hpp>
+#include <egompc/render/gl_context.hpp>
+#include <egompc/render/renderer.hpp>
+#include <egompc/render/figure_views.hpp>
 
 using namespace egompc::engine;
 
