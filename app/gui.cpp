@@ -604,7 +604,8 @@ int GuiApp::run(const Json& script, const std::string& screenshot_at_end) {
   auto last = std::chrono::steady_clock::now();
   double play_acc = 0.0;
   int frames_after_script = 0;
-  while (!glfwWindowShouldClose(ctx_.window()) && !quit_) {
+  bool ended_with_screenshot = false;
+  while (!glfwWindowShouldClose(ctx_.window())) {
     glfwPollEvents();
     poll_run();
     const auto now = std::chrono::steady_clock::now();
@@ -650,15 +651,18 @@ int GuiApp::run(const Json& script, const std::string& screenshot_at_end) {
       write_screenshot(screenshot_file_);
       screenshot_file_.clear();
     }
-    if (script_done && !script_.empty() && pending_.empty() && ++frames_after_script > 2) {
+    // A scripted session ends when its script does, or at its "quit": either way this frame,
+    // drawn whole, is the --screenshot (the frame before the back buffer is swapped away).
+    if (quit_ || (script_done && !script_.empty() && pending_.empty() && ++frames_after_script > 2)) {
       if (!screenshot_at_end.empty()) write_screenshot(screenshot_at_end);
-      break;  // a scripted session ends when its script does
+      ended_with_screenshot = true;
+      break;
     }
     glfwSwapBuffers(ctx_.window());
     if (script_.empty() && !job_->running() && !playing_ && !export_ && pending_.empty())
       glfwWaitEventsTimeout(0.05);  // idle: do not spin
   }
-  if (script_.empty() && !screenshot_at_end.empty()) write_screenshot(screenshot_at_end);
+  if (!ended_with_screenshot && !screenshot_at_end.empty()) write_screenshot(screenshot_at_end);
   return 0;
 }
 
@@ -694,13 +698,18 @@ int gui_command(int argc, char** argv, int first) {
             "Ctrl+E export the frame.\n\n" + script_fields_text(),
             {{"--out", "DIR", "folder for exports (default out/gui)"},
              {"--size", "WxH", "window size (default 1600x900)"},
-             {"--script", "FILE", "play a JSON list of UI actions, then exit (for tests and demos)"},
+             {"--script", "FILE", "play a JSON list of UI actions, then exit (for tests and demos; --actions lists them)"},
+             {"--actions", "", "print the actions a script may hold, with their keys, as a Markdown table, and exit"},
              {"--screenshot", "FILE", "write the window's pixels to FILE.png when the session ends"}},
             0, 1);
   if (!args.parse(argc, argv, first)) return 0;
   int w = 1600, h = 900;
   if (args.has("--size")) std::tie(w, h) = parse_size(args.value("--size"), "--size");
   Json script = Json::array();
+  if (args.has("--actions")) {
+    std::fputs(script_actions_markdown().c_str(), stdout);
+    return 0;
+  }
   if (args.has("--script")) {
     script = read_json_file(args.value("--script"));
     validate_script(script, args.value("--script"));

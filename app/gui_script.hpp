@@ -4,12 +4,25 @@
 #pragma once
 
 #include <string>
+#include <vector>
 
 #include "engine/io/json_io.hpp"
 
 namespace egompc::app {
 
 constexpr int kMaxScriptActions = 100000;
+
+// One action a script may hold: its name, the keys it needs and may have besides "action", and
+// what it does. The one list of actions: the checker below and `egompc gui --actions` (the
+// README's table of actions, tested to be current) read it.
+struct ScriptAction {
+  const char* name;
+  std::vector<std::string> required, optional;
+  const char* help;
+};
+const std::vector<ScriptAction>& script_actions();
+// The actions as a Markdown table (`egompc gui --actions`).
+std::string script_actions_markdown();
 
 // Throws engine::InputError ("FILE: [3].to: expected [x, y], got an array of 1") for the first
 // bad action of `script` (read from `file`).

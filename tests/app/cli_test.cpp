@@ -1237,3 +1237,19 @@ TEST(Cli, TheReadmesSceneByExampleIsAValidScene) {
   EXPECT_NE(r.stdout_.find("scene            fig8 (seed 1, solver ego-paper)"), std::string::npos) << r.stdout_;
   fs::remove_all(d);
 }
+
+// The README's table of the window's script actions is what `egompc gui --actions` prints from the
+// one list the script checker reads.
+TEST(Cli, TheReadmesTableOfWindowActionsIsWhatGuiActionsPrints) {
+  const std::string readme = readme_text();
+  const std::string begin = "<!-- egompc gui actions: begin -->\n", end = "<!-- egompc gui actions: end -->";
+  const auto a = readme.find(begin), b = readme.find(end);
+  ASSERT_NE(a, std::string::npos);
+  ASSERT_NE(b, std::string::npos);
+  const Result r = egompc("gui --actions");
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_EQ(readme.substr(a + begin.size(), b - a - begin.size()), r.stdout_)
+      << "regenerate the README's table: build/release/app/egompc gui --actions";
+  for (const char* row : {"| `drag_vertex` | `zone`, `vertex`, `to` | - |", "| `sleep` | - | `seconds` |"})
+    EXPECT_NE(r.stdout_.find(row), std::string::npos) << row;
+}

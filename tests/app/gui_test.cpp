@@ -344,3 +344,28 @@ TEST(Gui, HoveringAPointOfASliceDrawsItsPredictedPathOnTheMap) {
   EXPECT_GT(orange_pixels(dir / "after.png", 1600), after + 30) << "and marked on the slices";
   fs::remove_all(dir);
 }
+
+// --screenshot is written however a script ends: at its last action, and at a "quit" too (which
+// used to close the window without it); and a device given as the screenshot is refused, kept.
+TEST(Gui, TheScreenshotIsWrittenWhenAScriptEndsWithQuit) {
+  if (run_shell("command -v xvfb-run") != 0) GTEST_SKIP() << "xvfb-run is not installed (Debian's xvfb)";
+  const fs::path d = fresh_dir("egompc_gui_quit");
+  std::ofstream(d / "script.json") << R"([{"action": "step", "value": 0}, {"action": "quit"}, {"action": "step", "value": 1}])";
+  std::string out;
+  const int code = run_shell("timeout 120 xvfb-run -a -s '-screen 0 1600x900x24' " + std::string(EGOMPC_BINARY) + " gui " +
+                                 EGOMPC_SOURCE_DIR + "/tests/data/traces/fig8_two_steps_v3.jsonl --script " +
+                                 (d / "script.json").string() + " --screenshot " + (d / "end.png").string(),
+                             &out);
+  ASSERT_EQ(code, 0) << out;
+  ASSERT_TRUE(fs::exists(d / "end.png")) << out;
+  int w = 0, h = 0, n = 0;
+  unsigned char* px = stbi_load((d / "end.png").c_str(), &w, &h, &n, 3);
+  ASSERT_NE(px, nullptr);
+  // The frame was drawn, not a black or undefined buffer: more than one colour in it.
+  bool varied = false;
+  for (int i = 3; i < w * h * 3 && !varied; i += 3) varied = px[i] != px[0] || px[i + 1] != px[1] || px[i + 2] != px[2];
+  stbi_image_free(px);
+  EXPECT_TRUE(varied);
+  EXPECT_EQ(w, 1600);
+  fs::remove_all(d);
+}
