@@ -70,8 +70,26 @@ std::string machine_line() {
     else if (key == "model") number = value;
   }
   if (!family.empty() && !number.empty()) model += " (family " + family + ", model " + number + ")";
+  std::string load;
+  std::ifstream avg("/proc/loadavg");
+  double l1 = 0, l5 = 0, l15 = 0;
+  if (avg >> l1 >> l5 >> l15) {
+    char b[64];
+    std::snprintf(b, sizeof b, ", load average %.2f %.2f %.2f", l1, l5, l15);
+    load = b;
+  }
   return "machine: " + model + ", " + std::to_string(std::max(1u, std::thread::hardware_concurrency())) +
-         " CPUs, Kriging kernels " + engine::kernels::active().name;
+         " CPUs, Kriging kernels " + engine::kernels::active().name + load;
+}
+
+Json machine_json() {
+  Json j{{"line", machine_line().substr(9)},  // without "machine: "
+         {"cpus", std::max(1u, std::thread::hardware_concurrency())},
+         {"kernels", engine::kernels::active().name}};
+  std::ifstream avg("/proc/loadavg");
+  double l1 = 0, l5 = 0, l15 = 0;
+  if (avg >> l1 >> l5 >> l15) j["load_average"] = {l1, l5, l15};
+  return j;
 }
 
 namespace {
@@ -254,6 +272,7 @@ int bench_ego(int argc, char** argv, int first) {
                {"p10_gap", quantile(gap, 0.1)},
                {"p90_gap", quantile(gap, 0.9)},
                {"minimum", p.minimum}};
+      row["machine"] = machine_json();
       rows.push_back(row);
       table.add({p.name, std::to_string(p.box.dim()), mode, std::to_string(seeds), fixed(median(evals), 0),
                  fixed(median(ms), 2), fixed(quantile(ms, 0.1), 2), fixed(quantile(ms, 0.9), 2), fixed(median(fit), 2),
@@ -374,7 +393,12 @@ int bench_table1(int argc, char** argv, int first) {
       compute_table1(args.value("--scenes", "scenes"), want, !args.has("--no-reference"), adjust);
   if (args.has("--json")) {
     Json j = Json::array();
-    for (const auto& r : rows) j.push_back(to_json(r));
+    const Json machine = machine_json();
+    for (const auto& r : rows) {
+      Json row = to_json(r);
+      row["machine"] = machine;
+      j.push_back(std::move(row));
+    }
     std::printf("%s\n", j.dump(2).c_str());
     return 0;
   }
@@ -551,6 +575,8 @@ int bench_quality(int argc, char** argv, int first) {
     rows = read_json_file(args.value("--from"));
   } else {
     rows = run_quality(args);
+    const Json machine = machine_json();
+    for (auto& row : rows) row["machine"] = machine;  // what each row's step_ms was measured on
   }
   const std::vector<SceneCrossover> crossover = compute_crossover(quality_rows_from_json(rows, args.value("--from", "rows")), target);
   if (args.has("--json")) {
@@ -728,7 +754,7 @@ int bench_render(int argc, char** argv, int first) {
   }
   Json j{{"gl", ctx->name()},
          {"renderer", ctx->renderer()},
-         {"machine", machine_line()},
+         {"machine", machine_json()},
          {"frames", frames},
          {"repeats", repeats},
          {"dashboard_fps_median", median(fps)},

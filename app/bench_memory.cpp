@@ -172,7 +172,7 @@ int bench_memory(int argc, char** argv, int first) {
   }
   const Growth render = growth(render_short, render_long, kShortSteps, steps);
   const Growth merge = growth(merge_small, merge_large, kSmallRuns, runs);
-  const Json j{{"machine", machine_line()},
+  const Json j{{"machine", machine_json()},
                {"repeats", repeats},
                {"render_steps", {kShortSteps, steps}},
                {"render_peak_mib", {render.small_mib, render.large_mib}},

@@ -2,6 +2,7 @@
 // process exit code and throws InputError (exit 2) for bad input.
 #pragma once
 
+#include <nlohmann/json.hpp>
 #include <string>
 
 namespace egompc::app {
@@ -17,6 +18,10 @@ int options_command(int argc, char** argv, int first);
 // bench's subcommands that live in files of their own.
 int bench_memory(int argc, char** argv, int first);
 // "machine: CPU (family F, model M), N CPUs, Kriging kernels COPY", printed under every benchmark.
+// "machine: CPU (family F, model M), N CPUs, Kriging kernels COPY, load average L1 L5 L15", printed
+// under every benchmark, and the same as JSON ({"line", "cpus", "kernels", "load_average"}) in
+// every benchmark's and sweep run's record.
 std::string machine_line();
+nlohmann::json machine_json();
 
 }  // namespace egompc::app

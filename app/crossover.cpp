@@ -41,7 +41,7 @@ std::vector<QualityRow> quality_rows_from_json(const Json& rows, const std::stri
     r.required("evaluations_per_step_median", q.evaluations_per_step);
     r.required("overhead_ms_median", q.overhead_ms);
     for (const char* k : {"d", "budget", "evaluation_ms", "reached", "cost_ratio_p90", "time_to_goal_median_s",
-                          "closest_approach_median_m", "step_ms_median", "step_ms_p90"})
+                          "closest_approach_median_m", "step_ms_median", "step_ms_p90", "machine"})
       r.accept(k);
     r.finish();
     auto check = [&](double v, double lo, double hi, const char* key) {

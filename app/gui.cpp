@@ -605,6 +605,7 @@ int GuiApp::run(const Json& script, const std::string& screenshot_at_end) {
   double play_acc = 0.0;
   int frames_after_script = 0;
   bool ended_with_screenshot = false;
+  std::string echoed_message;
   while (!glfwWindowShouldClose(ctx_.window())) {
     glfwPollEvents();
     poll_run();
@@ -631,6 +632,12 @@ int GuiApp::run(const Json& script, const std::string& screenshot_at_end) {
       }
     }
     advance_export();
+    // A scripted session says what the window's message line says (a refused run, a file
+    // written, an error), so that a script's user sees it too.
+    if (!script_.empty() && message_ != echoed_message) {
+      echoed_message = message_;
+      if (!message_.empty()) std::fprintf(stderr, "gui: %s\n", message_.c_str());
+    }
     if (dirty_) refresh_view();
     ImGui::SetCurrentContext(imgui_);
     ImGui_ImplOpenGL3_NewFrame();

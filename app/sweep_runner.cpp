@@ -17,6 +17,7 @@
 
 #include "app/render_support.hpp"
 #include "app/run_support.hpp"
+#include "app/commands.hpp"
 #include "app/interrupt.hpp"
 #include "app/sweep_report.hpp"
 #include "engine/mpc/simulate.hpp"
@@ -113,6 +114,7 @@ Json run_one(const SweepSpec& spec, const SweepRun& run, const fs::path& runs) {
     line["error"] = std::string("numerical failure: ") + e.what();
   }
   line["software"] = version_string();
+  line["machine"] = machine_json();  // what its wall times were measured on
   line["wall_s"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return line;
 }

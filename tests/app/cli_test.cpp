@@ -1043,7 +1043,7 @@ TEST(Cli, BenchEgoDrawsTheScalingFigureAndTakesMlOptions) {
   const Result forced = egompc("bench ego --problems uav1 --seeds 1");
   ::unsetenv("EGOMPC_KERNELS");
   ASSERT_EQ(forced.code, 0) << forced.out;
-  EXPECT_NE(forced.out.find(" CPUs, Kriging kernels baseline\n"), std::string::npos) << forced.out;
+  EXPECT_NE(forced.out.find(" CPUs, Kriging kernels baseline, load average "), std::string::npos) << forced.out;
   const Result bad = egompc("bench ego --problems uav1 --seeds 1 --ml-options '{\"refit_evry\": 3}'");
   EXPECT_EQ(bad.code, 2);
   EXPECT_NE(bad.out.find("refit_evry"), std::string::npos) << bad.out;

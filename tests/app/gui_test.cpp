@@ -217,7 +217,9 @@ TEST(Gui, AUsersTraceIsShownAndExportedButNotReRun) {
     {"action": "save_trace", "file": ")" + d + R"(/trace.jsonl"}
   ])", &out);
   ASSERT_EQ(code, 0) << out;
-  // The run was refused (the model lives in the program that made the trace): the trace is the one loaded.
+  // The run was refused (the model lives in the program that made the trace), and the script is told so.
+  EXPECT_NE(out.find("gui: not run: \"double_integrator\" is a model of your own"), std::string::npos) << out;
+  // The trace is the one loaded.
   const auto trace = read_trace_lines((dir / "trace.jsonl").string());
   EXPECT_EQ(trace["problem"]["model"], "double_integrator");
   EXPECT_EQ(trace["steps"].size(), 3u);
