@@ -1089,16 +1089,23 @@ TEST(Cli, TheReadmesSampleOfTheMainJobIsWhatTheCommandPrints) {
 }
 
 // The README's option tables are what `egompc options` prints from the options' field lists.
-TEST(Cli, TheReadmesOptionTablesAreWhatEgompcOptionsPrints) {
+// The README's text between `begin` and `end` is what `egompc ARGS` prints; returns what it printed.
+static std::string expect_readme_section_printed_by(const std::string& begin, const std::string& end, const std::string& args) {
   const std::string readme = readme_text();
-  const std::string begin = "<!-- egompc options: begin -->\n", end = "\n<!-- egompc options: end -->";
   const auto a = readme.find(begin), b = readme.find(end);
-  ASSERT_NE(a, std::string::npos);
-  ASSERT_NE(b, std::string::npos);
-  const Result r = egompc("options");
-  ASSERT_EQ(r.code, 0) << r.out;
-  EXPECT_EQ(readme.substr(a + begin.size(), b - a - begin.size()), r.stdout_)
-      << "regenerate the README's tables: build/release/app/egompc options";
+  EXPECT_NE(a, std::string::npos) << begin;
+  EXPECT_NE(b, std::string::npos) << end;
+  const Result r = egompc(args);
+  EXPECT_EQ(r.code, 0) << r.out;
+  if (a != std::string::npos && b != std::string::npos) {
+    EXPECT_EQ(readme.substr(a + begin.size(), b - a - begin.size()), r.stdout_)
+        << "regenerate the README's section: build/release/app/egompc " << args;
+  }
+  return r.stdout_;
+}
+
+TEST(Cli, TheReadmesOptionTablesAreWhatEgompcOptionsPrints) {
+  const Result r{0, "", expect_readme_section_printed_by("<!-- egompc options: begin -->\n", "\n<!-- egompc options: end -->", "options")};
   // Every option of every solver is in them, with its range.
   for (const char* row : {"| `trust_region` | 0 | 0.25 | >= 1e-06, or 0 (the whole box) |", "| `ml_starts` | 4 | 1 | 1 to 100 |",
                           "| `smoothing` | 0 | >= 0 and < 1 |", "| `algorithm` | \"slsqp\" | `\"slsqp\"`, `\"lbfgs\"` |"})
@@ -1241,15 +1248,8 @@ TEST(Cli, TheReadmesSceneByExampleIsAValidScene) {
 // The README's table of the window's script actions is what `egompc gui --actions` prints from the
 // one list the script checker reads.
 TEST(Cli, TheReadmesTableOfWindowActionsIsWhatGuiActionsPrints) {
-  const std::string readme = readme_text();
-  const std::string begin = "<!-- egompc gui actions: begin -->\n", end = "<!-- egompc gui actions: end -->";
-  const auto a = readme.find(begin), b = readme.find(end);
-  ASSERT_NE(a, std::string::npos);
-  ASSERT_NE(b, std::string::npos);
-  const Result r = egompc("gui --actions");
-  ASSERT_EQ(r.code, 0) << r.out;
-  EXPECT_EQ(readme.substr(a + begin.size(), b - a - begin.size()), r.stdout_)
-      << "regenerate the README's table: build/release/app/egompc gui --actions";
+  const Result r{0, "", expect_readme_section_printed_by("<!-- egompc gui actions: begin -->\n",
+                                                         "<!-- egompc gui actions: end -->", "gui --actions")};
   for (const char* row : {"| `drag_vertex` | `zone`, `vertex`, `to` | - |", "| `sleep` | - | `seconds` |"})
     EXPECT_NE(r.stdout_.find(row), std::string::npos) << row;
 }
