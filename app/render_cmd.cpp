@@ -97,6 +97,10 @@ bool is_frame_set_file(const std::string& name) {
 void replace_frame_set(const std::string& staging, const std::string& out) {
   namespace fs = std::filesystem;
   std::error_code ec;
+  // Every new name checked first (a device or FIFO in its place is refused): the old set is
+  // removed only once the new one can take its place.
+  for (fs::directory_iterator it(staging, ec), end; !ec && it != end; it.increment(ec))
+    engine::require_output_target((fs::path(out) / it->path().filename()).string());
   std::vector<fs::path> old;
   for (fs::directory_iterator it(out, ec), end; !ec && it != end; it.increment(ec))
     if (it->is_regular_file() && is_frame_set_file(it->path().filename().string())) old.push_back(it->path());

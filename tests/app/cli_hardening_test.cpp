@@ -83,12 +83,16 @@ TEST(CliHardening, OutputsThatAreDevicesOrFifosAreRefusedAndKept) {
   EXPECT_NE(fifo.out.find("is a FIFO; egompc writes only regular files"), std::string::npos) << fifo.out;
   EXPECT_TRUE(fs::is_fifo(d / "v" / "pipe.mp4"));
   EXPECT_EQ(count_temp_files(d / "v"), 0);
-  // A frame set whose frame name is taken by a FIFO: refused at the move, the FIFO kept.
-  fs::create_directories(d / "f");
+  // A frame set whose frame name is taken by a FIFO: refused before the old set is touched, the
+  // FIFO kept, and the earlier frames still there.
+  ASSERT_EQ(egompc("render " + trace + " --step 0 --iterations --size 320x240 --out " + (d / "f").string()).code, 0);
+  ASSERT_TRUE(fs::exists(d / "f" / "frame_00001.png"));
+  fs::remove(d / "f" / "frame_00000.png");
   ASSERT_EQ(::mkfifo((d / "f" / "frame_00000.png").c_str(), 0600), 0);
-  const Result frame = egompc("render " + trace + " --out " + (d / "f").string());
+  const Result frame = egompc("render " + trace + " --size 320x240 --out " + (d / "f").string());
   EXPECT_EQ(frame.code, 2) << frame.out;
   EXPECT_TRUE(fs::is_fifo(d / "f" / "frame_00000.png"));
+  EXPECT_TRUE(fs::exists(d / "f" / "frame_00001.png")) << "the earlier frame set is kept";
   EXPECT_EQ(count_temp_files(d / "f"), 0);
   fs::remove_all(d);
 }
