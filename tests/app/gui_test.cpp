@@ -371,3 +371,27 @@ TEST(Gui, TheScreenshotIsWrittenWhenAScriptEndsWithQuit) {
   EXPECT_EQ(w, 1600);
   fs::remove_all(d);
 }
+
+// A save that fails for want of space (an 8 KiB tmpfs, mounted by the test as root) is reported
+// in the window, which stays open with its run and edits: the next action still works.
+TEST(Gui, AFullDiskDuringASaveKeepsTheWindowAndItsEdits) {
+  if (run_shell("command -v xvfb-run") != 0) GTEST_SKIP() << "xvfb-run is not installed (Debian's xvfb)";
+  const fs::path d = fresh_dir("egompc_gui_full");
+  fs::create_directories(d / "full");
+  if (run_shell("mount -t tmpfs -o size=8k tmpfs " + (d / "full").string()) != 0)
+    GTEST_SKIP() << "cannot mount a small tmpfs here (not root, or no mount in this sandbox)";
+  std::string out;
+  const int code = run_window_script(d, "tests/data/traces/fig8_two_steps_v3.jsonl", R"([
+    {"action": "set", "field": "seed", "value": 7},
+    {"action": "save_trace", "file": ")" + (d / "full" / "trace.jsonl").string() + R"("},
+    {"action": "save_scene", "file": ")" + (d / "scene.json").string() + R"("}
+  ])", &out);
+  run_shell("umount " + (d / "full").string());
+  ASSERT_EQ(code, 0) << out;
+  EXPECT_NE(out.find("gui: failed: "), std::string::npos) << out;
+  EXPECT_NE(out.find("disk full"), std::string::npos) << out;
+  // The window went on, and the edit made before the failed save is in the scene saved after it.
+  const auto scene = nlohmann::json::parse(std::ifstream(d / "scene.json"));
+  EXPECT_EQ(scene.at("seed"), 7);
+  fs::remove_all(d);
+}
