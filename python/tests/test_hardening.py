@@ -111,6 +111,16 @@ CASES = [
      "t = egompc.run(egompc.load_scene(SCENES + '/fig8.json'), solver={'type': 'random'})\nt.save(fifo)",
      "InputError", "trace.jsonl: is a FIFO"),
     ("loading /dev/zero", "egompc.load_trace('/dev/zero')", "InputError", "/dev/zero: is a device"),
+    # Errors in Python's terms: the argument's name and range, a typo's likely key.
+    ("a step out of range",
+     "t = egompc.run(egompc.load_scene(SCENES + '/fig8.json'), solver={'type': 'random'})\nt.slice(step=999)",
+     "InputError", "step: must be in [0, "),
+    ("a step out of range in model_at",
+     "t = egompc.run(egompc.load_scene(SCENES + '/fig8.json'), solver={'type': 'random'})\nt.model_at(step=-3)",
+     "InputError", "step: must be in range("),
+    ("a misspelt required key",
+     "d = egompc.load_scene(SCENES + '/fig8.json').to_dict(); d['horizn'] = d.pop('horizon')\negompc.scene_from_dict(d)",
+     "InputError", "horizon: is required: {\"h\": steps, \"delta\": seconds} (is \"horizn\" a misspelling of it?)"),
 ]
 
 

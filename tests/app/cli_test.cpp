@@ -1044,6 +1044,16 @@ TEST(Cli, BenchEgoDrawsTheScalingFigureAndTakesMlOptions) {
   ::unsetenv("EGOMPC_KERNELS");
   ASSERT_EQ(forced.code, 0) << forced.out;
   EXPECT_NE(forced.out.find(" CPUs, Kriging kernels baseline, load average "), std::string::npos) << forced.out;
+  // The JSON rows carry the machine too: the CPU, its core count, the load average, the kernel copy.
+  const Result json = egompc("bench ego --problems uav1 --seeds 1 --json");
+  ASSERT_EQ(json.code, 0) << json.out;
+  for (const auto& row : nlohmann::json::parse(json.stdout_)) {
+    const auto& m = row.at("machine");
+    EXPECT_GE(m.at("cpus").get<int>(), 1);
+    EXPECT_EQ(m.at("load_average").size(), 3u);
+    EXPECT_FALSE(m.at("kernels").get<std::string>().empty());
+    EXPECT_NE(m.at("line").get<std::string>().find(" CPUs, Kriging kernels "), std::string::npos);
+  }
   const Result bad = egompc("bench ego --problems uav1 --seeds 1 --ml-options '{\"refit_evry\": 3}'");
   EXPECT_EQ(bad.code, 2);
   EXPECT_NE(bad.out.find("refit_evry"), std::string::npos) << bad.out;
