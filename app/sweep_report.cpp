@@ -111,6 +111,35 @@ int seed_count(const std::vector<Json>& results) {
   return static_cast<int>(seeds.size());
 }
 
+// " Times measured on AMD EPYC (...), 2 CPUs, Kriging kernels x86-64-v4, load average 0.4 to 1.9.":
+// the machines the runs recorded (each run's "machine"), so that a time is read with its CPU.
+std::string machines_caption(const std::vector<Json>& results) {
+  std::set<std::string> machines;
+  double lo = 1e300, hi = -1e300;
+  for (const auto& r : results) {
+    if (!r.contains("machine") || !r.at("machine").is_object()) continue;
+    const auto& m = r.at("machine");
+    std::string line = m.value("line", "");
+    if (const auto at = line.find(", load average"); at != std::string::npos) line.resize(at);
+    if (!line.empty()) machines.insert(line);
+    if (m.contains("load_average") && m.at("load_average").is_array() && !m.at("load_average").empty() &&
+        m.at("load_average")[0].is_number()) {
+      lo = std::min(lo, m.at("load_average")[0].get<double>());
+      hi = std::max(hi, m.at("load_average")[0].get<double>());
+    }
+  }
+  if (machines.empty()) return "";
+  std::string out = " Times measured on ";
+  std::size_t k = 0;
+  for (const auto& line : machines) out += (k++ ? "; " : "") + line;
+  if (lo <= hi) {
+    char b[96];
+    std::snprintf(b, sizeof b, ", load average (1 min) %.2f to %.2f", lo, hi);
+    out += b;
+  }
+  return out + ".";
+}
+
 }  // namespace
 
 const std::vector<std::string>& sweep_wall_clock_columns() {
@@ -227,6 +256,7 @@ TableText sweep_table(const SweepSpec& spec, const SweepTable& table, const std:
     << (seed_count(results) == 1 ? " seed" : " seeds") << ". Medians and 10-90 % ranges over the runs that finished; time_to_goal over those that reached the goal.";
   if (ratio) m << " cost / " << spec.reference << ": closed-loop cost over that of the " << spec.reference
                << " solver's run with the same scene and parameters.";
+  m << machines_caption(results);
   m << "\n";
   return {c.str(), m.str()};
 }

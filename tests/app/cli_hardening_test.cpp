@@ -216,3 +216,20 @@ TEST(CliHardening, CtrlCLeavesNoTemporaryFileAndExits130) {
   EXPECT_EQ(count_temp_files(d / "sweep"), 0);
   fs::remove_all(d);
 }
+
+// A sweep's tables say what machine their times were measured on (each run records it).
+TEST(CliHardening, ASweepsTablesNameTheMachineTheirTimesCameFrom) {
+  const fs::path d = fresh_dir("machine");
+  const Result r = egompc("sweep " + std::string(EGOMPC_SOURCE_DIR) + "/tests/data/sweeps/tiny.json --quiet --no-figures --out " +
+                          (d / "s").string());
+  ASSERT_EQ(r.code, 0) << r.out;
+  std::string md;
+  for (const auto& e : fs::directory_iterator(d / "s" / "tables"))
+    if (e.path().extension() == ".md") md = slurp(e.path());
+  EXPECT_NE(md.find("Times measured on "), std::string::npos) << md;
+  EXPECT_NE(md.find(" CPUs, Kriging kernels "), std::string::npos) << md;
+  EXPECT_NE(md.find("load average (1 min) "), std::string::npos) << md;
+  const auto record = nlohmann::json::parse(slurp(d / "s" / "results.jsonl").substr(0, slurp(d / "s" / "results.jsonl").find('\n')));
+  EXPECT_GE(record.at("machine").at("cpus").get<int>(), 1);
+  fs::remove_all(d);
+}
