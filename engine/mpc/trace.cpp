@@ -385,7 +385,8 @@ namespace {
 
 // The next line of a file, refused as soon as it passes kMaxTraceLineBytes (it is never read
 // whole first); false at the end of the file.
-bool read_line(std::istream& in, std::string& line, const std::string& filename, long line_number) {
+bool read_line(std::istream& in, std::string& line, const std::string& filename, long line_number,
+               std::size_t max_bytes = kMaxTraceLineBytes) {
   line.clear();
   char chunk[1 << 16];
   for (;;) {
@@ -404,9 +405,9 @@ bool read_line(std::istream& in, std::string& line, const std::string& filename,
     } else {
       return !line.empty();
     }
-    if (line.size() > kMaxTraceLineBytes)
+    if (line.size() > max_bytes)
       throw InputError(filename, "line " + std::to_string(line_number) + " is longer than " +
-                                     std::to_string(kMaxTraceLineBytes >> 20) + " MiB");
+                                     std::to_string(max_bytes >> 20) + " MiB");
     if (!more) return true;
   }
 }
@@ -446,7 +447,8 @@ TraceFile::TraceFile(const std::string& filename, bool keep_histories) : filenam
   std::string line;
   bool v3 = false;
   try {
-    v3 = read_line(in_, line, filename, 1) && read_v3_header(line, trace_);
+    // The first line may be a whole document of format 1 or 2 (bounded as a whole file is).
+    v3 = read_line(in_, line, filename, 1, kMaxInputFileBytes) && read_v3_header(line, trace_);
   } catch (const InputError& e) {
     throw in_file(filename, e);
   }
@@ -565,7 +567,7 @@ bool is_trace_file(const std::string& filename) {
   std::ifstream in;
   open_for_reading(in, filename, "a JSON file", UINT64_MAX);
   std::string line;
-  if (read_line(in, line, filename, 1)) {
+  if (read_line(in, line, filename, 1, kMaxInputFileBytes)) {
     const Json first = Json::parse(line, nullptr, /*allow_exceptions=*/false);
     if (!first.is_discarded()) return first.is_object() && first.contains("format");
   }

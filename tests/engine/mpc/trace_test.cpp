@@ -240,21 +240,39 @@ TEST(Trace, ABrokenVersionThreeTraceNamesTheFileAndTheLine) {
   expect_refused(negative, "solve.iterations[0].sigma2: must be >= 0, got -1");
 }
 
-// The bound of a trace line is checked as the line is read: a file of one endless line is
-// refused at kMaxTraceLineBytes, not read whole into memory first.
+// The bound of a trace line is checked as the line is read: a step line past kMaxTraceLineBytes
+// is refused, and so is a first line (which may be a whole document of format 1 or 2) past the
+// bound of a whole file, neither read whole into memory first.
 TEST(Trace, ALineIsRefusedAsSoonAsItPassesItsBound) {
   const std::string file = temp_file("endless.jsonl");
+  Rng rng(5);
+  save_trace(simulate(short_scene(1), rng), file);
+  const auto good = lines_of(file);
   {
-    std::ofstream(file) << "{\"format\": \"egompc-trace\", ";
+    std::ofstream out(file, std::ios::binary | std::ios::trunc);
+    out << good[0] << "\n{\"step\": ";
   }
-  std::filesystem::resize_file(file, kMaxTraceLineBytes + (1 << 20));  // sparse: zeros, no newline
+  const auto header = std::filesystem::file_size(file);
+  std::filesystem::resize_file(file, header + kMaxTraceLineBytes + (1 << 20));  // sparse: zeros, no newline
+  try {
+    (void)TraceFile(file);
+    ADD_FAILURE() << "an endless step line was accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("line 2 is longer than " + std::to_string(kMaxTraceLineBytes >> 20) + " MiB"),
+              std::string::npos)
+        << e.what();
+  }
+  {
+    std::ofstream(file, std::ios::binary | std::ios::trunc) << "{\"format\": \"egompc-trace\", ";
+  }
+  std::filesystem::resize_file(file, kMaxInputFileBytes + (1 << 20));
   for (auto read : {std::function<void()>([&] { (void)TraceFile(file); }),
                     std::function<void()>([&] { (void)is_trace_file(file); })}) {
     try {
       read();
-      ADD_FAILURE() << "an endless line was accepted";
+      ADD_FAILURE() << "an endless first line was accepted";
     } catch (const InputError& e) {
-      EXPECT_NE(std::string(e.what()).find("line 1 is longer than " + std::to_string(kMaxTraceLineBytes >> 20) + " MiB"),
+      EXPECT_NE(std::string(e.what()).find("line 1 is longer than " + std::to_string(kMaxInputFileBytes >> 20) + " MiB"),
                 std::string::npos)
           << e.what();
     }
