@@ -34,6 +34,9 @@
 namespace egompc::app {
 namespace window {
 
+using namespace egompc::engine;
+using namespace egompc::render;
+
 namespace fs = std::filesystem;
 
 namespace {

@@ -25,8 +25,19 @@
 
 namespace egompc::app::window {
 
-using namespace egompc::engine;
-using namespace egompc::render;
+// The names this header uses, one by one (a header's `using namespace` would reach every file
+// that includes it).
+using engine::Json;
+using engine::Scene;
+using engine::SolverSpec;
+using engine::Trace;
+using engine::Zone;
+using render::FrameHits;
+using render::FrameSpec;
+using render::Image;
+using render::Layout;
+using render::PlanPath;
+using render::Renderer;
 
 // An action: {"action": "set", "field": "h", "value": 4}, {"action": "key", "key": "space"}, ...
 Json action(const std::string& what, Json args = Json::object());

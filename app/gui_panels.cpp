@@ -14,6 +14,9 @@
 
 namespace egompc::app::window {
 
+using namespace egompc::engine;
+using namespace egompc::render;
+
 namespace fs = std::filesystem;
 
 void GuiApp::user_problem_panel() {
