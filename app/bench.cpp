@@ -54,41 +54,61 @@ extern "C" unsigned char* stbi_write_png_to_mem(const unsigned char* pixels, int
 // table, since a time means little without the CPU it was taken on and the kernel copy that
 // ran (engine/gp/kernels.hpp; the README's "Measured" has one solve 1.4 to 2.7 x slower on a
 // Zen 2 without AVX-512 than on a Zen 4 with it).
-std::string machine_line() {
-  std::string model = "unknown CPU", family, number;
-  std::ifstream info("/proc/cpuinfo");
-  for (std::string line; std::getline(info, line);) {
-    const auto colon = line.find(':');
-    if (colon == std::string::npos) {
-      if (line.empty() && model != "unknown CPU") break;  // the first processor's block is enough
-      continue;
+namespace {
+
+// The first CPU's name, family and model from /proc/cpuinfo: read once, they do not change.
+const std::string& cpu_name() {
+  static const std::string name = [] {
+    std::string model = "unknown CPU", family, number;
+    std::ifstream info("/proc/cpuinfo");
+    for (std::string line; std::getline(info, line);) {
+      const auto colon = line.find(':');
+      if (colon == std::string::npos) {
+        if (line.empty() && model != "unknown CPU") break;  // the first processor's block is enough
+        continue;
+      }
+      std::string key = line.substr(0, colon), value = colon + 2 <= line.size() ? line.substr(colon + 2) : "";
+      while (!key.empty() && (key.back() == ' ' || key.back() == '\t')) key.pop_back();
+      if (key == "model name" && !value.empty()) model = value;
+      else if (key == "cpu family") family = value;
+      else if (key == "model") number = value;
     }
-    std::string key = line.substr(0, colon), value = colon + 2 <= line.size() ? line.substr(colon + 2) : "";
-    while (!key.empty() && (key.back() == ' ' || key.back() == '\t')) key.pop_back();
-    if (key == "model name" && !value.empty()) model = value;
-    else if (key == "cpu family") family = value;
-    else if (key == "model") number = value;
-  }
-  if (!family.empty() && !number.empty()) model += " (family " + family + ", model " + number + ")";
-  std::string load;
-  std::ifstream avg("/proc/loadavg");
-  double l1 = 0, l5 = 0, l15 = 0;
-  if (avg >> l1 >> l5 >> l15) {
-    char b[64];
-    std::snprintf(b, sizeof b, ", load average %.2f %.2f %.2f", l1, l5, l15);
-    load = b;
-  }
-  return "machine: " + model + ", " + std::to_string(std::max(1u, std::thread::hardware_concurrency())) +
-         " CPUs, Kriging kernels " + engine::kernels::active().name + load;
+    if (!family.empty() && !number.empty()) model += " (family " + family + ", model " + number + ")";
+    return model;
+  }();
+  return name;
 }
 
-Json machine_json() {
-  Json j{{"line", machine_line().substr(9)},  // without "machine: "
-         {"cpus", std::max(1u, std::thread::hardware_concurrency())},
-         {"kernels", engine::kernels::active().name}};
+// The load averages over 1, 5 and 15 minutes, now; empty without /proc/loadavg.
+std::vector<double> load_average() {
   std::ifstream avg("/proc/loadavg");
   double l1 = 0, l5 = 0, l15 = 0;
-  if (avg >> l1 >> l5 >> l15) j["load_average"] = {l1, l5, l15};
+  if (avg >> l1 >> l5 >> l15) return {l1, l5, l15};
+  return {};
+}
+
+// "CPU, N CPUs, Kriging kernels COPY[, load average L1 L5 L15]".
+std::string machine_text(const std::vector<double>& load) {
+  std::string text = cpu_name() + ", " + std::to_string(std::max(1u, std::thread::hardware_concurrency())) +
+                     " CPUs, Kriging kernels " + engine::kernels::active().name;
+  if (load.size() == 3) {
+    char b[64];
+    std::snprintf(b, sizeof b, ", load average %.2f %.2f %.2f", load[0], load[1], load[2]);
+    text += b;
+  }
+  return text;
+}
+
+}  // namespace
+
+std::string machine_line() { return "machine: " + machine_text(load_average()); }
+
+Json machine_json() {
+  const std::vector<double> load = load_average();
+  Json j{{"line", machine_text(load)},
+         {"cpus", std::max(1u, std::thread::hardware_concurrency())},
+         {"kernels", engine::kernels::active().name}};
+  if (!load.empty()) j["load_average"] = load;
   return j;
 }
 
@@ -631,43 +651,6 @@ bool decodes_to(const std::vector<std::uint8_t>& png, const egompc::render::Imag
   return same;
 }
 
-// A folder of this process in the system's temporary folder, named as temp files are
-// (".tmp.NAME.HOST.PID"), so that the next bench removes it if this one is killed
-// (remove_stale_temp_files) and two benches side by side never share one; removed with this
-// object. An unusable TMPDIR is the user's to fix: InputError, before any work.
-class BenchTempFolder {
-public:
-  explicit BenchTempFolder(const std::string& name);
-  ~BenchTempFolder() {
-    std::error_code ec;
-    std::filesystem::remove_all(path_, ec);
-    untrack_temp_path(path_.string());
-  }
-  BenchTempFolder(const BenchTempFolder&) = delete;
-  BenchTempFolder& operator=(const BenchTempFolder&) = delete;
-  const std::filesystem::path& path() const { return path_; }
-
-private:
-  std::filesystem::path path_;
-};
-
-BenchTempFolder::BenchTempFolder(const std::string& name) {
-  namespace fs = std::filesystem;
-  std::error_code ec;
-  const fs::path base = fs::temp_directory_path(ec);
-  if (ec) {
-    const char* env = std::getenv("TMPDIR");
-    throw InputError("TMPDIR", "expected a folder for bench render's frames, got \"" +
-                                   std::string(env != nullptr && *env != '\0' ? env : "/tmp") + "\"");
-  }
-  remove_stale_temp_files(base.string());
-  require_creatable_in(base.string(), "TMPDIR");
-  path_ = temp_name_for((base / name).string());
-  if (::mkdir(path_.c_str(), 0777) != 0)  // exclusive: never a folder or link planted under that name
-    throw SystemError("cannot create the folder \"" + path_.string() + "\": " + std::strerror(errno));
-  track_temp_path(path_.string());
-}
-
 int bench_render(int argc, char** argv, int first) {
   Args args("egompc bench render [flags]",
             "Frame rate of the default dashboard (1280 x 720, three 128 x 128 slices of a 3-D problem:\n"
@@ -790,6 +773,29 @@ int bench_render(int argc, char** argv, int first) {
 }
 
 }  // namespace
+
+BenchTempFolder::BenchTempFolder(const std::string& name) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  const fs::path base = fs::temp_directory_path(ec);
+  if (ec) {
+    const char* env = std::getenv("TMPDIR");
+    throw InputError("TMPDIR", "expected a folder for the benchmark's files, got \"" +
+                                   std::string(env != nullptr && *env != '\0' ? env : "/tmp") + "\"");
+  }
+  remove_stale_temp_files(base.string());
+  require_creatable_in(base.string(), "TMPDIR");
+  std::string path;
+  if (!create_temp_folder_for((base / name).string(), path))
+    throw SystemError("cannot create the folder \"" + path + "\": " + std::strerror(errno));
+  path_ = path;
+}
+
+BenchTempFolder::~BenchTempFolder() {
+  std::error_code ec;
+  std::filesystem::remove_all(path_, ec);
+  untrack_temp_path(path_.string());
+}
 
 int bench_command(int argc, char** argv, int first) {
   const std::string help =

@@ -71,29 +71,6 @@ double peak_mib(const std::vector<std::string>& args, const fs::path& log) {
   return static_cast<double>(ru.ru_maxrss) / 1024.0;  // KiB on Linux
 }
 
-// A folder of this process beside the system's temporary files, removed with this object.
-class Scratch {
-public:
-  Scratch() {
-    std::error_code ec;
-    const fs::path base = fs::temp_directory_path(ec);
-    if (ec) throw InputError("TMPDIR", "expected a folder for bench memory's files");
-    remove_stale_temp_files(base.string());
-    path_ = temp_name_for((base / "egompc_bench_memory").string());
-    if (::mkdir(path_.c_str(), 0777) != 0) throw InputError("TMPDIR", "cannot create a folder in " + base.string());
-    track_temp_path(path_.string());
-  }
-  ~Scratch() {
-    std::error_code ec;
-    fs::remove_all(path_, ec);
-    untrack_temp_path(path_.string());
-  }
-  const fs::path& path() const { return path_; }
-
-private:
-  fs::path path_;
-};
-
 // fig8's model and horizon with random search and no zone, the goal out of reach (a stop radius
 // of a micrometre): a run of exactly `steps` steps, fast whatever its length.
 Json long_scene(const Json& fig8, int steps) {
@@ -138,7 +115,7 @@ int bench_memory(int argc, char** argv, int first) {
   const int repeats = static_cast<int>(args.integer("--repeats", 3, 1, 20));
   const std::string fig8_file = (fs::path(args.value("--scenes", "scenes")) / "fig8.json").string();
   const Json fig8 = read_json_file(fig8_file);
-  const Scratch scratch;
+  const BenchTempFolder scratch("egompc_bench_memory");
   const fs::path& dir = scratch.path();
   constexpr int kShortSteps = 10, kSmallRuns = 20;
 

@@ -2,6 +2,7 @@
 // process exit code and throws InputError (exit 2) for bad input.
 #pragma once
 
+#include <filesystem>
 #include <nlohmann/json.hpp>
 #include <string>
 
@@ -14,6 +15,22 @@ int figures_command(int argc, char** argv, int first);
 int gui_command(int argc, char** argv, int first);
 int sweep_command(int argc, char** argv, int first);
 int options_command(int argc, char** argv, int first);
+
+// A folder of this process in the system's temporary folder, named as temp files are
+// (".tmp.NAME.HOST.PID.rXXXXXXXX", created exclusively), so that the next bench removes it if this
+// one is killed (remove_stale_temp_files) and two benches side by side never share one; removed
+// with this object. An unusable TMPDIR is the user's to fix: InputError, before any work.
+class BenchTempFolder {
+public:
+  explicit BenchTempFolder(const std::string& name);
+  ~BenchTempFolder();
+  BenchTempFolder(const BenchTempFolder&) = delete;
+  BenchTempFolder& operator=(const BenchTempFolder&) = delete;
+  const std::filesystem::path& path() const { return path_; }
+
+private:
+  std::filesystem::path path_;
+};
 
 // bench's subcommands that live in files of their own.
 int bench_memory(int argc, char** argv, int first);

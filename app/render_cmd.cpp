@@ -149,10 +149,8 @@ int render_trace(TraceFile& file, const RenderOptions& o) {
   std::string staging;
   if (frames_dir_needed(o)) {
     engine::remove_stale_temp_files(o.out);
-    staging = engine::temp_name_for((fs::path(o.out) / "frames").string());
-    if (::mkdir(staging.c_str(), 0777) != 0)  // exclusive: never a folder or link planted under that name
+    if (!engine::create_temp_folder_for((fs::path(o.out) / "frames").string(), staging))
       throw engine::SystemError("cannot create the staging folder \"" + staging + "\": " + std::strerror(errno));
-    engine::track_temp_path(staging);
   }
   StagingGuard guard{staging};
   // PNGs are encoded and written on other cores while this one draws the next frame (declared

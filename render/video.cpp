@@ -57,14 +57,8 @@ VideoWriter::VideoWriter(const std::string& filename, int width, int height, int
   engine::remove_stale_temp_files(dir.string());
   // Created here, exclusively (never through a planted link), and handed to ffmpeg as its own
   // descriptor: ffmpeg never reads the user's path, so a folder named "http:" is not a URL to it.
-  int out = -1;
-  for (int attempt = 0; attempt < 8 && out < 0; ++attempt) {
-    tmp_ = engine::temp_name_for((dir / target.filename()).string());
-    out = engine::create_exclusive_file(tmp_);
-    if (out < 0 && errno != EEXIST) break;
-  }
+  const int out = engine::create_temp_file_for((dir / target.filename()).string(), tmp_);
   if (out < 0) throw InputError("--video", "cannot create a file in folder \"" + dir.string() + "\"");
-  engine::track_temp_path(tmp_);
   auto abandon = [&](const char* why) {  // the destructor does not run for a constructor that throws
     ::close(out);
     ::unlink(tmp_.c_str());

@@ -115,6 +115,35 @@ int create_exclusive_file(const std::string& path) {
   return ::open(path.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_NOFOLLOW | O_CLOEXEC, 0666);
 }
 
+namespace {
+
+// `create` on fresh temp names beside `filename` until one is new (at most 8 draws); tracks it.
+template <class Create>
+bool create_temp_for(const std::string& filename, std::string& tmp, Create create) {
+  for (int attempt = 0; attempt < 8; ++attempt) {
+    tmp = temp_name_for(filename);
+    if (create(tmp)) {
+      track_temp_path(tmp);
+      return true;
+    }
+    if (errno != EEXIST) break;
+  }
+  return false;
+}
+
+}  // namespace
+
+int create_temp_file_for(const std::string& filename, std::string& tmp) {
+  int fd = -1;
+  create_temp_for(filename, tmp, [&](const std::string& p) { return (fd = create_exclusive_file(p)) >= 0; });
+  return fd;
+}
+
+bool create_temp_folder_for(const std::string& filename, std::string& tmp) {
+  // mkdir is exclusive by nature: never a folder or link planted under that name.
+  return create_temp_for(filename, tmp, [](const std::string& p) { return ::mkdir(p.c_str(), 0777) == 0; });
+}
+
 int remove_stale_temp_files(const std::string& folder) {
   std::error_code ec;
   int removed = 0;
@@ -190,12 +219,7 @@ AtomicFile::AtomicFile(std::string filename) : filename_(std::move(filename)) {
     if (cleaned.insert(folder).second) remove_stale_temp_files(folder);
   }
   require_output_target(filename_);
-  int fd = -1;
-  for (int attempt = 0; attempt < 8 && fd < 0; ++attempt) {
-    tmp_ = temp_name_for(filename_);
-    fd = create_exclusive_file(tmp_);
-    if (fd < 0 && errno != EEXIST) break;
-  }
+  const int fd = create_temp_file_for(filename_, tmp_);
   if (fd < 0) {
     if (errno == ENOSPC || errno == EDQUOT) throw SystemError(filename_ + ": cannot be created (disk full?)");
     throw InputError(filename_, "cannot be written (is the folder writable?)");
@@ -204,9 +228,9 @@ AtomicFile::AtomicFile(std::string filename) : filename_(std::move(filename)) {
   if (!f_) {
     ::close(fd);
     ::unlink(tmp_.c_str());
+    untrack_temp_path(tmp_);
     throw SystemError(filename_ + ": cannot open a stream on its temporary file");
   }
-  track_temp_path(tmp_);
 }
 
 AtomicFile::~AtomicFile() {

@@ -30,6 +30,11 @@ std::string temp_name_for(const std::string& filename);
 // Creates `path` exclusively (O_CREAT | O_EXCL | O_NOFOLLOW, mode 0666 less the umask) and
 // returns its descriptor, or -1 with errno set (EEXIST when anything, a link included, is there).
 int create_exclusive_file(const std::string& path);
+// A new temporary file (its descriptor, or -1 with errno set) or folder (true, or false with
+// errno set) beside `filename`: temp_name_for's name, created exclusively (a name met already,
+// planted or not, is drawn again, up to 8 times), its path in `tmp` and tracked (track_temp_path).
+int create_temp_file_for(const std::string& filename, std::string& tmp);
+bool create_temp_folder_for(const std::string& filename, std::string& tmp);
 // Removes ".tmp.*" files and folders in `folder` that this machine's process PID left and is
 // gone; another machine's (a shared folder) are never touched. Returns how many.
 int remove_stale_temp_files(const std::string& folder);
