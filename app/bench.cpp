@@ -101,6 +101,28 @@ std::string machine_text(const std::vector<double>& load) {
 
 }  // namespace
 
+// A flag whose value is a JSON text (--paper-options, --ml-options): parsed, or a usage error.
+Json json_flag(const Args& args, const char* flag) {
+  try {
+    return Json::parse(args.value(flag));
+  } catch (const std::exception& e) {
+    throw UsageError(flag, std::string("is not JSON: ") + e.what());
+  }
+}
+
+// --figure FILE: a .png, .pdf or .svg file in a folder that can be written (made if needed).
+std::string figure_flag(const Args& args) {
+  const std::string figure = args.value("--figure", "");
+  if (figure.empty()) return figure;
+  const std::string ext = std::filesystem::path(figure).extension().string();
+  if (ext != ".png" && ext != ".pdf" && ext != ".svg")
+    throw UsageError("--figure", "expected a file ending in .png, .pdf or .svg, got \"" + figure + "\"");
+  const std::string folder = std::filesystem::path(figure).parent_path().string();
+  check_output_folder(folder.empty() ? "." : folder, "--figure");
+  prepare_output_folder(folder.empty() ? "." : folder, "--figure");
+  return figure;
+}
+
 std::string machine_line() { return "machine: " + machine_text(load_average()); }
 
 Json machine_json() {
@@ -134,27 +156,6 @@ TestProblem problem_by_name(const std::string& name) {
                                      "\"; expected branin, hartmann6, uavD (one input, D = 1..20) or uav2-D (two inputs, D = 2, 4, ..., 20)");
 }
 
-// A flag whose value is a JSON text (--paper-options, --ml-options): parsed, or a usage error.
-Json json_flag(const Args& args, const char* flag) {
-  try {
-    return Json::parse(args.value(flag));
-  } catch (const std::exception& e) {
-    throw UsageError(flag, std::string("is not JSON: ") + e.what());
-  }
-}
-
-// --figure FILE: a .png, .pdf or .svg file in a folder that can be written (made if needed).
-std::string figure_flag(const Args& args) {
-  const std::string figure = args.value("--figure", "");
-  if (figure.empty()) return figure;
-  const std::string ext = std::filesystem::path(figure).extension().string();
-  if (ext != ".png" && ext != ".pdf" && ext != ".svg")
-    throw UsageError("--figure", "expected a file ending in .png, .pdf or .svg, got \"" + figure + "\"");
-  const std::string folder = std::filesystem::path(figure).parent_path().string();
-  check_output_folder(folder.empty() ? "." : folder, "--figure");
-  prepare_output_folder(folder.empty() ? "." : folder, "--figure");
-  return figure;
-}
 
 // How time per solve and gap grow with d, log-log: a series per mode and UAV family (one input
 // solid, two inputs dashed), medians with 10-90 % bands, from bench ego's rows.
@@ -443,179 +444,6 @@ int bench_table1(int argc, char** argv, int first) {
   return 0;
 }
 
-// The scene's solver at k times its default budget B (EGO's n0 + n_max + polish_evaluations at
-// the scene's d): EGO and random search keep n0 : n_max : polish in proportion (n0 >= 2,
-// n_max >= 1), the baselines get round(k B). At k = 1 every solver's budget is the scene's B.
-void scale_budget(Scene& s, double k) {
-  const int d = s.decision_dim();
-  EgoOptions& e = s.solver.ego;
-  const int n0 = e.initial_points_for(d), polish = e.polish_evaluations, B = e.evaluations_for(d);
-  const int target = std::max(3, static_cast<int>(std::lround(k * B)));
-  const auto share = [&](int part) { return static_cast<int>(std::lround(static_cast<double>(target) * part / B)); };
-  const int polish_new = std::min(share(polish), target - 3);
-  const int n0_new = std::clamp(share(n0), 2, target - polish_new - 1);
-  e.initial_points = n0_new;
-  e.polish_evaluations = polish_new;
-  e.iterations = target - n0_new - polish_new;
-  e.exploit_last = std::min(e.exploit_last, e.iterations);
-  s.solver.mppi.evaluations = s.solver.cem.evaluations = s.solver.gradient.evaluations = s.solver.subplex.evaluations =
-      target;
-}
-
-// Runs bench quality's closed loops; a row per scene, solver, budget, warm start and evaluation cost.
-Json run_quality(const Args& args) {
-  const int seeds = static_cast<int>(args.integer("--seeds", 20, 1, 100000));
-  const std::string dir = args.value("--scenes", "scenes");
-  const std::vector<std::string> names =
-      args.has("--only") ? split_list(args.value("--only"))
-                         : std::vector<std::string>{"fig2_200ms", "fig2_250ms", "fig2_335ms", "fig2_500ms"};
-  const std::vector<std::string> solvers = split_list(args.value("--solvers", "ego-paper,ego-ml,random"));
-  const std::vector<double> budgets = parse_number_list("--budgets", args.value("--budgets", "1"), 0.01, 100.0);
-  const std::vector<double> eval_ms_flag =
-      args.has("--evaluation-ms") ? parse_number_list("--evaluation-ms", args.value("--evaluation-ms"), 0.0, 60000.0)
-                                  : std::vector<double>{};
-  const std::string warm_flag = args.value("--warm", "both");
-  if (warm_flag != "no" && warm_flag != "yes" && warm_flag != "both")
-    throw UsageError("--warm", "expected no, yes or both, got \"" + warm_flag + "\"");
-  std::vector<bool> warms;
-  if (warm_flag != "yes") warms.push_back(false);
-  if (warm_flag != "no") warms.push_back(true);
-  std::vector<Scene> scenes;
-  for (const auto& n : names) scenes.push_back(scene_from_folder(dir, n));
-  for (const auto& solver : solvers) {  // every name checked before anything runs
-    Scene probe = scenes.front();
-    apply_solver_flag(probe, solver);
-  }
-  Json rows = Json::array();
-  ProgressLine progress;
-  for (const Scene& base : scenes) {
-    const double ref = run_reference(base).summary.closed_loop_cost;
-    // The flag's evaluation costs, or the one the scene declares.
-    const std::vector<double> eval_ms = eval_ms_flag.empty() ? std::vector<double>{base.evaluation_ms} : eval_ms_flag;
-    for (const std::string& solver : solvers) {
-      for (const double k : budgets) {
-        for (const bool warm : warms) {
-          Scene s = base;
-          apply_solver_flag(s, solver);
-          scale_budget(s, k);
-          s.solver.warm_start = warm;
-          s.validate();
-          std::vector<double> ratio, ttg, overhead, evals, closest;
-          std::vector<std::vector<double>> modelled(eval_ms.size());
-          int success = 0;
-          for (int seed = 1; seed <= seeds; ++seed) {
-            const Trace t = run_once(s, static_cast<std::uint64_t>(seed));
-            ratio.push_back(t.summary.closed_loop_cost / ref);
-            closest.push_back(t.summary.closest_approach);
-            if (t.summary.status == RunStatus::GoalReached) {
-              ++success;
-              ttg.push_back(t.summary.time_to_goal);
-            }
-            for (const auto& st : t.steps) {
-              overhead.push_back(st.step_ms);
-              evals.push_back(st.solve.evaluations);
-              for (std::size_t c = 0; c < eval_ms.size(); ++c) modelled[c].push_back(st.step_ms + st.solve.evaluations * eval_ms[c]);
-            }
-            progress.update("egompc bench quality: " + base.name + ", " + solver + " x" + format_number(k) +
-                            (warm ? " warm" : "") + ", seed " + std::to_string(seed) + "/" + std::to_string(seeds));
-          }
-          for (std::size_t c = 0; c < eval_ms.size(); ++c) {
-            rows.push_back(Json{{"scene", base.name},
-                                {"d", base.decision_dim()},
-                                {"solver", solver},
-                                {"warm_start", warm},
-                                {"budget_factor", k},
-                                {"budget", s.make_solver()->evaluations_for(s.decision_dim())},
-                                {"evaluation_ms", eval_ms[c]},
-                                {"seeds", seeds},
-                                {"success_rate", static_cast<double>(success) / seeds},
-                                {"cost_ratio_median", median(ratio)},
-                                {"cost_ratio_p90", quantile(ratio, 0.9)},
-                                {"reached", success},
-                                {"time_to_goal_median_s", ttg.empty() ? Json(nullptr) : Json(median(ttg))},
-                                {"closest_approach_median_m", median(closest)},
-                                {"evaluations_per_step_median", median(evals)},
-                                {"overhead_ms_median", median(overhead)},
-                                {"step_ms_median", median(modelled[c])},
-                                {"step_ms_p90", quantile(modelled[c], 0.9)}});
-          }
-        }
-      }
-    }
-  }
-  progress.done();
-  return rows;
-}
-
-// bench quality's rows as a table (the run's own, or read back by --from).
-Table quality_table(const Json& rows) {
-  Table table({"scene", "d", "solver", "warm", "budget", "eval_ms", "success", "cost_ratio_median", "cost_ratio_p90",
-               "evals_step", "step_ms_median"});
-  for (const auto& r : rows)
-    table.add({r.value("scene", std::string()), std::to_string(r.value("d", 0)), r.value("solver", std::string()),
-               r.value("warm_start", false) ? "yes" : "no", format_number(r.value("budget_factor", 0.0)),
-               format_number(r.value("evaluation_ms", 0.0)),
-               std::to_string(r.value("reached", 0)) + "/" + std::to_string(r.value("seeds", 0)),
-               fixed(r.value("cost_ratio_median", 0.0), 5), fixed(r.value("cost_ratio_p90", 0.0), 5),
-               fixed(r.value("evaluations_per_step_median", 0.0), 0), fixed(r.value("step_ms_median", 0.0), 3)});
-  return table;
-}
-
-int bench_quality(int argc, char** argv, int first) {
-  Args args("egompc bench quality [flags]",
-            "Closed-loop quality, per scene, solver and budget, over --seeds seeds: success (the goal\n"
-            "reached without entering a zone), the median closed-loop cost as a ratio to the\n"
-            "reference-solver MPC, time to goal, and the time per step as the solver's own overhead\n"
-            "plus evaluations x a modelled cost per evaluation (--evaluation-ms: what a real plant\n"
-            "model would cost). Then, per scene, the fastest solver that meets a quality target\n"
-            "(--target-success, --target-cost-ratio) at each cost of an evaluation: the crossover\n"
-            "where EGO's fewer evaluations beat cheaper steps (--figure draws it).",
-            {{"--seeds", "N", "seeds per solver (default 20)"},
-             {"--scenes", "DIR", "folder of the scenes (default scenes)"},
-             {"--only", "LIST", "comma-separated scene names (default the four fig2_* scenes)"},
-             {"--solvers", "LIST", "comma-separated among " + solver_names_text() + " (default ego-paper,ego-ml,random)"},
-             {"--budgets", "LIST", "multiples of EGO's budget B = n0 + n_max + its local search (default 1; e.g. 0.25,1,10)"},
-             {"--evaluation-ms", "LIST", "modelled ms per evaluation for the time columns (default: the scene's evaluation_ms)"},
-             {"--warm", "no|yes|both", "warm start (default both)"},
-             {"--target-success", "X", "the crossover's target: at least this share of seeds succeeds (default 0.9)"},
-             {"--target-cost-ratio", "X", "and the median cost ratio to the reference is at most this (default 1.05)"},
-             {"--figure", "FILE", "draw the crossover, a panel per scene (.png, .pdf or .svg)"},
-             {"--from", "ROWS.json", "read the rows a previous --json run printed instead of running (for the table, crossover and figure)"},
-             {"--json", "", "print the rows as a JSON array instead of a table"}},
-            0, 0);
-  if (!args.parse(argc, argv, first)) return 0;
-  const std::string figure = figure_flag(args);
-  QualityTarget target;
-  target.success = args.number("--target-success", 0.9, 0.0, 1.0);
-  target.cost_ratio = args.number("--target-cost-ratio", 1.05, 1.0, 1e6);
-  Json rows = Json::array();
-  if (args.has("--from")) {
-    for (const char* f : {"--seeds", "--scenes", "--only", "--solvers", "--budgets", "--evaluation-ms", "--warm"})
-      if (args.has(f)) throw UsageError(f, "is for a new run; --from reads the rows of one already made");
-    rows = read_json_file(args.value("--from"));
-  } else {
-    rows = run_quality(args);
-    const Json machine = machine_json();
-    for (auto& row : rows) row["machine"] = machine;  // what each row's step_ms was measured on
-  }
-  const std::vector<SceneCrossover> crossover = compute_crossover(quality_rows_from_json(rows, args.value("--from", "rows")), target);
-  if (args.has("--json")) {
-    std::printf("%s\n", rows.dump(2).c_str());
-  } else {
-    quality_table(rows).print(stdout);
-    std::printf("\nsuccess: runs that reached the goal without entering a zone; cost_ratio: closed-loop cost / that of\n"
-                "the reference-solver MPC; budget: multiple of EGO's budget B; step_ms: the solver's wall time per step\n"
-                "plus evaluations x eval_ms; warm: the previous u_h* shifted starts the next step.\n\n%s",
-                describe_crossover(crossover, target).c_str());
-    if (!args.has("--from")) std::printf("%s\n", machine_line().c_str());
-  }
-  if (!figure.empty()) {
-    draw_crossover_figure(crossover, target, figure);
-    std::fprintf(args.has("--json") ? stderr : stdout, "wrote %s\n", figure.c_str());
-  }
-  return 0;
-}
-
 // A frame encoded by stb_image_write, the encoder `render` used before libpng (README,
 // "PNG frames"): at its defaults (zlib level 8, the best of five filters per row) or at the
 // knobs that made it fastest here (filter 2, "up", at level 4).
@@ -804,9 +632,10 @@ int bench_command(int argc, char** argv, int first) {
       "  ego       full EGO solves on test problems and the UAV cost: time and gap to the optimum\n"
       "  reference the UAV problems' reference minima that bench ego's gaps are measured against\n"
       "  table1    the paper's Table 1: ms per NMPC step for ten (h, delta), beside the paper's figures\n"
-      "  quality   closed-loop cost against the reference-solver MPC, EGO vs random search, warm start\n"
+      "  quality   closed-loop success and cost of every solver against the yardstick, and where EGO pays off\n"
       "  render    dashboard frames per second, and a whole Fig. 8 run to MP4\n"
-      "  memory    peak memory of render and sweep merge, and its growth per step and per run\n\n"
+      "  memory    peak memory of render and sweep merge, and its growth per step and per run\n"
+      "  baselines MPPI's step against a bare loop over the same rollouts: the price of its record\n\n"
       "Run 'egompc bench WHAT --help' for the flags of each.\n";
   if (first >= argc) throw UsageError("bench", "expects what to benchmark (ego, table1, quality); see 'egompc bench --help'");
   const std::string what = argv[first];
@@ -820,7 +649,8 @@ int bench_command(int argc, char** argv, int first) {
   if (what == "quality") return bench_quality(argc, argv, first + 1);
   if (what == "render") return bench_render(argc, argv, first + 1);
   if (what == "memory") return bench_memory(argc, argv, first + 1);
-  throw UsageError("bench", "unknown benchmark \"" + what + "\"; expected ego, reference, table1, quality, render or memory");
+  if (what == "baselines") return bench_baselines(argc, argv, first + 1);
+  throw UsageError("bench", "unknown benchmark \"" + what + "\"; expected ego, reference, table1, quality, render, memory or baselines");
 }
 
 }  // namespace egompc::app

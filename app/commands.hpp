@@ -32,8 +32,18 @@ private:
   std::filesystem::path path_;
 };
 
+int tune_command(int argc, char** argv, int first);
+
 // bench's subcommands that live in files of their own.
 int bench_memory(int argc, char** argv, int first);
+int bench_quality(int argc, char** argv, int first);
+int bench_baselines(int argc, char** argv, int first);
+
+class Args;
+// A flag whose value is a JSON text (--paper-options, --ml-options): parsed, or a usage error.
+nlohmann::json json_flag(const Args& args, const char* flag);
+// --figure FILE: a .png, .pdf or .svg file in a folder that can be written (made if needed); "" when absent.
+std::string figure_flag(const Args& args);
 // "machine: CPU (family F, model M), N CPUs, Kriging kernels COPY", printed under every benchmark.
 // "machine: CPU (family F, model M), N CPUs, Kriging kernels COPY, load average L1 L5 L15", printed
 // under every benchmark, and the same as JSON ({"line", "cpus", "kernels", "load_average"}) in

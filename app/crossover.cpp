@@ -41,7 +41,9 @@ std::vector<QualityRow> quality_rows_from_json(const Json& rows, const std::stri
     r.required("evaluations_per_step_median", q.evaluations_per_step);
     r.required("overhead_ms_median", q.overhead_ms);
     for (const char* k : {"d", "budget", "evaluation_ms", "reached", "cost_ratio_p90", "time_to_goal_median_s",
-                          "closest_approach_median_m", "step_ms_median", "step_ms_p90", "machine"})
+                          "closest_approach_median_m", "step_ms_median", "step_ms_p90", "machine", "first_seed",
+                          "success_ci95", "cost_ratio_median_ci95", "cost_ratio_min", "cost_ratio_reference_median",
+                          "yardstick_cost", "yardstick_from", "reference_cost", "options"})
       r.accept(k);
     r.finish();
     auto check = [&](double v, double lo, double hi, const char* key) {

@@ -28,7 +28,8 @@ const char* kHelp =
     "  gui       the interactive window: 'egompc gui scenes/fig8.json'\n"
     "  sweep     an experiment's runs to tables and figures: 'egompc sweep sweeps/horizon.json'\n"
     "  bench     benchmarks: 'egompc bench ego' (also table1, quality, render)\n"
-    "  options   every solver option of a scene, its defaults, range and meaning\n\n"
+    "  options   every solver option of a scene, its defaults, range and meaning\n"
+    "  tune      every solver's options tuned on tuning seeds, for 'bench quality --tuned'\n\n"
     "Run 'egompc COMMAND --help' for a command's flags; 'egompc --version' for the version.\n";
 
 // A message as one printable line: control characters of the input (a key holding a newline or
@@ -81,6 +82,7 @@ int main(int argc, char** argv) {
     if (cmd == "bench") return app::bench_command(argc, argv, 2);
     if (cmd == "sweep") return app::sweep_command(argc, argv, 2);
     if (cmd == "options") return app::options_command(argc, argv, 2);
+    if (cmd == "tune") return app::tune_command(argc, argv, 2);
     throw app::UsageError("", "unknown command '" + cmd + "'; see 'egompc --help'");
   } catch (const engine::InputError& e) {
     std::fprintf(stderr, "egompc: error: %s\n", printable(e.what()).c_str());

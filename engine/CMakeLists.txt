@@ -20,6 +20,7 @@ add_library(egompc_engine STATIC
   mpc/scene.cpp
   mpc/simulate.cpp
   mpc/trace.cpp
+  mpc/yardstick.cpp
   mpc/zones.cpp
   opt/adaptive_random_search.cpp
   opt/bounded_bfgs.cpp

@@ -5,6 +5,7 @@
 //   engine/mpc/zones.hpp     Zone: boxes, disks, polygons, clearance
 //   engine/mpc/problem.hpp   Problem, StopRule                          (a closed loop, as objects)
 //   engine/mpc/simulate.hpp  simulate(Problem or Scene)
+//   engine/mpc/yardstick.hpp compute_yardstick, fly_controls     (the best known whole run)
 //   engine/mpc/trace.hpp     Trace, save_trace, load_trace
 //   engine/mpc/scene.hpp     Scene, load_scene, make_problem            (the JSON scenes)
 //   engine/opt/ego.hpp       ego_minimize, EgoOptions, EgoSolver, Solver
@@ -24,6 +25,7 @@
 #include "engine/mpc/scene.hpp"
 #include "engine/mpc/simulate.hpp"
 #include "engine/mpc/trace.hpp"
+#include "engine/mpc/yardstick.hpp"
 #include "engine/mpc/zones.hpp"
 #include "engine/opt/baseline_solvers.hpp"
 #include "engine/opt/ego.hpp"

@@ -20,6 +20,7 @@ add_executable(egompc_engine_tests
   engine/mpc/scene_test.cpp
   engine/mpc/simulate_test.cpp
   engine/mpc/trace_test.cpp
+  engine/mpc/yardstick_test.cpp
   engine/mpc/zones_test.cpp
   engine/opt/adaptive_random_search_test.cpp
   engine/opt/baseline_solvers_test.cpp

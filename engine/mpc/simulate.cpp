@@ -70,7 +70,7 @@ Trace run_loop(const Problem& problem, Rng& rng, const SimulateHooks& hooks, Sce
   std::vector<Eigen::VectorXd> flown;
   for (int k = 0;; ++k) {
     const double t = k * delta;
-    if ((stop.goal && (position(x) - *stop.goal).norm() < stop.goal_tolerance) || (stop.reached && stop.reached(x, t))) {
+    if (goal_reached(problem, x, t)) {
       sum.status = RunStatus::GoalReached;
       sum.time_to_goal = t;
       break;
@@ -107,31 +107,15 @@ Trace run_loop(const Problem& problem, Rng& rng, const SimulateHooks& hooks, Sce
     st.control = st.u_h.head(m);
 
     // Apply the first control for delta; the flown path is checked at every sub-step.
-    sub.clear();
     const ControlVector u = st.control;
-    const StateVector next = model.advance(x, u, delta, problem.horizon.substeps, &sub);
-    if (!next.allFinite())
-      throw InputError("model", "model \"" + model.name() + "\" returned a non-finite state at step " +
-                                    std::to_string(k) + " (t = " + format_number(t) + " s)");
-    // Between sub-steps the flown path is checked along the chord every centimetre.
-    bool entered = false;
-    Eigen::Vector2d a = position(x);
-    for (const auto& s : sub) {
-      if (hooks.keep_steps) tr.path.emplace_back(s);
-      if (stop.goal) sum.closest_approach = std::min(sum.closest_approach, (position(s) - *stop.goal).norm());
-      if (!zones.empty()) {
-        const Eigen::Vector2d b = position(s);
-        const int n = std::max(1, static_cast<int>(std::ceil((b - a).norm() / 0.01)));
-        for (int i = 1; i <= n; ++i) {
-          const Eigen::Vector2d q = a + (b - a) * (static_cast<double>(i) / n);
-          const double c = clearance(zones, q);
-          sum.min_clearance = std::min(sum.min_clearance, c);
-          entered |= c < 0.0 || inside_any(zones, q);
-        }
-        a = b;
-      }
-    }
-    sum.closed_loop_cost += cost.applied_step_cost(model, x, u, next, t, delta, entered);
+    const AppliedControl applied = apply_control(problem, x, u, k, t, sub);
+    const StateVector& next = applied.next;
+    const bool entered = applied.entered;
+    if (hooks.keep_steps)
+      for (const auto& s : sub) tr.path.emplace_back(s);
+    if (stop.goal) sum.closest_approach = std::min(sum.closest_approach, applied.closest_approach);
+    sum.min_clearance = std::min(sum.min_clearance, applied.min_clearance);
+    sum.closed_loop_cost += applied.cost;
     sum.control_energy += st.control.squaredNorm() * delta;
     sum.evaluations += st.solve.evaluations;
     if (problem.warm_start) warm = shifted_warm_start(st.solve, m);
@@ -159,6 +143,47 @@ Trace run_loop(const Problem& problem, Rng& rng, const SimulateHooks& hooks, Sce
 }
 
 }  // namespace
+
+bool goal_reached(const Problem& problem, const StateVector& x, double t) {
+  const PlanarIndices ix = problem.model->planar();
+  const auto& stop = problem.stop;
+  return (stop.goal && (Eigen::Vector2d(x[ix.x], x[ix.y]) - *stop.goal).norm() < stop.goal_tolerance) ||
+         (stop.reached && stop.reached(x, t));
+}
+
+AppliedControl apply_control(const Problem& problem, const StateVector& x, const ControlVector& u, int step, double t,
+                             std::vector<StateVector>& sub) {
+  const Model& model = *problem.model;
+  const PlanarIndices ix = model.planar();
+  auto position = [&](const StateVector& s) { return Eigen::Vector2d(s[ix.x], s[ix.y]); };
+  const auto& zones = problem.zones;
+  const auto& stop = problem.stop;
+  const double delta = problem.horizon.delta;
+  sub.clear();
+  AppliedControl a;
+  a.next = model.advance(x, u, delta, problem.horizon.substeps, &sub);
+  if (!a.next.allFinite())
+    throw InputError("model", "model \"" + model.name() + "\" returned a non-finite state at step " + std::to_string(step) +
+                                  " (t = " + format_number(t) + " s)");
+  // Between sub-steps the flown path is checked along the chord every centimetre.
+  Eigen::Vector2d p = position(x);
+  for (const auto& s : sub) {
+    if (stop.goal) a.closest_approach = std::min(a.closest_approach, (position(s) - *stop.goal).norm());
+    if (!zones.empty()) {
+      const Eigen::Vector2d b = position(s);
+      const int n = std::max(1, static_cast<int>(std::ceil((b - p).norm() / 0.01)));
+      for (int i = 1; i <= n; ++i) {
+        const Eigen::Vector2d q = p + (b - p) * (static_cast<double>(i) / n);
+        const double c = clearance(zones, q);
+        a.min_clearance = std::min(a.min_clearance, c);
+        a.entered |= c < 0.0 || inside_any(zones, q);
+      }
+      p = b;
+    }
+  }
+  a.cost = problem.cost->applied_step_cost(model, x, u, a.next, t, delta, a.entered);
+  return a;
+}
 
 Trace simulate(const Problem& problem, Rng& rng, const SimulateHooks& hooks, std::uint64_t seed) {
   problem.validate();

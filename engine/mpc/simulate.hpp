@@ -5,6 +5,7 @@
 
 #include <atomic>
 #include <functional>
+#include <limits>
 
 #include "engine/io/rng.hpp"
 #include "engine/mpc/problem.hpp"
@@ -23,6 +24,20 @@ struct SimulateHooks {
   bool keep_steps = true;
   const std::atomic<bool>* cancel = nullptr;   // set to stop after the current step (status Cancelled)
 };
+
+// The closed loop's own rules, shared with whatever flies a control sequence open loop (the
+// yardstick, engine/mpc/yardstick.hpp): the stop test before a step, and one applied control.
+bool goal_reached(const Problem&, const StateVector& x, double t);
+struct AppliedControl {
+  StateVector next;                  // the state delta later
+  bool entered = false;              // the flown path (every sub-step, along each chord every cm) entered a zone
+  double cost = 0.0;                 // the cost's applied_step_cost: what the step adds to closed_loop_cost
+  double min_clearance = std::numeric_limits<double>::infinity();      // over the chord points
+  double closest_approach = std::numeric_limits<double>::infinity();   // to the goal, over the sub-steps
+};
+// `sub` receives the sub-step states. InputError when the model returns a non-finite state.
+AppliedControl apply_control(const Problem&, const StateVector& x, const ControlVector& u, int step, double t,
+                             std::vector<StateVector>& sub);
 
 // Validates the problem, then runs it: the same problem and Rng state give the same trace. The
 // trace's scene describes the problem (describe_problem) with the seed given here, and its info

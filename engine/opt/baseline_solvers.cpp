@@ -48,8 +48,12 @@ const OptionFields<MppiOptions>& mppi_option_fields() {
   using O = MppiOptions;
   static const OptionFields<O> fields = with_budget<O>({
       {"rounds", &O::rounds, {1, 1e4}, "sampling rounds per step (the nominal plan is updated after each)"},
-      {"temperature", &O::temperature, {0, kInf, true}, "lambda, as a fraction of the round's mean cost above its minimum"},
+      {"temperature", &O::temperature, {0, kInf, true}, "lambda, as a fraction of the round's cost spread (spread)"},
+      {"spread", &O::spread, {},
+       "lambda's unit: the round's mean or median cost above its minimum, or absolute (the cost's own units)",
+       {"mean", "median", "absolute"}},
       {"noise", &O::noise, {0, 10, true}, "sampling standard deviation, as a fraction of each half-range"},
+      {"nominal_sample", &O::nominal_sample, {}, "each round's first sample is the nominal plan itself, unperturbed"},
   });
   return fields;
 }
@@ -143,6 +147,7 @@ public:
     r_.solver = std::move(solver);
     X_.resize(budget, box.dim());
     y_.resize(budget);
+    r_.origin.reserve(static_cast<std::size_t>(budget));
   }
   int used() const { return n_; }
   int left() const { return budget_ - n_; }
@@ -186,7 +191,9 @@ public:
     return std::move(r_);
   }
   double value(int i) const { return y_[i]; }
+  const double* values() const { return y_.data(); }
   Eigen::VectorXd point(int i) const { return X_.row(i).transpose(); }
+  auto row(int i) const { return X_.row(i); }
 
 private:
   static void check_box(const Box& b) { b.validate("box"); }
@@ -226,35 +233,52 @@ SolveResult mppi_minimize(const Objective& f, const Box& box, const MppiOptions&
   Eigen::VectorXd u = nominal_plan(box, warm);
   const int samples = budget - 1;  // the last evaluation is the weighted mean's
   const int rounds = std::min(o.rounds, samples);
-  std::vector<double> weight;
-  Eigen::VectorXd eps(d);
+  const int spread = o.spread == "absolute" ? 0 : o.spread == "mean" ? 1 : 2;
+  // Buffers for the whole solve: a step allocates nothing per sample.
+  std::vector<double> weight, w, sorted;
+  weight.reserve(static_cast<std::size_t>(budget));
+  Eigen::VectorXd eps(d), x(d), mean(d);
   for (int r = 0; r < rounds; ++r) {
     const int k_round = round_size(samples, rounds, r);
     const int first = b.used();
     for (int k = 0; k < k_round && b.can(2); ++k) {  // keep one evaluation for the mean
+      if (k == 0 && o.nominal_sample) {
+        b(u, r);  // the nominal plan itself (Williams et al. 2017 keep it among the samples)
+        continue;
+      }
       rng.fill_normal(eps.data(), static_cast<std::size_t>(d));
-      b(box.clamp(u + sigma.cwiseProduct(eps)), r);
+      x = (u + sigma.cwiseProduct(eps)).cwiseMax(box.lo).cwiseMin(box.hi);
+      b(x, r);
     }
     const int n = b.used() - first;
     if (n == 0) break;
-    // Weights exp(-(S - S_min) / lambda), lambda = temperature x (mean S - S_min): scale-free.
+    // Weights exp(-(S - S_min) / lambda), lambda = temperature x the round's spread (mean or
+    // median S - S_min: scale-free), or temperature itself.
     double smin = std::numeric_limits<double>::infinity(), smean = 0.0;
     for (int k = 0; k < n; ++k) {
       smin = std::min(smin, b.value(first + k));
       smean += b.value(first + k);
     }
     smean /= n;
-    const double lambda = o.temperature * std::max(smean - smin, 1e-300);
-    std::vector<double> w(static_cast<std::size_t>(n));
+    double scale = 1.0;
+    if (spread == 1) {
+      scale = smean - smin;
+    } else if (spread == 2) {
+      sorted.assign(b.values() + first, b.values() + first + n);
+      std::nth_element(sorted.begin(), sorted.begin() + n / 2, sorted.end());
+      scale = sorted[static_cast<std::size_t>(n / 2)] - smin;
+    }
+    const double lambda = o.temperature * std::max(scale, 1e-300);
+    w.resize(static_cast<std::size_t>(n));
     double wsum = 0.0;
     for (int k = 0; k < n; ++k) wsum += (w[static_cast<std::size_t>(k)] = std::exp(-(b.value(first + k) - smin) / lambda));
-    Eigen::VectorXd mean = Eigen::VectorXd::Zero(d);
+    mean.setZero();
     for (int k = 0; k < n; ++k) {
       const double wk = w[static_cast<std::size_t>(k)] / wsum;
-      mean += wk * b.point(first + k);
+      mean += wk * b.row(first + k).transpose();
       weight.push_back(wk);
     }
-    u = box.clamp(mean);
+    u = mean.cwiseMax(box.lo).cwiseMin(box.hi);
   }
   // The plan MPPI applies is the weighted mean: its cost is the last evaluation.
   b(u, rounds);

@@ -1,10 +1,11 @@
 // The methods a reviewer will compare EGO with, behind the same Solver interface and on the same
 // per-step budget of objective evaluations (by default EGO's: n0 + n_max at the step's d):
 //
-//   mppi      Model predictive path integral control (Williams et al. 2017): Gaussian
-//             perturbations of a nominal plan, clamped to the bounds, averaged with weights
-//             exp(-(S_k - S_min) / lambda); the weighted mean is the plan returned (and its cost
-//             the last evaluation), even where a sample was better.
+//   mppi      Model predictive path integral control (Williams et al. 2017): the nominal plan
+//             itself and Gaussian perturbations of it, clamped to the bounds, averaged with
+//             weights exp(-(S_k - S_min) / lambda), lambda relative to the round's cost spread;
+//             the weighted mean is the plan returned (and its cost the last evaluation), even
+//             where a sample was better.
 //   cem       The cross-entropy method (Rubinstein 1999): Gaussian samples around a mean, refitted
 //             to the best elite_fraction of each round; the best sample is returned.
 //   gradient  Gradient NMPC: NLopt's SLSQP (or L-BFGS) from the nominal plan, with forward-
@@ -29,18 +30,24 @@ namespace egompc::engine {
 
 struct MppiOptions {
   int evaluations = 0;             // per step; 0: EGO's budget at this d
-  int rounds = 1;                  // sampling rounds per step (the nominal is updated after each)
-  double temperature = 0.1;        // lambda, as a fraction of the round's mean cost above its minimum
-  double noise = 0.3;              // sampling standard deviation, as a fraction of each half-range
+  // The defaults are `egompc tune`'s choice pooled over the comparison scenes (README, "Fair
+  // baselines"); before 0.4 they were 1 round, temperature 0.1, noise 0.3 and no nominal sample.
+  int rounds = 3;                  // sampling rounds per step (the nominal is updated after each)
+  double temperature = 0.03;       // lambda, as a fraction of the round's cost spread (see spread)
+  std::string spread = "mean";     // the cost spread: "mean" or "median" cost above the minimum, or
+                                   // "absolute" (lambda = temperature, in the cost's own units)
+  double noise = 1.0;              // sampling standard deviation, as a fraction of each half-range
+  bool nominal_sample = true;      // each round's first sample is the nominal plan, unperturbed
   double time_budget_ms = 0.0;
   void validate(const std::string& path = "mppi") const;
 };
 
 struct CemOptions {
   int evaluations = 0;
-  int rounds = 4;
-  double elite_fraction = 0.2;     // of each round's samples
-  double initial_std = 0.5;        // as a fraction of each half-range
+  // Defaults: `egompc tune`'s pooled choice (before 0.4: 4 rounds, elite 0.2, initial_std 0.5).
+  int rounds = 2;
+  double elite_fraction = 0.3;     // of each round's samples
+  double initial_std = 1.0;        // as a fraction of each half-range
   double min_std = 1e-3;           // floor of the refitted standard deviation, same units
   double smoothing = 0.0;          // new mean/std = (1 - smoothing) fit + smoothing old
   double time_budget_ms = 0.0;
@@ -49,8 +56,10 @@ struct CemOptions {
 
 struct GradientOptions {
   int evaluations = 0;
-  std::string algorithm = "slsqp";  // "slsqp" or "lbfgs" (NLopt LD_SLSQP, LD_LBFGS)
-  double step = 1e-4;              // forward-difference step, as a fraction of each range
+  // Defaults: `egompc tune`'s pooled choice (before 0.4: slsqp with a step of 1e-4, which
+  // resolves no slope of the zone penalty's 0.25 m margin and reached the goal in no zone scene).
+  std::string algorithm = "lbfgs";  // "slsqp" or "lbfgs" (NLopt LD_SLSQP, LD_LBFGS)
+  double step = 0.025;             // forward-difference step, as a fraction of each range
   double xtol_rel = 1e-8;
   double time_budget_ms = 0.0;
   void validate(const std::string& path = "gradient") const;

@@ -30,11 +30,34 @@ struct Bowl {
 
 using Run = std::function<SolveResult(const Objective&, int budget, Rng&, const WarmStart&)>;
 
+// The defaults are tuned for the closed loop around zones (wide noise, few rounds, a coarse
+// finite-difference step: egompc tune's choice); on this smooth bowl each solver runs as a
+// bowl asks, with narrow noise and fine differences, to check the mechanism itself.
+MppiOptions bowl_mppi() {
+  MppiOptions o;
+  o.noise = 0.3;
+  o.rounds = 1;
+  o.temperature = 0.1;
+  return o;
+}
+CemOptions bowl_cem() {
+  CemOptions o;
+  o.rounds = 4;
+  o.elite_fraction = 0.2;
+  o.initial_std = 0.5;
+  return o;
+}
+GradientOptions bowl_gradient() {
+  GradientOptions o;
+  o.step = 1e-4;
+  return o;
+}
+
 std::vector<std::pair<std::string, Run>> solvers() {
   return {
-      {"mppi", [](const Objective& f, int b, Rng& r, const WarmStart& w) { return mppi_minimize(f, kBox, {}, b, r, w); }},
-      {"cem", [](const Objective& f, int b, Rng& r, const WarmStart& w) { return cem_minimize(f, kBox, {}, b, r, w); }},
-      {"gradient", [](const Objective& f, int b, Rng&, const WarmStart& w) { return gradient_minimize(f, kBox, {}, b, w); }},
+      {"mppi", [](const Objective& f, int b, Rng& r, const WarmStart& w) { return mppi_minimize(f, kBox, bowl_mppi(), b, r, w); }},
+      {"cem", [](const Objective& f, int b, Rng& r, const WarmStart& w) { return cem_minimize(f, kBox, bowl_cem(), b, r, w); }},
+      {"gradient", [](const Objective& f, int b, Rng&, const WarmStart& w) { return gradient_minimize(f, kBox, bowl_gradient(), b, w); }},
       {"subplex", [](const Objective& f, int b, Rng& r, const WarmStart& w) { return subplex_minimize(f, kBox, {}, b, r, w); }},
   };
 }
@@ -141,6 +164,8 @@ TEST(BaselineSolvers, MppiReturnsTheWeightedMeanOfItsSamples) {
   Rng rng(5);
   MppiOptions o;
   o.temperature = 0.5;
+  o.rounds = 1;
+  o.nominal_sample = false;
   const int budget = 41;
   const SolveResult r = mppi_minimize(std::cref(bowl), kBox, o, budget, rng, {});
   ASSERT_EQ(r.weight.size(), budget);
@@ -286,4 +311,37 @@ TEST(BaselineSolvers, TheReferenceFindsAPlanAtLeastAsGoodAsAnySolversFromTheSame
       }
     }
   }
+}
+
+TEST(BaselineSolvers, MppiSamplesItsNominalPlanFirstInEachRoundAndWeighsEachRoundToOne) {
+  // The defaults: the nominal plan itself (Williams et al. 2017) leads each round, and each
+  // round's weighted mean is the next round's nominal.
+  Bowl bowl;
+  Rng rng(9);
+  WarmStart warm;
+  warm.points = kCentre.transpose() * 0.5;
+  const MppiOptions o;
+  ASSERT_TRUE(o.nominal_sample);
+  ASSERT_GE(o.rounds, 2);
+  const int budget = 31;  // 30 samples: 10 a round at 3 rounds
+  const SolveResult r = mppi_minimize(std::cref(bowl), kBox, o, budget, rng, warm);
+  ASSERT_EQ(r.evaluations, budget);
+  const int per_round = (budget - 1) / o.rounds;
+  EXPECT_EQ(r.X.row(0), warm.points.row(0)) << "the warm plan is the first sample";
+  for (int round = 0; round < o.rounds; ++round) {
+    const int first = round * per_round;
+    EXPECT_EQ(r.origin[first], round);
+    EXPECT_NEAR(r.weight.segment(first, per_round).sum(), 1.0, 1e-12) << "round " << round;
+    Eigen::VectorXd mean = Eigen::VectorXd::Zero(5);
+    for (int k = first; k < first + per_round; ++k) mean += r.weight[k] * r.X.row(k).transpose();
+    const Eigen::VectorXd next = round + 1 < o.rounds ? Eigen::VectorXd(r.X.row(first + per_round).transpose()) : r.x_best;
+    EXPECT_LT((mean.cwiseMax(kBox.lo).cwiseMin(kBox.hi) - next).norm(), 1e-12) << "round " << round << "'s mean leads the next";
+  }
+  // Without it, the first sample is a perturbation.
+  MppiOptions plain = o;
+  plain.nominal_sample = false;
+  Rng rng2(9);
+  Bowl bowl2;
+  const SolveResult q = mppi_minimize(std::cref(bowl2), kBox, plain, budget, rng2, warm);
+  EXPECT_NE(q.X.row(0), warm.points.row(0));
 }
