@@ -1,6 +1,6 @@
 # egompc: nonlinear MPC solved by Kriging-based global optimization (EGO), and views of how it works.
 cmake_minimum_required(VERSION 3.25)
-project(egompc VERSION 0.3.0 LANGUAGES CXX)
+project(egompc VERSION 0.4.0 LANGUAGES CXX)
 include(GNUInstallDirs)
 
 option(EGOMPC_BUILD_TESTS "Build the GoogleTest suite and register it with CTest" ON)

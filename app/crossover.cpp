@@ -22,7 +22,7 @@ namespace {
 std::string short_number(double v) { return render::format_value("%.3g", v); }
 }  // namespace
 
-std::vector<QualityRow> quality_rows_from_json(const Json& rows, const std::string& file) {
+std::vector<QualityRow> quality_rows_from_json(const Json& rows, const std::string& file, const std::string& ratio_key) {
   if (!rows.is_array()) throw InputError(file, "expected the JSON array that 'bench quality --json' prints, got " + engine::describe_json(rows));
   if (rows.empty()) throw InputError(file, "holds no rows");
   std::vector<QualityRow> out;
@@ -37,12 +37,15 @@ std::vector<QualityRow> quality_rows_from_json(const Json& rows, const std::stri
     r.required("budget_factor", q.budget_factor);
     r.required("seeds", q.seeds);
     r.required("success_rate", q.success_rate);
-    r.required("cost_ratio_median", q.cost_ratio_median);
+    r.required(ratio_key, q.cost_ratio_median);
+    double other = 0;
+    for (const char* k : {"cost_ratio_median", "cost_ratio_reference_median"})
+      if (ratio_key != k) r.read(k, other);
     r.required("evaluations_per_step_median", q.evaluations_per_step);
     r.required("overhead_ms_median", q.overhead_ms);
     for (const char* k : {"d", "budget", "evaluation_ms", "reached", "cost_ratio_p90", "time_to_goal_median_s",
                           "closest_approach_median_m", "step_ms_median", "step_ms_p90", "machine", "first_seed",
-                          "success_ci95", "cost_ratio_median_ci95", "cost_ratio_min", "cost_ratio_reference_median",
+                          "success_ci95", "cost_ratio_median_ci95", "cost_ratio_min",
                           "yardstick_cost", "yardstick_from", "reference_cost", "options"})
       r.accept(k);
     r.finish();
@@ -52,7 +55,7 @@ std::vector<QualityRow> quality_rows_from_json(const Json& rows, const std::stri
     };
     check(q.budget_factor, 0.0, 100.0, "budget_factor");
     check(q.success_rate, 0.0, 1.0, "success_rate");
-    check(q.cost_ratio_median, 0.0, 1e12, "cost_ratio_median");
+    check(q.cost_ratio_median, 0.0, 1e12, ratio_key.c_str());
     check(q.evaluations_per_step, 0.0, 1e9, "evaluations_per_step_median");
     check(q.overhead_ms, 0.0, 1e9, "overhead_ms_median");
     if (q.seeds < 1) throw InputError(r.path_of("seeds"), "expected at least 1, got " + std::to_string(q.seeds));
@@ -153,7 +156,8 @@ std::string describe_crossover(const std::vector<SceneCrossover>& scenes, const 
   return s;
 }
 
-void draw_crossover_figure(const std::vector<SceneCrossover>& scenes, const QualityTarget& target, const std::string& file) {
+void draw_crossover_figure(const std::vector<SceneCrossover>& scenes, const QualityTarget& target, const std::string& file,
+                           const std::string& against) {
   using namespace egompc::render;
   if (scenes.empty()) throw InputError("--figure", "no rows to draw");
   const int n = static_cast<int>(scenes.size());
@@ -199,13 +203,30 @@ void draw_crossover_figure(const std::vector<SceneCrossover>& scenes, const Qual
       else title += "fastest " + sc.fastest.front().solver + ", then " + sc.fastest.back().solver + " from " +
                     short_number(sc.fastest.back().from_ms) + " ms";
       const float x0 = static_cast<float>((i % cols) * (w / cols)), y0 = static_cast<float>((i / cols) * panel_h);
-      draw_loglog_chart(r, c, {x0, y0, static_cast<float>(w / cols), static_cast<float>(panel_h)}, series, title,
-                        "ms per evaluation of the cost", "ms per step (overhead + evaluations)");
+      const Rect panel{x0, y0, static_cast<float>(w / cols), static_cast<float>(panel_h)};
+      if (sc.lines.empty()) {
+        // No line to draw: the same axes as the other panels, saying so, and who was measured.
+        Plot p(r, c, panel);
+        p.set_title(title);
+        p.log_scale(true, true);
+        p.set_range(-3.2, 2.2, -1.2, 4.2);
+        p.axes("ms per evaluation of the cost", "ms per step (overhead + evaluations)");
+        p.note("no solver meets the target at any budget measured");
+        std::vector<Plot::LegendEntry> legend;
+        for (std::size_t k = 0; k < series.size(); ++k) {
+          const SeriesStyle st = series_style(k);
+          legend.push_back({series[k].label, st.color, st.marker, true, st.dashed});
+        }
+        p.legend(legend, false);
+      } else {
+        draw_loglog_chart(r, c, panel, series, title, "ms per evaluation of the cost", "ms per step (overhead + evaluations)", {},
+                          cs.front(), cs.back());
+      }
     }
     draw_caption(r, c, {0, 0, static_cast<float>(w), static_cast<float>(h)},
-                 "egompc bench quality, " + engine::version_string() + ": the target is >= " + short_number(100 * target.success) +
+                 "egompc bench quality: the target is >= " + short_number(100 * target.success) +
                      " % of " + std::to_string(scenes.front().seeds) + " seeds succeeding, median cost <= " +
-                     short_number(target.cost_ratio) + " x the reference's; a line is the cheapest budget that meets it");
+                     short_number(target.cost_ratio) + " x " + against + "; a line is the cheapest budget that meets it");
   };
   write_figure(r, file, w, h, draw);
 }

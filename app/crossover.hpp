@@ -25,8 +25,10 @@ struct QualityRow {
   int seeds = 0;
 };
 // The rows of `bench quality --json` (an array of objects), each checked: InputError naming
-// `file`, the row and the field.
-std::vector<QualityRow> quality_rows_from_json(const engine::Json& rows, const std::string& file);
+// `file`, the row and the field. `ratio_key`: the cost ratio the target is measured by,
+// "cost_ratio_median" (to the yardstick) or "cost_ratio_reference_median" (to the per-step reference).
+std::vector<QualityRow> quality_rows_from_json(const engine::Json& rows, const std::string& file,
+                                               const std::string& ratio_key = "cost_ratio_median");
 
 struct QualityTarget {
   double success = 0.9;     // at least this share of the seeds reaches the goal without entering a zone
@@ -58,6 +60,8 @@ std::vector<SceneCrossover> compute_crossover(const std::vector<QualityRow>&, co
 // The fastest spans as text, a line per scene: "fig8: random below 0.083 ms per evaluation, ego-paper from 0.083 ms".
 std::string describe_crossover(const std::vector<SceneCrossover>&, const QualityTarget&);
 // A panel per scene (log-log: ms per step against ms per evaluation, 0.001 to 100), PNG, PDF or SVG.
-void draw_crossover_figure(const std::vector<SceneCrossover>&, const QualityTarget&, const std::string& file);
+// `against`: what the cost ratio is to, for the caption ("the yardstick's").
+void draw_crossover_figure(const std::vector<SceneCrossover>&, const QualityTarget&, const std::string& file,
+                           const std::string& against = "the yardstick's");
 
 }  // namespace egompc::app

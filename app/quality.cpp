@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
+#include <limits>
 #include <map>
 #include <set>
 
@@ -12,6 +14,7 @@
 #include "app/run_support.hpp"
 #include "app/table.hpp"
 #include "engine/io/error.hpp"
+#include "engine/io/files.hpp"
 #include "engine/io/statistics.hpp"
 #include "engine/mpc/problem.hpp"
 #include "engine/mpc/yardstick.hpp"
@@ -103,6 +106,12 @@ const Json* find_tuned(const Json& tuning, const std::string& scene, const std::
   return nullptr;
 }
 
+std::string budget_label(double k) {
+  if (k == 1) return "B";
+  if (k < 1 && std::abs(1 / k - std::round(1 / k)) < 1e-9) return "B/" + engine::format_number(std::round(1 / k));
+  return engine::format_number(k) + " B";
+}
+
 // ---------------------------------------------------------------- intervals
 
 std::pair<double, double> wilson_interval(int k, int n) {
@@ -174,7 +183,8 @@ Json read_tuning(const std::string& list) {
 }
 
 // Runs bench quality's closed loops; a row per scene, solver, budget, warm start and evaluation cost.
-Json run_quality(const Args& args) {
+// `yardsticks` receives each scene's yardstick: its cost, where it was polished from and its controls.
+Json run_quality(const Args& args, Json& yardsticks) {
   const int seeds = static_cast<int>(args.integer("--seeds", 20, 1, 100000));
   const int first_seed = static_cast<int>(args.integer("--first-seed", 1, 1, 1000000000));
   const std::string dir = args.value("--scenes", "scenes");
@@ -284,9 +294,36 @@ Json run_quality(const Args& args) {
       }
     }
     progress.update("egompc bench quality: " + base.name + ", the yardstick from " + std::to_string(starts.size()) + " runs");
-    const engine::Yardstick y = engine::compute_yardstick(problem, starts, yo);
+    // No run reached the goal (a scene cut short, say): the ratios are then to the reference's cost.
+    const bool any_reached = starts.size() > (long_horizon > 1 ? 2u : 1u) ||
+                             ref_trace.summary.status == RunStatus::GoalReached;
+    engine::Yardstick y;
+    if (any_reached) {
+      try {
+        y = engine::compute_yardstick(problem, starts, yo);
+      } catch (const InputError& e) {
+        if (e.path() != "yardstick") throw;
+        y = engine::Yardstick{};
+      }
+    }
+    if (y.from.empty()) {
+      y.cost = ref;
+      y.from = "none: no run reached the goal, so the ratios are to the reference MPC's cost";
+    }
+    Json controls = Json::array();
+    for (Eigen::Index t = 0; t < y.controls.rows(); ++t) controls.push_back(engine::vector_to_json(y.controls.row(t).transpose()));
+    yardsticks.push_back(Json{{"scene", base.name},
+                              {"cost", y.cost},
+                              {"from", y.from},
+                              {"start_cost", y.start_cost},
+                              {"best_start_cost", y.best_start_cost},
+                              {"starts", starts.size()},
+                              {"evaluations", y.evaluations},
+                              {"steps", y.run.steps},
+                              {"controls", std::move(controls)}});
     for (const Cell& c : cells) {
       std::vector<double> ratio, ratio_ref, ttg, closest;
+      double ratio_min_reached = std::numeric_limits<double>::infinity();
       int success = 0;
       for (const auto& r : c.runs) {
         ratio.push_back(r.cost / y.cost);
@@ -295,6 +332,7 @@ Json run_quality(const Args& args) {
         if (r.reached) {
           ++success;
           ttg.push_back(r.time_to_goal);
+          ratio_min_reached = std::min(ratio_min_reached, ratio.back());
         }
       }
       const auto [s_lo, s_hi] = wilson_interval(success, seeds);
@@ -310,7 +348,9 @@ Json run_quality(const Args& args) {
         row["cost_ratio_median"] = engine::median(ratio);
         row["cost_ratio_median_ci95"] = Json::array({m_lo, m_hi});
         row["cost_ratio_p90"] = engine::quantile(ratio, 0.9);
-        row["cost_ratio_min"] = *std::min_element(ratio.begin(), ratio.end());
+        // Over the runs that reached the goal (>= 1: the yardstick bounds each); a run that failed
+        // stopped early, and its cost is no flight to the goal.
+        row["cost_ratio_min"] = success > 0 ? Json(ratio_min_reached) : Json(nullptr);
         row["cost_ratio_reference_median"] = engine::median(ratio_ref);
         row["yardstick_cost"] = y.cost;
         row["yardstick_from"] = y.from;
@@ -348,17 +388,13 @@ Table quality_table(const Json& rows) {
   return table;
 }
 
-std::string budget_label(double k) {
-  if (k == 1) return "B";
-  if (k < 1 && std::abs(1 / k - std::round(1 / k)) < 1e-9) return "B/" + engine::format_number(std::round(1 / k));
-  return engine::format_number(k) + " B";
-}
 
 // The rows as Markdown, for the docs: per scene a table of solvers by budget, each cell "reached
 // of seeds [95 % interval]; median cost ratio to the yardstick [95 % interval]", then the
 // fastest solver by the cost of an evaluation. Only the first evaluation cost's rows are read
 // (success and cost do not depend on it); --warm yes and no rows are labelled.
-std::string quality_markdown(const Json& rows, const std::vector<SceneCrossover>& crossover, const QualityTarget& target) {
+std::string quality_markdown(const Json& rows, const std::vector<SceneCrossover>& crossover,
+                             const std::vector<SceneCrossover>& against_reference, const QualityTarget& target) {
   std::vector<std::string> scenes;
   for (const auto& r : rows)
     if (std::find(scenes.begin(), scenes.end(), r.value("scene", std::string())) == scenes.end()) scenes.push_back(r["scene"]);
@@ -408,13 +444,38 @@ std::string quality_markdown(const Json& rows, const std::vector<SceneCrossover>
       }
       out += "\n";
     }
-    const auto sc = std::find_if(crossover.begin(), crossover.end(), [&](const SceneCrossover& c) { return c.scene == scene; });
-    if (sc != crossover.end()) {
+    out += "\n";
+    for (const auto* list : {&crossover, &against_reference}) {
+      const auto sc = std::find_if(list->begin(), list->end(), [&](const SceneCrossover& c) { return c.scene == scene; });
+      if (sc == list->end()) continue;
       std::string line = describe_crossover({*sc}, target);
       line = line.substr(line.find('\n') + 1);  // the per-scene line only
       while (!line.empty() && (line.back() == '\n' || line.back() == ' ')) line.pop_back();
-      out += "\n" + line.substr(line.find_first_not_of(' ')) + "\n\n";
+      line = line.substr(line.find_first_not_of(' '));
+      line = line.substr(line.find(": ") + 2);
+      out += std::string(list == &crossover ? "- Fastest to the target against the yardstick: "
+                                            : "- Fastest to the target against the per-step reference: ") + line + ".\n";
     }
+    out += "\n";
+  }
+  // Who is ever the fastest, over all scenes: the summary the docs' prose rests on.
+  for (const auto* list : {&crossover, &against_reference}) {
+    std::map<std::string, int> fastest;
+    std::vector<std::string> order;
+    int none = 0;
+    for (const auto& sc : *list) {
+      if (sc.fastest.empty()) ++none;
+      std::set<std::string> here;
+      for (const auto& f : sc.fastest) here.insert(f.solver);
+      for (const auto& n : here) {
+        if (!fastest.count(n)) order.push_back(n);
+        ++fastest[n];
+      }
+    }
+    out += std::string(list == &crossover ? "Against the yardstick" : "Against the per-step reference") + ", of " +
+           std::to_string(list->size()) + " scenes:";
+    for (const auto& n : order) out += " `" + n + "` is the fastest at some evaluation cost on " + std::to_string(fastest[n]) + ";";
+    out += " no solver meets the target on " + std::to_string(none) + ".\n\n";
   }
   return out;
 }
@@ -443,8 +504,10 @@ int bench_quality(int argc, char** argv, int first) {
              {"--tuned", "FILES", "tuning documents of 'egompc tune --out' (comma-separated): each solver's chosen options"},
              {"--yardstick-horizon", "F", "the yardstick also starts from the reference MPC at F x the horizon (1 to 5, default 2; 1: not)"},
              {"--yardstick-evaluations", "N", "flights of the yardstick's pattern search (default 20000)"},
+             {"--yardsticks", "FILE", "write each scene's yardstick (cost, origin, its whole control sequence) to FILE (JSON)"},
              {"--target-success", "X", "the crossover's target: at least this share of seeds succeeds (default 0.9)"},
-             {"--target-cost-ratio", "X", "and the median cost ratio to the yardstick is at most this (default 1.05)"},
+             {"--target-cost-ratio", "X", "and the median cost ratio is at most this (default 1.05)"},
+             {"--target-against", "yardstick|reference", "the ratio the target reads: to the yardstick (default) or to the per-step reference MPC"},
              {"--figure", "FILE", "draw the crossover, a panel per scene (.png, .pdf or .svg)"},
              {"--from", "ROWS.json", "read the rows a previous --json run printed instead of running (for the table, crossover and figure)"},
              {"--markdown", "", "print the rows as the docs' Markdown tables (per scene: reached; median ratio [95 % interval])"},
@@ -459,19 +522,35 @@ int bench_quality(int argc, char** argv, int first) {
   Json rows = Json::array();
   if (args.has("--from")) {
     for (const char* f : {"--seeds", "--first-seed", "--scenes", "--only", "--solvers", "--budgets", "--evaluation-ms", "--warm",
-                          "--tuned", "--yardstick-horizon", "--yardstick-evaluations"})
+                          "--tuned", "--yardstick-horizon", "--yardstick-evaluations", "--yardsticks"})
       if (args.has(f)) throw UsageError(f, "is for a new run; --from reads the rows of one already made");
     rows = engine::read_json_file(args.value("--from"));
   } else {
-    rows = run_quality(args);
+    const std::string yardstick_file = args.value("--yardsticks", "");
+    if (!yardstick_file.empty()) {
+      const std::string folder = std::filesystem::path(yardstick_file).parent_path().string();
+      check_output_folder(folder.empty() ? "." : folder, "--yardsticks");
+      engine::require_output_target(yardstick_file);
+    }
+    Json yardsticks = Json::array();
+    rows = run_quality(args, yardsticks);
     const Json machine = machine_json();
     for (auto& row : rows) row["machine"] = machine;  // what each row's step_ms was measured on
+    if (!yardstick_file.empty())
+      engine::write_file_atomically(yardstick_file, Json{{"format", "egompc yardsticks 1"}, {"scenes", yardsticks}}.dump(1) + "\n");
   }
-  const std::vector<SceneCrossover> crossover = compute_crossover(quality_rows_from_json(rows, args.value("--from", "rows")), target);
+  const std::string against = args.value("--target-against", "yardstick");
+  if (against != "yardstick" && against != "reference")
+    throw UsageError("--target-against", "expected yardstick or reference, got \"" + against + "\"");
+  const std::string file = args.value("--from", "rows");
+  const std::vector<SceneCrossover> crossover = compute_crossover(
+      quality_rows_from_json(rows, file, against == "yardstick" ? "cost_ratio_median" : "cost_ratio_reference_median"), target);
   if (args.has("--json")) {
     std::printf("%s\n", rows.dump(2).c_str());
   } else if (args.has("--markdown")) {
-    std::printf("%s", quality_markdown(rows, crossover, target).c_str());
+    const auto by_reference = compute_crossover(quality_rows_from_json(rows, file, "cost_ratio_reference_median"), target);
+    const auto by_yardstick = compute_crossover(quality_rows_from_json(rows, file, "cost_ratio_median"), target);
+    std::printf("%s", quality_markdown(rows, by_yardstick, by_reference, target).c_str());
   } else {
     quality_table(rows).print(stdout);
     std::printf("\nsuccess: runs that reached the goal without entering a zone; cost_ratio: closed-loop cost / the\n"
@@ -483,7 +562,7 @@ int bench_quality(int argc, char** argv, int first) {
     if (!args.has("--from")) std::printf("%s\n", machine_line().c_str());
   }
   if (!figure.empty()) {
-    draw_crossover_figure(crossover, target, figure);
+    draw_crossover_figure(crossover, target, figure, against == "yardstick" ? "the yardstick's" : "the per-step reference's");
     std::fprintf(args.has("--json") || args.has("--markdown") ? stderr : stdout, "wrote %s\n", figure.c_str());
   }
   return 0;

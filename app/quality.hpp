@@ -24,6 +24,9 @@ namespace egompc::app {
 // n_max >= 1), the baselines get round(k B). At k = 1 every solver's budget is the scene's B.
 void scale_budget(engine::Scene&, double k);
 
+// A budget factor as the docs write it: "B/4", "B", "2 B".
+std::string budget_label(double k);
+
 // One axis of a solver's tuning grid: an option of its group and the values tried.
 struct TuningAxis {
   std::string key;

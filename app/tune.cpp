@@ -1,5 +1,6 @@
 // egompc tune: every solver at its best by one procedure (app/quality.hpp says which).
 #include <algorithm>
+#include <tuple>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -58,6 +59,69 @@ std::string grids_text() {
   return s;
 }
 
+// Pooled over the scenes: per solver, budget and warm start, the candidate that does best on
+// all of them together (most runs reaching the goal, then the least sum of log median costs:
+// each scene weighs the same). This is how the baselines' defaults were chosen (README).
+Json pool_entries(const Json& entries, int seeds, std::string& text) {
+  Json pooled = Json::array();
+  std::vector<std::tuple<std::string, double, bool>> keys;
+  for (const auto& e : entries) {
+    const auto key = std::make_tuple(e["solver"].get<std::string>(), e["budget_factor"].get<double>(), e["warm_start"].get<bool>());
+    if (std::find(keys.begin(), keys.end(), key) == keys.end()) keys.push_back(key);
+  }
+  for (const auto& [solver, k, warm] : keys) {
+    std::vector<int> reached;
+    std::vector<double> log_cost;
+    Scene probe;
+    apply_solver_flag(probe, solver);
+    const std::vector<Json> options_of = tuning_candidates(probe.solver.type);
+    int scenes = 0;
+    for (const auto& e : entries) {
+      if (e["solver"] != solver || e["budget_factor"].get<double>() != k || e["warm_start"].get<bool>() != warm) continue;
+      const Json& sc = e["scores"];
+      if (!reached.empty() && sc.size() != reached.size())
+        throw InputError("tuning entries", "differ in their number of candidates for " + solver + " (tuned by different builds?)");
+      reached.resize(sc.size(), 0);
+      log_cost.resize(sc.size(), 0.0);
+      for (std::size_t c = 0; c < sc.size(); ++c) {
+        reached[c] += sc[c][0].get<int>();
+        log_cost[c] += std::log(std::max(sc[c][1].get<double>(), 1e-300));
+      }
+      ++scenes;
+    }
+    if (scenes < 2 || reached.size() < 2) continue;
+    std::size_t b = 0;
+    for (std::size_t c = 1; c < reached.size(); ++c)
+      if (reached[c] > reached[b] || (reached[c] == reached[b] && log_cost[c] < log_cost[b])) b = c;
+    const Json options = b < options_of.size() ? options_of[b] : Json(nullptr);
+    pooled.push_back(Json{{"solver", solver}, {"budget_factor", k}, {"warm_start", warm}, {"options", options},
+                          {"reached", reached[b]}, {"default_reached", reached[0]}, {"runs", seeds * scenes}});
+    text += "  " + solver + " x" + engine::format_number(k) + (warm ? " warm" : "") + ": " +
+            (options.is_object() && options.empty() ? "(defaults)" : options.dump()) + ", " + std::to_string(reached[b]) +
+            " of " + std::to_string(seeds * scenes) + " runs (defaults " + std::to_string(reached[0]) + ")\n";
+  }
+  return pooled;
+}
+
+// The document as text: the top level's keys a line each, and each array's elements a line each
+// (a diff of two tunings then shows which entries changed).
+std::string document_text(const Json& doc) {
+  std::string out = "{\n";
+  std::size_t i = 0;
+  for (const auto& [k, v] : doc.items()) {
+    out += "  " + Json(k).dump() + ": ";
+    if (v.is_array() && !v.empty()) {
+      out += "[\n";
+      for (std::size_t j = 0; j < v.size(); ++j) out += "    " + v[j].dump() + (j + 1 < v.size() ? ",\n" : "\n");
+      out += "  ]";
+    } else {
+      out += v.dump();
+    }
+    out += ++i < doc.size() ? ",\n" : "\n";
+  }
+  return out + "}\n";
+}
+
 }  // namespace
 
 int tune_command(int argc, char** argv, int first) {
@@ -77,11 +141,59 @@ int tune_command(int argc, char** argv, int first) {
              {"--seeds", "N", "tuning seeds per candidate (default 10)"},
              {"--first-seed", "S", "the first tuning seed (default 1001: seeds S to S + N - 1)"},
              {"--out", "FILE", "write the tuning document (JSON) to FILE"},
+             {"--merge", "FILES", "join the entries of tuning documents made apart (same seeds) into --out, and pool them again"},
+             {"--summary", "FILE", "print a tuning document's choices as Markdown (per solver and budget: pooled choice, runs reached)"},
              {"--grids", "", "print the tuning grids and stop"}},
             0, 0);
   if (!args.parse(argc, argv, first)) return 0;
   if (args.has("--grids")) {
     std::fputs(grids_text().c_str(), stdout);
+    return 0;
+  }
+  if (args.has("--summary")) {
+    const Json t = engine::read_json_file(args.value("--summary"));
+    if (!t.is_object() || t.value("format", std::string()) != "egompc tuning 1" || !t.contains("pooled") || !t["pooled"].is_array())
+      throw InputError(args.value("--summary"), "expected what 'egompc tune --out' writes (\"format\": \"egompc tuning 1\")");
+    std::printf("Tuning seeds %d to %d; pooled over the scenes tuned: the candidate with the most runs reaching the goal on all of them "
+                "(then the least sum of log median costs), beside the defaults.\n\n"
+                "| solver | budget | pooled choice | reached | defaults reached |\n|---|---|---|---|---|\n",
+                t.value("first_seed", 0), t.value("first_seed", 0) + t.value("seeds", 0) - 1);
+    for (const auto& p : t["pooled"]) {
+      const Json& o = p.value("options", Json());
+      std::string text = o.is_object() && o.empty() ? "(defaults)" : "";
+      if (text.empty())
+        for (const auto& [k, v] : o.items()) text += (text.empty() ? "" : ", ") + k + " " + v.dump();
+      std::printf("| `%s` | %s | %s | %d of %d | %d |\n", p.value("solver", std::string()).c_str(),
+                  budget_label(p.value("budget_factor", 0.0)).c_str(), text.c_str(), p.value("reached", 0), p.value("runs", 0),
+                  p.value("default_reached", 0));
+    }
+    return 0;
+  }
+  if (args.has("--merge")) {
+    if (!args.has("--out")) throw UsageError("--out", "is required with --merge: the document to write");
+    for (const char* f : {"--only", "--solvers", "--budgets", "--warm", "--seeds", "--first-seed", "--scenes"})
+      if (args.has(f)) throw UsageError(f, "is for tuning; --merge joins documents already made");
+    Json doc;
+    for (const auto& file : split_list(args.value("--merge"))) {
+      const Json t = engine::read_json_file(file);
+      if (!t.is_object() || t.value("format", std::string()) != "egompc tuning 1" || !t.contains("entries") || !t["entries"].is_array())
+        throw InputError(file, "expected what 'egompc tune --out' writes (\"format\": \"egompc tuning 1\")");
+      if (doc.is_null()) {
+        doc = t;
+        continue;
+      }
+      for (const char* k : {"first_seed", "seeds"})
+        if (t.value(k, Json()) != doc.value(k, Json()))
+          throw InputError(file + ": " + k, "is " + t.value(k, Json()).dump() + ", the first document's " + doc.value(k, Json()).dump());
+      for (const auto& e : t["entries"]) doc["entries"].push_back(e);
+    }
+    std::string text;
+    doc["pooled"] = pool_entries(doc["entries"], doc.value("seeds", 0), text);
+    const std::string out = args.value("--out");
+    engine::require_output_target(out);
+    engine::write_file_atomically(out, document_text(doc));
+    std::printf("%zu entries%s%s\nwrote %s\n", doc["entries"].size(), text.empty() ? "" : "; pooled over the scenes:\n",
+                text.c_str(), out.c_str());
     return 0;
   }
   if (!args.has("--only")) throw UsageError("--only", "is required: the scenes to tune on");
@@ -157,41 +269,9 @@ int tune_command(int argc, char** argv, int first) {
                      candidates[chosen].empty() ? "(defaults)" : candidates[chosen].dump()});
         }
   progress.done();
-  // Pooled over the scenes: the candidate that does best on all of them together (most runs
-  // reaching the goal, then the least sum of log median costs: each scene weighs the same).
-  // This is how the baselines' defaults were chosen (the README's "Fair baselines").
-  Json pooled = Json::array();
   std::string pooled_text;
-  if (scenes.size() > 1)
-    for (const auto& solver : solvers)
-      for (const double k : budgets)
-        for (const bool warm : warms) {
-          std::vector<int> reached;
-          std::vector<double> log_cost;
-          for (const auto& e : entries) {
-            if (e["solver"] != solver || e["budget_factor"].get<double>() != k || e["warm_start"].get<bool>() != warm) continue;
-            const Json& sc = e["scores"];
-            reached.resize(sc.size(), 0);
-            log_cost.resize(sc.size(), 0.0);
-            for (std::size_t c = 0; c < sc.size(); ++c) {
-              reached[c] += sc[c][0].get<int>();
-              log_cost[c] += std::log(std::max(sc[c][1].get<double>(), 1e-300));
-            }
-          }
-          if (reached.size() < 2) continue;
-          std::size_t b = 0;
-          for (std::size_t c = 1; c < reached.size(); ++c)
-            if (reached[c] > reached[b] || (reached[c] == reached[b] && log_cost[c] < log_cost[b])) b = c;
-          Scene named = scenes.front();
-          apply_solver_flag(named, solver);
-          const Json options = tuning_candidates(named.solver.type)[b];
-          pooled.push_back(Json{{"solver", solver}, {"budget_factor", k}, {"warm_start", warm}, {"options", options},
-                                {"reached", reached[b]}, {"default_reached", reached[0]}, {"runs", seeds * static_cast<int>(scenes.size())}});
-          pooled_text += "  " + solver + " x" + engine::format_number(k) + (warm ? " warm" : "") + ": " +
-                         (options.empty() ? "(defaults)" : options.dump()) + ", " + std::to_string(reached[b]) + " of " +
-                         std::to_string(seeds * static_cast<int>(scenes.size())) + " runs (defaults " + std::to_string(reached[0]) + ")\n";
-        }
-  const Json doc{{"format", "egompc tuning 1"},
+  const Json pooled = pool_entries(entries, seeds, pooled_text);
+  Json doc{{"format", "egompc tuning 1"},
                  {"software", engine::version_string()},
                  {"procedure", "each candidate flies the closed loop on every tuning seed; most runs reaching the goal wins, "
                                "then the lower median closed-loop cost, then the earlier candidate (the defaults first)"},
@@ -206,7 +286,7 @@ int tune_command(int argc, char** argv, int first) {
               first_seed, first_seed + seeds - 1);
   if (!pooled_text.empty()) std::printf("\npooled over the scenes (the best candidate on all of them together):\n%s", pooled_text.c_str());
   if (!out.empty()) {
-    engine::write_file_atomically(out, doc.dump(2) + "\n");
+    engine::write_file_atomically(out, document_text(doc));
     std::printf("wrote %s\n", out.c_str());
   }
   return 0;

@@ -3,7 +3,7 @@
 cmake_minimum_required(VERSION 3.25)
 project(egompc_examples LANGUAGES CXX)
 
-find_package(egompc 0.3 REQUIRED)
+find_package(egompc 0.4 REQUIRED)
 
 add_executable(hello hello/main.cpp)                    # the README's smallest complete example
 target_link_libraries(hello PRIVATE egompc::engine)

@@ -31,6 +31,12 @@ ImU32 okabe_ito(std::size_t i, int alpha) {
   return rgba(k[0], k[1], k[2], alpha);
 }
 
+SeriesStyle series_style(std::size_t k) {
+  static const Marker markers[8] = {Marker::FilledCircle, Marker::Square, Marker::Triangle, Marker::Diamond,
+                                    Marker::Cross,        Marker::Plus,   Marker::Star,     Marker::Circle};
+  return {okabe_ito(k), markers[(k / 8) % 8], k >= 8};
+}
+
 void draw_band_chart(Renderer& r, Canvas dl, Rect rect, const std::vector<BandSeries>& series, const std::string& title,
                      const std::string& xlabel, const std::string& ylabel, bool band, bool y_from_zero,
                      const std::vector<std::string>& categories) {
@@ -60,7 +66,8 @@ void draw_band_chart(Renderer& r, Canvas dl, Rect rect, const std::vector<BandSe
   std::vector<Plot::LegendEntry> legend;
   for (std::size_t k = 0; k < series.size(); ++k) {
     const auto& s = series[k];
-    const ImU32 c = okabe_ito(k);
+    const SeriesStyle style = series_style(k);
+    const ImU32 c = style.color;
     const double dx = spread * (static_cast<double>(k) - 0.5 * static_cast<double>(series.size() - 1));
     if (band && s.x.size() > 1) p.band(s.x, s.lo, s.hi, okabe_ito(k, 55));
     std::vector<Eigen::Vector2d> line;
@@ -73,10 +80,10 @@ void draw_band_chart(Renderer& r, Canvas dl, Rect rect, const std::vector<BandSe
         p.line({{s.x[i] + dx - cap, s.lo[i]}, {s.x[i] + dx + cap, s.lo[i]}}, c, 1.6f);
         p.line({{s.x[i] + dx - cap, s.hi[i]}, {s.x[i] + dx + cap, s.hi[i]}}, c, 1.6f);
       }
-      p.marker(s.x[i] + dx, s.centre[i], Marker::FilledCircle, c, 4.0f);
+      p.marker(s.x[i] + dx, s.centre[i], style.marker, c, 4.0f);
     }
-    p.line(line, c, 2.0f);
-    legend.push_back({s.label, c, Marker::FilledCircle, true});
+    p.line(line, c, 2.0f, style.dashed);
+    legend.push_back({s.label, c, style.marker, true, style.dashed});
   }
   p.legend(legend);
 }
@@ -116,16 +123,17 @@ void draw_loglog_chart(Renderer& r, Canvas dl, Rect rect, const std::vector<Band
   std::vector<Plot::LegendEntry> legend;
   for (std::size_t k = 0; k < logs.size(); ++k) {
     const auto& s = logs[k];
-    const ImU32 c = okabe_ito(k);
-    const bool dash = k < dashed.size() && dashed[k];
+    const SeriesStyle style = series_style(k);
+    const ImU32 c = style.color;
+    const bool dash = (k < dashed.size() && dashed[k]) || style.dashed;
     if (s.x.size() > 1) p.band(s.x, s.lo, s.hi, okabe_ito(k, 45));
     std::vector<Eigen::Vector2d> line;
     for (std::size_t i = 0; i < s.x.size(); ++i) {
       line.emplace_back(s.x[i], s.centre[i]);
-      p.marker(s.x[i], s.centre[i], Marker::FilledCircle, c, 4.0f);
+      p.marker(s.x[i], s.centre[i], style.marker, c, 4.0f);
     }
     p.line(line, c, 2.0f, dash);
-    legend.push_back({s.label, c, Marker::FilledCircle, true, dash});
+    legend.push_back({s.label, c, style.marker, true, dash});
   }
   p.legend(legend, false);
 }

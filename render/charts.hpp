@@ -14,6 +14,15 @@ namespace egompc::render {
 // The i-th colour of the Okabe-Ito palette, ordered for lines on white (blue, vermillion,
 // bluish green, reddish purple, orange, sky blue, black, yellow), repeating after eight.
 ImU32 okabe_ito(std::size_t i, int alpha = 255);
+// How series k is told apart from every other of a chart: its colour okabe_ito(k); from the
+// ninth series on, also a marker of its own (filled circles for the first eight, then squares,
+// triangles, diamonds, ...) and a dashed line, so that 64 series are all distinct.
+struct SeriesStyle {
+  ImU32 color;
+  Marker marker;
+  bool dashed;
+};
+SeriesStyle series_style(std::size_t k);
 
 // One series of a line chart: at each x, a centre value and a low-high range.
 struct BandSeries {

@@ -312,6 +312,10 @@ void Plot::line(const std::vector<Eigen::Vector2d>& pts, ImU32 color, float widt
 void Plot::marker(double x, double y, Marker m, ImU32 color, float s) {
   const ImVec2 c = px(x, y);
   if (c.x < area_.x - 1 || c.x > area_.right() + 1 || c.y < area_.y - 1 || c.y > area_.bottom() + 1) return;
+  marker_px(c, m, color, s);
+}
+
+void Plot::marker_px(ImVec2 c, Marker m, ImU32 color, float s) {
   const ImU32 edge = rgba(20, 20, 20);
   switch (m) {
     case Marker::Circle: dl_.AddCircle(c, s, color, 0, 2.0f); break;
@@ -477,6 +481,10 @@ void Plot::legend(const std::vector<LegendEntry>& entries, bool top_right) {
       for (float a = x + 6; a < x + 26; a += 7) dl_.AddLine({a, cy}, {std::min(a + 4, x + 26), cy}, e.color, 2.0f);
     } else if (e.is_line) {
       dl_.AddLine({x + 6, cy}, {x + 26, cy}, e.color, 2.5f);
+    }
+    if (e.is_line) {
+      // A series told apart by its marker as well (the ninth on: render/charts.hpp) shows it here.
+      if (e.marker != Marker::FilledCircle) marker_px({x + 16, cy}, e.marker, e.color, 4.0f);
     } else if (e.marker == Marker::Square) {
       dl_.AddRectFilled({x + 12, cy - 4}, {x + 20, cy + 4}, e.color);
       dl_.AddRect({x + 12, cy - 4}, {x + 20, cy + 4}, rgba(20, 20, 20));

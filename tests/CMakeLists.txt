@@ -54,7 +54,7 @@ target_link_libraries(egompc_gui_fields_tests PRIVATE egompc_render egompc_flags
 target_include_directories(egompc_gui_fields_tests PRIVATE ${PROJECT_SOURCE_DIR})
 gtest_discover_tests(egompc_gui_fields_tests DISCOVERY_TIMEOUT 60)
 
-add_executable(egompc_cli_tests app/cli_test.cpp app/cli_hardening_test.cpp)
+add_executable(egompc_cli_tests app/cli_test.cpp app/cli_hardening_test.cpp app/quality_test.cpp)
 target_link_libraries(egompc_cli_tests PRIVATE egompc_flags nlohmann_json::nlohmann_json GTest::gtest_main)
 target_compile_definitions(egompc_cli_tests PRIVATE EGOMPC_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                                                     EGOMPC_BINARY="$<TARGET_FILE:egompc>")

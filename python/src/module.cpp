@@ -450,7 +450,7 @@ PYBIND11_MODULE(_egompc, m) {
   py::options options;
   options.disable_function_signatures();
   m.attr("__version__") = this_software().version;
-  m.def("version", &version_string, "version() -> str\n\nThe version and, for a build from a checkout, its commit: 'egompc 0.3.0 (commit ...)'.");
+  m.def("version", &version_string, "version() -> str\n\nThe version and, for a build from a checkout, its commit: 'egompc 0.4.0 (commit ...)'.");
   m.def("kernels", [] { return std::string(kernels::active().name); },
         "kernels() -> str\n\nThe copy of the Kriging kernels this CPU runs: 'baseline', 'x86-64-v3' or 'x86-64-v4'\n"
         "(the same numbers from each; the environment variable EGOMPC_KERNELS forces one).");

@@ -8,6 +8,7 @@
 #include <filesystem>
 
 #include "engine/io/error.hpp"
+#include "engine/io/json_io.hpp"
 #include "engine/mpc/scene.hpp"
 #include "engine/mpc/simulate.hpp"
 
@@ -99,4 +100,24 @@ TEST(Yardstick, SaysWhenNoRunGivenReachesTheGoal) {
   YardstickOptions bad;
   bad.polish_starts = 0;
   EXPECT_THROW(bad.validate(), InputError);
+}
+
+TEST(Yardstick, TheCommittedStudysYardsticksFlyToTheirCosts) {
+  // assets/study/yardsticks.json (scripts/study.sh): each scene's whole control sequence, flown
+  // through the closed loop's rules, reaches the goal at exactly the cost the study used.
+  const auto file = std::filesystem::path(EGOMPC_SOURCE_DIR) / "assets" / "study" / "yardsticks.json";
+  const Json doc = read_json_file(file.string());
+  ASSERT_EQ(doc.at("format"), "egompc yardsticks 1");
+  ASSERT_GE(doc.at("scenes").size(), 9u);
+  for (const auto& s : doc.at("scenes")) {
+    const Scene scene = scene_named(s.at("scene").get<std::string>(), "mppi");
+    const Json& rows = s.at("controls");
+    Eigen::MatrixXd U(static_cast<Eigen::Index>(rows.size()), scene.controls.dim());
+    for (std::size_t t = 0; t < rows.size(); ++t)
+      for (std::size_t j = 0; j < rows[t].size(); ++j) U(static_cast<Eigen::Index>(t), static_cast<Eigen::Index>(j)) = rows[t][j];
+    const FlownRun f = fly_controls(make_problem(scene), U);
+    EXPECT_EQ(f.status, RunStatus::GoalReached) << s.at("scene");
+    EXPECT_EQ(f.cost, s.at("cost").get<double>()) << s.at("scene");
+    EXPECT_LE(s.at("cost").get<double>(), s.at("best_start_cost").get<double>()) << s.at("scene");
+  }
 }
