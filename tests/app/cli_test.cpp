@@ -1118,7 +1118,7 @@ TEST(Cli, TheReadmesOptionTablesAreWhatEgompcOptionsPrints) {
   const Result r{0, "", expect_readme_section_printed_by("<!-- egompc options: begin -->\n", "\n<!-- egompc options: end -->", "options")};
   // Every option of every solver is in them, with its range.
   for (const char* row : {"| `trust_region` | 0 | 0.25 | >= 1e-06, or 0 (the whole box) |", "| `ml_starts` | 4 | 1 | 1 to 100 |",
-                          "| `smoothing` | 0 | >= 0 and < 1 |", "| `algorithm` | \"slsqp\" | `\"slsqp\"`, `\"lbfgs\"` |"})
+                          "| `smoothing` | 0 | >= 0 and < 1 |", "| `algorithm` | \"lbfgs\" | `\"slsqp\"`, `\"lbfgs\"` |"})
     EXPECT_NE(r.stdout_.find(row), std::string::npos) << row;
 }
 

@@ -65,7 +65,7 @@ TEST(GuiFields, ABadValueNamesTheFieldAndChangesNothing) {
     return std::string("(accepted)");
   };
   EXPECT_EQ(message("solver.cem.smoothing", 1.0), "value: solver.cem.smoothing: must be < 1, got 1");
-  EXPECT_EQ(message("solver.cem.min_std", 0.9), "value: solver.cem.min_std: must be <= 0.5, got 0.9") << "a cross-field rule";
+  EXPECT_EQ(message("solver.cem.min_std", 1.5), "value: solver.cem.min_std: must be <= 1, got 1.5") << "a cross-field rule";
   EXPECT_EQ(message("h", 30), "horizon.h: the decision vector has m*h = 30 coordinates; at most 20 are supported");
   EXPECT_EQ(message("goal", Json{1}), "value: expected [x, y], got an array of 1");
   EXPECT_EQ(message("solver.ego.trust_regon", 1), "field: unknown field \"solver.ego.trust_regon\" (did you mean \"solver.ego.trust_region\"?)");

@@ -20,6 +20,21 @@ const std::string kStudy = kSource + "/assets/study";
 
 json read_json(const fs::path& p) { return json::parse(slurp(p)); }
 
+// A PNG's bytes without its tEXt chunks (egompc writes the build's version and commit there), so
+// that two files with the same pixels, encoded alike, compare equal across commits.
+std::string png_without_text(const std::string& png) {
+  if (png.size() < 8) return png;
+  std::string out = png.substr(0, 8);
+  for (std::size_t at = 8; at + 12 <= png.size();) {
+    const auto b = [&](std::size_t i) { return static_cast<std::uint32_t>(static_cast<unsigned char>(png[at + i])); };
+    const std::size_t length = (b(0) << 24) | (b(1) << 16) | (b(2) << 8) | b(3);
+    if (at + 12 + length > png.size()) return png;  // not a PNG we read: compare it whole
+    if (png.compare(at + 4, 4, "tEXt") != 0) out += png.substr(at, 12 + length);
+    at += 12 + length;
+  }
+  return out;
+}
+
 // The text between "<!-- NAME: begin -->" and "<!-- NAME: end -->" of a file.
 std::string block(const std::string& text, const std::string& name) {
   const std::string begin = "<!-- " + name + ": begin -->\n", end = "<!-- " + name + ": end -->";
@@ -163,7 +178,9 @@ TEST(Quality, TheCommittedStudyIsWhatItsCommandsMake) {
   fs::create_directories(d);
   const Result fig = egompc("bench quality --from " + kStudy + "/rows.json --figure " + (d / "crossover.png").string());
   ASSERT_EQ(fig.code, 0) << fig.out;
-  EXPECT_EQ(slurp(d / "crossover.png"), slurp(kStudy + "/crossover.png")) << "assets/study/crossover.png is stale";
+  const std::string drawn = slurp(d / "crossover.png"), committed = slurp(kStudy + "/crossover.png");
+  EXPECT_GT(drawn.size(), 10000u);
+  EXPECT_TRUE(png_without_text(drawn) == png_without_text(committed)) << "assets/study/crossover.png is stale";
   fs::remove_all(d);
   // 2b. The prose's two claims: no EGO mode is ever the fastest (the summary lines), and wherever
   //     EGO meets the target a baseline meets it at no larger budget with less overhead.
