@@ -146,8 +146,10 @@ struct RunRecord {
   bool reached = false;
 };
 
-std::vector<bool> warm_list(const Args& args) {
-  const std::string w = args.value("--warm", "both");
+}  // namespace
+
+std::vector<bool> warm_list(const Args& args, const std::string& fallback) {
+  const std::string w = args.value("--warm", fallback);
   if (w != "no" && w != "yes" && w != "both") throw UsageError("--warm", "expected no, yes or both, got \"" + w + "\"");
   std::vector<bool> out;
   if (w != "yes") out.push_back(false);
@@ -155,29 +157,54 @@ std::vector<bool> warm_list(const Args& args) {
   return out;
 }
 
+Json read_tuning_document(const std::string& file) {
+  const Json t = engine::read_json_file(file);
+  if (!t.is_object() || !t.contains("format") || t["format"] != "egompc tuning 1" || !t.contains("entries") || !t["entries"].is_array())
+    throw InputError(file, "expected what 'egompc tune --out' writes (\"format\": \"egompc tuning 1\", \"entries\": [...])");
+  for (const char* k : {"first_seed", "seeds"})
+    if (!t.contains(k) || !t[k].is_number_integer() || t[k].get<long long>() < 1)
+      throw InputError(file + ": " + k, "expected a positive integer");
+  for (std::size_t i = 0; i < t["entries"].size(); ++i) {
+    const Json& e = t["entries"][i];
+    const std::string path = file + ": entries[" + std::to_string(i) + "]";
+    if (!e.is_object() || !e.contains("scene") || !e["scene"].is_string() || !e.contains("solver") || !e["solver"].is_string() ||
+        !e.contains("budget_factor") || !e["budget_factor"].is_number() || !e.contains("warm_start") ||
+        !e["warm_start"].is_boolean() || !e.contains("options") || !e["options"].is_object())
+      throw InputError(path, "expected {scene, solver, budget_factor, warm_start, options, scores, ...}");
+    if (!e.contains("scores") || !e["scores"].is_array() || e["scores"].empty())
+      throw InputError(path + ".scores", "expected [[reached, median cost], ...], a pair for each candidate");
+    for (const auto& sc : e["scores"])
+      if (!sc.is_array() || sc.size() != 2 || !sc[0].is_number_integer() || !sc[1].is_number())
+        throw InputError(path + ".scores", "expected [[reached, median cost], ...], got an element " + engine::describe_json(sc));
+  }
+  if (t.contains("pooled")) {
+    if (!t["pooled"].is_array()) throw InputError(file + ": pooled", "expected an array");
+    for (std::size_t i = 0; i < t["pooled"].size(); ++i) {
+      const Json& p = t["pooled"][i];
+      const auto integer = [&](const char* k) { return p.contains(k) && p[k].is_number_integer(); };
+      if (!p.is_object() || !p.contains("solver") || !p["solver"].is_string() || !p.contains("budget_factor") ||
+          !p["budget_factor"].is_number() || !p.contains("options") || !(p["options"].is_object() || p["options"].is_null()) ||
+          !integer("reached") || !integer("default_reached") || !integer("runs"))
+        throw InputError(file + ": pooled[" + std::to_string(i) + "]",
+                         "expected {solver, budget_factor, warm_start, options, reached, default_reached, runs}");
+    }
+  }
+  return t;
+}
+
+namespace {
+
 // The tuning documents of --tuned (a comma-separated list), their entries joined.
 Json read_tuning(const std::string& list) {
   Json all{{"entries", Json::array()}, {"first_seed", nullptr}, {"seeds", nullptr}};
   for (const auto& file : split_list(list)) {
-    const Json t = engine::read_json_file(file);
-    if (!t.is_object() || t.value("format", std::string()) != "egompc tuning 1" || !t.contains("entries") ||
-        !t["entries"].is_array())
-      throw InputError(file, "expected what 'egompc tune --out' writes (\"format\": \"egompc tuning 1\", \"entries\": [...])");
+    const Json t = read_tuning_document(file);
     for (const char* k : {"first_seed", "seeds"}) {
-      if (!t.contains(k) || !t[k].is_number_integer()) throw InputError(file + ": " + k, "expected an integer");
       if (all[k].is_null()) all[k] = t[k];
       else if (all[k] != t[k])
         throw InputError(file + ": " + k, "differs from the other tuning files' (" + all[k].dump() + "); tune on one seed range");
     }
-    for (std::size_t i = 0; i < t["entries"].size(); ++i) {
-      const Json& e = t["entries"][i];
-      const std::string path = file + ": entries[" + std::to_string(i) + "]";
-      if (!e.is_object() || !e.contains("scene") || !e["scene"].is_string() || !e.contains("solver") || !e["solver"].is_string() ||
-          !e.contains("budget_factor") || !e["budget_factor"].is_number() || !e.contains("warm_start") ||
-          !e["warm_start"].is_boolean() || !e.contains("options") || !e["options"].is_object())
-        throw InputError(path, "expected {scene, solver, budget_factor, warm_start, options, ...}");
-      all["entries"].push_back(e);
-    }
+    for (const auto& e : t["entries"]) all["entries"].push_back(e);
   }
   return all;
 }
@@ -199,7 +226,7 @@ Json run_quality(const Args& args, Json& yardsticks) {
   const int long_horizon = static_cast<int>(args.integer("--yardstick-horizon", 2, 1, 5));
   engine::YardstickOptions yo;
   yo.evaluations = static_cast<int>(args.integer("--yardstick-evaluations", yo.evaluations, 0, 10000000));
-  const std::vector<bool> warms = warm_list(args);
+  const std::vector<bool> warms = warm_list(args, "both");
   const Json tuning = args.has("--tuned") ? read_tuning(args.value("--tuned")) : Json();
   if (!tuning.is_null()) {
     const long long t0 = tuning["first_seed"].get<long long>(), t1 = t0 + tuning["seeds"].get<long long>() - 1;
@@ -235,11 +262,16 @@ Json run_quality(const Args& args, Json& yardsticks) {
     const Trace ref_trace = run_reference(base);
     const double ref = ref_trace.summary.closed_loop_cost;
     starts.push_back({"reference", engine::applied_controls(ref_trace)});
-    if (long_horizon > 1) {
+    // The longer horizon within what a problem may have (m h <= kMaxDecisionDim): h x F, or less.
+    const int m = base.controls.dim();
+    const int h_long = std::min(base.horizon.h * long_horizon, engine::kMaxDecisionDim / std::max(1, m));
+    if (long_horizon > 1 && h_long > base.horizon.h) {
       Scene longer = base;
-      longer.horizon.h *= long_horizon;
-      progress.update("egompc bench quality: " + base.name + ", the reference MPC at h x " + std::to_string(long_horizon));
-      starts.push_back({"reference at h x " + std::to_string(long_horizon), engine::applied_controls(run_reference(longer))});
+      longer.horizon.h = h_long;
+      progress.update("egompc bench quality: " + base.name + ", the reference MPC at h = " + std::to_string(h_long));
+      const std::string label = h_long == base.horizon.h * long_horizon ? "reference at h x " + std::to_string(long_horizon)
+                                                                        : "reference at h = " + std::to_string(h_long);
+      starts.push_back({label, engine::applied_controls(run_reference(longer))});
     }
     const std::vector<double> eval_ms = eval_ms_flag.empty() ? std::vector<double>{base.evaluation_ms} : eval_ms_flag;
     struct Cell {
@@ -295,16 +327,12 @@ Json run_quality(const Args& args, Json& yardsticks) {
     }
     progress.update("egompc bench quality: " + base.name + ", the yardstick from " + std::to_string(starts.size()) + " runs");
     // No run reached the goal (a scene cut short, say): the ratios are then to the reference's cost.
-    const bool any_reached = starts.size() > (long_horizon > 1 ? 2u : 1u) ||
-                             ref_trace.summary.status == RunStatus::GoalReached;
     engine::Yardstick y;
-    if (any_reached) {
-      try {
-        y = engine::compute_yardstick(problem, starts, yo);
-      } catch (const InputError& e) {
-        if (e.path() != "yardstick") throw;
-        y = engine::Yardstick{};
-      }
+    try {
+      y = engine::compute_yardstick(problem, starts, yo);
+    } catch (const InputError& e) {  // none of the starts reaches the goal
+      if (e.path() != "yardstick") throw;
+      y = engine::Yardstick{};
     }
     if (y.from.empty()) {
       y.cost = ref;

@@ -19,10 +19,18 @@
 
 namespace egompc::app {
 
+class Args;
+
 // The scene's solver at k times its default budget B (EGO's n0 + n_max + polish_evaluations at
 // the scene's d): EGO and random search keep n0 : n_max : polish in proportion (n0 >= 2,
 // n_max >= 1), the baselines get round(k B). At k = 1 every solver's budget is the scene's B.
 void scale_budget(engine::Scene&, double k);
+
+// The warm starts --warm asks for ("no", "yes" or "both"; `fallback` when absent): UsageError otherwise.
+std::vector<bool> warm_list(const Args&, const std::string& fallback);
+// A tuning document (what 'egompc tune --out' writes), read and checked: InputError naming the
+// file and the field.
+engine::Json read_tuning_document(const std::string& file);
 
 // A budget factor as the docs write it: "B/4", "B", "2 B".
 std::string budget_label(double k);

@@ -1,6 +1,7 @@
 // `egompc render TRACE`: frames, videos and grid exports of a saved run, without re-running it.
 #include <cstdio>
 #include <cstring>
+#include <map>
 #include <cerrno>
 #include <sys/stat.h>
 #include <algorithm>
@@ -159,10 +160,22 @@ int render_trace(TraceFile& file, const RenderOptions& o) {
   if (!video) pngs.emplace();
   ProgressLine progress;
   int written = 0;
+  // A sequence's frames of one step share one colour scale: the slices' ranges over them all.
+  std::map<int, std::optional<SliceRanges>> step_ranges;
   for (std::size_t i = 0; i < frames.size(); ++i) {
     std::vector<SliceGrids> grids;
     file.focus(frames[i].step);  // this step's solver history, read from the file
     FrameSpec spec = frames[i];
+    if (o.iterations && !o.per_frame_scale) {
+      auto it = step_ranges.find(spec.step);
+      if (it == step_ranges.end()) {
+        std::vector<FrameSpec> of_step;
+        for (const auto& f : frames)
+          if (f.step == spec.step) of_step.push_back(f);
+        it = step_ranges.emplace(spec.step, sequence_colour_ranges(trace, layout, of_step)).first;
+      }
+      spec.colour_ranges = it->second;
+    }
     // While PNG workers encode the frames drawn before on the other cores, threads for the
     // slices only contend (bench render: 0.97 of the frames/s to disk with them, 1.15 x on the
     // dashboard alone); a single frame has the cores to itself.
@@ -203,7 +216,8 @@ std::vector<FlagSpec> render_flags() {
   return {{"--layout", "NAME|FILE", layouts + " (the first is the default), or a layout .json"},
           {"--step", "K", "the step to draw (default 0)"},
           {"--all", "", "every step"},
-          {"--iterations", "", "a frame per EGO iteration of the chosen step(s): the explanatory sequence"},
+          {"--iterations", "", "a frame per EGO iteration of the chosen step(s): the explanatory sequence, each step's frames on one colour scale"},
+          {"--per-frame-scale", "", "with --iterations: each frame's colour scale from its own slice (they then differ from frame to frame)"},
           {"--size", "WxH", "frame size in pixels (default 1280x720)"},
           {"--dims", "I,J", "the two coordinates of u_h of the slices (default 0,1)"},
           {"--resolution", "N", "slice grid cells per axis (default 128)"},
@@ -225,6 +239,8 @@ RenderOptions render_options_from(const Args& a) {
   if (o.all && a.has("--step")) throw UsageError("--step", "cannot be combined with --all");
   o.step = static_cast<int>(a.integer("--step", 0, 0, 1000000));
   o.iterations = a.has("--iterations");
+  o.per_frame_scale = a.has("--per-frame-scale");
+  if (o.per_frame_scale && !o.iterations) throw UsageError("--per-frame-scale", "is for --iterations sequences");
   if (a.has("--size")) std::tie(o.width, o.height) = parse_size(a.value("--size"), "--size");
   if (a.has("--dims")) {
     const std::string v = a.value("--dims");

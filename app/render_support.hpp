@@ -21,6 +21,7 @@ struct RenderOptions {
   bool all = false;
   int step = 0;
   bool iterations = false;
+  bool per_frame_scale = false;   // --per-frame-scale: each frame's colours from its own slice, not the step's
   int width = 1280, height = 720;
   int dim_x = 0, dim_y = 1;
   int resolution = 128;

@@ -151,14 +151,12 @@ int tune_command(int argc, char** argv, int first) {
     return 0;
   }
   if (args.has("--summary")) {
-    const Json t = engine::read_json_file(args.value("--summary"));
-    if (!t.is_object() || t.value("format", std::string()) != "egompc tuning 1" || !t.contains("pooled") || !t["pooled"].is_array())
-      throw InputError(args.value("--summary"), "expected what 'egompc tune --out' writes (\"format\": \"egompc tuning 1\")");
+    const Json t = read_tuning_document(args.value("--summary"));
     std::printf("Tuning seeds %d to %d; pooled over the scenes tuned: the candidate with the most runs reaching the goal on all of them "
                 "(then the least sum of log median costs), beside the defaults.\n\n"
                 "| solver | budget | pooled choice | reached | defaults reached |\n|---|---|---|---|---|\n",
                 t.value("first_seed", 0), t.value("first_seed", 0) + t.value("seeds", 0) - 1);
-    for (const auto& p : t["pooled"]) {
+    for (const auto& p : t.value("pooled", Json::array())) {
       const Json& o = p.value("options", Json());
       std::string text = o.is_object() && o.empty() ? "(defaults)" : "";
       if (text.empty())
@@ -175,9 +173,7 @@ int tune_command(int argc, char** argv, int first) {
       if (args.has(f)) throw UsageError(f, "is for tuning; --merge joins documents already made");
     Json doc;
     for (const auto& file : split_list(args.value("--merge"))) {
-      const Json t = engine::read_json_file(file);
-      if (!t.is_object() || t.value("format", std::string()) != "egompc tuning 1" || !t.contains("entries") || !t["entries"].is_array())
-        throw InputError(file, "expected what 'egompc tune --out' writes (\"format\": \"egompc tuning 1\")");
+      const Json t = read_tuning_document(file);
       if (doc.is_null()) {
         doc = t;
         continue;
@@ -204,11 +200,7 @@ int tune_command(int argc, char** argv, int first) {
   const std::vector<double> budgets = parse_number_list("--budgets", args.value("--budgets", "1"), 0.01, 100.0);
   const int seeds = static_cast<int>(args.integer("--seeds", 10, 1, 100000));
   const int first_seed = static_cast<int>(args.integer("--first-seed", 1001, 1, 1000000000));
-  const std::string w = args.value("--warm", "yes");
-  if (w != "no" && w != "yes" && w != "both") throw UsageError("--warm", "expected no, yes or both, got \"" + w + "\"");
-  std::vector<bool> warms;
-  if (w != "yes") warms.push_back(false);
-  if (w != "no") warms.push_back(true);
+  const std::vector<bool> warms = warm_list(args, "yes");
   const std::string out = args.value("--out", "");
   if (!out.empty()) {
     const std::string folder = std::filesystem::path(out).parent_path().string();

@@ -23,8 +23,17 @@ struct FrameSpec {
   // Threads for the slices' predictions (SliceSpec::threads; 0: one per CPU). The same pixels
   // for any count; 1 where the other cores are busy already (frames encoded on worker threads).
   int slice_threads = 0;
+  // Set: the slices' colour ranges (one scale over a sequence's frames, render --iterations);
+  // unset: each frame's own.
+  std::optional<SliceRanges> colour_ranges;
   bool operator==(const FrameSpec&) const = default;
 };
+
+// The slice a frame computes for its slice panels (the step clamped to the trace's).
+SliceSpec frame_slice_spec(const engine::Trace&, const Layout&, const FrameSpec&);
+// The colour ranges over `frames` of one trace, widened over every frame's slice: what a
+// sequence passes as each frame's colour_ranges. Unset when the layout draws no slice.
+std::optional<SliceRanges> sequence_colour_ranges(const engine::Trace&, const Layout&, const std::vector<FrameSpec>& frames);
 
 // What a drawn frame shows where: its map (or plans) panel and its slice panels, with the step
 // and the u_h* the slices go through. A click on the map and the window's hover read a mouse

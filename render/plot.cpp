@@ -315,7 +315,9 @@ void Plot::marker(double x, double y, Marker m, ImU32 color, float s) {
   marker_px(c, m, color, s);
 }
 
-void Plot::marker_px(ImVec2 c, Marker m, ImU32 color, float s) {
+void Plot::marker_px(ImVec2 c, Marker m, ImU32 color, float s) { draw_marker(dl_, c, m, color, s); }
+
+void draw_marker(Canvas dl_, ImVec2 c, Marker m, ImU32 color, float s) {
   const ImU32 edge = rgba(20, 20, 20);
   switch (m) {
     case Marker::Circle: dl_.AddCircle(c, s, color, 0, 2.0f); break;
@@ -455,9 +457,12 @@ void Plot::colorbar(const Colormap& cmap, double vmin, double vmax, const std::s
   const double span = vmax > vmin ? vmax - vmin : 1.0;
   for (double v : nice_ticks(vmin, vmin + span, std::max(2, static_cast<int>((y1 - y0) / 45)), &step)) {
     const float y = static_cast<float>(y1 - (v - vmin) / span * (y1 - y0));
-    dl_.AddLine({x + w, y}, {x + w + 4, y}, rgba(40, 40, 40));
+    // The tick inside the bar, dark over light and light over dark, and the label clear of the
+    // bar: a tick beside the label read as a minus sign ("-5000" for 5000).
+    dl_.AddLine({x + w - 5, y}, {x + w, y}, rgba(20, 20, 20), 1.5f);
+    dl_.AddLine({x, y}, {x + 5, y}, rgba(255, 255, 255), 1.5f);
     const std::string s = tick_label(v, step);
-    dl_.AddText(small, small->FontSize, {x + w + 6, y - small->FontSize / 2}, rgba(40, 40, 40), s.c_str());
+    dl_.AddText(small, small->FontSize, {x + w + 5, y - small->FontSize / 2}, rgba(40, 40, 40), s.c_str());
   }
   if (!label.empty()) {
     const ImVec2 ts = small->CalcTextSizeA(small->FontSize, FLT_MAX, 0, label.c_str());
@@ -485,9 +490,14 @@ void Plot::legend(const std::vector<LegendEntry>& entries, bool top_right) {
     if (e.is_line) {
       // A series told apart by its marker as well (the ninth on: render/charts.hpp) shows it here.
       if (e.marker != Marker::FilledCircle) marker_px({x + 16, cy}, e.marker, e.color, 4.0f);
+    } else if (e.area) {  // the swatch is the mark: a filled patch with its edge
+      dl_.AddRectFilled({x + 8, cy - 5}, {x + 24, cy + 5}, e.color);
+      dl_.AddRect({x + 8, cy - 5}, {x + 24, cy + 5}, e.edge ? e.edge : rgba(20, 20, 20), 0.0f, 0, 1.5f);
     } else if (e.marker == Marker::Square) {
       dl_.AddRectFilled({x + 12, cy - 4}, {x + 20, cy + 4}, e.color);
       dl_.AddRect({x + 12, cy - 4}, {x + 20, cy + 4}, rgba(20, 20, 20));
+    } else if (e.marker != Marker::FilledCircle) {  // the marker the plot draws (a star for a goal, ...)
+      marker_px({x + 16, cy}, e.marker, e.color, 5.0f);
     } else {
       const ImVec2 c{x + 16, cy};
       dl_.AddCircleFilled(c, 4.5f, e.color);
@@ -518,6 +528,62 @@ void Plot::annotate(const std::vector<std::string>& lines) {
 void Plot::text(double x, double y, const std::string& s, ImU32 color, FontRole role) {
   ImFont* f = r_.font(role);
   dl_.AddText(f, f->FontSize, px(x, y), color, s.c_str());
+}
+
+}  // namespace egompc::render
+
+namespace egompc::render {
+
+namespace {
+// One entry of a key strip at (x, cy): its width; drawn only when `draw`.
+float key_item(Renderer& r, Canvas* canvas, float x, float cy, const Plot::LegendEntry& e) {
+  ImFont* small = r.font(FontRole::Small);
+  const float w = small->CalcTextSizeA(small->FontSize, FLT_MAX, 0, e.label.c_str()).x;
+  if (canvas) {
+    Canvas& dl = *canvas;
+    if (e.is_line && e.dashed) {
+      for (float a = x; a < x + 18; a += 6) dl.AddLine({a, cy}, {std::min(a + 3.5f, x + 18), cy}, e.color, 1.8f);
+    } else if (e.is_line) {
+      dl.AddLine({x, cy}, {x + 18, cy}, e.color, 2.2f);
+    } else if (e.area) {
+      dl.AddRectFilled({x + 1, cy - 5}, {x + 17, cy + 5}, e.color);
+      dl.AddRect({x + 1, cy - 5}, {x + 17, cy + 5}, e.edge ? e.edge : rgba(20, 20, 20), 0.0f, 0, 1.5f);
+    } else {
+      dl.AddRectFilled({x + 1, cy - 8}, {x + 17, cy + 8}, rgba(150, 150, 150), 3.0f);
+      draw_marker(dl, {x + 9, cy}, e.marker, e.color, 4.0f);
+    }
+    dl.AddText(small, small->FontSize, {x + 22, cy - small->FontSize / 2}, rgba(30, 30, 30), e.label.c_str());
+  }
+  return 22 + w + 14;
+}
+
+// Lays the strip out (and draws it when `draw`): its height.
+float key_strip(Renderer& r, Canvas* dl, Rect strip, const std::vector<Plot::LegendEntry>& entries, const std::string& note) {
+  if (entries.empty() && note.empty()) return 0.0f;
+  ImFont* small = r.font(FontRole::Small);
+  const float row = small->FontSize + 8.0f, width = strip.w - 16;
+  float x = 0, y = strip.y + row / 2 + 2;
+  for (const auto& e : entries) {
+    const float w = key_item(r, nullptr, 0, 0, e);
+    if (x > 0 && x + w > width) x = 0, y += row;
+    key_item(r, dl, strip.x + 8 + x, y, e);
+    x += w;
+  }
+  if (!note.empty()) {
+    const float w = small->CalcTextSizeA(small->FontSize, FLT_MAX, 0, note.c_str()).x;
+    if (x > 0 && x + w > width) x = 0, y += row;
+    if (dl) dl->AddText(small, small->FontSize, {strip.x + 8 + x, y - small->FontSize / 2}, rgba(90, 90, 90), note.c_str());
+  }
+  return y + row / 2 + 2 - strip.y;
+}
+}  // namespace
+
+float key_strip_height(Renderer& r, const std::vector<Plot::LegendEntry>& entries, const std::string& note, float width) {
+  return key_strip(r, nullptr, {0, 0, width, 0}, entries, note);
+}
+
+void draw_key_strip(Renderer& r, Canvas dl, Rect strip, const std::vector<Plot::LegendEntry>& entries, const std::string& note) {
+  key_strip(r, &dl, strip, entries, note);
 }
 
 }  // namespace egompc::render

@@ -106,8 +106,11 @@ public:
     Marker marker = Marker::FilledCircle;
     bool is_line = false;
     bool dashed = false;  // a line drawn dashed in the plot is dashed here too
+    bool area = false;    // a filled swatch with its edge in `edge` (a zone), not a marker
+    ImU32 edge = 0;
   };
   void legend(const std::vector<LegendEntry>& entries, bool top_right = true);
+
   void note(const std::string& text, ImU32 color = rgba(90, 90, 90));  // centred in the area
   // Small lines at the bottom left of the area, on a translucent white box (nothing if empty).
   void annotate(const std::vector<std::string>& lines);
@@ -115,6 +118,7 @@ public:
 
 private:
   void layout();
+
   Renderer& r_;
   Canvas dl_;
   Rect panel_, area_;
@@ -124,5 +128,15 @@ private:
   bool log_x_ = false, log_y_ = false;
   double x0_ = 0, x1_ = 1, y0_ = 0, y1_ = 1;
 };
+
+// A marker centred on a frame pixel, as Plot::marker draws it.
+void draw_marker(Canvas, ImVec2 centre, Marker, ImU32 color, float size);
+
+// A key strip: entries in a row, on as many rows as `width` needs, then `note` in grey; each
+// entry shows the mark as a plot draws it (on a grey chip, so that white rings show), a line
+// (dashed if it is), or a filled swatch. key_strip_height is the height it takes; draw_key_strip
+// draws it in `strip` (its top-left corner, and its width).
+float key_strip_height(Renderer&, const std::vector<Plot::LegendEntry>&, const std::string& note, float width);
+void draw_key_strip(Renderer&, Canvas, Rect strip, const std::vector<Plot::LegendEntry>&, const std::string& note);
 
 }  // namespace egompc::render

@@ -221,8 +221,13 @@ void draw_map(Renderer& r, Canvas dl, Rect rect, const Trace& t, int step, bool 
         legend.push_back({"EI points: bold", viridis().at(0.5), Marker::FilledCircle, true});
     }
   }
-  if (s.has_goal) legend.push_back({"goal", kGoal});
-  if (!s.zones.empty()) legend.push_back({"forbidden zone", rgba(60, 170, 80)});
+  if (!future.empty()) legend.push_back({"rest of the flight", kFuture, Marker::FilledCircle, true, true});
+  legend.push_back({"start", rgba(120, 120, 120), Marker::Square});
+  if (s.has_goal) {
+    legend.push_back({"goal", kGoal, Marker::Star});
+    legend.push_back({"stop radius", rgba(180, 140, 0), Marker::FilledCircle, true, true});
+  }
+  if (!s.zones.empty()) legend.push_back({"forbidden zone", kZoneFill, Marker::FilledCircle, false, false, true, kZoneEdge});
   if (levels > 0)
     legend.push_back({"distance round the zones, every " + format_number(levels) + " m", kGeodesicLevels,
                       Marker::FilledCircle, true});
@@ -265,9 +270,11 @@ void draw_controls(Renderer& r, Canvas dl, Rect rect, const Trace& t, int step, 
 }
 
 namespace {
-// Far from the data log EI falls like -w^2 / 2 (to -1e11 and below); the views show the top
-// kLogEiSpan of it (natural log: 26 decades), where the search's choices are made.
-constexpr double kLogEiSpan = 60.0;
+// Far from the data log EI falls like -w^2 / 2 (to -1e11 and below); the views show EI in
+// decades (log10), over the top kLogEiDecades below the slice's best, where the search's choices
+// are made; less EI is drawn in the floor's colour.
+constexpr double kLogEiDecades = 26.0;
+constexpr double kLn10 = 2.302585092994046;
 }  // namespace
 
 bool ei_on_log_scale(const SliceGrids& g, const std::string& ei_scale) {
@@ -285,17 +292,80 @@ namespace {
 std::vector<std::string> ei_notes(const SliceGrids& g, bool log_scale) {
   std::vector<std::string> out;
   if (!g.has_model || g.iterations == 0) return out;
-  char b[96];
-  std::snprintf(b, sizeof b, "search max: log EI %.4g, EI %.3g", g.log_ei_max, g.ei_max);
+  // The slice's own largest EI, to say whether the search's best lies on this slice or off it.
+  double top = -std::numeric_limits<double>::infinity();
+  for (Eigen::Index i = 0; i < g.log_ei.size(); ++i)
+    if (std::isfinite(g.log_ei.data()[i])) top = std::max(top, g.log_ei.data()[i]);
+  char b[128];
+  std::snprintf(b, sizeof b, "search's best: EI %.3g = 10^%.3g", g.ei_max, g.log_ei_max / kLn10);
   out.push_back(b);
-  if (log_scale) out.push_back("shown: the slice's top 60");
+  if (g.log_ei_max > top + 1e-9 * (1.0 + std::abs(top))) out.push_back("(above every cell drawn)");
+  if (log_scale) out.push_back("drawn: " + format_number(kLogEiDecades) + " decades below the top");
   if (g.skipped) out.push_back("chosen point skipped (a duplicate)");
   return out;
 }
 }  // namespace
 
+std::vector<Plot::LegendEntry> slice_marks(const SliceGrids& g) {
+  bool initial = false, ei = false, warm = false, polish = false;
+  for (const int o : g.origin) {
+    initial |= o == 0;
+    ei |= o > 0;
+    polish |= o == -2;
+    warm |= o < 0 && o != -2;
+  }
+  std::vector<Plot::LegendEntry> marks;
+  if (initial) marks.push_back({"initial design", kInitial, Marker::Circle});
+  if (ei) marks.push_back({"EI points", kEiPoint, Marker::FilledCircle});
+  if (warm) marks.push_back({"warm start", kWarm, Marker::Diamond});
+  if (polish) marks.push_back({"local search", kPolish, Marker::Square});
+  if (g.x_next.size()) marks.push_back({g.next_is_exploit ? "this iteration's pick (of the mean)" : "this iteration's pick", kNext, Marker::Cross});
+  marks.push_back({"best plan u\u2095*", kGoal, Marker::Star});
+  if (g.search_lo.size()) marks.push_back({"search region", rgba(90, 90, 90), Marker::FilledCircle, true, true});
+  return marks;
+}
+
+std::string slice_holds(const Trace& t, const SliceGrids& g) {
+  const int d = static_cast<int>(g.u_best.size());
+  if (d <= 2 || g.dim_y < 0) return "";
+  if (g.partial_samples > 0) return "the other " + std::to_string(d - 2) + " coordinates averaged over the samples";
+  std::vector<std::string> others;
+  for (int j = 0; j < d; ++j)
+    if (j != g.dim_x && j != g.dim_y) others.push_back(decision_label(t.info, j));
+  std::string names;
+  if (others.size() <= 3) {
+    for (std::size_t i = 0; i < others.size(); ++i) names += (i ? ", " : "") + others[i];
+  } else {
+    names = "the other " + std::to_string(others.size()) + " coordinates (" + others.front() + " to " + others.back() + ")";
+  }
+  return names + " held at u\u2095*";
+}
+
+SliceRanges slice_ranges(const SliceGrids& g) {
+  SliceRanges out;
+  const Eigen::MatrixXd* layers[] = {&g.mean, &g.sd, &g.truth, &g.ei, &g.log_ei};
+  for (int k = 0; k < 5; ++k) {
+    double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+    const Eigen::MatrixXd& m = *layers[k];
+    for (Eigen::Index i = 0; i < m.size(); ++i)
+      if (std::isfinite(m.data()[i])) lo = std::min(lo, m.data()[i]), hi = std::max(hi, m.data()[i]);
+    if (k == 4 && hi >= lo) lo /= kLn10, hi /= kLn10, lo = std::max(lo, hi - kLogEiDecades);  // log10 EI, the part drawn
+    if (hi >= lo) out.lo[k] = lo, out.hi[k] = hi;
+  }
+  return out;
+}
+
+void widen(SliceRanges& a, const SliceRanges& b) {
+  for (int k = 0; k < 5; ++k) {
+    if (!(b.hi[k] >= b.lo[k])) continue;
+    if (!(a.hi[k] >= a.lo[k])) a.lo[k] = b.lo[k], a.hi[k] = b.hi[k];
+    else a.lo[k] = std::min(a.lo[k], b.lo[k]), a.hi[k] = std::max(a.hi[k], b.hi[k]);
+  }
+}
+
 void draw_slice(Renderer& r, Canvas dl, Rect rect, const Trace& t, const SliceGrids& g, SliceLayer layer,
-                const std::string& colormap, const std::string& ei_scale, std::vector<SliceRegion>* regions) {
+                const std::string& colormap, const std::string& ei_scale, std::vector<SliceRegion>* regions,
+                const SliceRanges* fixed) {
   const bool log_ei = layer == SliceLayer::Ei && ei_on_log_scale(g, ei_scale);
   const char* titles[] = {"Kriging mean", "Kriging std. deviation", "True cost y(u\u2095)", "Expected improvement"};
   const std::string title = std::string(log_ei ? "Expected improvement, log scale" : titles[static_cast<int>(layer)]) +
@@ -307,7 +377,8 @@ void draw_slice(Renderer& r, Canvas dl, Rect rect, const Trace& t, const SliceGr
     double top = -std::numeric_limits<double>::infinity();  // the slice's own top: the search's may lie between cells
     for (Eigen::Index i = 0; i < g.log_ei.size(); ++i)
       if (std::isfinite(g.log_ei.data()[i])) top = std::max(top, g.log_ei.data()[i]);
-    log_cells = g.log_ei.unaryExpr([&](double x) { return std::isfinite(x) ? std::max(x, top - kLogEiSpan) : std::nan(""); });
+    top /= kLn10;
+    log_cells = g.log_ei.unaryExpr([&](double x) { return std::isfinite(x) ? std::max(x / kLn10, top - kLogEiDecades) : std::nan(""); });
   }
   const Eigen::MatrixXd& v = log_ei ? log_cells
                              : layer == SliceLayer::Mean ? g.mean : layer == SliceLayer::Sd ? g.sd : layer == SliceLayer::Truth ? g.truth : g.ei;
@@ -354,7 +425,7 @@ void draw_slice(Renderer& r, Canvas dl, Rect rect, const Trace& t, const SliceGr
     const double pad = 0.06 * (y1 - y0) + 1e-300;
     p.set_range(g.xs[0], g.xs[g.xs.size() - 1], y0 - (y0 == 0.0 ? 0.0 : pad), y1 + pad);
     if (regions) regions->push_back({p.axis_map(), g.dim_x, -1});
-    p.axes(with_unit(xl, unit), layer == SliceLayer::Sd ? "\u03C3 (cost)" : log_ei ? "log EI (natural log)" : layer == SliceLayer::Ei ? "EI (cost)" : "cost");
+    p.axes(with_unit(xl, unit), layer == SliceLayer::Sd ? "\u03C3 (cost)" : log_ei ? "log\u2081\u2080 EI (EI in cost units)" : layer == SliceLayer::Ei ? "EI (cost)" : "cost");
     std::vector<Plot::LegendEntry> legend;
     if (layer == SliceLayer::Mean) {
       p.band(xs, lo, hi, rgba(31, 94, 191, 60));
@@ -407,6 +478,9 @@ void draw_slice(Renderer& r, Canvas dl, Rect rect, const Trace& t, const SliceGr
     return;
   }
   double vmin = finite_min(v), vmax = finite_max(v);
+  const int range_index = log_ei ? 4 : static_cast<int>(layer);
+  if (fixed && fixed->hi[range_index] >= fixed->lo[range_index])  // one scale for a sequence's frames
+    vmin = fixed->lo[range_index], vmax = fixed->hi[range_index];
   if (!std::isfinite(vmin)) vmin = -1.0, vmax = 0.0;  // log EI -inf everywhere
   if (vmax <= vmin) vmax = vmin + 1e-12 * std::max(1.0, std::abs(vmin));
   p.heatmap(g.xs, g.ys, v, vmin, vmax, cmap);
@@ -430,7 +504,7 @@ void draw_slice(Renderer& r, Canvas dl, Rect rect, const Trace& t, const SliceGr
   }
   if (g.x_next.size()) p.marker(g.x_next[g.dim_x], g.x_next[g.dim_y], Marker::Cross, kNext, 6.0f);
   p.marker(g.u_best[g.dim_x], g.u_best[g.dim_y], Marker::Star, kGoal, 7.0f);
-  const std::string cb = layer == SliceLayer::Sd ? "\u03C3 (cost)" : log_ei ? "log EI" : layer == SliceLayer::Ei ? "EI (cost)" : "cost";
+  const std::string cb = layer == SliceLayer::Sd ? "\u03C3 (cost)" : log_ei ? "log\u2081\u2080 EI" : layer == SliceLayer::Ei ? "EI (cost)" : "cost";
   p.colorbar(cmap, vmin, vmax, cb);
   if (layer == SliceLayer::Ei) p.annotate(ei_notes(g, log_ei));
 }
@@ -568,14 +642,14 @@ void draw_slice_matrix(Renderer& r, Canvas dl, Rect rect, const Trace& t, const 
   const bool log_ei = layer == SliceLayer::Ei && !m.pairs.empty() &&
                       std::all_of(m.pairs.begin(), m.pairs.end(), [&](const SliceGrids& g) { return ei_on_log_scale(g, ei_scale); });
   auto values = [&](const SliceGrids& g) -> Eigen::MatrixXd {
-    if (log_ei) return g.log_ei.unaryExpr([](double x) { return std::isfinite(x) ? x : std::nan(""); });
+    if (log_ei) return g.log_ei.unaryExpr([](double x) { return std::isfinite(x) ? x / kLn10 : std::nan(""); });
     return layer == SliceLayer::Mean ? g.mean : layer == SliceLayer::Sd ? g.sd : layer == SliceLayer::Truth ? g.truth : g.ei;
   };
   ImFont* title = r.font(FontRole::Title);
   ImFont* small = r.font(FontRole::Small);
   const int pd = m.diagonal.front().partial_samples;
   const std::string heading =
-      std::string(log_ei ? "log expected improvement" : names[static_cast<int>(layer)]) +
+      std::string(log_ei ? "log\u2081\u2080 expected improvement" : names[static_cast<int>(layer)]) +
       (pd > 0 ? " on every pair of u\u2095's coordinates, and the mean \u00b1 2\u03c3 along each: partial dependence, averaged over " +
                     std::to_string(pd) + " samples of the others"
               : " on every pair of u\u2095's coordinates, and the mean \u00b1 2\u03c3 along each (the others at u\u2095*)") +
@@ -596,7 +670,7 @@ void draw_slice_matrix(Renderer& r, Canvas dl, Rect rect, const Trace& t, const 
     for (Eigen::Index i = 0; i < v.size(); ++i)
       if (std::isfinite(v.data()[i])) vmin = std::min(vmin, v.data()[i]), vmax = std::max(vmax, v.data()[i]);
   }
-  if (log_ei && std::isfinite(vmax)) vmin = std::max(vmin, vmax - kLogEiSpan);
+  if (log_ei && std::isfinite(vmax)) vmin = std::max(vmin, vmax - kLogEiDecades);
   if (!(vmax > vmin)) vmax = vmin + 1.0;
   const Colormap& cmap = !colormap.empty() ? colormap_by_name(colormap) : layer == SliceLayer::Ei ? magma() : viridis();
   for (int i = 0; i < d; ++i) {
@@ -659,7 +733,7 @@ void draw_slice_matrix(Renderer& r, Canvas dl, Rect rect, const Trace& t, const 
   Plot bar(r, dl, {right - 80, top, 190, std::min(bottom - top, std::max(3 * ch, 180.0f))});  // its bar lands right of `right`
   bar.reserve_colorbar();
   bar.set_range(0, 1, 0, 1);
-  bar.colorbar(cmap, vmin, vmax, log_ei ? "log EI" : layer == SliceLayer::Sd ? "\u03C3" : layer == SliceLayer::Ei ? "EI" : "cost");
+  bar.colorbar(cmap, vmin, vmax, log_ei ? "log\u2081\u2080 EI" : layer == SliceLayer::Sd ? "\u03C3" : layer == SliceLayer::Ei ? "EI" : "cost");
   if (d > 1) {
     Plot key(r, dl, {left + cw * (d - 1) * 0.55f, top, cw * (d - 1) * 0.45f, ch});
     key.compact(false, false);
@@ -670,6 +744,21 @@ void draw_slice_matrix(Renderer& r, Canvas dl, Rect rect, const Trace& t, const 
                 {"u\u2095*", kGoal},
                 {"initial design, EI points", kEiPoint}});
   }
+}
+
+std::size_t convergence_shown(const SolveResult& s, int iteration) {
+  const std::size_t n = static_cast<std::size_t>(s.y.size());
+  // The last iteration's frame is the step's end: its local search too, if it had one.
+  if (iteration < 0 || iteration + 1 >= static_cast<int>(s.iterations.size())) return n;
+  // Evaluations are in order: the design (origin 0, warm -1), then EI iteration k's point (k),
+  // then the local search (-2). A skipped iteration evaluated nothing.
+  std::size_t shown = 0;
+  for (std::size_t i = 0; i < n && i < s.origin.size(); ++i) {
+    const int o = s.origin[i];
+    if (o == -2 || o > iteration + 1) break;
+    shown = i + 1;
+  }
+  return std::max<std::size_t>(shown, std::min<std::size_t>(n, 1));
 }
 
 void draw_convergence(Renderer& r, Canvas dl, Rect rect, const Trace& t, int step, int iteration) {
@@ -714,13 +803,16 @@ void draw_convergence(Renderer& r, Canvas dl, Rect rect, const Trace& t, int ste
   p.set_range(0.5, n + 0.5, low - offset - pad, top - offset + pad);
   p.axes("evaluations", ylabel);
   if (n0 > 0) p.line({{n0 + 0.5, low - offset - pad}, {n0 + 0.5, top - offset + pad}}, rgba(120, 120, 120), 1.0f, true);
-  p.line(best, kFlown, 2.0f);
+  // At an EGO iteration, only what had happened by then: the design and the EI points up to this
+  // iteration's pick (the axes stay the step's, so that a sequence of frames does not rescale).
+  const std::size_t shown = convergence_shown(s, ego ? iteration : -1);
+  p.line(std::vector<Eigen::Vector2d>(best.begin(), best.begin() + static_cast<std::ptrdiff_t>(shown)), kFlown, 2.0f);
   if (!ego) {  // origin is a round or a start there, not an EI iteration
     p.legend({{"best so far", kFlown, Marker::FilledCircle, true}}, true);
     return;
   }
   bool polished = false;
-  for (Eigen::Index i = 0; i < n; ++i) {
+  for (Eigen::Index i = 0; i < static_cast<Eigen::Index>(shown); ++i) {
     const int o = s.origin[static_cast<std::size_t>(i)];
     if (o > 0) p.marker(static_cast<double>(i + 1), s.y[i] - offset, Marker::FilledCircle, o - 1 == iteration || iteration < 0 ? kNext : kEiPoint, 4.0f);
     if (o == -2) {

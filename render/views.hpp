@@ -56,9 +56,26 @@ void draw_controls(Renderer&, Canvas, Rect, const engine::Trace&, int step,
                    const std::string& title = "Applied controls");
 // The EI layer also says what the iteration's search found (EI or log EI at the point it chose)
 // and whether that point was skipped as a duplicate of a design point.
+// How many of a solve's evaluations the convergence panel draws at EGO iteration `iteration`
+// (-1: all): the design and the EI points up to that iteration's pick.
+std::size_t convergence_shown(const engine::SolveResult&, int iteration);
+// The marks a 2-D slice draws, as its key strip names them (only those it draws), and what the
+// slice holds the other coordinates at ("omega_2, omega_3 held at u_h*"; "" at d <= 2).
+std::vector<Plot::LegendEntry> slice_marks(const SliceGrids&);
+std::string slice_holds(const engine::Trace&, const SliceGrids&);
+// The colour range of each layer of a slice: [lo, hi] over its finite cells (lo > hi: none),
+// log EI over the top of its range that the view draws. Widened over the frames of a sequence
+// (render --iterations), one scale serves them all, so that frames compare and do not flicker.
+struct SliceRanges {
+  double lo[5] = {1, 1, 1, 1, 1}, hi[5] = {0, 0, 0, 0, 0};  // SliceLayer's order, then log EI
+  bool operator==(const SliceRanges&) const = default;
+};
+SliceRanges slice_ranges(const SliceGrids&);
+void widen(SliceRanges&, const SliceRanges&);
+// fixed: the colour ranges to use (values beyond them saturate), instead of this slice's own.
 void draw_slice(Renderer&, Canvas, Rect, const engine::Trace&, const SliceGrids&, SliceLayer,
                 const std::string& colormap = "", const std::string& ei_scale = "auto",
-                std::vector<SliceRegion>* regions = nullptr);
+                std::vector<SliceRegion>* regions = nullptr, const SliceRanges* fixed = nullptr);
 void draw_convergence(Renderer&, Canvas, Rect, const engine::Trace&, int step, int iteration);
 // The slice matrix (compute_slice_matrix): below the diagonal, cell (i, j) the 2-D slice of
 // `layer` over coordinates j (x) and i (y), on one colour scale; on the diagonal, the 1-D slice

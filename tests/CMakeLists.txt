@@ -114,6 +114,11 @@ add_test(NAME Fuzz.SweepScriptsTakeAnyFileName
          COMMAND python3 ${PROJECT_SOURCE_DIR}/scripts/fuzz_sweep_scripts.py ${PROJECT_BINARY_DIR} --names 12 --seed 1)
 set_tests_properties(Fuzz.SweepScriptsTakeAnyFileName PROPERTIES TIMEOUT 600)
 
+# The study's files (tuning documents, bench quality's rows) mutated, through the real command.
+add_test(NAME Fuzz.StudyFilesAreReadOrRefusedAsBadInput
+         COMMAND python3 ${PROJECT_SOURCE_DIR}/scripts/fuzz_study_files.py ${PROJECT_BINARY_DIR} --cases 300 --seed 1)
+set_tests_properties(Fuzz.StudyFilesAreReadOrRefusedAsBadInput PROPERTIES TIMEOUT 600)
+
 # The readers under mutation (tests/fuzz/fuzz_readers.cpp): a short smoke run here; the asan preset
 # runs it under AddressSanitizer and UBSan, and the README gives the longer command.
 add_executable(egompc_fuzz fuzz/fuzz_readers.cpp ${PROJECT_SOURCE_DIR}/app/gui_script.cpp ${PROJECT_SOURCE_DIR}/app/gui_fields.cpp)

@@ -44,7 +44,9 @@ Eigen::ArrayXd expected_improvement(const Eigen::ArrayXd& mean, const Eigen::Arr
     if (!(sd[i] > 0.0)) {
       ei[i] = std::max(imp, 0.0);  // zero-variance limit
     } else {
-      ei[i] = sd[i] * ei_h(imp / sd[i]);  // eq. 13-14
+      // eq. 13-14; at very negative z the terms of h cancel to a tiny negative number, and EI
+      // is never negative (grids, Python and CSV read this).
+      ei[i] = std::max(0.0, sd[i] * ei_h(imp / sd[i]));
     }
   }
   return ei;

@@ -438,6 +438,9 @@ TEST(Cli, RenderRefusesAnUnwritableFolderAndBadFlags) {
   EXPECT_EQ(egompc("render " + small_trace().string() + " --dims 0,0").code, 2);
   EXPECT_EQ(egompc("render " + small_trace().string() + " --gl vulkan").code, 2);
   EXPECT_EQ(egompc("render " + kScenes + "fig8.json").code, 2) << "a scene is not a trace";
+  const Result lone = egompc("render " + small_trace().string() + " --per-frame-scale");
+  EXPECT_EQ(lone.code, 2);
+  EXPECT_NE(lone.out.find("--per-frame-scale: is for --iterations sequences"), std::string::npos) << lone.out;
 }
 
 TEST(Cli, RenderWritesPngFramesAndGridCsvs) {
@@ -453,6 +456,14 @@ TEST(Cli, RenderWritesPngFramesAndGridCsvs) {
   EXPECT_EQ(csvs, 11);
   const std::string png = slurp(out / "frame_00000.png");
   EXPECT_EQ(png.substr(1, 3), "PNG");
+  // One colour scale for the step's frames by default; --per-frame-scale gives each its own, a
+  // different picture (the grids, the data, are the same).
+  const fs::path own = fresh_dir("frames_own");
+  const Result r2 = egompc("render " + small_trace().string() + " --step 2 --iterations --per-frame-scale --export-grids --resolution 16 --out " + own.string());
+  ASSERT_EQ(r2.code, 0) << r2.out;
+  EXPECT_EQ(slurp(own / "grid_step002_iter00.csv"), slurp(out / "grid_step002_iter00.csv"));
+  EXPECT_NE(slurp(own / "frame_00000.png"), slurp(out / "frame_00000.png"));
+  fs::remove_all(own);
 }
 
 TEST(Cli, RenderZoomDrawsTheSlicesOverTheStepsSamples) {

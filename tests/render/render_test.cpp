@@ -1137,3 +1137,116 @@ TEST(Views, TheMapDrawsTheGeodesicDistancesLevelLinesWhenTheCostUsesIt) {
   EXPECT_EQ(none, 0.0);
   EXPECT_EQ(spacing, 2.0);
 }
+
+TEST(Views, ASlicesKeyNamesTheMarksItDrawsAndWhereItHoldsTheOtherCoordinates) {
+  const Trace& t = fig8_trace();
+  SliceSpec spec;
+  spec.step = 3;
+  spec.resolution = 16;
+  spec.iteration = 0;
+  const SliceGrids first = compute_slice(t, spec);
+  spec.iteration = -1;
+  const SliceGrids last = compute_slice(t, spec);
+  auto labels = [](const SliceGrids& g) {
+    std::vector<std::string> out;
+    for (const auto& e : slice_marks(g)) out.push_back(e.label);
+    return out;
+  };
+  // At the first EI iteration the model knows the design alone: no EI point is drawn, so none is keyed.
+  EXPECT_EQ(labels(first), (std::vector<std::string>{"initial design", "this iteration's pick", "best plan u\u2095*"}));
+  EXPECT_EQ(labels(last), (std::vector<std::string>{"initial design", "EI points", "this iteration's pick", "best plan u\u2095*"}));
+  // Each key entry's mark is the one the slice draws.
+  const auto marks = slice_marks(last);
+  EXPECT_EQ(marks[0].marker, Marker::Circle);
+  EXPECT_EQ(marks[1].marker, Marker::FilledCircle);
+  EXPECT_EQ(marks[2].marker, Marker::Cross);
+  EXPECT_EQ(marks[3].marker, Marker::Star);
+  SliceGrids warm = last;
+  warm.origin[0] = -1;
+  warm.search_lo = warm.search_hi = warm.u_best;
+  const auto with_warm = labels(warm);
+  EXPECT_NE(std::find(with_warm.begin(), with_warm.end(), "warm start"), with_warm.end());
+  EXPECT_EQ(with_warm.back(), "search region");
+  // d = 3: the third coordinate is held at u_h*; at d = 2 nothing is held; partial dependence averages.
+  EXPECT_EQ(slice_holds(t, last), "\u03C9\u2082 held at u\u2095*");
+  SliceGrids two = last;
+  two.u_best = two.u_best.head(2);
+  EXPECT_EQ(slice_holds(t, two), "");
+  SliceGrids partial = last;
+  partial.partial_samples = 8;
+  EXPECT_EQ(slice_holds(t, partial), "the other 1 coordinates averaged over the samples");
+  SliceGrids seven = last;
+  seven.u_best = Eigen::VectorXd::Zero(7);
+  EXPECT_EQ(slice_holds(t, seven), "the other 5 coordinates (\u03C9\u2082 to \u03C9\u2086) held at u\u2095*");
+}
+
+TEST(Views, TheConvergencePanelShowsOnlyWhatHadHappenedByTheIteration) {
+  const Trace& t = fig8_trace();
+  const SolveResult& s = t.steps[3].solve;
+  int design = 0;
+  for (int o : s.origin) design += o == 0 || o == -1;
+  EXPECT_EQ(convergence_shown(s, -1), static_cast<std::size_t>(s.y.size()));
+  EXPECT_EQ(convergence_shown(s, 0), static_cast<std::size_t>(design) + 1) << "the design and the first pick";
+  for (int it = 0; it + 1 < static_cast<int>(s.iterations.size()); ++it) EXPECT_LE(convergence_shown(s, it), convergence_shown(s, it + 1));
+  EXPECT_EQ(convergence_shown(s, static_cast<int>(s.iterations.size()) - 1), static_cast<std::size_t>(s.y.size()));
+}
+
+TEST(Views, AnIterationSequenceSharesOneColourScaleThatHoldsEveryFramesValues) {
+  const Trace& t = fig8_trace();
+  const Layout L = layout_by_name_or_file("dashboard");
+  std::vector<FrameSpec> frames;
+  for (int i = 0; i < static_cast<int>(t.steps[3].solve.iterations.size()); ++i) {
+    FrameSpec f;
+    f.step = 3;
+    f.iteration = i;
+    f.resolution = 24;
+    frames.push_back(f);
+  }
+  const std::optional<SliceRanges> all = sequence_colour_ranges(t, L, frames);
+  ASSERT_TRUE(all.has_value());
+  bool differ = false;
+  for (const auto& f : frames) {
+    const SliceRanges own = slice_ranges(compute_slice(t, frame_slice_spec(t, L, f)));
+    for (int k = 0; k < 5; ++k) {
+      if (!(own.hi[k] >= own.lo[k])) continue;
+      EXPECT_LE(all->lo[k], own.lo[k]) << "layer " << k;
+      EXPECT_GE(all->hi[k], own.hi[k]) << "layer " << k;
+      differ |= own.lo[k] != all->lo[k] || own.hi[k] != all->hi[k];
+    }
+  }
+  EXPECT_TRUE(differ) << "the frames' own ranges differ, which is why the sequence needs one";
+  // The shared scale changes the picture of a frame whose own range is narrower, and the map layout has no slice to scale.
+  Renderer r(context());
+  FrameSpec f = frames.front();
+  const Image own = render_frame(r, L, t, f, 640, 360);
+  f.colour_ranges = all;
+  const Image shared = render_frame(r, L, t, f, 640, 360);
+  EXPECT_NE(own.rgba, shared.rgba);
+  EXPECT_FALSE(sequence_colour_ranges(t, layout_by_name_or_file("map"), frames).has_value());
+}
+
+TEST(Views, AFrameKeysItsSliceMarksOnceInAStripUnderTheHeader) {
+  const Trace& t = fig8_trace();
+  Renderer r(context());
+  FrameSpec f;
+  f.step = 3;
+  f.resolution = 16;
+  FrameHits hits;
+  std::vector<SliceGrids> grids;
+  (void)render_frame(r, layout_by_name_or_file("dashboard"), t, f, 1280, 720, &grids, &hits);
+  ASSERT_FALSE(grids.empty());
+  ASSERT_EQ(hits.slices.size(), 3u);
+  const float key_h = key_strip_height(r, slice_marks(grids[0]), slice_holds(t, grids[0]), 1280);
+  EXPECT_GT(key_h, 10.0f);
+  for (const auto& s : hits.slices) EXPECT_GE(s.axes.area.y, kHeaderHeight + key_h) << "a slice under the strip";
+  ASSERT_TRUE(hits.map.has_value());
+  EXPECT_GE(hits.map->area.y, kHeaderHeight + key_h) << "every panel moves down, the map too";
+  // The map layout draws no slice: no strip, its plot higher up.
+  FrameHits map_hits;
+  (void)render_frame(r, layout_by_name_or_file("map"), t, f, 1280, 720, nullptr, &map_hits);
+  EXPECT_LT(map_hits.map->area.y, hits.map->area.y);
+  // A strip wraps onto more rows where the frame is narrow.
+  const auto marks = slice_marks(grids[0]);
+  EXPECT_GT(key_strip_height(r, marks, slice_holds(t, grids[0]), 300), key_h);
+  EXPECT_EQ(key_strip_height(r, {}, "", 1280), 0.0f);
+}

@@ -68,3 +68,20 @@ TEST(ExpectedImprovement, LogEiMatchesLogOfEiAndStaysFiniteInTheFarTail) {
   const double w = -1e3;
   EXPECT_NEAR(log_ei_h(w), -0.5 * w * w - std::log(std::sqrt(2 * M_PI)) - 2.0 * std::log(-w), 1e-5);
 }
+
+TEST(ExpectedImprovement, IsNeverNegativeWhereItsTermsCancel) {
+  // Between w = -38 and -39 the two terms of h(w) = w Phi(w) + phi(w) are denormal and cancel to a
+  // tiny negative number (measured: from w = -38.29 on); EI clamps it to 0, and no cell of a
+  // slice, no Python array and no CSV holds a negative EI.
+  bool h_negative = false;
+  Eigen::ArrayXd m(4001), s = Eigen::ArrayXd::Ones(4001);
+  for (int i = 0; i <= 4000; ++i) {
+    const double w = -38.0 - 2.0 * i / 4000.0;
+    h_negative |= ei_h(w) < 0.0;
+    m[i] = -w;  // y_min 0: imp / sd = w
+  }
+  const Eigen::ArrayXd ei = expected_improvement(m, s, 0.0);
+  EXPECT_GE(ei.minCoeff(), 0.0);
+  for (int i = 0; i <= 4000; ++i) EXPECT_EQ(ei[i], std::max(0.0, ei_h(-m[i]))) << i;
+  EXPECT_TRUE(h_negative) << "h(w) < 0 somewhere on [-40, -38] (from w = -38.29 on: the engine's own normal_cdf, the same on every CPU)";
+}
