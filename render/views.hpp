@@ -17,7 +17,7 @@
 namespace egompc::render {
 
 
-// How the EI layer is drawn: "auto" puts it on a log scale (natural log of EI, computed without
+// How the EI layer is drawn: "auto" puts it on a log scale (log10 EI, from the grids' natural log computed without
 // underflow) when EI is 0 over the whole slice or the slice's median cell is below a millionth of
 // its largest, so the panel shows what the search maximized (log EI); "linear", "log" force one.
 bool ei_on_log_scale(const SliceGrids&, const std::string& ei_scale);
