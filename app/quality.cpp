@@ -192,22 +192,25 @@ Json read_tuning_document(const std::string& file) {
   return t;
 }
 
-namespace {
-
-// The tuning documents of --tuned (a comma-separated list), their entries joined.
-Json read_tuning(const std::string& list) {
-  Json all{{"entries", Json::array()}, {"first_seed", nullptr}, {"seeds", nullptr}};
+Json join_tuning_documents(const std::string& list) {
+  Json all;
   for (const auto& file : split_list(list)) {
     const Json t = read_tuning_document(file);
-    for (const char* k : {"first_seed", "seeds"}) {
-      if (all[k].is_null()) all[k] = t[k];
-      else if (all[k] != t[k])
-        throw InputError(file + ": " + k, "differs from the other tuning files' (" + all[k].dump() + "); tune on one seed range");
+    if (all.is_null()) {
+      all = t;
+      continue;
     }
+    for (const char* k : {"first_seed", "seeds"})
+      if (all[k] != t[k])
+        throw InputError(file + ": " + k, "is " + t[k].dump() + ", the first document's " + all[k].dump() + "; tune on one seed range");
     for (const auto& e : t["entries"]) all["entries"].push_back(e);
   }
+  if (all.is_null()) throw InputError("tuning documents", "none given");
+  all.erase("pooled");  // pooled over the first document's scenes only: the caller pools again if it needs to
   return all;
 }
+
+namespace {
 
 // Runs bench quality's closed loops; a row per scene, solver, budget, warm start and evaluation cost.
 // `yardsticks` receives each scene's yardstick: its cost, where it was polished from and its controls.
@@ -227,7 +230,7 @@ Json run_quality(const Args& args, Json& yardsticks) {
   engine::YardstickOptions yo;
   yo.evaluations = static_cast<int>(args.integer("--yardstick-evaluations", yo.evaluations, 0, 10000000));
   const std::vector<bool> warms = warm_list(args, "both");
-  const Json tuning = args.has("--tuned") ? read_tuning(args.value("--tuned")) : Json();
+  const Json tuning = args.has("--tuned") ? join_tuning_documents(args.value("--tuned")) : Json();
   if (!tuning.is_null()) {
     const long long t0 = tuning["first_seed"].get<long long>(), t1 = t0 + tuning["seeds"].get<long long>() - 1;
     if (first_seed <= t1 && t0 <= first_seed + seeds - 1)
@@ -576,8 +579,11 @@ int bench_quality(int argc, char** argv, int first) {
   if (args.has("--json")) {
     std::printf("%s\n", rows.dump(2).c_str());
   } else if (args.has("--markdown")) {
-    const auto by_reference = compute_crossover(quality_rows_from_json(rows, file, "cost_ratio_reference_median"), target);
-    const auto by_yardstick = compute_crossover(quality_rows_from_json(rows, file, "cost_ratio_median"), target);
+    // Both readings of the target: the one computed above, and the other.
+    const auto other = compute_crossover(
+        quality_rows_from_json(rows, file, against == "yardstick" ? "cost_ratio_reference_median" : "cost_ratio_median"), target);
+    const auto& by_yardstick = against == "yardstick" ? crossover : other;
+    const auto& by_reference = against == "yardstick" ? other : crossover;
     std::printf("%s", quality_markdown(rows, by_yardstick, by_reference, target).c_str());
   } else {
     quality_table(rows).print(stdout);

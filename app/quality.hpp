@@ -31,6 +31,9 @@ std::vector<bool> warm_list(const Args&, const std::string& fallback);
 // A tuning document (what 'egompc tune --out' writes), read and checked: InputError naming the
 // file and the field.
 engine::Json read_tuning_document(const std::string& file);
+// The tuning documents of a comma-separated list, each read as above, their entries joined into
+// the first's (which must agree on first_seed and seeds: InputError naming the file otherwise).
+engine::Json join_tuning_documents(const std::string& list);
 
 // A budget factor as the docs write it: "B/4", "B", "2 B".
 std::string budget_label(double k);

@@ -171,18 +171,7 @@ int tune_command(int argc, char** argv, int first) {
     if (!args.has("--out")) throw UsageError("--out", "is required with --merge: the document to write");
     for (const char* f : {"--only", "--solvers", "--budgets", "--warm", "--seeds", "--first-seed", "--scenes"})
       if (args.has(f)) throw UsageError(f, "is for tuning; --merge joins documents already made");
-    Json doc;
-    for (const auto& file : split_list(args.value("--merge"))) {
-      const Json t = read_tuning_document(file);
-      if (doc.is_null()) {
-        doc = t;
-        continue;
-      }
-      for (const char* k : {"first_seed", "seeds"})
-        if (t.value(k, Json()) != doc.value(k, Json()))
-          throw InputError(file + ": " + k, "is " + t.value(k, Json()).dump() + ", the first document's " + doc.value(k, Json()).dump());
-      for (const auto& e : t["entries"]) doc["entries"].push_back(e);
-    }
+    Json doc = join_tuning_documents(args.value("--merge"));
     std::string text;
     doc["pooled"] = pool_entries(doc["entries"], doc.value("seeds", 0), text);
     const std::string out = args.value("--out");

@@ -312,38 +312,36 @@ void Plot::line(const std::vector<Eigen::Vector2d>& pts, ImU32 color, float widt
 void Plot::marker(double x, double y, Marker m, ImU32 color, float s) {
   const ImVec2 c = px(x, y);
   if (c.x < area_.x - 1 || c.x > area_.right() + 1 || c.y < area_.y - 1 || c.y > area_.bottom() + 1) return;
-  marker_px(c, m, color, s);
+  draw_marker(dl_, c, m, color, s);
 }
 
-void Plot::marker_px(ImVec2 c, Marker m, ImU32 color, float s) { draw_marker(dl_, c, m, color, s); }
-
-void draw_marker(Canvas dl_, ImVec2 c, Marker m, ImU32 color, float s) {
+void draw_marker(Canvas dl, ImVec2 c, Marker m, ImU32 color, float s) {
   const ImU32 edge = rgba(20, 20, 20);
   switch (m) {
-    case Marker::Circle: dl_.AddCircle(c, s, color, 0, 2.0f); break;
+    case Marker::Circle: dl.AddCircle(c, s, color, 0, 2.0f); break;
     case Marker::FilledCircle:
-      dl_.AddCircleFilled(c, s, color, 0);
-      dl_.AddCircle(c, s, edge, 0, 1.0f);
+      dl.AddCircleFilled(c, s, color, 0);
+      dl.AddCircle(c, s, edge, 0, 1.0f);
       break;
     case Marker::Square:
-      dl_.AddRectFilled({c.x - s, c.y - s}, {c.x + s, c.y + s}, color);
-      dl_.AddRect({c.x - s, c.y - s}, {c.x + s, c.y + s}, edge);
+      dl.AddRectFilled({c.x - s, c.y - s}, {c.x + s, c.y + s}, color);
+      dl.AddRect({c.x - s, c.y - s}, {c.x + s, c.y + s}, edge);
       break;
     case Marker::Diamond:
-      dl_.AddQuadFilled({c.x, c.y - s * 1.3f}, {c.x + s * 1.3f, c.y}, {c.x, c.y + s * 1.3f}, {c.x - s * 1.3f, c.y}, color);
-      dl_.AddQuad({c.x, c.y - s * 1.3f}, {c.x + s * 1.3f, c.y}, {c.x, c.y + s * 1.3f}, {c.x - s * 1.3f, c.y}, edge);
+      dl.AddQuadFilled({c.x, c.y - s * 1.3f}, {c.x + s * 1.3f, c.y}, {c.x, c.y + s * 1.3f}, {c.x - s * 1.3f, c.y}, color);
+      dl.AddQuad({c.x, c.y - s * 1.3f}, {c.x + s * 1.3f, c.y}, {c.x, c.y + s * 1.3f}, {c.x - s * 1.3f, c.y}, edge);
       break;
     case Marker::Cross:
-      dl_.AddLine({c.x - s, c.y - s}, {c.x + s, c.y + s}, color, 2.5f);
-      dl_.AddLine({c.x - s, c.y + s}, {c.x + s, c.y - s}, color, 2.5f);
+      dl.AddLine({c.x - s, c.y - s}, {c.x + s, c.y + s}, color, 2.5f);
+      dl.AddLine({c.x - s, c.y + s}, {c.x + s, c.y - s}, color, 2.5f);
       break;
     case Marker::Plus:
-      dl_.AddLine({c.x - s, c.y}, {c.x + s, c.y}, color, 2.5f);
-      dl_.AddLine({c.x, c.y - s}, {c.x, c.y + s}, color, 2.5f);
+      dl.AddLine({c.x - s, c.y}, {c.x + s, c.y}, color, 2.5f);
+      dl.AddLine({c.x, c.y - s}, {c.x, c.y + s}, color, 2.5f);
       break;
     case Marker::Triangle:
-      dl_.AddTriangleFilled({c.x, c.y - s * 1.2f}, {c.x + s, c.y + s * 0.8f}, {c.x - s, c.y + s * 0.8f}, color);
-      dl_.AddTriangle({c.x, c.y - s * 1.2f}, {c.x + s, c.y + s * 0.8f}, {c.x - s, c.y + s * 0.8f}, edge);
+      dl.AddTriangleFilled({c.x, c.y - s * 1.2f}, {c.x + s, c.y + s * 0.8f}, {c.x - s, c.y + s * 0.8f}, color);
+      dl.AddTriangle({c.x, c.y - s * 1.2f}, {c.x + s, c.y + s * 0.8f}, {c.x - s, c.y + s * 0.8f}, edge);
       break;
     case Marker::Star: {
       ImVec2 p[10];
@@ -352,8 +350,8 @@ void draw_marker(Canvas dl_, ImVec2 c, Marker m, ImU32 color, float s) {
         const float a = static_cast<float>(-M_PI / 2 + k * M_PI / 5);
         p[k] = {c.x + rad * std::cos(a), c.y + rad * std::sin(a)};
       }
-      for (int k = 0; k < 10; k += 2) dl_.AddTriangleFilled(c, p[k], p[(k + 1) % 10], color), dl_.AddTriangleFilled(c, p[(k + 9) % 10], p[k], color);
-      dl_.AddPolyline(p, 10, edge, ImDrawFlags_Closed, 1.0f);
+      for (int k = 0; k < 10; k += 2) dl.AddTriangleFilled(c, p[k], p[(k + 1) % 10], color), dl.AddTriangleFilled(c, p[(k + 9) % 10], p[k], color);
+      dl.AddPolyline(p, 10, edge, ImDrawFlags_Closed, 1.0f);
       break;
     }
   }
@@ -489,7 +487,7 @@ void Plot::legend(const std::vector<LegendEntry>& entries, bool top_right) {
     }
     if (e.is_line) {
       // A series told apart by its marker as well (the ninth on: render/charts.hpp) shows it here.
-      if (e.marker != Marker::FilledCircle) marker_px({x + 16, cy}, e.marker, e.color, 4.0f);
+      if (e.marker != Marker::FilledCircle) draw_marker(dl_, {x + 16, cy}, e.marker, e.color, 4.0f);
     } else if (e.area) {  // the swatch is the mark: a filled patch with its edge
       dl_.AddRectFilled({x + 8, cy - 5}, {x + 24, cy + 5}, e.color);
       dl_.AddRect({x + 8, cy - 5}, {x + 24, cy + 5}, e.edge ? e.edge : rgba(20, 20, 20), 0.0f, 0, 1.5f);
@@ -497,7 +495,7 @@ void Plot::legend(const std::vector<LegendEntry>& entries, bool top_right) {
       dl_.AddRectFilled({x + 12, cy - 4}, {x + 20, cy + 4}, e.color);
       dl_.AddRect({x + 12, cy - 4}, {x + 20, cy + 4}, rgba(20, 20, 20));
     } else if (e.marker != Marker::FilledCircle) {  // the marker the plot draws (a star for a goal, ...)
-      marker_px({x + 16, cy}, e.marker, e.color, 5.0f);
+      draw_marker(dl_, {x + 16, cy}, e.marker, e.color, 5.0f);
     } else {
       const ImVec2 c{x + 16, cy};
       dl_.AddCircleFilled(c, 4.5f, e.color);

@@ -89,7 +89,6 @@ public:
   void category_labels(const std::vector<std::string>& labels);
   void line(const std::vector<Eigen::Vector2d>& pts, ImU32 color, float width = 2.0f, bool dashed = false);
   void marker(double x, double y, Marker m, ImU32 color, float size = 5.0f);
-  void marker_px(ImVec2 centre, Marker m, ImU32 color, float size = 5.0f);  // at a frame pixel
   void arrow(double x, double y, double angle, float length_px, ImU32 color, float width = 2.0f);
   void polygon(const std::vector<Eigen::Vector2d>& pts, ImU32 fill, ImU32 outline, float width = 1.5f);
   void circle(double cx, double cy, double r, ImU32 fill, ImU32 outline, float width = 1.5f);
