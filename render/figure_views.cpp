@@ -50,10 +50,11 @@ void draw_trajectories(Renderer& r, Canvas dl, Rect rect, const std::vector<cons
   }
   for (const auto& g : goals) p.marker(g.x(), g.y(), Marker::Star, kGoal, 8.0f);
   const Eigen::Vector2d a = planar(*traces.front(), s0.start);
-  p.marker(a.x(), a.y(), Marker::Square, rgba(120, 120, 120), 5.0f);
+  p.marker(a.x(), a.y(), Marker::Square, kStart, 5.0f);
   draw_vehicle(p, *traces.front(), s0.start, 24.0f);
-  if (!goals.empty()) legend.push_back({goals.size() > 1 ? "goals" : "goal", kGoal});
-  if (!s0.zones.empty()) legend.push_back({"forbidden zone", rgba(60, 170, 80)});
+  legend.push_back(start_legend());
+  if (!goals.empty()) legend.push_back(goal_legend(goals.size() > 1 ? "goals" : "goal"));
+  if (!s0.zones.empty()) legend.push_back(zone_legend());
   p.legend(legend, false);
 }
 

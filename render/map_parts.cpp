@@ -77,4 +77,8 @@ double draw_geodesic_levels(Plot& p, const Scene& s, double x0, double x1, doubl
   return spacing;
 }
 
+Plot::LegendEntry start_legend() { return {"start", kStart, Marker::Square}; }
+Plot::LegendEntry goal_legend(const std::string& label) { return {label, kGoal, Marker::Star}; }
+Plot::LegendEntry zone_legend() { return {"forbidden zone", kZoneFill, Marker::FilledCircle, false, false, true, kZoneEdge}; }
+
 }  // namespace egompc::render::map_parts

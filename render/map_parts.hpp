@@ -21,6 +21,12 @@ std::string state_label(const engine::Trace& t, int i, const std::string& fallba
 // An arrow along the heading where the model has one, else a dot.
 void draw_vehicle(Plot& p, const engine::Trace& t, const Eigen::VectorXd& x, float length);
 void draw_zones(Plot& p, const std::vector<engine::Zone>& zones);
+// The legend entries of what the maps draw of a scene, each shown by its mark: the start's grey
+// square, the goal's star, the zones' filled patch with their edge.
+inline constexpr ImU32 kStart = rgba(120, 120, 120);
+Plot::LegendEntry start_legend();
+Plot::LegendEntry goal_legend(const std::string& label = "goal");
+Plot::LegendEntry zone_legend();
 // When the scene's cost measures the distance to the goal round the zones (cost.distance_metric
 // "geodesic"), its level lines over the plot's range [x0, x1] x [y0, y1], at a round spacing of
 // about a fifteenth of the range: the cost-to-go the horizon is scored by. Returns the spacing

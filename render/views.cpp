@@ -179,7 +179,7 @@ void draw_map(Renderer& r, Canvas dl, Rect rect, const Trace& t, int step, bool 
   if (!flown.empty() && !future.empty()) future.insert(future.begin(), flown.back());
   p.line(future, kFuture, 1.5f, true);
   p.line(flown, kFlown, 2.5f);
-  p.marker(planar(t, s.start).x(), planar(t, s.start).y(), Marker::Square, rgba(120, 120, 120), 5.0f);
+  p.marker(planar(t, s.start).x(), planar(t, s.start).y(), Marker::Square, kStart, 5.0f);
   if (s.has_goal) p.marker(s.goal.x(), s.goal.y(), Marker::Star, kGoal, 8.0f);
   std::size_t plans_drawn = 0;
   bool weighted = false;
@@ -222,12 +222,12 @@ void draw_map(Renderer& r, Canvas dl, Rect rect, const Trace& t, int step, bool 
     }
   }
   if (!future.empty()) legend.push_back({"rest of the flight", kFuture, Marker::FilledCircle, true, true});
-  legend.push_back({"start", rgba(120, 120, 120), Marker::Square});
+  legend.push_back(start_legend());
   if (s.has_goal) {
-    legend.push_back({"goal", kGoal, Marker::Star});
+    legend.push_back(goal_legend());
     legend.push_back({"stop radius", rgba(180, 140, 0), Marker::FilledCircle, true, true});
   }
-  if (!s.zones.empty()) legend.push_back({"forbidden zone", kZoneFill, Marker::FilledCircle, false, false, true, kZoneEdge});
+  if (!s.zones.empty()) legend.push_back(zone_legend());
   if (levels > 0)
     legend.push_back({"distance round the zones, every " + format_number(levels) + " m", kGeodesicLevels,
                       Marker::FilledCircle, true});
